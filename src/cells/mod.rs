@@ -1,0 +1,1 @@
+//! Voronoi cells: domains, clipping, the parallel builder and validation.

@@ -1,0 +1,34 @@
+//! Sub-commands of `vorocosm`. Each parses its arguments (clap derive), calls one library
+//! function and writes outputs through `vorocosm::io`. Errors print one line on stderr and exit
+//! with code 2.
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+pub mod common;
+
+/// Exact Voronoi geometry for the large-scale structure of the universe.
+#[derive(Parser, Debug)]
+#[command(name = "vorocosm", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    // Sub-commands are registered here, one line each; implementations live in sibling files.
+}
+
+/// Parses the command line, runs the sub-command and maps errors to exit code 2.
+pub fn run() -> ExitCode {
+    let cli = Cli::parse();
+    let result: anyhow::Result<()> = match cli.command {};
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            common::report_error(&e);
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,1 @@
+//! Correlation functions of point sets (not yet implemented: see the open issues).

@@ -1,0 +1,31 @@
+//! Tunable limits and default constants, in one place (voro++'s `config.hh`).
+//!
+//! Each constant's doc comment gives its unit.
+
+/// Target mean number of seeds per block of the neighbour-search grid (seeds per block).
+/// Smaller blocks make the shell search tighter; larger blocks cost fewer block visits.
+pub const GRID_SEEDS_PER_BLOCK: f64 = 2.0;
+
+/// Maximum number of blocks per axis of the neighbour-search grid (blocks).
+pub const GRID_MAX_BLOCKS_PER_AXIS: usize = 1 << 10;
+
+/// Number of cells computed in parallel before they are handed, in id order, to a visitor
+/// (cells). Bounds the memory of streaming runs.
+pub const STREAM_CHUNK: usize = 8192;
+
+/// Smallest supported non-zero magnitude of an input coordinate or box bound (same unit as the
+/// coordinates). Below it the exact predicates could underflow.
+pub const MIN_COORDINATE_MAGNITUDE: f64 = 1e-100;
+
+/// Largest supported magnitude of an input coordinate or box bound (same unit as the
+/// coordinates). Above it the exact predicates could overflow.
+pub const MAX_COORDINATE_MAGNITUDE: f64 = 1e100;
+
+/// Default RNG seed of every random process when the user gives none (dimensionless).
+pub const DEFAULT_RNG_SEED: u64 = 20_260_213;
+
+/// Default amplify factor of the paper's guard box (ratio of sides, dimensionless).
+pub const PAPER_AMPLIFY: f64 = 1.2;
+
+/// Minimum number of cells of a run before a progress bar is shown (cells).
+pub const PROGRESS_MIN_CELLS: usize = 200_000;

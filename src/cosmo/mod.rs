@@ -1,0 +1,1 @@
+//! Cosmology and photometry: magnitudes, fluxes, luminosity functions, N(z), Malmquist bias.

@@ -1,0 +1,2 @@
+//! Geometry: points, planes, polygons and the exact predicates.
+mod expansion;

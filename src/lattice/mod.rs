@@ -1,0 +1,1 @@
+//! The paper's pixel-lattice method (not yet implemented: see the open issues).

@@ -1,0 +1,42 @@
+//! # vorocosm
+//!
+//! An exact computational-geometry engine for the Voronoi model of the large-scale structure of
+//! the universe: exact 3D Voronoi cells of seeds by half-space clipping (topology decided by exact
+//! predicates with a global symbolic perturbation), their sections by planes, survey wedges and
+//! spheres, the analytic statistics the Voronoi model is compared with, luminosity functions and
+//! mock catalogs.
+//!
+//! ```text
+//! seeds ──► tessellation ──► cells (streamed, in parallel)
+//!   ──► statistics / sections / meshes / catalogs / lattice method
+//!   ──► analytic models, stats ──► reports and plots
+//! ```
+//!
+//! ## Numerical contract
+//! * **Topology is exact** for any finite `f64` input inside the supported range (coordinate
+//!   magnitudes 0 or within [1e-100, 1e100]): every combinatorial decision is the exact sign of a
+//!   polynomial in the input coordinates, and exact ties are broken by a symbolic perturbation
+//!   keyed by global generator ids, so neighbouring cells agree.
+//! * **Positions, areas and volumes are constructions** in `f64`, accurate to O(ε·scale).
+//!
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+#![deny(rustdoc::broken_intra_doc_links)]
+
+pub mod analytic;
+pub mod catalogs;
+pub mod cells;
+pub mod clustering;
+pub mod config;
+pub mod cosmo;
+pub mod error;
+pub mod geom;
+pub mod io;
+pub mod lattice;
+pub mod plot;
+pub mod reproduce;
+pub mod sections;
+pub mod seeds;
+pub mod stats;
+
+pub use error::{Error, Result};

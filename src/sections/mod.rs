@@ -1,0 +1,1 @@
+//! Sections of the tessellation by planes, wedges and spheres.

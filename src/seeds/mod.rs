@@ -1,0 +1,1 @@
+//! Seeds: generators, CSV input and the neighbour-search grid.

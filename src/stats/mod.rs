@@ -1,0 +1,1 @@
+//! Statistics: histograms, the paper's χ², Kolmogorov–Smirnov, moments, parameter fits.
