@@ -12,6 +12,18 @@
 //!   ──► analytic models, stats ──► reports and plots
 //! ```
 //!
+//! ## Quick start
+//! ```
+//! use vorocosm::prelude::*;
+//! let domain = Domain::cube(1.0);
+//! let seeds = SeedSet::poisson(50, &domain.bounds, 7).unwrap();
+//! let tess = Tessellation::new(seeds, domain).unwrap();
+//! let cell = tess.cell(0).unwrap();
+//! assert!(cell.volume > 0.0 && cell.n_faces() >= 4);
+//! let total: f64 = tess.cells().map(|c| c.unwrap().volume).sum();
+//! assert!((total - 1.0).abs() < 1e-12);
+//! ```
+//!
 //! ## Numerical contract
 //! * **Topology is exact** for any finite `f64` input inside the supported range (coordinate
 //!   magnitudes 0 or within [1e-100, 1e100]): every combinatorial decision is the exact sign of a
@@ -40,3 +52,11 @@ pub mod seeds;
 pub mod stats;
 
 pub use error::{Error, Result};
+
+/// The most used types, for `use vorocosm::prelude::*`.
+pub mod prelude {
+    pub use crate::cells::{Cell, Domain, Face, Order, Selection, Tessellation};
+    pub use crate::error::{Error, Result};
+    pub use crate::geom::Aabb;
+    pub use crate::seeds::{Lattice, SeedSet};
+}

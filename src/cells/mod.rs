@@ -1,1 +1,20 @@
-//! Voronoi cells: domains, clipping, the parallel builder and validation.
+//! Voronoi cells: domains, half-space clipping with exact signs, the parallel streaming builder,
+//! and tessellation-wide validation.
+//!
+//! * [`Domain`]: a box with walls, a periodic box; [`Domain::amplified`] for the paper's guard.
+//! * [`Tessellation`]: validated seeds plus the neighbour grid; [`Tessellation::visit`] computes
+//!   cells in parallel and streams them, in a deterministic order, to a sink.
+//! * [`Cell`], [`Face`], [`VertexKey`]: a finished cell with ordered face loops and the
+//!   combinatorial identity of its vertices.
+//! * [`validate`]: the invariants a tessellation must satisfy.
+
+mod build;
+mod cell;
+mod clip;
+mod domain;
+pub mod stats;
+pub mod validate;
+
+pub use build::{Order, Scratch, Selection, Tessellation};
+pub use cell::{Cell, Face, GenKey, VertexKey};
+pub use domain::{wall_name, Domain};

@@ -17,8 +17,14 @@ pub fn report_error(e: &anyhow::Error) {
 pub fn parse_number(s: &str) -> Result<f64, String> {
     let t = s.trim();
     let v = if let Some((a, b)) = t.split_once('/') {
-        let a: f64 = a.trim().parse().map_err(|_| format!("'{s}' is not a number"))?;
-        let b: f64 = b.trim().parse().map_err(|_| format!("'{s}' is not a number"))?;
+        let a: f64 = a
+            .trim()
+            .parse()
+            .map_err(|_| format!("'{s}' is not a number"))?;
+        let b: f64 = b
+            .trim()
+            .parse()
+            .map_err(|_| format!("'{s}' is not a number"))?;
         if b == 0.0 {
             return Err(format!("'{s}': division by zero"));
         }

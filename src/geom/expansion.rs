@@ -332,15 +332,39 @@ mod tests {
         assert_eq!(a.sub(&b).sign(), 0);
         assert!(a.sub(&b).components().is_empty());
         let d = det3(
-            [&Expansion::from_f64(1.0), &Expansion::from_f64(2.0), &Expansion::from_f64(3.0)],
-            [&Expansion::from_f64(4.0), &Expansion::from_f64(5.0), &Expansion::from_f64(6.0)],
-            [&Expansion::from_f64(7.0), &Expansion::from_f64(8.0), &Expansion::from_f64(9.0)],
+            [
+                &Expansion::from_f64(1.0),
+                &Expansion::from_f64(2.0),
+                &Expansion::from_f64(3.0),
+            ],
+            [
+                &Expansion::from_f64(4.0),
+                &Expansion::from_f64(5.0),
+                &Expansion::from_f64(6.0),
+            ],
+            [
+                &Expansion::from_f64(7.0),
+                &Expansion::from_f64(8.0),
+                &Expansion::from_f64(9.0),
+            ],
         );
         assert_eq!(d.sign(), 0);
         let d = det3(
-            [&Expansion::from_f64(2.0), &Expansion::zero(), &Expansion::zero()],
-            [&Expansion::zero(), &Expansion::from_f64(3.0), &Expansion::zero()],
-            [&Expansion::zero(), &Expansion::zero(), &Expansion::from_f64(-0.5)],
+            [
+                &Expansion::from_f64(2.0),
+                &Expansion::zero(),
+                &Expansion::zero(),
+            ],
+            [
+                &Expansion::zero(),
+                &Expansion::from_f64(3.0),
+                &Expansion::zero(),
+            ],
+            [
+                &Expansion::zero(),
+                &Expansion::zero(),
+                &Expansion::from_f64(-0.5),
+            ],
         );
         assert_eq!(d.estimate(), -3.0);
     }

@@ -1,0 +1,423 @@
+//! The tessellation builder: neighbour order from the grid, the security radius, and the
+//! parallel, streaming visit of cells.
+
+use super::cell::Cell;
+use super::clip::ClipCell;
+use super::domain::Domain;
+use crate::config::{PROGRESS_MIN_CELLS, STREAM_CHUNK};
+use crate::error::{Error, Result};
+use crate::geom::predicates::{Gen, PlaneSrc, U};
+use crate::geom::{Aabb, Vec3};
+use crate::seeds::grid::Grid;
+use crate::seeds::SeedSet;
+use rayon::prelude::*;
+
+/// Which cells to compute.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Selection {
+    /// Every reported cell (all seeds, or the inner-box seeds under an amplify guard).
+    All,
+    /// The cells of these seed ids, in this order.
+    Ids(Vec<u32>),
+    /// The cells whose seed lies in this closed box.
+    SeedsIn(Aabb),
+}
+
+/// Order in which a visit hands cells to its sink.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Order {
+    /// Increasing seed id (or the order of [`Selection::Ids`]).
+    Id,
+    /// Grid (spatial) order: faster for large runs whose sink does not care about order.
+    /// Still deterministic.
+    Spatial,
+}
+
+/// A tessellation of validated seeds in a domain. Cells are computed on demand, never stored.
+///
+/// ```
+/// use vorocosm::cells::{Domain, Tessellation};
+/// use vorocosm::seeds::SeedSet;
+/// let d = Domain::cube(1.0);
+/// let s = SeedSet::poisson(200, &d.bounds, 1).unwrap();
+/// let t = Tessellation::new(s, d).unwrap();
+/// let v: f64 = t.cells().map(|c| c.unwrap().volume).sum();
+/// assert!((v - 1.0).abs() < 1e-12);
+/// ```
+#[derive(Debug)]
+pub struct Tessellation {
+    domain: Domain,
+    grid: Grid,
+    period: Vec3,
+    /// Under an amplify guard: the inner box whose seeds are reported.
+    inner: Option<Aabb>,
+    n: usize,
+    progress: bool,
+}
+
+/// Per-thread scratch buffers.
+#[derive(Debug, Default)]
+pub struct Scratch {
+    cc: ClipCell,
+    cand: Vec<(f64, u32, [i32; 3])>,
+}
+
+impl Tessellation {
+    /// Validates `seeds` in `domain` and builds the neighbour grid.
+    ///
+    /// # Errors
+    /// Any invalid input: see [`SeedSet::validate`] and [`Domain::validate`].
+    pub fn new(seeds: SeedSet, domain: Domain) -> Result<Tessellation> {
+        domain.validate()?;
+        seeds.validate(&domain.bounds, domain.periodic)?;
+        let n = seeds.len();
+        let grid = Grid::new(&seeds.xyz, domain.bounds);
+        drop(seeds);
+        Ok(Tessellation {
+            period: domain.period(),
+            domain,
+            grid,
+            inner: None,
+            n,
+            progress: false,
+        })
+    }
+
+    /// Reports only the cells whose seeds lie in `inner` (the paper's amplify guard: seeds were
+    /// generated in the enlarged domain, statistics are taken on the inner box).
+    ///
+    /// # Errors
+    /// `inner` not inside the domain.
+    pub fn with_inner(mut self, inner: Aabb) -> Result<Self> {
+        let b = &self.domain.bounds;
+        if !(0..3)
+            .all(|k| inner.lo[k] >= b.lo[k] && inner.hi[k] <= b.hi[k] && inner.lo[k] < inner.hi[k])
+        {
+            return Err(Error::param(
+                "amplify",
+                "inner box must lie inside the domain",
+            ));
+        }
+        self.inner = Some(inner);
+        Ok(self)
+    }
+
+    /// Shows an indicatif progress bar on stderr for long visits (hidden when not a terminal).
+    pub fn with_progress(mut self, on: bool) -> Self {
+        self.progress = on;
+        self
+    }
+
+    /// The domain.
+    pub fn domain(&self) -> &Domain {
+        &self.domain
+    }
+
+    /// The inner (reported) box under an amplify guard.
+    pub fn inner(&self) -> Option<&Aabb> {
+        self.inner.as_ref()
+    }
+
+    /// Number of seeds.
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    /// Whether the tessellation has no seeds (never true for a valid one).
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+
+    /// Position of seed `id`.
+    pub fn seed(&self, id: u32) -> Vec3 {
+        self.grid.pts[self.grid.pos_of[id as usize] as usize]
+    }
+
+    /// Heap bytes held (grid and seeds), for memory reports.
+    pub fn heap_bytes(&self) -> usize {
+        self.grid.heap_bytes()
+    }
+
+    /// Whether seed `id` is reported (inside the inner box, if any).
+    pub fn is_reported(&self, id: u32) -> bool {
+        match &self.inner {
+            None => true,
+            Some(b) => b.contains(&self.seed(id)),
+        }
+    }
+
+    /// The cell of seed `id`.
+    ///
+    /// # Errors
+    /// `id` out of range, or an internal failure.
+    pub fn cell(&self, id: u32) -> Result<Cell> {
+        let mut s = Scratch::default();
+        self.cell_with(id, &mut s)
+    }
+
+    /// The cell of seed `id`, reusing scratch buffers.
+    ///
+    /// # Errors
+    /// `id` out of range, or an internal failure.
+    pub fn cell_with(&self, id: u32, scratch: &mut Scratch) -> Result<Cell> {
+        if id as usize >= self.n {
+            return Err(Error::param(
+                "id",
+                format!("{id} is not a seed id (n = {})", self.n),
+            ));
+        }
+        let pos = self.grid.pos_of[id as usize] as usize;
+        self.compute(pos, scratch)
+    }
+
+    /// All reported cells in id order, computed sequentially.
+    pub fn cells(&self) -> impl Iterator<Item = Result<Cell>> + '_ {
+        let mut s = Scratch::default();
+        (0..self.n as u32)
+            .filter(|&i| self.is_reported(i))
+            .map(move |i| self.cell_with(i, &mut s))
+    }
+
+    /// The seed ids of a selection, in the visit order.
+    pub fn selection_ids(&self, sel: &Selection, order: Order) -> Result<Vec<u32>> {
+        let ids: Vec<u32> = match sel {
+            Selection::All => match order {
+                Order::Id => (0..self.n as u32)
+                    .filter(|&i| self.is_reported(i))
+                    .collect(),
+                Order::Spatial => self
+                    .grid
+                    .ids
+                    .iter()
+                    .copied()
+                    .filter(|&i| self.is_reported(i))
+                    .collect(),
+            },
+            Selection::Ids(v) => {
+                for &i in v {
+                    if i as usize >= self.n {
+                        return Err(Error::param(
+                            "ids",
+                            format!("{i} is not a seed id (n = {})", self.n),
+                        ));
+                    }
+                }
+                v.clone()
+            }
+            Selection::SeedsIn(b) => {
+                let it = |i: &u32| b.contains(&self.seed(*i));
+                match order {
+                    Order::Id => (0..self.n as u32).filter(it).collect(),
+                    Order::Spatial => self.grid.ids.iter().copied().filter(it).collect(),
+                }
+            }
+        };
+        Ok(ids)
+    }
+
+    /// Computes the selected cells in parallel (rayon) and hands `map(cell)` to `sink` in a
+    /// deterministic order, chunk by chunk; memory stays O(chunk). The output is identical for
+    /// any number of threads.
+    ///
+    /// # Errors
+    /// The first error of a cell or of the sink.
+    pub fn visit<T, M, S>(&self, sel: &Selection, order: Order, map: M, mut sink: S) -> Result<()>
+    where
+        T: Send,
+        M: Fn(&Cell) -> T + Sync,
+        S: FnMut(T) -> Result<()>,
+    {
+        let ids = self.selection_ids(sel, order)?;
+        let bar = if self.progress && ids.len() >= PROGRESS_MIN_CELLS {
+            let b = indicatif::ProgressBar::with_draw_target(
+                Some(ids.len() as u64),
+                indicatif::ProgressDrawTarget::stderr(),
+            );
+            if let Ok(st) = indicatif::ProgressStyle::with_template(
+                "{spinner} cells {pos}/{len} [{elapsed_precise}, eta {eta}] {per_sec}",
+            ) {
+                b.set_style(st);
+            }
+            Some(b)
+        } else {
+            None
+        };
+        for chunk in ids.chunks(STREAM_CHUNK) {
+            let out: Vec<Result<T>> = chunk
+                .par_iter()
+                .map_init(Scratch::default, |s, &id| {
+                    self.cell_with(id, s).map(|c| map(&c))
+                })
+                .collect();
+            for r in out {
+                sink(r?)?;
+            }
+            if let Some(b) = &bar {
+                b.inc(chunk.len() as u64);
+            }
+        }
+        if let Some(b) = bar {
+            b.finish_and_clear();
+        }
+        Ok(())
+    }
+
+    fn box_planes(&self, p: &Vec3, own: u32) -> [(Gen, PlaneSrc); 6] {
+        let b = &self.domain.bounds;
+        std::array::from_fn(|i| {
+            let axis = i / 2;
+            let upper = i % 2 == 1;
+            if self.domain.periodic {
+                let mut shift = [0i32; 3];
+                shift[axis] = if upper { 1 } else { -1 };
+                (
+                    Gen::Seed { id: own, shift },
+                    PlaneSrc::Bisector { q: *p, shift },
+                )
+            } else {
+                let w = if upper { b.hi[axis] } else { b.lo[axis] };
+                (Gen::Wall(i as u8), PlaneSrc::Wall { axis, upper, w })
+            }
+        })
+    }
+
+    fn compute(&self, pos: usize, s: &mut Scratch) -> Result<Cell> {
+        let g = &self.grid;
+        let p = g.pts[pos];
+        let own = g.ids[pos];
+        let planes = self.box_planes(&p, own);
+        s.cc.reset_box(p, own, self.period, planes);
+        let periodic = self.domain.periodic;
+        let pb = g.block_of(&p);
+        let nb = [g.nb[0] as i64, g.nb[1] as i64, g.nb[2] as i64];
+        let bw_min = g.bw[0].min(g.bw[1]).min(g.bw[2]);
+        // Distance from p to the boundary of its own block (lower bound for shell 1).
+        let gap = (0..3)
+            .map(|k| {
+                let lo = g.block_lo(k, pb[k] as i64);
+                let hi = g.block_lo(k, pb[k] as i64 + 1);
+                (p[k] - lo).min(hi - p[k]).max(0.0)
+            })
+            .fold(f64::INFINITY, f64::min);
+        let scale = p[0].abs().max(p[1].abs()).max(p[2].abs())
+            + self
+                .domain
+                .bounds
+                .lo
+                .iter()
+                .chain(self.domain.bounds.hi.iter())
+                .fold(0.0f64, |m, x| m.max(x.abs()));
+        // Absolute slack covering the rounding of distances computed in f64 (pruning only).
+        let slack = 64.0 * U * scale;
+        let max_shell = if periodic {
+            i64::MAX
+        } else {
+            (0..3)
+                .map(|k| (pb[k] as i64).max(nb[k] - 1 - pb[k] as i64))
+                .max()
+                .unwrap_or(0)
+        };
+        let mut shell: i64 = 0;
+        loop {
+            if shell > max_shell {
+                break;
+            }
+            let lb_shell = if shell == 0 {
+                0.0
+            } else {
+                (shell - 1) as f64 * bw_min + gap
+            };
+            let reach = 2.0 * s.cc.radius_bound() + slack;
+            if lb_shell * (1.0 - 1e-12) > reach {
+                break;
+            }
+            s.cand.clear();
+            for dx in -shell..=shell {
+                for dy in -shell..=shell {
+                    for dz in -shell..=shell {
+                        if dx.abs().max(dy.abs()).max(dz.abs()) != shell {
+                            continue;
+                        }
+                        let d = [dx, dy, dz];
+                        let mut bi = [0usize; 3];
+                        let mut shift = [0i32; 3];
+                        let mut ok = true;
+                        let mut lb2 = 0.0;
+                        for k in 0..3 {
+                            let c = pb[k] as i64 + d[k];
+                            let (q, r) = if periodic {
+                                (c.div_euclid(nb[k]), c.rem_euclid(nb[k]))
+                            } else {
+                                if c < 0 || c >= nb[k] {
+                                    ok = false;
+                                    break;
+                                }
+                                (0, c)
+                            };
+                            bi[k] = r as usize;
+                            shift[k] = q as i32;
+                            // Gap between p and the block (in the image frame).
+                            let lo = g.block_lo(k, c);
+                            let hi = g.block_lo(k, c + 1);
+                            let gk = if p[k] < lo {
+                                lo - p[k]
+                            } else if p[k] > hi {
+                                p[k] - hi
+                            } else {
+                                0.0
+                            };
+                            lb2 += gk * gk;
+                        }
+                        if !ok {
+                            continue;
+                        }
+                        let reach = 2.0 * s.cc.radius_bound() + slack;
+                        if lb2.sqrt() * (1.0 - 1e-12) > reach {
+                            continue;
+                        }
+                        let lin = g.block_index(&bi);
+                        for k in g.block_range(lin) {
+                            let q = g.pts[k];
+                            let id = g.ids[k];
+                            let sl: Vec3 =
+                                std::array::from_fn(|a| shift[a] as f64 * self.period[a]);
+                            if id == own {
+                                // Self images: the six axis images are already the initial box.
+                                let nz = shift.iter().filter(|&&x| x != 0).count();
+                                if nz <= 1 {
+                                    continue;
+                                }
+                            }
+                            let r: Vec3 = std::array::from_fn(|a| (q[a] + sl[a]) - p[a]);
+                            let d2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+                            s.cand.push((d2, k as u32, shift));
+                        }
+                    }
+                }
+            }
+            s.cand
+                .sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            for ci in 0..s.cand.len() {
+                let (d2, k, shift) = s.cand[ci];
+                let reach = 2.0 * s.cc.radius_bound() + slack;
+                if d2.sqrt() * (1.0 - 1e-12) > reach {
+                    break;
+                }
+                let q = g.pts[k as usize];
+                let id = g.ids[k as usize];
+                if d2 == 0.0 && shift == [0; 3] {
+                    return Err(Error::DuplicateSeed {
+                        first: own.min(id) as usize,
+                        second: own.max(id) as usize,
+                        x: p[0],
+                        y: p[1],
+                        z: p[2],
+                    });
+                }
+                s.cc.clip(Gen::Seed { id, shift }, PlaneSrc::Bisector { q, shift })?;
+            }
+            shell += 1;
+        }
+        s.cc.finish()
+    }
+}

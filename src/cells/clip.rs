@@ -1,0 +1,297 @@
+//! Half-space clipping of a convex cell with exact signs.
+//!
+//! The cell is kept in the *dual* form used by meshless Voronoi codes: a list of planes and a
+//! list of vertices, each vertex an oriented triple of plane indices `(a, b, c)` (the three faces
+//! around it, counter-clockwise seen from outside, so that `H_w = det(n_a, n_b, n_c) > 0`). The
+//! triples form a triangulated sphere dual to the polytope. Because every decision is a
+//! perturbed exact sign, the polytope is always *simple* (exactly three planes per vertex).
+//!
+//! Clipping by plane `e`: the vertices beyond `e` are removed; the boundary of the removed
+//! triangles is one cycle of dual edges `x → y` (each a polytope edge crossing `e`), and each
+//! becomes a new vertex `(x, y, e)`, keeping the orientation of the removed triangle.
+
+use crate::error::{Error, Result};
+use crate::geom::predicates::{
+    exact_vertex, side_exact_sos, side_filtered, FPlane, FVertex, Gen, PlaneSrc, XPlane, U,
+};
+use crate::geom::Vec3;
+
+/// A plane of a cell under construction.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LPlane {
+    pub gen: Gen,
+    pub src: PlaneSrc,
+    pub f: FPlane,
+}
+
+/// A vertex of a cell under construction.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Vert {
+    /// Local plane indices, counter-clockwise seen from outside.
+    pub t: [u16; 3],
+    pub fv: FVertex,
+    /// Cell-relative position.
+    pub pos: Vec3,
+    /// Certified upper bound on |exact position|².
+    pub r2: f64,
+}
+
+/// A convex cell under construction, with reusable buffers.
+#[derive(Debug, Default)]
+pub(crate) struct ClipCell {
+    pub p: Vec3,
+    pub own: u32,
+    pub period: Vec3,
+    pub planes: Vec<LPlane>,
+    exact: Vec<Option<XPlane>>,
+    pub verts: Vec<Vert>,
+    /// Certified upper bound on max |v|² over vertices.
+    pub r2max: f64,
+    side: Vec<i8>,
+    edges: Vec<(u16, u16)>,
+    nxt: Vec<u16>,
+    kept: Vec<Vert>,
+}
+
+const NONE16: u16 = u16::MAX;
+
+impl ClipCell {
+    /// Resets to the box `[lo, hi]` around seed `p` (cell-relative planes). `gens` and `srcs`
+    /// give the six planes in order x-lo, x-hi, y-lo, y-hi, z-lo, z-hi.
+    pub fn reset_box(&mut self, p: Vec3, own: u32, period: Vec3, box_planes: [(Gen, PlaneSrc); 6]) {
+        self.p = p;
+        self.own = own;
+        self.period = period;
+        self.planes.clear();
+        self.exact.clear();
+        self.verts.clear();
+        for (gen, src) in box_planes {
+            let f = FPlane::new(&src, &p, &period);
+            self.planes.push(LPlane { gen, src, f });
+            self.exact.push(None);
+        }
+        for sx in 0..2u16 {
+            for sy in 0..2u16 {
+                for sz in 0..2u16 {
+                    let (a, b, c) = (sx, 2 + sy, 4 + sz);
+                    // det(n_x, n_y, n_z) = product of the three signs; swap to make it positive.
+                    let neg = (sx == 0) ^ (sy == 0) ^ (sz == 0);
+                    let t = if neg { [b, a, c] } else { [a, b, c] };
+                    let v = self.make_vertex(t);
+                    self.verts.push(v);
+                }
+            }
+        }
+        self.update_r2max();
+    }
+
+    fn make_vertex(&mut self, t: [u16; 3]) -> Vert {
+        let (a, b, c) = (
+            &self.planes[t[0] as usize].f,
+            &self.planes[t[1] as usize].f,
+            &self.planes[t[2] as usize].f,
+        );
+        let fv = FVertex::new(a, b, c);
+        let (pos, r2) = match fv.position_error() {
+            Some(err) => {
+                let pos = fv.position();
+                let r = (pos[0] * pos[0] + pos[1] * pos[1] + pos[2] * pos[2]).sqrt() + err;
+                (pos, r * r * (1.0 + 8.0 * U))
+            }
+            None => {
+                // Nearly degenerate vertex: take the position from the exact homogeneous form.
+                let h = self.exact_homogeneous(t);
+                let w = h[3];
+                let pos = [h[0] / w, h[1] / w, h[2] / w];
+                let r = (pos[0] * pos[0] + pos[1] * pos[1] + pos[2] * pos[2]).sqrt();
+                let r = r * (1.0 + 16.0 * U);
+                (pos, r * r * (1.0 + 8.0 * U))
+            }
+        };
+        Vert { t, fv, pos, r2 }
+    }
+
+    fn exact_plane(&mut self, i: usize) -> &XPlane {
+        if self.exact[i].is_none() {
+            let pl = &self.planes[i];
+            self.exact[i] = Some(XPlane::new(&pl.src, &self.p, &self.period));
+        }
+        self.exact[i].as_ref().expect("just set")
+    }
+
+    fn ensure_exact(&mut self, ids: &[u16]) {
+        for &i in ids {
+            self.exact_plane(i as usize);
+        }
+    }
+
+    fn exact_homogeneous(&mut self, t: [u16; 3]) -> [f64; 4] {
+        self.ensure_exact(&t);
+        let x = |i: u16| self.exact[i as usize].as_ref().expect("ensured");
+        let h = exact_vertex(x(t[0]), x(t[1]), x(t[2]));
+        [
+            h[0].estimate(),
+            h[1].estimate(),
+            h[2].estimate(),
+            h[3].estimate(),
+        ]
+    }
+
+    /// Exact side of vertex `t` against plane `e`: (unperturbed, perturbed) signs.
+    pub fn exact_side(&mut self, t: [u16; 3], e: u16) -> (i8, i8) {
+        self.ensure_exact(&[t[0], t[1], t[2], e]);
+        let x = |i: u16| self.exact[i as usize].as_ref().expect("ensured");
+        let g = |i: u16| self.planes[i as usize].gen;
+        side_exact_sos(
+            [x(t[0]), x(t[1]), x(t[2]), x(e)],
+            [g(t[0]), g(t[1]), g(t[2]), g(e)],
+            self.own,
+        )
+    }
+
+    /// Unperturbed exact sign of vertex `k` against plane `e` (0 when it lies on the plane).
+    pub fn unperturbed_side(&mut self, k: usize, e: u16) -> i8 {
+        let v = self.verts[k];
+        if let Some(s) = side_filtered(&v.fv, &self.planes[e as usize].f) {
+            return s;
+        }
+        self.exact_side(v.t, e).0
+    }
+
+    fn update_r2max(&mut self) {
+        self.r2max = self.verts.iter().fold(0.0, |m, v| m.max(v.r2));
+    }
+
+    /// Certified upper bound on the distance from the seed to the farthest vertex.
+    #[inline]
+    pub fn radius_bound(&self) -> f64 {
+        self.r2max.sqrt() * (1.0 + 4.0 * U)
+    }
+
+    /// Clips by the plane of `gen`/`src`. Returns whether the cell changed.
+    ///
+    /// # Errors
+    /// [`Error::Internal`] if the removed region is not a disk (a broken invariant).
+    pub fn clip(&mut self, gen: Gen, src: PlaneSrc) -> Result<bool> {
+        let f = FPlane::new(&src, &self.p, &self.period);
+        let nv = self.verts.len();
+        self.side.clear();
+        self.side.resize(nv, 0);
+        let mut nout = 0usize;
+        let mut pending = false;
+        for k in 0..nv {
+            let s = side_filtered(&self.verts[k].fv, &f).unwrap_or(0);
+            if s == 0 {
+                pending = true;
+            }
+            self.side[k] = s;
+            nout += (s > 0) as usize;
+        }
+        if nout == 0 && !pending {
+            return Ok(false);
+        }
+        if self.planes.len() >= NONE16 as usize - 1 {
+            return Err(Error::Internal("cell has too many planes".into()));
+        }
+        let e = self.planes.len() as u16;
+        self.planes.push(LPlane { gen, src, f });
+        self.exact.push(None);
+        if pending {
+            for k in 0..nv {
+                if self.side[k] == 0 {
+                    let t = self.verts[k].t;
+                    let s = self.exact_side(t, e).1;
+                    self.side[k] = s;
+                    nout += (s > 0) as usize;
+                }
+            }
+            if nout == 0 {
+                self.planes.pop();
+                self.exact.pop();
+                return Ok(false);
+            }
+        }
+        if nout == nv {
+            return Err(Error::Internal(format!(
+                "plane {:?} removes every vertex of cell {}",
+                gen, self.own
+            )));
+        }
+        // Dual edges of removed triangles; interior ones come in opposite pairs.
+        self.edges.clear();
+        for k in 0..nv {
+            if self.side[k] > 0 {
+                let t = self.verts[k].t;
+                self.edges.push((t[0], t[1]));
+                self.edges.push((t[1], t[2]));
+                self.edges.push((t[2], t[0]));
+            }
+        }
+        let m = self.edges.len();
+        let mut boundary = 0usize;
+        if self.nxt.len() < self.planes.len() {
+            self.nxt.resize(self.planes.len(), NONE16);
+        }
+        let mut first = NONE16;
+        for i in 0..m {
+            let (a, b) = self.edges[i];
+            let interior = self.edges.iter().any(|&(c, d)| c == b && d == a);
+            if !interior {
+                if self.nxt[a as usize] != NONE16 {
+                    self.reset_nxt();
+                    return Err(Error::Internal(format!(
+                        "removed region of cell {} is not a disk",
+                        self.own
+                    )));
+                }
+                self.nxt[a as usize] = b;
+                boundary += 1;
+                if first == NONE16 {
+                    first = a;
+                }
+            }
+        }
+        // Keep the inside vertices, then append the new ones along the cycle.
+        self.kept.clear();
+        for k in 0..nv {
+            if self.side[k] < 0 {
+                self.kept.push(self.verts[k]);
+            }
+        }
+        std::mem::swap(&mut self.verts, &mut self.kept);
+        let mut x = first;
+        let mut count = 0usize;
+        loop {
+            let y = self.nxt[x as usize];
+            if y == NONE16 || count > boundary {
+                self.reset_nxt();
+                return Err(Error::Internal(format!(
+                    "boundary of removed region of cell {} is not a cycle",
+                    self.own
+                )));
+            }
+            let v = self.make_vertex([x, y, e]);
+            self.verts.push(v);
+            count += 1;
+            x = y;
+            if x == first {
+                break;
+            }
+        }
+        self.reset_nxt();
+        if count != boundary {
+            return Err(Error::Internal(format!(
+                "removed region of cell {} has {} boundary edges but a cycle of {}",
+                self.own, boundary, count
+            )));
+        }
+        self.update_r2max();
+        Ok(true)
+    }
+
+    fn reset_nxt(&mut self) {
+        for &(a, _) in &self.edges {
+            self.nxt[a as usize] = NONE16;
+        }
+    }
+}

@@ -1,0 +1,672 @@
+//! The exact predicates: the **only** place where vorocosm decides a sign.
+//!
+//! # Model
+//! A Voronoi cell is built in *cell-relative* coordinates: the cell's seed `p` is the origin.
+//! Every bounding plane is written `n·x = d`, and a point is **clipped** (outside the cell) when
+//! `n·x − d > 0`:
+//! * the bisector with a neighbour `q` (possibly a periodic image `q + s∘L`): `n = q + s∘L − p`,
+//!   `d = |n|²/2`;
+//! * a wall `x_k ≥ w` (lower) or `x_k ≤ w` (upper): `n = ∓e_k`, `d = ∓(w − p_k)`.
+//!
+//! These coefficients are polynomials in the *input* numbers (seed coordinates, wall positions,
+//! periods), so they are known exactly (as [`Expansion`]s) even though their `f64` roundings are
+//! not. A cell vertex is the intersection of three planes `a, b, c`; it is stored in homogeneous
+//! form `H = (H_x, H_y, H_z, H_w)`, the cofactors of the fourth row of the 4×4 matrix with rows
+//! `(n, −d)`; `v = H_xyz / H_w` and `H_w = det(n_a, n_b, n_c)`. The question "is vertex (a,b,c)
+//! beyond plane e?" is the sign of `n_e·H_xyz − d_e H_w` (vertices are kept with `H_w > 0` by the
+//! clipping code's orientation invariant).
+//!
+//! # Evaluation
+//! 1. **Filter** ([`side_filtered`]): the `f64` value with a certified bound on its error,
+//!    propagated from per-plane and per-vertex error bounds ([`FPlane`], [`FVertex`]). When the
+//!    value exceeds the bound the sign is returned; this is the common case (a few flops).
+//! 2. **Exact** ([`side_exact`]): the same polynomial in expansion arithmetic on the exact plane
+//!    coefficients ([`XPlane`]).
+//! 3. **Symbolic perturbation** ([`side_exact_sos`]): when the exact value is zero, the tie is
+//!    broken by perturbing every generator's power weight (seeds) or offset (walls) by
+//!    `ε^{rank}` where the rank depends only on the global generator id ([`Gen::rank`]): seeds in
+//!    id order, then walls. The perturbed configuration is a genuine power diagram inside a
+//!    slightly moved box, so all cells see one consistent, non-degenerate geometry. The sign of
+//!    the perturbed determinant is the sign of the first non-zero coefficient of the
+//!    perturbation polynomial in rank order (the determinant is linear in the `d` column, so
+//!    each coefficient is a 3×3 cofactor of normals).
+//!
+//! Floating-point contraction: Rust never fuses `a*b + c` into an FMA, so the filter's error
+//! analysis (which assumes one rounding per operation) holds on every target; the tests include
+//! ulp-grid sweeps that would expose a changed rounding.
+//!
+//! # Sign conventions of `robust` (used in tests as an independent oracle)
+//! `robust::orient3d(a,b,c,d) > 0` when `d` lies *below* the plane of `a,b,c` (those three
+//! counter-clockwise seen from above); `robust::insphere(a,b,c,d,e) > 0` when `e` is inside the
+//! sphere and `orient3d(a,b,c,d) > 0`.
+//!
+//! ```
+//! use vorocosm::geom::predicates::orient3d_sign;
+//! // d above the CCW triangle: robust's orient3d is negative.
+//! assert_eq!(orient3d_sign([0.,0.,0.], [1.,0.,0.], [0.,1.,0.], [0.2,0.2,1.0]), -1);
+//! ```
+
+use super::expansion::{det3, two_diff, two_product, two_sum, Expansion};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Unit roundoff of binary64, 2^-53.
+pub const U: f64 = f64::EPSILON / 2.0;
+
+/// Inflation applied to every computed error bound, covering the rounding of the bound's own
+/// evaluation (a sum of at most ~16 non-negative products).
+const BOUND_INFLATION: f64 = 1.0 + 64.0 * U;
+
+/// `γ_k = k u / (1 − k u)`, the classic bound on k chained roundings; slightly enlarged.
+#[inline]
+const fn gamma(k: f64) -> f64 {
+    k * U * (1.0 + 1e-6)
+}
+
+static FILTER_FAILURES: AtomicU64 = AtomicU64::new(0);
+static SOS_DECISIONS: AtomicU64 = AtomicU64::new(0);
+static UNRESOLVED: AtomicU64 = AtomicU64::new(0);
+
+/// Counters of the exact path, for tests and benchmarks: (exact evaluations, ties broken by the
+/// symbolic perturbation, ties the perturbation could not resolve).
+///
+/// The last must stay 0 for any input with at least two distinct seeds per period; tests assert
+/// it.
+pub fn exact_path_counters() -> (u64, u64, u64) {
+    (
+        FILTER_FAILURES.load(Ordering::Relaxed),
+        SOS_DECISIONS.load(Ordering::Relaxed),
+        UNRESOLVED.load(Ordering::Relaxed),
+    )
+}
+
+/// A generator of a cell plane: a seed (or a periodic image of one), or a box wall.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Gen {
+    /// Seed `id` translated by `shift` periods (`shift = [0,0,0]` outside periodic domains).
+    Seed {
+        /// Global seed id.
+        id: u32,
+        /// Image shift in periods, relative to the cell's own seed.
+        shift: [i32; 3],
+    },
+    /// Wall `k` in 0..6: x0, x1, y0, y1, z0, z1.
+    Wall(u8),
+}
+
+impl Gen {
+    /// Rank in the global symbolic-perturbation order (smaller rank = larger perturbation):
+    /// seeds by id, then walls.
+    #[inline]
+    pub fn rank(&self) -> u64 {
+        match *self {
+            Gen::Seed { id, .. } => id as u64,
+            Gen::Wall(k) => (1u64 << 40) + k as u64,
+        }
+    }
+}
+
+/// How a plane's exact coefficients are derived from input numbers (cell-relative).
+#[derive(Clone, Copy, Debug)]
+pub enum PlaneSrc {
+    /// Bisector of the cell's seed `p` and `q + shift∘period`.
+    Bisector {
+        /// The neighbour seed's input coordinates.
+        q: [f64; 3],
+        /// Image shift (periods).
+        shift: [i32; 3],
+    },
+    /// Wall on `axis` at coordinate `w`; `upper` keeps `x ≤ w`, otherwise `x ≥ w`.
+    Wall {
+        /// Axis 0, 1, 2.
+        axis: usize,
+        /// Upper (`x ≤ w`) or lower (`x ≥ w`) wall.
+        upper: bool,
+        /// Wall coordinate.
+        w: f64,
+    },
+}
+
+/// A plane in `f64` with certified bounds on the errors of its coefficients.
+///
+/// `mn ≥ max_k |n_k|`, `en ≥ max_k |n_k − n_exact,k|`, `md ≥ |d|`, `ed ≥ |d − d_exact|`.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FPlane {
+    /// Normal (not normalised).
+    pub n: [f64; 3],
+    /// Offset.
+    pub d: f64,
+    /// Bound on |n| components.
+    pub mn: f64,
+    /// Bound on the error of each n component.
+    pub en: f64,
+    /// |d|.
+    pub md: f64,
+    /// Bound on the error of d.
+    pub ed: f64,
+}
+
+impl FPlane {
+    /// The `f64` plane of `src` for a cell with seed `p` in a domain with `period` (ignored for
+    /// non-periodic shifts of zero).
+    pub fn new(src: &PlaneSrc, p: &[f64; 3], period: &[f64; 3]) -> FPlane {
+        match *src {
+            PlaneSrc::Bisector { q, shift } => {
+                let mut n = [0.0; 3];
+                let mut en: f64 = 0.0;
+                for k in 0..3 {
+                    if shift[k] == 0 {
+                        let x = q[k] - p[k];
+                        n[k] = x;
+                        en = en.max(U * (1.0 + 4.0 * U) * x.abs());
+                    } else {
+                        // q + s L - p with compensated sums: error u|n| + second order.
+                        let (sl, sl_lo) = two_product(shift[k] as f64, period[k]);
+                        let (t, t_lo) = two_sum(q[k], sl);
+                        let (a, a_lo) = two_diff(t, p[k]);
+                        let rest = (t_lo + sl_lo) + a_lo;
+                        let x = a + rest;
+                        n[k] = x;
+                        let second = 3.0 * U * (t_lo.abs() + sl_lo.abs() + a_lo.abs());
+                        en = en.max(U * (1.0 + 4.0 * U) * x.abs() + second * (1.0 + 4.0 * U));
+                    }
+                }
+                let mn = n[0].abs().max(n[1].abs()).max(n[2].abs());
+                let s = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+                let d = 0.5 * s;
+                let l1 = n[0].abs() + n[1].abs() + n[2].abs();
+                let ed = (0.5 * en * (2.0 * l1 + 3.0 * en) + gamma(3.0) * d) * BOUND_INFLATION;
+                FPlane {
+                    n,
+                    d,
+                    mn,
+                    en,
+                    md: d.abs(),
+                    ed,
+                }
+            }
+            PlaneSrc::Wall { axis, upper, w } => {
+                let mut n = [0.0; 3];
+                let x = w - p[axis];
+                let (nk, d) = if upper { (1.0, x) } else { (-1.0, -x) };
+                n[axis] = nk;
+                FPlane {
+                    n,
+                    d,
+                    mn: 1.0,
+                    en: 0.0,
+                    md: d.abs(),
+                    ed: U * (1.0 + 4.0 * U) * d.abs(),
+                }
+            }
+        }
+    }
+
+    /// `n·x − d` in floating point (no guarantee on its sign).
+    #[inline]
+    pub fn eval(&self, x: &[f64; 3]) -> f64 {
+        self.n[0] * x[0] + self.n[1] * x[1] + self.n[2] * x[2] - self.d
+    }
+}
+
+/// A plane with exact coefficients (expansions), cell-relative.
+#[derive(Clone, Debug)]
+pub struct XPlane {
+    /// Normal.
+    pub n: [Expansion; 3],
+    /// Offset.
+    pub d: Expansion,
+}
+
+impl XPlane {
+    /// Exact coefficients of `src` for a cell with seed `p`.
+    pub fn new(src: &PlaneSrc, p: &[f64; 3], period: &[f64; 3]) -> XPlane {
+        match *src {
+            PlaneSrc::Bisector { q, shift } => {
+                let n: [Expansion; 3] = std::array::from_fn(|k| {
+                    let base = Expansion::diff2(q[k], p[k]);
+                    if shift[k] == 0 {
+                        base
+                    } else {
+                        base.add(&Expansion::product2(shift[k] as f64, period[k]))
+                    }
+                });
+                let s = n[0].mul(&n[0]).add(&n[1].mul(&n[1])).add(&n[2].mul(&n[2]));
+                XPlane { n, d: s.scale(0.5) }
+            }
+            PlaneSrc::Wall { axis, upper, w } => {
+                let x = Expansion::diff2(w, p[axis]);
+                let (nk, d) = if upper { (1.0, x) } else { (-1.0, x.neg()) };
+                let n = std::array::from_fn(|k| {
+                    if k == axis {
+                        Expansion::from_f64(nk)
+                    } else {
+                        Expansion::zero()
+                    }
+                });
+                XPlane { n, d }
+            }
+        }
+    }
+}
+
+/// A vertex in homogeneous `f64` form with certified error bounds for the side filter.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FVertex {
+    /// Homogeneous coordinates (H_x, H_y, H_z, H_w); `v = H_xyz / H_w`.
+    pub h: [f64; 4],
+    /// Filter coefficient multiplying a plane's `en`.
+    pub a1: f64,
+    /// Filter coefficient multiplying a plane's `mn`.
+    pub bn: f64,
+    /// Filter coefficient multiplying a plane's `ed`.
+    pub a3: f64,
+    /// Filter coefficient multiplying a plane's `md`.
+    pub bd: f64,
+    /// Bound on the error of each of H_x, H_y, H_z.
+    pub e_hxyz: f64,
+    /// Bound on the error of H_w.
+    pub e_hw: f64,
+}
+
+#[inline]
+fn d3(ma: f64, ea: f64, mb: f64, eb: f64, mc: f64, ec: f64) -> f64 {
+    // (ma+ea)(mb+eb)(mc+ec) - ma mb mc, without cancellation.
+    ea * (mb + eb) * (mc + ec) + ma * eb * (mc + ec) + ma * mb * ec
+}
+
+impl FVertex {
+    /// The homogeneous vertex of planes `a, b, c` (in that order; orientation is the caller's).
+    pub fn new(a: &FPlane, b: &FPlane, c: &FPlane) -> FVertex {
+        let (na, nb, nc) = (&a.n, &b.n, &c.n);
+        // Minors of the 3x4 matrix with rows (n, -d); see module docs.
+        let hw = na[0] * (nb[1] * nc[2] - nb[2] * nc[1]) - na[1] * (nb[0] * nc[2] - nb[2] * nc[0])
+            + na[2] * (nb[0] * nc[1] - nb[1] * nc[0]);
+        let (da, db, dc) = (a.d, b.d, c.d);
+        // H_x = det[[n_y, n_z, d]], H_y = -det[[n_x, n_z, d]], H_z = det[[n_x, n_y, d]].
+        let hx = na[1] * (nb[2] * dc - db * nc[2]) - na[2] * (nb[1] * dc - db * nc[1])
+            + da * (nb[1] * nc[2] - nb[2] * nc[1]);
+        let hy = -(na[0] * (nb[2] * dc - db * nc[2]) - na[2] * (nb[0] * dc - db * nc[0])
+            + da * (nb[0] * nc[2] - nb[2] * nc[0]));
+        let hz = na[0] * (nb[1] * dc - db * nc[1]) - na[1] * (nb[0] * dc - db * nc[0])
+            + da * (nb[0] * nc[1] - nb[1] * nc[0]);
+        let pw = 6.0 * a.mn * b.mn * c.mn;
+        let e_hw =
+            (6.0 * d3(a.mn, a.en, b.mn, b.en, c.mn, c.en) + gamma(6.0) * pw) * BOUND_INFLATION;
+        let pxyz = 2.0 * (a.md * b.mn * c.mn + a.mn * b.md * c.mn + a.mn * b.mn * c.md);
+        let exyz_in = 2.0
+            * (d3(a.md, a.ed, b.mn, b.en, c.mn, c.en)
+                + d3(a.mn, a.en, b.md, b.ed, c.mn, c.en)
+                + d3(a.mn, a.en, b.mn, b.en, c.md, c.ed));
+        let e_hxyz = (exyz_in + gamma(6.0) * pxyz) * BOUND_INFLATION;
+        let hx1 = hx.abs() + hy.abs() + hz.abs();
+        let g4 = gamma(4.0);
+        FVertex {
+            h: [hx, hy, hz, hw],
+            a1: hx1 + 3.0 * e_hxyz,
+            bn: 3.0 * e_hxyz + g4 * hx1,
+            a3: hw.abs() + e_hw,
+            bd: e_hw + g4 * hw.abs(),
+            e_hxyz,
+            e_hw,
+        }
+    }
+
+    /// The vertex position `H_xyz / H_w` (cell-relative).
+    #[inline]
+    pub fn position(&self) -> [f64; 3] {
+        let w = self.h[3];
+        [self.h[0] / w, self.h[1] / w, self.h[2] / w]
+    }
+
+    /// A certified bound on `|position() − exact position|` (Euclidean), or `None` when `H_w`
+    /// is too uncertain for one (a nearly degenerate vertex).
+    pub fn position_error(&self) -> Option<f64> {
+        let w = self.h[3].abs();
+        if w <= 2.0 * self.e_hw {
+            return None;
+        }
+        let v = self.position();
+        let vn = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        // |H/w - H'/w'| <= (|ΔH| + |v'| |Δw|) / (|w'| - |Δw|), plus rounding of the division.
+        let err = (3f64.sqrt() * self.e_hxyz + vn * self.e_hw) / (w - self.e_hw);
+        Some((err + 4.0 * U * vn) * BOUND_INFLATION)
+    }
+}
+
+/// Result of a side test: the sign of `n_e·v − d_e` (+1: clipped, −1: kept).
+pub type SideSign = i8;
+
+/// The filtered side test: `Some(sign)` when the `f64` evaluation is certified, else `None`.
+#[inline]
+pub fn side_filtered(v: &FVertex, e: &FPlane) -> Option<SideSign> {
+    let val = e.n[0] * v.h[0] + e.n[1] * v.h[1] + e.n[2] * v.h[2] - e.d * v.h[3];
+    let bound = (e.en * v.a1 + e.mn * v.bn + e.ed * v.a3 + e.md * v.bd) * BOUND_INFLATION;
+    if val > bound {
+        Some(1)
+    } else if val < -bound {
+        Some(-1)
+    } else {
+        None
+    }
+}
+
+/// Exact homogeneous vertex of three exact planes (cofactors; see module docs).
+pub fn exact_vertex(a: &XPlane, b: &XPlane, c: &XPlane) -> [Expansion; 4] {
+    let (na, nb, nc) = (&a.n, &b.n, &c.n);
+    let hw = det3(
+        [&na[0], &na[1], &na[2]],
+        [&nb[0], &nb[1], &nb[2]],
+        [&nc[0], &nc[1], &nc[2]],
+    );
+    let hx = det3(
+        [&na[1], &na[2], &a.d],
+        [&nb[1], &nb[2], &b.d],
+        [&nc[1], &nc[2], &c.d],
+    );
+    let hy = det3(
+        [&na[0], &na[2], &a.d],
+        [&nb[0], &nb[2], &b.d],
+        [&nc[0], &nc[2], &c.d],
+    )
+    .neg();
+    let hz = det3(
+        [&na[0], &na[1], &a.d],
+        [&nb[0], &nb[1], &b.d],
+        [&nc[0], &nc[1], &c.d],
+    );
+    [hx, hy, hz, hw]
+}
+
+/// Exact, unperturbed side of vertex `(a,b,c)` w.r.t. plane `e`: the sign of
+/// `(n_e·H_xyz − d_e H_w)·sign(H_w)`, which is 0 when the vertex lies on the plane.
+pub fn side_exact(a: &XPlane, b: &XPlane, c: &XPlane, e: &XPlane) -> SideSign {
+    FILTER_FAILURES.fetch_add(1, Ordering::Relaxed);
+    let h = exact_vertex(a, b, c);
+    let val = e.n[0]
+        .mul(&h[0])
+        .add(&e.n[1].mul(&h[1]))
+        .add(&e.n[2].mul(&h[2]))
+        .sub(&e.d.mul(&h[3]));
+    val.sign() * h[3].sign()
+}
+
+fn det_normals(a: &XPlane, b: &XPlane, c: &XPlane) -> Expansion {
+    det3(
+        [&a.n[0], &a.n[1], &a.n[2]],
+        [&b.n[0], &b.n[1], &b.n[2]],
+        [&c.n[0], &c.n[1], &c.n[2]],
+    )
+}
+
+/// Exact side with the global symbolic perturbation: never 0.
+///
+/// `rows = [a, b, c, e]` are the vertex's planes and the query plane, `gens` their generators,
+/// `own` the cell's seed id. Returns `(unperturbed sign, perturbed sign)`.
+pub fn side_exact_sos(rows: [&XPlane; 4], gens: [Gen; 4], own: u32) -> (SideSign, SideSign) {
+    let s = side_exact(rows[0], rows[1], rows[2], rows[3]);
+    if s != 0 {
+        return (s, s);
+    }
+    SOS_DECISIONS.fetch_add(1, Ordering::Relaxed);
+    let [a, b, c, e] = rows;
+    // Cofactors of the d column of M = rows (n, -d) in order a, b, c, e.
+    let cof = [
+        det_normals(b, c, e).neg(),
+        det_normals(a, c, e),
+        det_normals(a, b, e).neg(),
+        det_normals(a, b, c),
+    ];
+    let hw_sign = cof[3].sign();
+    // det M(ε) = det M + Σ_g w_g κ_g with
+    //   κ_own = −Σ_{seed rows, id ≠ own} C_r,  κ_j = +Σ_{rows of seed j} C_r,  κ_W = −2 C_W
+    // (all scaled by 2, which does not change signs).
+    let mut keys: Vec<(u64, Gen)> = Vec::with_capacity(5);
+    keys.push((
+        own as u64,
+        Gen::Seed {
+            id: own,
+            shift: [0; 3],
+        },
+    ));
+    for g in gens.iter() {
+        match *g {
+            Gen::Seed { id, .. } if id == own => {}
+            _ => keys.push((g.rank(), *g)),
+        }
+    }
+    keys.sort_by_key(|k| k.0);
+    keys.dedup_by_key(|k| k.0);
+    for (rank, _) in keys {
+        let mut kappa = Expansion::zero();
+        for (r, g) in gens.iter().enumerate() {
+            match *g {
+                Gen::Seed { id, .. } if id == own => {}
+                Gen::Seed { id, .. } => {
+                    if rank == own as u64 {
+                        kappa = kappa.sub(&cof[r]);
+                    } else if rank == id as u64 {
+                        kappa = kappa.add(&cof[r]);
+                    }
+                }
+                Gen::Wall(_) => {
+                    if rank == g.rank() {
+                        kappa = kappa.sub(&cof[r]);
+                    }
+                }
+            }
+        }
+        let sg = kappa.sign();
+        if sg != 0 {
+            return (0, sg * hw_sign);
+        }
+    }
+    UNRESOLVED.fetch_add(1, Ordering::Relaxed);
+    (0, 1)
+}
+
+/// Sign of `robust::orient3d(a, b, c, d)` (exact; Shewchuk's convention, see module docs).
+pub fn orient3d_sign(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]) -> i8 {
+    let c3 = |p: [f64; 3]| robust::Coord3D {
+        x: p[0],
+        y: p[1],
+        z: p[2],
+    };
+    let v = robust::orient3d(c3(a), c3(b), c3(c), c3(d));
+    if v > 0.0 {
+        1
+    } else if v < 0.0 {
+        -1
+    } else {
+        0
+    }
+}
+
+/// Sign of `robust::insphere(a, b, c, d, e)` multiplied by the sign of `orient3d(a,b,c,d)`:
+/// +1 when `e` is strictly inside the sphere through `a, b, c, d`, 0 when on it.
+pub fn insphere_sign(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3], e: [f64; 3]) -> i8 {
+    let c3 = |p: [f64; 3]| robust::Coord3D {
+        x: p[0],
+        y: p[1],
+        z: p[2],
+    };
+    let v = robust::insphere(c3(a), c3(b), c3(c), c3(d), c3(e));
+    let s = if v > 0.0 {
+        1
+    } else if v < 0.0 {
+        -1
+    } else {
+        0
+    };
+    s * orient3d_sign(a, b, c, d)
+}
+
+/// Exact sign of `n·x − d` for an input point `x` (absolute coordinates) against plane `src` of
+/// the cell with seed `p`: used for classifying input points (e.g. a section plane's points)
+/// without constructing anything.
+pub fn point_side_exact(src: &PlaneSrc, p: &[f64; 3], period: &[f64; 3], x: &[f64; 3]) -> SideSign {
+    let pl = XPlane::new(src, p, period);
+    let rel: [Expansion; 3] = std::array::from_fn(|k| Expansion::diff2(x[k], p[k]));
+    pl.n[0]
+        .mul(&rel[0])
+        .add(&pl.n[1].mul(&rel[1]))
+        .add(&pl.n[2].mul(&rel[2]))
+        .sub(&pl.d)
+        .sign()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+
+    fn bis(q: [f64; 3]) -> PlaneSrc {
+        PlaneSrc::Bisector { q, shift: [0; 3] }
+    }
+
+    /// The filtered and exact side tests against robust's insphere on seed-only inputs.
+    #[test]
+    fn side_matches_insphere_on_random_seeds() {
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(5);
+        let per = [1.0; 3];
+        let mut certified = 0;
+        for _ in 0..20_000 {
+            let pts: Vec<[f64; 3]> = (0..5)
+                .map(|_| {
+                    [
+                        rng.random::<f64>(),
+                        rng.random::<f64>(),
+                        rng.random::<f64>(),
+                    ]
+                })
+                .collect();
+            let p = pts[0];
+            let src: Vec<PlaneSrc> = pts[1..].iter().map(|&q| bis(q)).collect();
+            let f: Vec<FPlane> = src.iter().map(|s| FPlane::new(s, &p, &per)).collect();
+            let x: Vec<XPlane> = src.iter().map(|s| XPlane::new(s, &p, &per)).collect();
+            let v = FVertex::new(&f[0], &f[1], &f[2]);
+            let exact = side_exact(&x[0], &x[1], &x[2], &x[3]);
+            // Vertex (a,b,c) of cell p is the circumcentre of p,a,b,c: it is clipped by e exactly
+            // when e is inside the circumsphere.
+            let ins = insphere_sign(p, pts[1], pts[2], pts[3], pts[4]);
+            let hw = orient3d_sign(p, pts[1], pts[2], pts[3]);
+            if hw == 0 {
+                continue;
+            }
+            assert_eq!(exact, ins, "exact side disagrees with insphere");
+            if let Some(s) = side_filtered(&v, &f[3]) {
+                certified += 1;
+                assert_eq!(s * if v.h[3] > 0.0 { 1 } else { -1 }, exact);
+            }
+        }
+        assert!(certified > 19_000);
+    }
+
+    /// Half-ulp grid sweep: seeds on a lattice of tiny offsets around a degenerate configuration;
+    /// the filter must never certify a wrong sign.
+    #[test]
+    fn filter_never_wrong_on_ulp_grid() {
+        let per = [1.0; 3];
+        let p = [0.5, 0.5, 0.5];
+        let (a, b, c) = ([1.5, 0.5, 0.5], [0.5, 1.5, 0.5], [0.5, 0.5, 1.5]);
+        // Vertex (a,b,c) of p is (1,1,1); e = (1.5,1.5,1.5) + δ is (nearly) cospherical.
+        let src = [bis(a), bis(b), bis(c)];
+        let f: Vec<FPlane> = src.iter().map(|s| FPlane::new(s, &p, &per)).collect();
+        let x: Vec<XPlane> = src.iter().map(|s| XPlane::new(s, &p, &per)).collect();
+        let v = FVertex::new(&f[0], &f[1], &f[2]);
+        let mut zeros = 0;
+        let mut pos = 0;
+        let mut neg = 0;
+        for i in -24i32..=24 {
+            for j in -24i32..=24 {
+                let e = [
+                    1.5 + i as f64 * f64::EPSILON,
+                    1.5 + j as f64 * f64::EPSILON,
+                    1.5,
+                ];
+                let es = bis(e);
+                let fe = FPlane::new(&es, &p, &per);
+                let xe = XPlane::new(&es, &p, &per);
+                let exact = side_exact(&x[0], &x[1], &x[2], &xe);
+                let ins = insphere_sign(p, a, b, c, e);
+                assert_eq!(exact, ins);
+                match exact {
+                    0 => zeros += 1,
+                    1 => pos += 1,
+                    _ => neg += 1,
+                }
+                if let Some(s) = side_filtered(&v, &fe) {
+                    assert_eq!(s, exact, "filter certified a wrong sign at ({i},{j})");
+                }
+            }
+        }
+        assert!(zeros >= 1 && pos > 0 && neg > 0, "{zeros} {pos} {neg}");
+    }
+
+    #[test]
+    fn walls_are_exact_at_any_position() {
+        // Seed at 0.1 (inexact in binary), wall at 0.3: the vertex of three walls is the box
+        // corner, and a bisector through it must give exactly zero.
+        let per = [1.0; 3];
+        let p = [0.1, 0.1, 0.1];
+        let w = |axis, upper, w| PlaneSrc::Wall { axis, upper, w };
+        let src = [w(0, true, 0.3), w(1, true, 0.3), w(2, true, 0.3)];
+        let x: Vec<XPlane> = src.iter().map(|s| XPlane::new(s, &p, &per)).collect();
+        // The mirror image of p through the corner (0.3,0.3,0.3): the bisector passes through the
+        // corner exactly only in exact arithmetic (2*0.3-0.1 rounds), so test a point that is
+        // exactly equidistant instead: q = (0.5, 0.1, 0.1)... equidistant iff 0.3-0.1 == 0.5-0.3,
+        // which is false in binary; the exact sign must be the sign of the true difference.
+        let q = [0.5, 0.1, 0.1];
+        let xe = XPlane::new(&bis(q), &p, &per);
+        let s = side_exact(&x[0], &x[1], &x[2], &xe);
+        // Corner at x=0.3: |c-q|^2 - |c-p|^2 = (0.3-0.5)^2 - (0.3-0.1)^2 in exact binary values.
+        let e = Expansion::diff2(0.3, 0.5);
+        let g = Expansion::diff2(0.3, 0.1);
+        let diff = e.mul(&e).sub(&g.mul(&g));
+        // clipped (s=+1) iff closer to q: |c-q|^2 < |c-p|^2.
+        assert_eq!(s, -diff.sign());
+        assert_ne!(s, 0);
+    }
+
+    #[test]
+    fn sos_breaks_cubic_lattice_ties_consistently() {
+        // Cubic lattice: vertex (1,1,1)/2 of the cell at origin is shared by 8 seeds.
+        let per = [1.0; 3];
+        let p = [0.0, 0.0, 0.0];
+        let srcs = [
+            bis([1.0, 0.0, 0.0]),
+            bis([0.0, 1.0, 0.0]),
+            bis([0.0, 0.0, 1.0]),
+        ];
+        let x: Vec<XPlane> = srcs.iter().map(|s| XPlane::new(s, &p, &per)).collect();
+        let gens = [
+            Gen::Seed {
+                id: 1,
+                shift: [0; 3],
+            },
+            Gen::Seed {
+                id: 2,
+                shift: [0; 3],
+            },
+            Gen::Seed {
+                id: 3,
+                shift: [0; 3],
+            },
+        ];
+        let e = XPlane::new(&bis([1.0, 1.0, 1.0]), &p, &per);
+        let (s0, s) = side_exact_sos(
+            [&x[0], &x[1], &x[2], &e],
+            [
+                gens[0],
+                gens[1],
+                gens[2],
+                Gen::Seed {
+                    id: 7,
+                    shift: [0; 3],
+                },
+            ],
+            0,
+        );
+        assert_eq!(s0, 0);
+        assert_ne!(s, 0);
+    }
+}

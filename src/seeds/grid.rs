@@ -1,0 +1,152 @@
+//! The cell-sorted uniform grid of buckets used for neighbour search.
+//!
+//! Seeds are counting-sorted by block (CSR: `start[b]..start[b+1]` indexes `pts`/`ids`), and their
+//! coordinates are copied in block order, so a shell search reads contiguous memory (the layout
+//! that made the grid 6–8× faster than a scattered one in the ECOSYSTEM measurements).
+//! Memory: 24 B (coordinates) + 8 B (ids, inverse) + ~2 B (block starts) per seed.
+
+use crate::config::{GRID_MAX_BLOCKS_PER_AXIS, GRID_SEEDS_PER_BLOCK};
+use crate::geom::{Aabb, Vec3};
+
+/// Uniform grid over a box, seeds sorted by block.
+#[derive(Clone, Debug)]
+pub struct Grid {
+    /// The gridded box.
+    pub bounds: Aabb,
+    /// Blocks per axis.
+    pub nb: [usize; 3],
+    /// Block widths.
+    pub bw: Vec3,
+    inv_bw: Vec3,
+    /// CSR starts, `nb[0]*nb[1]*nb[2] + 1` entries.
+    pub start: Vec<u32>,
+    /// Coordinates in block order.
+    pub pts: Vec<Vec3>,
+    /// Seed id of `pts[k]`.
+    pub ids: Vec<u32>,
+    /// Position in `pts` of seed id `i`.
+    pub pos_of: Vec<u32>,
+}
+
+impl Grid {
+    /// Builds the grid for `xyz` (all inside `bounds`) with about
+    /// [`GRID_SEEDS_PER_BLOCK`] seeds per block.
+    pub fn new(xyz: &[Vec3], bounds: Aabb) -> Grid {
+        Self::with_density(xyz, bounds, GRID_SEEDS_PER_BLOCK)
+    }
+
+    /// Builds the grid with about `per_block` seeds per block.
+    pub fn with_density(xyz: &[Vec3], bounds: Aabb, per_block: f64) -> Grid {
+        let size = bounds.size();
+        let n = xyz.len().max(1) as f64;
+        let b = (bounds.volume() * per_block / n).cbrt();
+        let nb: [usize; 3] = std::array::from_fn(|k| {
+            ((size[k] / b).round() as usize).clamp(1, GRID_MAX_BLOCKS_PER_AXIS)
+        });
+        let bw: Vec3 = std::array::from_fn(|k| size[k] / nb[k] as f64);
+        let inv_bw: Vec3 = std::array::from_fn(|k| nb[k] as f64 / size[k]);
+        let mut g = Grid {
+            bounds,
+            nb,
+            bw,
+            inv_bw,
+            start: Vec::new(),
+            pts: Vec::new(),
+            ids: Vec::new(),
+            pos_of: Vec::new(),
+        };
+        let nblocks = nb[0] * nb[1] * nb[2];
+        let blk: Vec<u32> = xyz
+            .iter()
+            .map(|p| g.block_index(&g.block_of(p)) as u32)
+            .collect();
+        let mut count = vec![0u32; nblocks + 1];
+        for &b in &blk {
+            count[b as usize + 1] += 1;
+        }
+        for i in 0..nblocks {
+            count[i + 1] += count[i];
+        }
+        let mut fill = count.clone();
+        let mut pts = vec![[0.0; 3]; xyz.len()];
+        let mut ids = vec![0u32; xyz.len()];
+        let mut pos_of = vec![0u32; xyz.len()];
+        for (i, &b) in blk.iter().enumerate() {
+            let k = fill[b as usize] as usize;
+            fill[b as usize] += 1;
+            pts[k] = xyz[i];
+            ids[k] = i as u32;
+            pos_of[i] = k as u32;
+        }
+        g.start = count;
+        g.pts = pts;
+        g.ids = ids;
+        g.pos_of = pos_of;
+        g
+    }
+
+    /// Block coordinates of a point (clamped into the grid).
+    #[inline]
+    pub fn block_of(&self, p: &Vec3) -> [usize; 3] {
+        std::array::from_fn(|k| {
+            let t = ((p[k] - self.bounds.lo[k]) * self.inv_bw[k]).floor();
+            if t <= 0.0 {
+                0
+            } else {
+                (t as usize).min(self.nb[k] - 1)
+            }
+        })
+    }
+
+    /// Linear index of block coordinates.
+    #[inline]
+    pub fn block_index(&self, b: &[usize; 3]) -> usize {
+        (b[0] * self.nb[1] + b[1]) * self.nb[2] + b[2]
+    }
+
+    /// Range of `pts` indices in a block.
+    #[inline]
+    pub fn block_range(&self, lin: usize) -> std::ops::Range<usize> {
+        self.start[lin] as usize..self.start[lin + 1] as usize
+    }
+
+    /// Lower corner of block `b` along axis `k` (`lo + b·bw`).
+    #[inline]
+    pub fn block_lo(&self, k: usize, b: i64) -> f64 {
+        self.bounds.lo[k] + b as f64 * self.bw[k]
+    }
+
+    /// Bytes of heap memory held by the grid.
+    pub fn heap_bytes(&self) -> usize {
+        self.start.capacity() * 4
+            + self.pts.capacity() * 24
+            + self.ids.capacity() * 4
+            + self.pos_of.capacity() * 4
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::seeds::SeedSet;
+
+    #[test]
+    fn grid_is_a_permutation_sorted_by_block() {
+        let b = Aabb::new([0.0; 3], [3.0, 2.0, 1.0]);
+        let s = SeedSet::poisson(1000, &b, 3).unwrap();
+        let g = Grid::new(&s.xyz, b);
+        let mut seen = vec![false; 1000];
+        for lin in 0..g.nb[0] * g.nb[1] * g.nb[2] {
+            for k in g.block_range(lin) {
+                let p = g.pts[k];
+                assert_eq!(g.block_index(&g.block_of(&p)), lin);
+                assert_eq!(s.xyz[g.ids[k] as usize], p);
+                assert_eq!(g.pos_of[g.ids[k] as usize] as usize, k);
+                seen[g.ids[k] as usize] = true;
+            }
+        }
+        assert!(seen.iter().all(|&x| x));
+        let blocks = (g.nb[0] * g.nb[1] * g.nb[2]) as f64;
+        assert!((1000.0 / blocks - GRID_SEEDS_PER_BLOCK).abs() < 1.5);
+    }
+}
