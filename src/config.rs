@@ -14,12 +14,14 @@ pub const GRID_MAX_BLOCKS_PER_AXIS: usize = 1 << 10;
 pub const STREAM_CHUNK: usize = 8192;
 
 /// Smallest supported non-zero magnitude of an input coordinate or box bound (same unit as the
-/// coordinates). Below it the exact predicates could underflow.
-pub const MIN_COORDINATE_MAGNITUDE: f64 = 1e-100;
+/// coordinates). The predicates evaluate polynomials of degree 5 in coordinate differences;
+/// with |x| ≥ 1e-40 every exact intermediate is a multiple of (2^-52·1e-40)^5 ≈ 1e-280, above
+/// the smallest normal double, so expansion arithmetic never underflows.
+pub const MIN_COORDINATE_MAGNITUDE: f64 = 1e-40;
 
 /// Largest supported magnitude of an input coordinate or box bound (same unit as the
-/// coordinates). Above it the exact predicates could overflow.
-pub const MAX_COORDINATE_MAGNITUDE: f64 = 1e100;
+/// coordinates). With |x| ≤ 1e50, (2·1e50)^5 ≈ 3e251 stays below the largest double.
+pub const MAX_COORDINATE_MAGNITUDE: f64 = 1e50;
 
 /// Default RNG seed of every random process when the user gives none (dimensionless).
 pub const DEFAULT_RNG_SEED: u64 = 20_260_213;

@@ -18,7 +18,7 @@ pub enum Error {
         value: f64,
     },
     /// A coordinate is finite but outside the range the exact predicates support.
-    #[error("seed {index}: coordinate {value} is outside the supported range (|x| must be 0 or within [1e-100, 1e100])")]
+    #[error("seed {index}: coordinate {value} is outside the supported range (|x| must be 0 or within [1e-40, 1e50])")]
     CoordinateRange {
         /// Index of the seed.
         index: usize,

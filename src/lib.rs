@@ -26,7 +26,7 @@
 //!
 //! ## Numerical contract
 //! * **Topology is exact** for any finite `f64` input inside the supported range (coordinate
-//!   magnitudes 0 or within [1e-100, 1e100]): every combinatorial decision is the exact sign of a
+//!   magnitudes 0 or within [1e-40, 1e50], so that the degree-5 predicate polynomials neither overflow nor underflow): every combinatorial decision is the exact sign of a
 //!   polynomial in the input coordinates, and exact ties are broken by a symbolic perturbation
 //!   keyed by global generator ids, so neighbouring cells agree.
 //! * **Positions, areas and volumes are constructions** in `f64`, accurate to O(ε·scale).

@@ -275,14 +275,22 @@ impl ClipCell {
         if id == self.own as i64 {
             return self.p;
         }
+        match self.coord_cache.binary_search_by_key(&id, |x| x.0) {
+            Ok(i) => self.coord_cache[i].1,
+            Err(_) => self.p,
+        }
+    }
+
+    /// Builds the id → coordinates table used by `seed_coords`.
+    fn build_coord_cache(&mut self) {
+        self.coord_cache.clear();
         for pl in &self.planes {
-            if let (Gen::Seed { id: i, .. }, PlaneSrc::Bisector { q, .. }) = (pl.gen, pl.src) {
-                if i as i64 == id {
-                    return q;
-                }
+            if let (Gen::Seed { id, .. }, PlaneSrc::Bisector { q, .. }) = (pl.gen, pl.src) {
+                self.coord_cache.push((id as i64, q));
             }
         }
-        self.p
+        self.coord_cache.sort_unstable_by_key(|x| x.0);
+        self.coord_cache.dedup_by_key(|x| x.0);
     }
 
     fn wall_src(&self, wall: i64) -> Option<PlaneSrc> {
@@ -320,21 +328,33 @@ impl ClipCell {
         // Frame m relative to the cell's seed.
         let frame: GenKey = (m.0, base);
         let pm = self.seed_coords(m.0);
-        let mut srcs: Vec<PlaneSrc> = Vec::with_capacity(3);
+        let mut srcs = [PlaneSrc::Wall {
+            axis: 0,
+            upper: false,
+            w: 0.0,
+        }; 3];
+        let mut ns = 0;
+        let mut skipped = false;
         for g in key.0.iter() {
-            if *g == m {
+            if *g == m && !skipped {
+                skipped = true;
                 continue;
             }
+            if ns == 3 {
+                break;
+            }
             if g.0 >= 0 {
-                srcs.push(PlaneSrc::Bisector {
+                srcs[ns] = PlaneSrc::Bisector {
                     q: self.seed_coords(g.0),
                     shift: std::array::from_fn(|k| g.1[k] - m.1[k]),
-                });
+                };
+                ns += 1;
             } else if let Some(src) = self.wall_src(g.0) {
-                srcs.push(src);
+                srcs[ns] = src;
+                ns += 1;
             }
         }
-        if srcs.len() != 3 {
+        if ns != 3 {
             return (
                 sub(&self.verts[0].pos, &[0.0; 3]),
                 (self.own as i64, [0; 3]),
@@ -368,14 +388,13 @@ impl ClipCell {
     /// smallest key on that face, so that both cells of the face use the same bits.
     fn face_vertex_position(
         &mut self,
-        _cell: &Cell,
         canon: &[(Vec3, GenKey)],
-        groups: &[Vec<(VertexKey, [i32; 3])>],
+        groups: &[&[(VertexKey, [i32; 3])]],
         i: usize,
         neighbor: i64,
         shift: [i32; 3],
     ) -> (Vec3, GenKey) {
-        let g = &groups[i];
+        let g = groups[i];
         if g.len() == 1 {
             return canon[i];
         }
@@ -390,6 +409,7 @@ impl ClipCell {
     /// vertices (zero-length edges known from exact zero signs), removal of zero-area faces,
     /// and the geometric measures.
     pub(crate) fn finish(&mut self) -> Result<Cell> {
+        self.build_coord_cache();
         let nv = self.verts.len();
         let np = self.planes.len();
         // Corners of each plane: (vertex, the plane after, the plane before) in CCW order
@@ -533,8 +553,8 @@ impl ClipCell {
                 nfinal += 1;
             }
         }
-        // Vertex keys grouped by final vertex.
-        let mut groups: Vec<Vec<(VertexKey, [i32; 3])>> = vec![Vec::new(); nfinal as usize];
+        // Vertex keys grouped by final vertex (flat CSR: group i is gflat[gstart[i]..gstart[i+1]]).
+        let mut gtmp: Vec<(u32, VertexKey, [i32; 3])> = Vec::with_capacity(nv);
         for k in 0..nv as u32 {
             let c = cls(&mut dsu, &class_of, k);
             let nid = newid[c as usize];
@@ -545,16 +565,28 @@ impl ClipCell {
                     self.planes[t[1] as usize].gen,
                     self.planes[t[2] as usize].gen,
                 ];
-                groups[nid as usize].push(vertex_key(self.own, g));
+                let (key, base) = vertex_key(self.own, g);
+                gtmp.push((nid, key, base));
             }
         }
+        gtmp.sort_unstable();
+        gtmp.dedup();
+        let mut gstart: Vec<usize> = Vec::with_capacity(nfinal as usize + 1);
+        let gflat: Vec<(VertexKey, [i32; 3])> = gtmp.iter().map(|x| (x.1, x.2)).collect();
+        for (i, x) in gtmp.iter().enumerate() {
+            while gstart.len() <= x.0 as usize {
+                gstart.push(i);
+            }
+        }
+        gstart.push(gtmp.len());
+        let groups: Vec<&[(VertexKey, [i32; 3])]> = (0..nfinal as usize)
+            .map(|i| &gflat[gstart[i]..gstart[i + 1]])
+            .collect();
         // Canonical positions: each vertex is computed from its smallest key, in the frame of
         // that key's smallest seed, so every cell sharing the vertex gets the same bits.
         let mut canon: Vec<(Vec3, GenKey)> = Vec::with_capacity(nfinal as usize);
         cell.vkey_start.push(0);
-        for g in groups.iter_mut() {
-            g.sort_unstable();
-            g.dedup();
+        for g in groups.iter() {
             canon.push(self.canonical_position(&g[0].0, g[0].1));
             cell.vkeys.extend(g.iter().map(|x| x.0));
             cell.vkey_start.push(cell.vkeys.len() as u32);
@@ -601,8 +633,8 @@ impl ClipCell {
             let fpts: Vec<Vec3> = order
                 .iter()
                 .map(|&i| {
-                    let (v, vf) = self
-                        .face_vertex_position(&cell, &canon, &groups, i as usize, neighbor, shift);
+                    let (v, vf) =
+                        self.face_vertex_position(&canon, &groups, i as usize, neighbor, shift);
                     add(&v, &self.frame_offset(&vf, &frame))
                 })
                 .collect();

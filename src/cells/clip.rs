@@ -34,6 +34,8 @@ pub(crate) struct Vert {
     pub pos: Vec3,
     /// Certified upper bound on |exact position|².
     pub r2: f64,
+    /// Certified bound on |position − exact position|.
+    pub err: f64,
 }
 
 /// A convex cell under construction, with reusable buffers.
@@ -47,8 +49,16 @@ pub(crate) struct ClipCell {
     pub verts: Vec<Vert>,
     /// Certified upper bound on max |v|² over vertices.
     pub r2max: f64,
+    /// Seed id → coordinates of the planes' generators (built by `finish`).
+    pub(crate) coord_cache: Vec<(i64, Vec3)>,
+    /// Largest vertex position error bound.
+    pub e_max: f64,
+    px: Vec<f64>,
+    py: Vec<f64>,
+    pz: Vec<f64>,
     side: Vec<i8>,
     edges: Vec<(u16, u16)>,
+    ekeys: Vec<u32>,
     nxt: Vec<u16>,
     kept: Vec<Vert>,
 }
@@ -92,11 +102,11 @@ impl ClipCell {
             &self.planes[t[2] as usize].f,
         );
         let fv = FVertex::new(a, b, c);
-        let (pos, r2) = match fv.position_error() {
+        let (pos, r2, err) = match fv.position_error() {
             Some(err) => {
                 let pos = fv.position();
                 let r = (pos[0] * pos[0] + pos[1] * pos[1] + pos[2] * pos[2]).sqrt() + err;
-                (pos, r * r * (1.0 + 8.0 * U))
+                (pos, r * r * (1.0 + 8.0 * U), err)
             }
             None => {
                 // Nearly degenerate vertex: take the position from the exact homogeneous form.
@@ -104,11 +114,18 @@ impl ClipCell {
                 let w = h[3];
                 let pos = [h[0] / w, h[1] / w, h[2] / w];
                 let r = (pos[0] * pos[0] + pos[1] * pos[1] + pos[2] * pos[2]).sqrt();
+                let err = 16.0 * U * r;
                 let r = r * (1.0 + 16.0 * U);
-                (pos, r * r * (1.0 + 8.0 * U))
+                (pos, r * r * (1.0 + 8.0 * U), err)
             }
         };
-        Vert { t, fv, pos, r2 }
+        Vert {
+            t,
+            fv,
+            pos,
+            r2,
+            err,
+        }
     }
 
     fn exact_plane(&mut self, i: usize) -> &XPlane {
@@ -160,6 +177,38 @@ impl ClipCell {
 
     fn update_r2max(&mut self) {
         self.r2max = self.verts.iter().fold(0.0, |m, v| m.max(v.r2));
+        self.e_max = self.verts.iter().fold(0.0, |m, v| m.max(v.err));
+        self.px.clear();
+        self.py.clear();
+        self.pz.clear();
+        for v in &self.verts {
+            self.px.push(v.pos[0]);
+            self.py.push(v.pos[1]);
+            self.pz.push(v.pos[2]);
+        }
+    }
+
+    /// Cheap certified pre-test: `false` when no vertex can be beyond the plane, so the full
+    /// per-vertex test is skipped. Uses only the vertex positions and global error bounds.
+    #[inline]
+    pub fn may_cut(&self, f: &FPlane) -> bool {
+        let [nx, ny, nz] = f.n;
+        let l2 = (nx * nx + ny * ny + nz * nz).sqrt();
+        let l1 = nx.abs() + ny.abs() + nz.abs();
+        let r = self.radius_bound();
+        let e = self.e_max;
+        let slack = l2 * (1.0 + 4.0 * U) * e
+            + 1.75 * f.en * (r + e)
+            + f.ed
+            + 4.0 * U * (1.0 + 1e-6) * (l1 * (r + e) + f.md);
+        let t = f.d - slack * (1.0 + 64.0 * U);
+        let n = self.px.len();
+        let (px, py, pz) = (&self.px[..n], &self.py[..n], &self.pz[..n]);
+        let mut hit = false;
+        for k in 0..n {
+            hit |= nx * px[k] + ny * py[k] + nz * pz[k] >= t;
+        }
+        hit
     }
 
     /// Certified upper bound on the distance from the seed to the farthest vertex.
@@ -174,6 +223,9 @@ impl ClipCell {
     /// [`Error::Internal`] if the removed region is not a disk (a broken invariant).
     pub fn clip(&mut self, gen: Gen, src: PlaneSrc) -> Result<bool> {
         let f = FPlane::new(&src, &self.p, &self.period);
+        if !self.may_cut(&f) {
+            return Ok(false);
+        }
         let nv = self.verts.len();
         self.side.clear();
         self.side.resize(nv, 0);
@@ -232,10 +284,22 @@ impl ClipCell {
         if self.nxt.len() < self.planes.len() {
             self.nxt.resize(self.planes.len(), NONE16);
         }
+        self.ekeys.clear();
+        self.ekeys.extend(
+            self.edges
+                .iter()
+                .map(|&(a, b)| ((a as u32) << 16) | b as u32),
+        );
+        self.ekeys.sort_unstable();
         let mut first = NONE16;
         for i in 0..m {
             let (a, b) = self.edges[i];
-            let interior = self.edges.iter().any(|&(c, d)| c == b && d == a);
+            let rev = ((b as u32) << 16) | a as u32;
+            let interior = if m <= 12 {
+                self.ekeys.contains(&rev)
+            } else {
+                self.ekeys.binary_search(&rev).is_ok()
+            };
             if !interior {
                 if self.nxt[a as usize] != NONE16 {
                     self.reset_nxt();

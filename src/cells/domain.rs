@@ -68,14 +68,14 @@ impl Domain {
                     && !(MIN_COORDINATE_MAGNITUDE..=MAX_COORDINATE_MAGNITUDE).contains(&x.abs())
                 {
                     return Err(Error::DegenerateDomain(format!(
-                        "box bound {x} on axis {k} is outside the supported range"
+                        "box bound {x:e} on axis {k} is outside the supported range [1e-40, 1e50] (or 0)"
                     )));
                 }
             }
             let side = hi - lo;
             if side < MIN_COORDINATE_MAGNITUDE || side > MAX_COORDINATE_MAGNITUDE {
                 return Err(Error::DegenerateDomain(format!(
-                    "box side {side} on axis {k} is outside the supported range"
+                    "box side {side:e} on axis {k} is outside the supported range [1e-40, 1e50]"
                 )));
             }
         }

@@ -5,6 +5,7 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+pub mod cells;
 pub mod common;
 
 /// Exact Voronoi geometry for the large-scale structure of the universe.
@@ -18,12 +19,16 @@ pub struct Cli {
 #[derive(Subcommand, Debug)]
 enum Command {
     // Sub-commands are registered here, one line each; implementations live in sibling files.
+    /// Compute exact Voronoi cells: tables and a JSON summary.
+    Cells(cells::CellsArgs),
 }
 
 /// Parses the command line, runs the sub-command and maps errors to exit code 2.
 pub fn run() -> ExitCode {
     let cli = Cli::parse();
-    let result: anyhow::Result<()> = match cli.command {};
+    let result: anyhow::Result<()> = match cli.command {
+        Command::Cells(a) => cells::run(a),
+    };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

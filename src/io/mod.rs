@@ -1,1 +1,3 @@
-//! Readers and writers of file formats (CSV, JSON, FITS, meshes).
+//! Readers and writers of file formats (CSV, JSON, FITS, meshes). Nothing else lives here.
+
+pub mod csv;
