@@ -7,6 +7,7 @@ use std::process::ExitCode;
 
 pub mod cells;
 pub mod common;
+pub mod reproduce;
 
 /// Exact Voronoi geometry for the large-scale structure of the universe.
 #[derive(Parser, Debug)]
@@ -21,6 +22,8 @@ enum Command {
     // Sub-commands are registered here, one line each; implementations live in sibling files.
     /// Compute exact Voronoi cells: tables and a JSON summary.
     Cells(cells::CellsArgs),
+    /// Run the paper's experiments (embedded default configuration) and write a report.
+    Reproduce(reproduce::ReproduceArgs),
 }
 
 /// Parses the command line, runs the sub-command and maps errors to exit code 2.
@@ -28,6 +31,7 @@ pub fn run() -> ExitCode {
     let cli = Cli::parse();
     let result: anyhow::Result<()> = match cli.command {
         Command::Cells(a) => cells::run(a),
+        Command::Reproduce(a) => reproduce::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

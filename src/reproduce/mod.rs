@@ -1,1 +1,265 @@
-//! The paper's experiments as functions of a configuration; `vorocosm reproduce`.
+//! The paper's experiments as functions of a configuration; `vorocosm reproduce` runs them and
+//! writes `report.md`, `summary.json` and tables to an output directory.
+//!
+//! Implemented so far: the exact engine's invariants, the lattice polyhedra, and the
+//! Poisson–Voronoi cell statistics against their exact values. Each later experiment of the paper
+//! is added here as its engine lands; the report lists those not yet available.
+
+use crate::cells::stats::{CellNumbers, CellStats};
+use crate::cells::validate::validate_tessellation;
+use crate::cells::{Domain, Order, Selection, Tessellation};
+use crate::error::{Error, Result};
+use crate::geom::Aabb;
+use crate::seeds::{Lattice, SeedSet};
+use serde::{Deserialize, Serialize};
+use std::fmt::Write as _;
+use std::path::Path;
+use std::time::Instant;
+
+/// Configuration of `vorocosm reproduce` (every field has the embedded default).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ReproduceConfig {
+    /// RNG seed of every random process.
+    pub seed: u64,
+    /// Seeds of the invariant checks (walls and periodic).
+    pub validate_seeds: usize,
+    /// Seeds of the Poisson statistics run (periodic unit-density box).
+    pub statistics_seeds: usize,
+    /// Batches for the batch-means standard errors.
+    pub batches: usize,
+    /// Lattice cells per side for the lattice checks (a power of two keeps the lattice exact).
+    pub lattice_per_side: usize,
+}
+
+impl Default for ReproduceConfig {
+    fn default() -> Self {
+        ReproduceConfig {
+            seed: crate::config::DEFAULT_RNG_SEED,
+            validate_seeds: 3000,
+            statistics_seeds: 200_000,
+            batches: 20,
+            lattice_per_side: 8,
+        }
+    }
+}
+
+/// One row of the statistics table: a sample mean with its standard error beside the exact
+/// Poisson–Voronoi value.
+#[derive(Clone, Debug, Serialize)]
+pub struct StatRow {
+    /// Quantity.
+    pub name: String,
+    /// Sample value.
+    pub value: f64,
+    /// Batch-means standard error.
+    pub stderr: f64,
+    /// Exact (or literature) value.
+    pub expected: f64,
+    /// Source of the expected value.
+    pub source: String,
+    /// (value − expected) / stderr.
+    pub z: f64,
+}
+
+/// Everything `reproduce` measured.
+#[derive(Clone, Debug, Serialize)]
+pub struct ReproduceReport {
+    /// The configuration used.
+    pub config: ReproduceConfig,
+    /// Invariant checks: name → description of the result.
+    pub invariants: Vec<(String, String)>,
+    /// Lattice checks.
+    pub lattices: Vec<(String, String)>,
+    /// Poisson statistics.
+    pub statistics: Vec<StatRow>,
+    /// Cells per second of the statistics run, and threads.
+    pub throughput: (f64, usize),
+    /// Experiments of the paper not yet available in this build.
+    pub not_yet: Vec<String>,
+}
+
+fn invariants(cfg: &ReproduceConfig) -> Result<Vec<(String, String)>> {
+    let mut out = Vec::new();
+    for periodic in [false, true] {
+        let b = Aabb::new([0.0; 3], [1.0, 1.5, 0.75]);
+        let d = if periodic {
+            Domain::periodic(b.lo, b.hi)
+        } else {
+            Domain::walls(b.lo, b.hi)
+        };
+        let s = SeedSet::poisson(cfg.validate_seeds, &d.bounds, cfg.seed)?;
+        let t = Tessellation::new(s, d)?;
+        let r = validate_tessellation(&t)?;
+        let rel = (r.volume_sum - r.domain_volume).abs() / r.domain_volume;
+        out.push((
+            format!("Poisson {} seeds, {}", cfg.validate_seeds, if periodic { "periodic" } else { "walls" }),
+            format!(
+                "pass: Σ volumes rel. error {rel:.1e}; {} twin faces (max area rel. diff {:.1e}); {} vertex keys each in exactly its generators' cells; Euler and closure for every cell",
+                r.twin_faces, r.max_twin_area_rel_diff, r.vertex_keys
+            ),
+        ));
+    }
+    Ok(out)
+}
+
+fn lattices(cfg: &ReproduceConfig) -> Result<Vec<(String, String)>> {
+    let k = cfg.lattice_per_side;
+    let mut out = Vec::new();
+    for (kind, expect, walls) in [
+        (Lattice::Sc, (6usize, 8usize, 12usize), false),
+        (Lattice::Sc, (6, 8, 12), true),
+        (Lattice::Bcc, (14, 24, 36), false),
+        (Lattice::Fcc, (12, 14, 24), false),
+    ] {
+        let d = if walls {
+            Domain::cube(1.0)
+        } else {
+            Domain::periodic([0.0; 3], [1.0; 3])
+        };
+        let s = SeedSet::lattice(kind, k, &d.bounds)?;
+        let n = s.len();
+        let t = Tessellation::new(s, d)?;
+        validate_tessellation(&t)?;
+        let mut bad = 0usize;
+        for c in t.cells() {
+            let c = c?;
+            if (c.n_faces(), c.n_vertices(), c.n_edges) != expect {
+                bad += 1;
+            }
+        }
+        let name = format!("{kind:?} K={k} ({}), {n} cells", if walls { "walls" } else { "periodic" });
+        let res = if bad == 0 {
+            format!("pass: every cell has F,V,E = {expect:?}")
+        } else {
+            format!("FAIL: {bad} cells differ from F,V,E = {expect:?}")
+        };
+        out.push((name, res));
+    }
+    Ok(out)
+}
+
+fn statistics(cfg: &ReproduceConfig) -> Result<(Vec<StatRow>, (f64, usize))> {
+    let n = cfg.statistics_seeds;
+    if n < 1000 || cfg.batches < 2 {
+        return Err(Error::param("statistics_seeds", "need at least 1000 seeds and 2 batches"));
+    }
+    let side = (n as f64).cbrt();
+    let d = Domain::periodic([0.0; 3], [side; 3]);
+    let s = SeedSet::poisson(n, &d.bounds, cfg.seed)?;
+    let t = Tessellation::new(s, d)?.with_progress(true);
+    let nb = cfg.batches;
+    let per = n.div_ceil(nb);
+    let mut batches: Vec<CellStats> = vec![CellStats::default(); nb];
+    let mut all = CellStats::default();
+    let mut i = 0usize;
+    let start = Instant::now();
+    t.visit(&Selection::All, Order::Id, |c| CellNumbers::from(c), |c| {
+        all.add(&c);
+        batches[(i / per).min(nb - 1)].add(&c);
+        i += 1;
+        Ok(())
+    })?;
+    let secs = start.elapsed().as_secs_f64();
+    let pi2 = std::f64::consts::PI.powi(2);
+    let sums: Vec<_> = batches.iter().map(|b| b.summary()).collect();
+    let tot = all.summary();
+    let se = |f: &dyn Fn(&crate::cells::stats::CellSummary) -> f64| {
+        let v: Vec<f64> = sums.iter().map(f).collect();
+        let m = v.iter().sum::<f64>() / v.len() as f64;
+        let var = v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64;
+        (var / v.len() as f64).sqrt()
+    };
+    let mut rows = Vec::new();
+    let mut push = |name: &str, value: f64, stderr: f64, expected: f64, source: &str| {
+        rows.push(StatRow {
+            name: name.into(),
+            value,
+            stderr,
+            expected,
+            source: source.into(),
+            z: (value - expected) / stderr,
+        });
+    };
+    push("mean faces", tot.mean_faces, se(&|s| s.mean_faces), 2.0 + 48.0 * pi2 / 35.0, "2 + 48π²/35 (Meijering 1953)");
+    push("mean vertices", tot.mean_vertices, se(&|s| s.mean_vertices), 96.0 * pi2 / 35.0, "96π²/35");
+    push("mean edges", tot.mean_edges, se(&|s| s.mean_edges), 144.0 * pi2 / 35.0, "144π²/35");
+    push(
+        "variance of volume / mean volume",
+        tot.var_volume_normalized,
+        se(&|s| s.var_volume_normalized),
+        0.1790,
+        "≈0.1790 (Gilbert 1962 integral; the brief's value)",
+    );
+    push("mean volume × density", tot.mean_volume, se(&|s| s.mean_volume), 1.0, "1 (periodic box, exact)");
+    Ok((rows, (n as f64 / secs, rayon::current_num_threads())))
+}
+
+/// Runs every available experiment and writes `report.md` and `summary.json` into `out_dir`.
+///
+/// # Errors
+/// Invalid configuration, an invariant violation, or an I/O error.
+pub fn run_reproduce(cfg: &ReproduceConfig, out_dir: &Path) -> Result<ReproduceReport> {
+    std::fs::create_dir_all(out_dir).map_err(|e| Error::Io {
+        path: out_dir.to_path_buf(),
+        source: e,
+    })?;
+    let inv = invariants(cfg)?;
+    let lat = lattices(cfg)?;
+    let (stats, thr) = statistics(cfg)?;
+    let not_yet = vec![
+        "exact plane, wedge, survey-slice and sphere sections V_p(2,3), V_s(2,3) (issue: sections)".to_string(),
+        "stereology against the Meijer-G curves f(r), F_A (issue: analytic models)".to_string(),
+        "luminosity functions and the photometric maximum (issue: photometry)".to_string(),
+        "face meshes for ParaView (issue: meshes)".to_string(),
+        "mock galaxy catalogs, correlation function, the paper's lattice method".to_string(),
+    ];
+    let rep = ReproduceReport {
+        config: cfg.clone(),
+        invariants: inv,
+        lattices: lat,
+        statistics: stats,
+        throughput: thr,
+        not_yet,
+    };
+    let mut md = String::new();
+    let _ = writeln!(md, "# vorocosm reproduce\n");
+    let _ = writeln!(md, "vorocosm {} — RNG seed {}\n", env!("CARGO_PKG_VERSION"), cfg.seed);
+    let _ = writeln!(md, "## Exact engine invariants\n\n| run | result |\n|---|---|");
+    for (a, b) in &rep.invariants {
+        let _ = writeln!(md, "| {a} | {b} |");
+    }
+    let _ = writeln!(md, "\n## Lattices\n\n| lattice | result |\n|---|---|");
+    for (a, b) in &rep.lattices {
+        let _ = writeln!(md, "| {a} | {b} |");
+    }
+    let _ = writeln!(
+        md,
+        "\n## Poisson–Voronoi cells ({} periodic seeds, unit density)\n\n| quantity | measured | std. error | expected | z | source |\n|---|---|---|---|---|---|",
+        cfg.statistics_seeds
+    );
+    for r in &rep.statistics {
+        let _ = writeln!(
+            md,
+            "| {} | {:.5} | {:.5} | {:.5} | {:+.2} | {} |",
+            r.name, r.value, r.stderr, r.expected, r.z, r.source
+        );
+    }
+    let _ = writeln!(
+        md,
+        "\nThroughput: {:.0} cells/s on {} threads (wall clock, this run).\n",
+        rep.throughput.0, rep.throughput.1
+    );
+    let _ = writeln!(md, "## Not yet available\n");
+    for s in &rep.not_yet {
+        let _ = writeln!(md, "- {s}");
+    }
+    let write = |name: &str, text: &str| {
+        let p = out_dir.join(name);
+        std::fs::write(&p, text).map_err(|e| Error::Io { path: p, source: e })
+    };
+    write("report.md", &md)?;
+    let js = serde_json::to_string_pretty(&rep).map_err(|e| Error::Internal(e.to_string()))?;
+    write("summary.json", &js)?;
+    Ok(rep)
+}
