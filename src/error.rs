@@ -100,6 +100,13 @@ pub enum Error {
         /// Columns present.
         found: String,
     },
+    /// An exact tie the symbolic perturbation cannot break (only in tiny periodic boxes where a
+    /// cell touches several images of its own seed or of one other seed degenerately).
+    #[error("seed {seed}: exactly degenerate configuration between periodic images of the same seeds that the symbolic perturbation cannot resolve; use more seeds per period (a larger box) or walls")]
+    UnresolvedDegeneracy {
+        /// The seed whose cell could not be decided.
+        seed: usize,
+    },
     /// A numerical procedure failed to reach its stated accuracy.
     #[error("numerical failure: {0}")]
     Numerical(String),

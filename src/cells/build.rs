@@ -418,6 +418,9 @@ impl Tessellation {
             }
             shell += 1;
         }
+        if s.cc.unresolved {
+            return Err(Error::UnresolvedDegeneracy { seed: own as usize });
+        }
         s.cc.finish()
     }
 }

@@ -164,8 +164,11 @@ impl Cell {
             sum = add(&sum, &a);
             let c = pts.iter().fold([0.0; 3], |s, p| add(&s, p));
             let c = scale(&c, 1.0 / pts.len() as f64);
-            // Outward: the face centre is on the far side of the seed.
-            if face.area > 1e-9 * self.area && dot(&sub(&c, &self.seed), &face.normal) <= 0.0 {
+            // Outward: the seed is not beyond the face (it may lie on it: seeds on walls).
+            let scale = norm(&sub(&c, &self.seed)) + self.area.sqrt();
+            if face.area > 1e-9 * self.area
+                && dot(&sub(&c, &self.seed), &face.normal) < -1e-9 * scale
+            {
                 return Err(Error::Internal(format!(
                     "cell {}: face {} normal points inward",
                     self.id, fi
@@ -365,8 +368,13 @@ impl ClipCell {
             .map(|s| FPlane::new(s, &pm, &self.period))
             .collect();
         let fv = FVertex::new(&f[0], &f[1], &f[2]);
-        if fv.position_error().is_some() {
-            return (fv.position(), frame);
+        if let Some(err) = fv.position_error() {
+            let v = fv.position();
+            // Well-conditioned: keep the f64 construction. Ill-conditioned (condition ≳ 1e3):
+            // take the exact homogeneous coordinates, so volumes stay accurate for clustered seeds.
+            if err <= 1024.0 * crate::geom::predicates::U * norm(&v) {
+                return (v, frame);
+            }
         }
         let x: Vec<XPlane> = srcs
             .iter()

@@ -51,6 +51,8 @@ pub(crate) struct ClipCell {
     pub r2max: f64,
     /// Seed id → coordinates of the planes' generators (built by `finish`).
     pub(crate) coord_cache: Vec<(i64, Vec3)>,
+    /// Set when a tie could not be resolved by the symbolic perturbation.
+    pub unresolved: bool,
     /// Largest vertex position error bound.
     pub e_max: f64,
     px: Vec<f64>,
@@ -75,6 +77,7 @@ impl ClipCell {
         self.planes.clear();
         self.exact.clear();
         self.verts.clear();
+        self.unresolved = false;
         for (gen, src) in box_planes {
             let f = FPlane::new(&src, &p, &period);
             self.planes.push(LPlane { gen, src, f });
@@ -252,7 +255,13 @@ impl ClipCell {
             for k in 0..nv {
                 if self.side[k] == 0 {
                     let t = self.verts[k].t;
-                    let s = self.exact_side(t, e).1;
+                    let mut s = self.exact_side(t, e).1;
+                    if s == 0 {
+                        // Unresolvable tie: keep the vertex (a consistent choice for this
+                        // cell); the builder refuses the cell afterwards.
+                        self.unresolved = true;
+                        s = -1;
+                    }
                     self.side[k] = s;
                     nout += (s > 0) as usize;
                 }

@@ -25,7 +25,8 @@ pub struct ReproduceArgs {
 pub fn run(a: ReproduceArgs) -> anyhow::Result<()> {
     let cfg: ReproduceConfig = match &a.config {
         Some(p) => {
-            let text = std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
+            let text =
+                std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
             serde_json::from_str(&text).with_context(|| format!("parsing {}", p.display()))?
         }
         None => ReproduceConfig::default(),

@@ -401,7 +401,10 @@ fn det_normals(a: &XPlane, b: &XPlane, c: &XPlane) -> Expansion {
 /// Exact side with the global symbolic perturbation: never 0.
 ///
 /// `rows = [a, b, c, e]` are the vertex's planes and the query plane, `gens` their generators,
-/// `own` the cell's seed id. Returns `(unperturbed sign, perturbed sign)`.
+/// `own` the cell's seed id. Returns `(unperturbed sign, perturbed sign)`; the perturbed sign is
+/// 0 in the one case the perturbation cannot resolve (see [`exact_path_counters`]): a tie among
+/// planes that all come from periodic images of the cell's own seed or of one other seed, whose
+/// power weights cancel. The caller must then refuse the cell.
 pub fn side_exact_sos(rows: [&XPlane; 4], gens: [Gen; 4], own: u32) -> (SideSign, SideSign) {
     let s = side_exact(rows[0], rows[1], rows[2], rows[3]);
     if s != 0 {
@@ -461,7 +464,7 @@ pub fn side_exact_sos(rows: [&XPlane; 4], gens: [Gen; 4], own: u32) -> (SideSign
         }
     }
     UNRESOLVED.fetch_add(1, Ordering::Relaxed);
-    (0, 1)
+    (0, 0)
 }
 
 /// Sign of `robust::orient3d(a, b, c, d)` (exact; Shewchuk's convention, see module docs).

@@ -128,7 +128,10 @@ fn lattices(cfg: &ReproduceConfig) -> Result<Vec<(String, String)>> {
                 bad += 1;
             }
         }
-        let name = format!("{kind:?} K={k} ({}), {n} cells", if walls { "walls" } else { "periodic" });
+        let name = format!(
+            "{kind:?} K={k} ({}), {n} cells",
+            if walls { "walls" } else { "periodic" }
+        );
         let res = if bad == 0 {
             format!("pass: every cell has F,V,E = {expect:?}")
         } else {
@@ -142,7 +145,10 @@ fn lattices(cfg: &ReproduceConfig) -> Result<Vec<(String, String)>> {
 fn statistics(cfg: &ReproduceConfig) -> Result<(Vec<StatRow>, (f64, usize))> {
     let n = cfg.statistics_seeds;
     if n < 1000 || cfg.batches < 2 {
-        return Err(Error::param("statistics_seeds", "need at least 1000 seeds and 2 batches"));
+        return Err(Error::param(
+            "statistics_seeds",
+            "need at least 1000 seeds and 2 batches",
+        ));
     }
     let side = (n as f64).cbrt();
     let d = Domain::periodic([0.0; 3], [side; 3]);
@@ -154,12 +160,17 @@ fn statistics(cfg: &ReproduceConfig) -> Result<(Vec<StatRow>, (f64, usize))> {
     let mut all = CellStats::default();
     let mut i = 0usize;
     let start = Instant::now();
-    t.visit(&Selection::All, Order::Id, |c| CellNumbers::from(c), |c| {
-        all.add(&c);
-        batches[(i / per).min(nb - 1)].add(&c);
-        i += 1;
-        Ok(())
-    })?;
+    t.visit(
+        &Selection::All,
+        Order::Id,
+        |c| CellNumbers::from(c),
+        |c| {
+            all.add(&c);
+            batches[(i / per).min(nb - 1)].add(&c);
+            i += 1;
+            Ok(())
+        },
+    )?;
     let secs = start.elapsed().as_secs_f64();
     let pi2 = std::f64::consts::PI.powi(2);
     let sums: Vec<_> = batches.iter().map(|b| b.summary()).collect();
@@ -181,9 +192,27 @@ fn statistics(cfg: &ReproduceConfig) -> Result<(Vec<StatRow>, (f64, usize))> {
             z: (value - expected) / stderr,
         });
     };
-    push("mean faces", tot.mean_faces, se(&|s| s.mean_faces), 2.0 + 48.0 * pi2 / 35.0, "2 + 48π²/35 (Meijering 1953)");
-    push("mean vertices", tot.mean_vertices, se(&|s| s.mean_vertices), 96.0 * pi2 / 35.0, "96π²/35");
-    push("mean edges", tot.mean_edges, se(&|s| s.mean_edges), 144.0 * pi2 / 35.0, "144π²/35");
+    push(
+        "mean faces",
+        tot.mean_faces,
+        se(&|s| s.mean_faces),
+        2.0 + 48.0 * pi2 / 35.0,
+        "2 + 48π²/35 (Meijering 1953)",
+    );
+    push(
+        "mean vertices",
+        tot.mean_vertices,
+        se(&|s| s.mean_vertices),
+        96.0 * pi2 / 35.0,
+        "96π²/35",
+    );
+    push(
+        "mean edges",
+        tot.mean_edges,
+        se(&|s| s.mean_edges),
+        144.0 * pi2 / 35.0,
+        "144π²/35",
+    );
     push(
         "variance of volume / mean volume",
         tot.var_volume_normalized,
@@ -191,7 +220,13 @@ fn statistics(cfg: &ReproduceConfig) -> Result<(Vec<StatRow>, (f64, usize))> {
         0.1790,
         "≈0.1790 (Gilbert 1962 integral; the brief's value)",
     );
-    push("mean volume × density", tot.mean_volume, se(&|s| s.mean_volume), 1.0, "1 (periodic box, exact)");
+    push(
+        "mean volume × density",
+        tot.mean_volume,
+        se(&|s| s.mean_volume),
+        1.0,
+        "1 (periodic box, exact)",
+    );
     Ok((rows, (n as f64 / secs, rayon::current_num_threads())))
 }
 
@@ -208,7 +243,8 @@ pub fn run_reproduce(cfg: &ReproduceConfig, out_dir: &Path) -> Result<ReproduceR
     let lat = lattices(cfg)?;
     let (stats, thr) = statistics(cfg)?;
     let not_yet = vec![
-        "exact plane, wedge, survey-slice and sphere sections V_p(2,3), V_s(2,3) (issue: sections)".to_string(),
+        "exact plane, wedge, survey-slice and sphere sections V_p(2,3), V_s(2,3) (issue: sections)"
+            .to_string(),
         "stereology against the Meijer-G curves f(r), F_A (issue: analytic models)".to_string(),
         "luminosity functions and the photometric maximum (issue: photometry)".to_string(),
         "face meshes for ParaView (issue: meshes)".to_string(),
@@ -224,8 +260,16 @@ pub fn run_reproduce(cfg: &ReproduceConfig, out_dir: &Path) -> Result<ReproduceR
     };
     let mut md = String::new();
     let _ = writeln!(md, "# vorocosm reproduce\n");
-    let _ = writeln!(md, "vorocosm {} — RNG seed {}\n", env!("CARGO_PKG_VERSION"), cfg.seed);
-    let _ = writeln!(md, "## Exact engine invariants\n\n| run | result |\n|---|---|");
+    let _ = writeln!(
+        md,
+        "vorocosm {} — RNG seed {}\n",
+        env!("CARGO_PKG_VERSION"),
+        cfg.seed
+    );
+    let _ = writeln!(
+        md,
+        "## Exact engine invariants\n\n| run | result |\n|---|---|"
+    );
     for (a, b) in &rep.invariants {
         let _ = writeln!(md, "| {a} | {b} |");
     }
