@@ -35,6 +35,11 @@ const WG: [f64; 4] = [
     0.417_959_183_673_469_4,
 ];
 
+/// Integrals whose ∫|f| is below this are returned as computed, without the relative-accuracy
+/// test: their integrands are near the subnormal range, where relative error estimates are
+/// meaningless (absolute value).
+pub const TINY_INTEGRAL: f64 = 1e-280;
+
 /// One Gauss–Kronrod (7, 15) panel: (Kronrod estimate, |K − G| error, ∫|f| estimate).
 fn gk15<F: Fn(f64) -> f64>(f: &F, a: f64, b: f64) -> (f64, f64, f64) {
     let c = 0.5 * (a + b);
@@ -59,7 +64,7 @@ fn gk15<F: Fn(f64) -> f64>(f: &F, a: f64, b: f64) -> (f64, f64, f64) {
 /// Adaptive Gauss–Kronrod (7, 15) quadrature of `f` over `[a, b]`.
 ///
 /// Subdivides the panel with the largest error estimate until the total error estimate is at most
-/// `rel_tol · ∫|f|` (so that integrands that change sign, such as derivatives near a maximum, are
+/// `rel_tol · ∫|f|` (or ∫|f| < [`TINY_INTEGRAL`]) (so that integrands that change sign, such as derivatives near a maximum, are
 /// held to the same scale as their magnitude). Returns the integral.
 ///
 /// # Errors
@@ -94,7 +99,7 @@ pub fn integrate<F: Fn(f64) -> f64>(
                 "quadrature on [{a}, {b}]: non-finite integrand"
             )));
         }
-        if err <= rel_tol * absum || absum == 0.0 {
+        if err <= rel_tol * absum || absum < TINY_INTEGRAL {
             return Ok(total);
         }
         if panels.len() >= max_panels {
