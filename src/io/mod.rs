@@ -1,1 +1,2 @@
 //! Readers and writers of file formats (CSV, JSON, FITS, meshes).
+pub mod fits;
