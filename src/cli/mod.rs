@@ -6,6 +6,7 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 pub mod common;
+pub mod lf;
 
 /// Exact Voronoi geometry for the large-scale structure of the universe.
 #[derive(Parser, Debug)]
@@ -18,12 +19,16 @@ pub struct Cli {
 #[derive(Subcommand, Debug)]
 enum Command {
     // Sub-commands are registered here, one line each; implementations live in sibling files.
+    /// Luminosity functions, N(z), the photometric maximum and Malmquist completeness.
+    Lf(lf::LfArgs),
 }
 
 /// Parses the command line, runs the sub-command and maps errors to exit code 2.
 pub fn run() -> ExitCode {
     let cli = Cli::parse();
-    let result: anyhow::Result<()> = match cli.command {};
+    let result: anyhow::Result<()> = match cli.command {
+        Command::Lf(a) => lf::run(a),
+    };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

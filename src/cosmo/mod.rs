@@ -25,6 +25,7 @@ pub mod malmquist;
 pub mod nz;
 pub mod photometry;
 pub mod quad;
+pub mod sample;
 
 pub use lf::{LfShape, LuminosityFunction};
 pub use photometry::{Cosmology, DistanceModel};

@@ -1,0 +1,111 @@
+//! N(z) figures: a catalog's redshift histogram beside model curves (PNG and SVG).
+
+use crate::cosmo::sample::SampleNz;
+use crate::error::{Error, Result};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::Path;
+
+fn plot_err(path: &Path, e: impl std::fmt::Display) -> Error {
+    Error::Io {
+        path: path.to_path_buf(),
+        source: std::io::Error::other(format!("plotting failed: {e}")),
+    }
+}
+
+fn draw<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    s: &SampleNz,
+    title: &str,
+    flux_label: &str,
+) -> std::result::Result<(), String> {
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let centres: Vec<f64> = s.edges.windows(2).map(|e| 0.5 * (e[0] + e[1])).collect();
+    let ymax = s
+        .counts
+        .iter()
+        .map(|&c| c as f64 + (c as f64).sqrt())
+        .chain(s.volume_model.iter().copied())
+        .chain(s.flux_model.iter().copied())
+        .fold(0.0f64, f64::max)
+        * 1.08;
+    let xmax = *s.edges.last().unwrap_or(&1.0);
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(42)
+        .y_label_area_size(64)
+        .build_cartesian_2d(0.0..xmax, 0.0..ymax.max(1.0))
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .x_desc("redshift z")
+        .y_desc("galaxies per bin")
+        .label_style(("sans-serif", 15))
+        .axis_desc_style(("sans-serif", 17))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    // Data: step histogram with √N error bars.
+    let mut steps = Vec::with_capacity(2 * s.counts.len());
+    for (i, &c) in s.counts.iter().enumerate() {
+        steps.push((s.edges[i], c as f64));
+        steps.push((s.edges[i + 1], c as f64));
+    }
+    chart
+        .draw_series(LineSeries::new(steps, BLACK.stroke_width(1)))
+        .map_err(|e| e.to_string())?
+        .label(format!("SDSS DR7 volume-limited sample ({} galaxies)", s.n))
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+    chart
+        .draw_series(centres.iter().zip(&s.counts).map(|(&x, &c)| {
+            // √N error bar (plotters' ErrorBar needs a feature this crate does not enable).
+            let e = (c as f64).sqrt();
+            PathElement::new(vec![(x, c as f64 - e), (x, c as f64 + e)], BLACK.stroke_width(1))
+        }))
+        .map_err(|e| e.to_string())?;
+    let blue = RGBColor(30, 90, 200);
+    chart
+        .draw_series(LineSeries::new(
+            centres.iter().copied().zip(s.volume_model.iter().copied()),
+            blue.stroke_width(2),
+        ))
+        .map_err(|e| e.to_string())?
+        .label("homogeneous volume-limited model (∝ z² dz)")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], blue.stroke_width(2)));
+    let red = RGBColor(200, 40, 40);
+    chart
+        .draw_series(DashedLineSeries::new(
+            centres.iter().copied().zip(s.flux_model.iter().copied()),
+            6,
+            4,
+            red.stroke_width(2),
+        ))
+        .map_err(|e| e.to_string())?
+        .label(flux_label.to_string())
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], red.stroke_width(2)));
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .label_font(("sans-serif", 14))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|e| e.to_string())?;
+    root.present().map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+/// Draws the redshift histogram of a sample with its two model curves (both scaled to the
+/// sample's total) to a PNG and an SVG file.
+///
+/// # Errors
+/// [`Error::Io`] if a file cannot be written.
+pub fn plot_sample_nz(png: &Path, svg: &Path, s: &SampleNz, title: &str, flux_label: &str) -> Result<()> {
+    super::register_fonts();
+    let size = (900, 600);
+    draw(BitMapBackend::new(png, size).into_drawing_area(), s, title, flux_label)
+        .map_err(|e| plot_err(png, e))?;
+    draw(SVGBackend::new(svg, size).into_drawing_area(), s, title, flux_label)
+        .map_err(|e| plot_err(svg, e))?;
+    Ok(())
+}
