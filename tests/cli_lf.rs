@@ -19,7 +19,11 @@ fn tmp(name: &str) -> PathBuf {
 
 fn run_json(args: &[&str]) -> serde_json::Value {
     let out = bin().args(args).output().unwrap();
-    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     serde_json::from_slice(&out.stdout).unwrap()
 }
 
@@ -31,8 +35,22 @@ fn reference() -> serde_json::Value {
 fn nz_prints_the_maximum_and_writes_the_curve() {
     let csv = tmp("nz.csv");
     let j = run_json(&[
-        "lf", "nz", "--lf", "schechter", "--mag-min", "15.27", "--mag-max", "15.65", "--h", "0.623",
-        "--points", "200", "--zmax", "0.2", "--out", csv.to_str().unwrap(),
+        "lf",
+        "nz",
+        "--lf",
+        "schechter",
+        "--mag-min",
+        "15.27",
+        "--mag-max",
+        "15.65",
+        "--h",
+        "0.623",
+        "--points",
+        "200",
+        "--zmax",
+        "0.2",
+        "--out",
+        csv.to_str().unwrap(),
     ]);
     let want = reference()["zmax_band"][0]["z_pos_max"].as_f64().unwrap(); // Schechter 15.27–15.65
     let zn = j["z_pos_max_numeric"].as_f64().unwrap();
@@ -65,18 +83,76 @@ fn nz_prints_the_maximum_and_writes_the_curve() {
 #[test]
 fn nz_of_all_three_lfs_and_overrides() {
     for lf in ["schechter", "ml", "gengamma"] {
-        let j = run_json(&["lf", "nz", "--lf", lf, "--mag-min", "15.02", "--mag-max", "15.31"]);
+        let j = run_json(&[
+            "lf",
+            "nz",
+            "--lf",
+            lf,
+            "--mag-min",
+            "15.02",
+            "--mag-max",
+            "15.31",
+        ]);
         let zn = j["z_pos_max_numeric"].as_f64().unwrap();
         assert!(zn > 0.02 && zn < 0.04, "{lf}: {zn}");
     }
     // ml and gengamma with k = 1/a coincide.
-    let a = run_json(&["lf", "nz", "--lf", "ml", "--mag-min", "15", "--mag-max", "16", "--a", "1.5", "--c", "0.3"]);
-    let b = run_json(&["lf", "nz", "--lf", "gengamma", "--mag-min", "15", "--mag-max", "16", "--k", "2/3", "--c", "0.3"]);
-    let (za, zb) = (a["z_pos_max_numeric"].as_f64().unwrap(), b["z_pos_max_numeric"].as_f64().unwrap());
+    let a = run_json(&[
+        "lf",
+        "nz",
+        "--lf",
+        "ml",
+        "--mag-min",
+        "15",
+        "--mag-max",
+        "16",
+        "--a",
+        "1.5",
+        "--c",
+        "0.3",
+    ]);
+    let b = run_json(&[
+        "lf",
+        "nz",
+        "--lf",
+        "gengamma",
+        "--mag-min",
+        "15",
+        "--mag-max",
+        "16",
+        "--k",
+        "2/3",
+        "--c",
+        "0.3",
+    ]);
+    let (za, zb) = (
+        a["z_pos_max_numeric"].as_f64().unwrap(),
+        b["z_pos_max_numeric"].as_f64().unwrap(),
+    );
     assert!((za / zb - 1.0).abs() < 1e-9, "{za} {zb}");
     // Overrides are honoured: a brighter M* moves the maximum outwards by 10^{0.2 ΔM}.
-    let s0 = run_json(&["lf", "nz", "--lf", "schechter", "--mag-min", "15", "--mag-max", "15.001"]);
-    let s1 = run_json(&["lf", "nz", "--lf", "schechter", "--mag-min", "15", "--mag-max", "15.001", "--mstar", "-20.79"]);
+    let s0 = run_json(&[
+        "lf",
+        "nz",
+        "--lf",
+        "schechter",
+        "--mag-min",
+        "15",
+        "--mag-max",
+        "15.001",
+    ]);
+    let s1 = run_json(&[
+        "lf",
+        "nz",
+        "--lf",
+        "schechter",
+        "--mag-min",
+        "15",
+        "--mag-max",
+        "15.001",
+        "--mstar",
+        "-20.79",
+    ]);
     let r = s1["z_pos_max_analytic"].as_f64().unwrap() / s0["z_pos_max_analytic"].as_f64().unwrap();
     assert!((r - 10f64.powf(0.2)).abs() < 1e-12);
 }
@@ -84,8 +160,17 @@ fn nz_of_all_three_lfs_and_overrides() {
 #[test]
 fn completeness_prints_z_complete_and_writes_the_curve() {
     let csv = tmp("eps.csv");
-    let j = run_json(&["lf", "completeness", "--mag-limit", "19.61", "--out", csv.to_str().unwrap()]);
-    let want = reference()["z_complete_2dfgrs_mmax_minus16"].as_f64().unwrap();
+    let j = run_json(&[
+        "lf",
+        "completeness",
+        "--mag-limit",
+        "19.61",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    let want = reference()["z_complete_2dfgrs_mmax_minus16"]
+        .as_f64()
+        .unwrap();
     assert!((j["z_complete"].as_f64().unwrap() / want - 1.0).abs() < 1e-13);
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();
@@ -113,18 +198,144 @@ fn completeness_prints_z_complete_and_writes_the_curve() {
 #[test]
 fn bad_input_exits_with_code_2_and_one_line() {
     let cases: &[&[&str]] = &[
-        &["lf", "nz", "--lf", "schechter", "--mag-min", "15.65", "--mag-max", "15.27"],
-        &["lf", "nz", "--lf", "schechter", "--mag-min", "15", "--mag-max", "15"],
-        &["lf", "nz", "--lf", "schechter", "--mag-min", "15", "--mag-max", "16", "--h", "0"],
-        &["lf", "nz", "--lf", "schechter", "--mag-min", "15", "--mag-max", "16", "--h", "-0.7"],
-        &["lf", "nz", "--lf", "schechter", "--mag-min", "15", "--mag-max", "16", "--alpha", "-2.2"],
-        &["lf", "nz", "--lf", "schechter", "--mag-min", "15", "--mag-max", "16", "--phistar", "0"],
-        &["lf", "nz", "--lf", "ml", "--mag-min", "15", "--mag-max", "16", "--a", "0"],
-        &["lf", "nz", "--lf", "ml", "--mag-min", "15", "--mag-max", "16", "--c", "-1"],
-        &["lf", "nz", "--lf", "gengamma", "--mag-min", "15", "--mag-max", "16", "--k", "-0.5"],
-        &["lf", "nz", "--lf", "gengamma", "--mag-min", "15", "--mag-max", "16", "--alpha", "-1"],
-        &["lf", "nz", "--lf", "schechter", "--mag-min", "15", "--mag-max", "16", "--zmax", "0.001"],
-        &["lf", "completeness", "--mag-limit", "19.61", "--m-min", "-16", "--m-max", "-22"],
+        &[
+            "lf",
+            "nz",
+            "--lf",
+            "schechter",
+            "--mag-min",
+            "15.65",
+            "--mag-max",
+            "15.27",
+        ],
+        &[
+            "lf",
+            "nz",
+            "--lf",
+            "schechter",
+            "--mag-min",
+            "15",
+            "--mag-max",
+            "15",
+        ],
+        &[
+            "lf",
+            "nz",
+            "--lf",
+            "schechter",
+            "--mag-min",
+            "15",
+            "--mag-max",
+            "16",
+            "--h",
+            "0",
+        ],
+        &[
+            "lf",
+            "nz",
+            "--lf",
+            "schechter",
+            "--mag-min",
+            "15",
+            "--mag-max",
+            "16",
+            "--h",
+            "-0.7",
+        ],
+        &[
+            "lf",
+            "nz",
+            "--lf",
+            "schechter",
+            "--mag-min",
+            "15",
+            "--mag-max",
+            "16",
+            "--alpha",
+            "-2.2",
+        ],
+        &[
+            "lf",
+            "nz",
+            "--lf",
+            "schechter",
+            "--mag-min",
+            "15",
+            "--mag-max",
+            "16",
+            "--phistar",
+            "0",
+        ],
+        &[
+            "lf",
+            "nz",
+            "--lf",
+            "ml",
+            "--mag-min",
+            "15",
+            "--mag-max",
+            "16",
+            "--a",
+            "0",
+        ],
+        &[
+            "lf",
+            "nz",
+            "--lf",
+            "ml",
+            "--mag-min",
+            "15",
+            "--mag-max",
+            "16",
+            "--c",
+            "-1",
+        ],
+        &[
+            "lf",
+            "nz",
+            "--lf",
+            "gengamma",
+            "--mag-min",
+            "15",
+            "--mag-max",
+            "16",
+            "--k",
+            "-0.5",
+        ],
+        &[
+            "lf",
+            "nz",
+            "--lf",
+            "gengamma",
+            "--mag-min",
+            "15",
+            "--mag-max",
+            "16",
+            "--alpha",
+            "-1",
+        ],
+        &[
+            "lf",
+            "nz",
+            "--lf",
+            "schechter",
+            "--mag-min",
+            "15",
+            "--mag-max",
+            "16",
+            "--zmax",
+            "0.001",
+        ],
+        &[
+            "lf",
+            "completeness",
+            "--mag-limit",
+            "19.61",
+            "--m-min",
+            "-16",
+            "--m-max",
+            "-22",
+        ],
         &["lf", "completeness", "--mag-limit", "19.61", "--h", "0"],
     ];
     for args in cases {
@@ -146,8 +357,14 @@ fn sample_nz_reads_the_sdss_sample_when_present() {
     }
     let (png, svg, csv) = (tmp("s.png"), tmp("s.svg"), tmp("s.csv"));
     let j = run_json(&[
-        "lf", "sample-nz", "--out-png", png.to_str().unwrap(), "--out-svg", svg.to_str().unwrap(),
-        "--out", csv.to_str().unwrap(),
+        "lf",
+        "sample-nz",
+        "--out-png",
+        png.to_str().unwrap(),
+        "--out-svg",
+        svg.to_str().unwrap(),
+        "--out",
+        csv.to_str().unwrap(),
     ]);
     assert_eq!(j["n"].as_u64(), Some(120_606));
     assert!((j["z_max"].as_f64().unwrap() - 0.107).abs() < 1e-6);
@@ -157,8 +374,12 @@ fn sample_nz_reads_the_sdss_sample_when_present() {
     // same double-precision bin arithmetic).
     let r: serde_json::Value =
         serde_json::from_str(include_str!("../fixtures/cosmo/sdss_reference.json")).unwrap();
-    let want: Vec<u64> =
-        r["z_hist_50_0_zmax"].as_array().unwrap().iter().map(|v| v.as_u64().unwrap()).collect();
+    let want: Vec<u64> = r["z_hist_50_0_zmax"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_u64().unwrap())
+        .collect();
     let got: Vec<u64> = std::fs::read_to_string(&csv)
         .unwrap()
         .lines()

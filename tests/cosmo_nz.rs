@@ -14,10 +14,13 @@ fn lf_by_name(name: &str) -> LuminosityFunction {
     match name {
         "schechter_2dfgrs" => LuminosityFunction::schechter_2dfgrs(),
         "ml_2dfgrs" => LuminosityFunction::mass_luminosity_2dfgrs(),
-        "gengamma_test" => {
-            LuminosityFunction::new(LfShape::GeneralizedGamma { c: 2.3, k: 0.6 }, -20.3, 0.01, 5.33)
-                .unwrap()
-        }
+        "gengamma_test" => LuminosityFunction::new(
+            LfShape::GeneralizedGamma { c: 2.3, k: 0.6 },
+            -20.3,
+            0.01,
+            5.33,
+        )
+        .unwrap(),
         other => panic!("unknown LF {other}"),
     }
 }
@@ -47,7 +50,10 @@ fn quadrature_matches_mpmath_reference_to_1e8() {
             // Values below 1e-250 of the peak are underflow territory: compare only meaningful ones.
             if want > 1e-200 {
                 assert!((got / want - 1.0).abs() < 1e-8, "{e}: quad {got} vs {want}");
-                assert!((closed / want - 1.0).abs() < 1e-10, "{e}: closed {closed} vs {want}");
+                assert!(
+                    (closed / want - 1.0).abs() < 1e-10,
+                    "{e}: closed {closed} vs {want}"
+                );
             }
         }
     }
@@ -64,7 +70,10 @@ fn quadrature_matches_closed_form_over_wide_bands() {
                 let q = nz::n_z(&lf, z, f_min, f_max, &c).unwrap();
                 let e = nz::n_z_closed_form(&lf, z, f_min, f_max, &c).unwrap();
                 if e > 1e-200 {
-                    assert!((q / e - 1.0).abs() < 1e-8, "{lf:?} {m1}-{m2} z={z}: {q} vs {e}");
+                    assert!(
+                        (q / e - 1.0).abs() < 1e-8,
+                        "{lf:?} {m1}-{m2} z={z}: {q} vs {e}"
+                    );
                 }
             }
         }
@@ -80,7 +89,10 @@ fn analytic_and_numeric_maximum_agree_at_fixed_flux() {
                 let f = flux_from_apparent(m, lf.msun);
                 let za = nz::z_pos_max_analytic(&lf, f, &c).unwrap();
                 let zn = nz::z_pos_max_numeric_at_flux(&lf, f, 4.0 * za, 400, &c).unwrap();
-                assert!(((zn - za) / za).abs() < 1e-6, "{lf:?} m={m}: numeric {zn} analytic {za}");
+                assert!(
+                    ((zn - za) / za).abs() < 1e-6,
+                    "{lf:?} m={m}: numeric {zn} analytic {za}"
+                );
             }
         }
     }
@@ -114,7 +126,11 @@ fn band_maximum_matches_mpmath_and_lies_between_the_analytic_bounds() {
         };
         let res = nz::compute_nz(&p).unwrap();
         let want = e["z_pos_max"].as_f64().unwrap();
-        assert!(((res.z_pos_max_numeric - want) / want).abs() < 1e-8, "{e}: {}", res.z_pos_max_numeric);
+        assert!(
+            ((res.z_pos_max_numeric - want) / want).abs() < 1e-8,
+            "{e}: {}",
+            res.z_pos_max_numeric
+        );
         assert!(res.z_pos_max_analytic_at_flux_max < res.z_pos_max_numeric);
         assert!(res.z_pos_max_numeric < res.z_pos_max_analytic_at_flux_min);
     }
@@ -125,7 +141,10 @@ fn generalized_gamma_with_k_one_over_a_reproduces_the_ml_curve() {
     let c = Cosmology::euclidean(0.623).unwrap();
     let ml = LuminosityFunction::mass_luminosity_2dfgrs();
     let gg = LuminosityFunction::generalized_gamma_2dfgrs();
-    let (f1, f2) = (flux_from_apparent(15.65, 5.33), flux_from_apparent(15.27, 5.33));
+    let (f1, f2) = (
+        flux_from_apparent(15.65, 5.33),
+        flux_from_apparent(15.27, 5.33),
+    );
     for z in [0.01, 0.03, 0.06] {
         let a = nz::n_z(&ml, z, f1, f2, &c).unwrap();
         let b = nz::n_z(&gg, z, f1, f2, &c).unwrap();
@@ -140,7 +159,10 @@ fn generalized_gamma_with_k_one_over_a_reproduces_the_ml_curve() {
 fn paper_reexpressed_forms_equal_the_zcrit_forms_except_erratum_6() {
     let c = Cosmology::euclidean(0.623).unwrap();
     let f = flux_from_apparent(15.46, 5.33);
-    for lf in [LuminosityFunction::schechter_2dfgrs(), LuminosityFunction::mass_luminosity_2dfgrs()] {
+    for lf in [
+        LuminosityFunction::schechter_2dfgrs(),
+        LuminosityFunction::mass_luminosity_2dfgrs(),
+    ] {
         let a = nz::z_pos_max_analytic(&lf, f, &c).unwrap();
         let p = nz::z_pos_max_paper_printed(&lf, f, &c);
         assert!((a / p - 1.0).abs() < 1e-13);
@@ -158,7 +180,10 @@ fn paper_reexpressed_forms_equal_the_zcrit_forms_except_erratum_6() {
 fn h_cancels_in_nz_and_the_maximum() {
     let a = Cosmology::euclidean(0.623).unwrap();
     let b = Cosmology::euclidean(1.0).unwrap();
-    let (f1, f2) = (flux_from_apparent(15.65, 5.33), flux_from_apparent(15.27, 5.33));
+    let (f1, f2) = (
+        flux_from_apparent(15.65, 5.33),
+        flux_from_apparent(15.27, 5.33),
+    );
     for lf in three_lfs() {
         for z in [0.01, 0.034, 0.08] {
             let na = nz::n_z_closed_form(&lf, z, f1, f2, &a).unwrap();
@@ -185,8 +210,11 @@ fn bad_input_is_rejected() {
     };
     assert!(nz::compute_nz(&mk(15.65, 15.27, lf)).is_err());
     assert!(nz::compute_nz(&mk(15.27, 15.27, lf)).is_err());
-    let steep = LuminosityFunction::new(LfShape::Schechter { alpha: -2.1 }, -19.79, 0.0159, 5.33).unwrap();
-    let e = nz::compute_nz(&mk(15.27, 15.65, steep)).unwrap_err().to_string();
+    let steep =
+        LuminosityFunction::new(LfShape::Schechter { alpha: -2.1 }, -19.79, 0.0159, 5.33).unwrap();
+    let e = nz::compute_nz(&mk(15.27, 15.65, steep))
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("alpha"), "{e}");
     // The maximum beyond the grid is reported, not clipped.
     let mut p = mk(15.27, 15.65, lf);

@@ -1,7 +1,7 @@
 //! The paper's printed photometric numbers: those that are right are confirmed here, those that
 //! are not are pinned to the correct value (listed in docs/cosmo.md).
 
-use vorocosm::cosmo::counts::{solid_angle_ra_dec_box};
+use vorocosm::cosmo::counts::solid_angle_ra_dec_box;
 use vorocosm::cosmo::lf::LuminosityFunction;
 use vorocosm::cosmo::malmquist::{redshift_of_limit, z_complete};
 use vorocosm::cosmo::nz::{self, NzParams};
@@ -15,7 +15,9 @@ fn reference() -> serde_json::Value {
 #[test]
 fn magnitude_flux_round_trips_and_mpmath_values() {
     let r = reference();
-    for m in ["15.02", "15.27", "15.31", "15.65", "16.77", "18.40", "19.61"] {
+    for m in [
+        "15.02", "15.27", "15.31", "15.65", "16.77", "18.40", "19.61",
+    ] {
         let mv: f64 = m.parse().unwrap();
         let f = flux_from_apparent(mv, 5.33);
         let want = r["flux"][m].as_f64().unwrap();
@@ -67,8 +69,16 @@ fn printed_theoretical_maximum_z_0_029_of_the_15_02_15_31_band() {
         points: 300,
     };
     let r = nz::compute_nz(&p).unwrap();
-    assert!((r.z_pos_max_numeric - 0.029).abs() < 5e-4, "{}", r.z_pos_max_numeric);
-    assert!((r.z_pos_max_analytic - 0.029).abs() < 5e-4, "{}", r.z_pos_max_analytic);
+    assert!(
+        (r.z_pos_max_numeric - 0.029).abs() < 5e-4,
+        "{}",
+        r.z_pos_max_numeric
+    );
+    assert!(
+        (r.z_pos_max_analytic - 0.029).abs() < 5e-4,
+        "{}",
+        r.z_pos_max_analytic
+    );
     // With the printed fluxes (46,767 … 61,063) instead, the maximum would be at z ≈ 0.039.
     let c = p.cosmo;
     let zb = nz::z_pos_max_numeric(&p.lf, 46_767.0, 61_063.0, 0.3, 300, &c).unwrap();
@@ -80,7 +90,9 @@ fn printed_completeness_redshifts() {
     let c = Cosmology::euclidean(1.0).unwrap();
     // 2dFGRS, m_L = 19.61: "complete for z ≤ 0.0442" ⇔ M_max − 5 log10 h = −16.00.
     let z = z_complete(19.61, -16.0, &c).unwrap();
-    let want = reference()["z_complete_2dfgrs_mmax_minus16"].as_f64().unwrap();
+    let want = reference()["z_complete_2dfgrs_mmax_minus16"]
+        .as_f64()
+        .unwrap();
     assert!((z / want - 1.0).abs() < 1e-13);
     assert!((z - 0.0442).abs() < 5e-5);
     // 2MRS, m_L = 11.19: "complete for z ≤ 0.00016" needs M_max − 5 log10 h = −12.21, a limit

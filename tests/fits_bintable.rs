@@ -58,7 +58,9 @@ fn write_test_file(path: &Path) {
         cards.push(card(&format!("TFORM{k:<3}= '{f:<8}'")));
     }
     cards.push(card("TZERO4  =                32768"));
-    cards.push(card("TNULL5  =          -1999999999 / row 1 of INT is null"));
+    cards.push(card(
+        "TNULL5  =          -1999999999 / row 1 of INT is null",
+    ));
     cards.push(card("TSCAL8  =                  0.5"));
     cards.push(card("TZERO8  =                 10.0"));
     cards.push(card("TUNIT8  = 'Mpc     '"));
@@ -99,14 +101,23 @@ fn reads_every_numeric_tform_with_repeats_and_scaling() {
     write_test_file(&p);
     let t = read_bintable(&p).unwrap();
     assert_eq!(t.nrows, 3);
-    assert_eq!(t.names, ["FLAG", "BYTE", "SHORT", "USHORT", "INT", "LONG", "VEC", "DBL", "NAME"]);
+    assert_eq!(
+        t.names,
+        ["FLAG", "BYTE", "SHORT", "USHORT", "INT", "LONG", "VEC", "DBL", "NAME"]
+    );
     assert_eq!(t.repeats, [2, 1, 1, 1, 1, 1, 3, 1, 4]);
     let flag = t.column("flag").unwrap();
     assert_eq!(flag[..5], [1.0, 0.0, 0.0, 1.0, 1.0]);
     assert!(flag[5].is_nan());
     assert_eq!(t.scalar_column("BYTE").unwrap(), [200.0, 201.0, 202.0]);
-    assert_eq!(t.scalar_column("SHORT").unwrap(), [-1234.0, -1233.0, -1232.0]);
-    assert_eq!(t.scalar_column("USHORT").unwrap(), [60000.0, 59999.0, 59998.0]);
+    assert_eq!(
+        t.scalar_column("SHORT").unwrap(),
+        [-1234.0, -1233.0, -1232.0]
+    );
+    assert_eq!(
+        t.scalar_column("USHORT").unwrap(),
+        [60000.0, 59999.0, 59998.0]
+    );
     let int = t.scalar_column("INT").unwrap();
     assert_eq!((int[0], int[2]), (-2e9, -2e9 + 2.0));
     assert!(int[1].is_nan());
@@ -122,14 +133,20 @@ fn reads_every_numeric_tform_with_repeats_and_scaling() {
     assert!(t.column("NAME").is_err());
     assert!(t.scalar_column("VEC").is_err());
     let e = t.column("ra").unwrap_err().to_string();
-    assert!(e.contains("missing column 'ra'") && e.contains("FLAG"), "{e}");
+    assert!(
+        e.contains("missing column 'ra'") && e.contains("FLAG"),
+        "{e}"
+    );
 }
 
 #[test]
 fn rejects_non_fits_and_missing_files() {
     let p = tmp("not_fits.txt");
     std::fs::write(&p, "z,ra,dec\n0.1,2,3\n").unwrap();
-    assert!(read_bintable(&p).unwrap_err().to_string().contains("not a FITS file"));
+    assert!(read_bintable(&p)
+        .unwrap_err()
+        .to_string()
+        .contains("not a FITS file"));
     assert!(read_bintable(tmp("absent.fits")).is_err());
     // A primary HDU only: no table.
     let q = tmp("primary_only.fits");
@@ -149,15 +166,24 @@ fn rejects_non_fits_and_missing_files() {
     let bytes = std::fs::read(&full).unwrap();
     let cut = tmp("cut.fits");
     std::fs::write(&cut, &bytes[..2 * 2880 + 50]).unwrap();
-    assert!(read_bintable(&cut).unwrap_err().to_string().contains("truncated"));
-    let text = String::from_utf8_lossy(&bytes[2880..2 * 2880]).replace("NAXIS1  =                   43", "NAXIS1  =                   44");
+    assert!(read_bintable(&cut)
+        .unwrap_err()
+        .to_string()
+        .contains("truncated"));
+    let text = String::from_utf8_lossy(&bytes[2880..2 * 2880]).replace(
+        "NAXIS1  =                   43",
+        "NAXIS1  =                   44",
+    );
     assert!(text.contains("NAXIS1  =                   44"));
     let mut bad = bytes[..2880].to_vec();
     bad.extend_from_slice(text.as_bytes());
     bad.extend_from_slice(&bytes[2 * 2880..]);
     let badp = tmp("bad_naxis1.fits");
     std::fs::write(&badp, &bad).unwrap();
-    assert!(read_bintable(&badp).unwrap_err().to_string().contains("NAXIS1"));
+    assert!(read_bintable(&badp)
+        .unwrap_err()
+        .to_string()
+        .contains("NAXIS1"));
 }
 
 /// The SDSS DR7 volume-limited sample, found as ../shared/data relative to the working
@@ -188,7 +214,10 @@ fn reads_the_sdss_dr7_sample_when_present() {
         let rs = &r["columns"][name];
         assert!(close(s, rs["sum"].as_f64().unwrap()), "{name} sum {s}");
         assert!(close(c[0], rs["first"].as_f64().unwrap()), "{name}");
-        assert!(close(c[c.len() - 1], rs["last"].as_f64().unwrap()), "{name}");
+        assert!(
+            close(c[c.len() - 1], rs["last"].as_f64().unwrap()),
+            "{name}"
+        );
         let mn = c.iter().copied().fold(f64::INFINITY, f64::min);
         let mx = c.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         assert!(close(mn, rs["min"].as_f64().unwrap()), "{name} min {mn}");

@@ -237,12 +237,14 @@ fn run_nz(a: NzArgs) -> Result<()> {
     };
     let r = nz::compute_nz(&p)?;
     if let Some(path) = &a.out {
-        let mut w = csv::Writer::from_path(path).with_context(|| format!("writing {}", path.display()))?;
+        let mut w =
+            csv::Writer::from_path(path).with_context(|| format!("writing {}", path.display()))?;
         w.write_record(["z", "n"])?;
         for (z, n) in r.z.iter().zip(&r.n) {
             w.write_record([format!("{z:.10e}"), format!("{n:.10e}")])?;
         }
-        w.flush().with_context(|| format!("writing {}", path.display()))?;
+        w.flush()
+            .with_context(|| format!("writing {}", path.display()))?;
     }
     let out = json!({
         "lf": lf,
@@ -273,12 +275,14 @@ fn run_completeness(a: CompletenessArgs) -> Result<()> {
     };
     let r = malmquist::completeness_curve(a.mag_limit, a.m_min, a.m_max, a.zmax, a.points, &cosmo)?;
     if let Some(path) = &a.out {
-        let mut w = csv::Writer::from_path(path).with_context(|| format!("writing {}", path.display()))?;
+        let mut w =
+            csv::Writer::from_path(path).with_context(|| format!("writing {}", path.display()))?;
         w.write_record(["z", "epsilon"])?;
         for (z, e) in r.z.iter().zip(&r.epsilon) {
             w.write_record([format!("{z:.10e}"), format!("{e:.10e}")])?;
         }
-        w.flush().with_context(|| format!("writing {}", path.display()))?;
+        w.flush()
+            .with_context(|| format!("writing {}", path.display()))?;
     }
     let out = json!({
         "mag_limit": a.mag_limit,
@@ -300,7 +304,14 @@ fn run_sample(a: SampleArgs) -> Result<()> {
         .with_context(|| format!("reading the catalog {} (set --data)", a.data.display()))?;
     let z = t.scalar_column("z")?;
     let lf = sample::schechter_sdss_r_blanton2003();
-    let s = sample::compare_sample_nz(&z, a.bins, &lf, a.mag_bright, a.mag_faint, &Cosmology::euclidean(1.0)?)?;
+    let s = sample::compare_sample_nz(
+        &z,
+        a.bins,
+        &lf,
+        a.mag_bright,
+        a.mag_faint,
+        &Cosmology::euclidean(1.0)?,
+    )?;
     if let (Some(png), Some(svg)) = (&a.out_png, &a.out_svg) {
         vorocosm::plot::nz::plot_sample_nz(
             png,
@@ -316,7 +327,8 @@ fn run_sample(a: SampleArgs) -> Result<()> {
         bail!("give both --out-png and --out-svg");
     }
     if let Some(path) = &a.out {
-        let mut w = csv::Writer::from_path(path).with_context(|| format!("writing {}", path.display()))?;
+        let mut w =
+            csv::Writer::from_path(path).with_context(|| format!("writing {}", path.display()))?;
         w.write_record(["z_lo", "z_hi", "count", "volume_model", "flux_model"])?;
         for i in 0..s.counts.len() {
             w.write_record([

@@ -34,7 +34,10 @@ pub fn count_in_flux_interval(
     cosmo: &Cosmology,
 ) -> Result<f64> {
     if !(z1 >= 0.0 && z2 > z1) {
-        return Err(Error::param("z range", format!("need 0 ≤ z1 < z2, got [{z1}, {z2}]")));
+        return Err(Error::param(
+            "z range",
+            format!("need 0 ≤ z1 < z2, got [{z1}, {z2}]"),
+        ));
     }
     // Breakpoints around the maxima at the two fluxes (z_pos-max exists for every shape whose
     // LF has p > −2; otherwise fall back to z_crit at f_min).
@@ -44,11 +47,15 @@ pub fn count_in_flux_interval(
         .unwrap_or_else(|_| super::nz::z_crit(lf, f_max, cosmo));
     let z_end = z2.min(zp_hi * 128.0);
     let mut cuts = vec![z1];
-    for b in [1.0 / 16.0, 0.125, 0.25, 0.5, 1.0].iter().map(|s| s * zp_lo).chain(
-        [1.0, 1.5, 2.0, 3.0, 4.0, 8.0, 16.0, 32.0, 64.0]
-            .iter()
-            .map(|s| s * zp_hi),
-    ) {
+    for b in [1.0 / 16.0, 0.125, 0.25, 0.5, 1.0]
+        .iter()
+        .map(|s| s * zp_lo)
+        .chain(
+            [1.0, 1.5, 2.0, 3.0, 4.0, 8.0, 16.0, 32.0, 64.0]
+                .iter()
+                .map(|s| s * zp_hi),
+        )
+    {
         if b > z1 && b < z_end {
             cuts.push(b);
         }
@@ -108,7 +115,14 @@ pub fn n_sc(
     cosmo: &Cosmology,
 ) -> Result<f64> {
     let num = count_in_flux_interval(lf, flux.0, flux.1, z_range.0, z_range.1, cosmo)?;
-    let den = count_in_flux_interval(lf, flux_catalog.0, flux_catalog.1, z_range.0, z_range.1, cosmo)?;
+    let den = count_in_flux_interval(
+        lf,
+        flux_catalog.0,
+        flux_catalog.1,
+        z_range.0,
+        z_range.1,
+        cosmo,
+    )?;
     Ok(n_c * num / den)
 }
 
@@ -146,12 +160,19 @@ pub fn band_counts_estimate(freqs: &[f64], solid_angles: &[f64]) -> Result<Vec<f
     if freqs.len() != solid_angles.len() || freqs.is_empty() {
         return Err(Error::param(
             "bands",
-            format!("need equal non-empty lists, got {} and {}", freqs.len(), solid_angles.len()),
+            format!(
+                "need equal non-empty lists, got {} and {}",
+                freqs.len(),
+                solid_angles.len()
+            ),
         ));
     }
     let fmax = freqs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let wmax = solid_angles.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    if !(wmax > 0.0) {
+    let wmax = solid_angles
+        .iter()
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max);
+    if wmax.is_nan() || wmax <= 0.0 {
         return Err(Error::param("solid angles", "the largest must be positive"));
     }
     let m = fmax / wmax;
@@ -204,7 +225,10 @@ mod tests {
         }
         // Over all z the fraction is LF-independent: (f1^{-3/2} − f2^{-3/2}) ratio.
         let lf = LuminosityFunction::schechter_2dfgrs();
-        let (c1, c2) = (flux_from_apparent(19.45, 5.33), flux_from_apparent(14.0, 5.33));
+        let (c1, c2) = (
+            flux_from_apparent(19.45, 5.33),
+            flux_from_apparent(14.0, 5.33),
+        );
         let n = n_sc(1000.0, &lf, (f1, f2), (c1, c2), (0.0, f64::INFINITY), &c).unwrap();
         let expect = 1000.0 * (f1.powf(-1.5) - f2.powf(-1.5)) / (c1.powf(-1.5) - c2.powf(-1.5));
         assert!((n / expect - 1.0).abs() < 1e-9);

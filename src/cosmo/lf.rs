@@ -232,7 +232,9 @@ impl LuminosityFunction {
                     * (-(10f64.powf(0.4 * (ms - m_abs) / a))).exp()
             }
             LfShape::GeneralizedGamma { c, k } => {
-                n * LN10_04 * k * 10f64.powf(-0.4 * c * k * (m_abs - ms))
+                n * LN10_04
+                    * k
+                    * 10f64.powf(-0.4 * c * k * (m_abs - ms))
                     * (-(10f64.powf(-0.4 * (m_abs - ms) * k))).exp()
                     / gamma(c)
             }
@@ -252,7 +254,10 @@ impl LuminosityFunction {
     /// [`Error::InvalidParameter`] if x1 < 0, x1 > x2, or x1 = 0 with s ≤ 0 (divergent).
     pub fn shape_integral(&self, x1: f64, x2: f64) -> Result<f64> {
         if !(x1 >= 0.0 && x2 >= x1) {
-            return Err(Error::param("x range", format!("need 0 ≤ x1 ≤ x2, got [{x1}, {x2}]")));
+            return Err(Error::param(
+                "x range",
+                format!("need 0 ≤ x1 ≤ x2, got [{x1}, {x2}]"),
+            ));
         }
         let (a, p, k) = self.unified();
         let s = (p + 1.0) / k;
@@ -290,8 +295,11 @@ impl LuminosityFunction {
     /// assert!(n > 0.0);
     /// ```
     pub fn density_between_magnitudes(&self, m1: f64, m2: f64) -> Result<f64> {
-        if !(m1 < m2) {
-            return Err(Error::param("magnitude range", format!("need m1 < m2, got [{m1}, {m2}]")));
+        if m1.is_nan() || m2.is_nan() || m1 >= m2 {
+            return Err(Error::param(
+                "magnitude range",
+                format!("need m1 < m2, got [{m1}, {m2}]"),
+            ));
         }
         // Brighter magnitude ↔ larger x.
         let x_lo = 10f64.powf(0.4 * (self.mstar - m2));
@@ -318,7 +326,10 @@ impl LuminosityFunction {
         let (_, p, k) = self.unified();
         let s = (p + 1.0) / k;
         if s <= 0.0 {
-            return Err(Error::param("alpha", "the mean needs α > −1 (normalisable LF)"));
+            return Err(Error::param(
+                "alpha",
+                "the mean needs α > −1 (normalisable LF)",
+            ));
         }
         Ok((ln_gamma(s + 1.0 / k) - ln_gamma(s)).exp())
     }
@@ -425,15 +436,23 @@ mod tests {
         for lf in [
             LuminosityFunction::schechter_2dfgrs(),
             LuminosityFunction::mass_luminosity_2dfgrs(),
-            LuminosityFunction::new(LfShape::GeneralizedGamma { c: 2.3, k: 0.6 }, -20.3, 0.01, 5.33)
-                .unwrap(),
+            LuminosityFunction::new(
+                LfShape::GeneralizedGamma { c: 2.3, k: 0.6 },
+                -20.3,
+                0.01,
+                5.33,
+            )
+            .unwrap(),
         ] {
             let c = Cosmology::euclidean(0.7).unwrap();
             for &m in &[-23.0, -20.0, -17.0] {
                 let l = luminosity_from_absolute(m, lf.msun);
                 let from_l = LN10_04 * l * lf.phi_l(l, &c);
                 let printed = lf.phi_m(m, &c);
-                assert!(((from_l - printed) / printed).abs() < 1e-12, "{from_l} {printed}");
+                assert!(
+                    ((from_l - printed) / printed).abs() < 1e-12,
+                    "{from_l} {printed}"
+                );
             }
         }
     }
@@ -445,12 +464,18 @@ mod tests {
         let cases = [
             (LuminosityFunction::mass_luminosity_2dfgrs(), 1.0),
             (
-                LuminosityFunction::new(LfShape::GeneralizedGamma { c: 1.7, k: 0.8 }, -20.0, 0.02, 5.33)
-                    .unwrap(),
+                LuminosityFunction::new(
+                    LfShape::GeneralizedGamma { c: 1.7, k: 0.8 },
+                    -20.0,
+                    0.02,
+                    5.33,
+                )
+                .unwrap(),
                 1.0,
             ),
             (
-                LuminosityFunction::new(LfShape::Schechter { alpha: -0.7 }, -20.0, 0.02, 5.33).unwrap(),
+                LuminosityFunction::new(LfShape::Schechter { alpha: -0.7 }, -20.0, 0.02, 5.33)
+                    .unwrap(),
                 gamma(0.3),
             ),
         ];
@@ -487,8 +512,13 @@ mod tests {
 
     #[test]
     fn means_and_modes_match_quadrature() {
-        let lf = LuminosityFunction::new(LfShape::GeneralizedGamma { c: 2.3, k: 0.6 }, -20.3, 0.01, 5.33)
-            .unwrap();
+        let lf = LuminosityFunction::new(
+            LfShape::GeneralizedGamma { c: 2.3, k: 0.6 },
+            -20.3,
+            0.01,
+            5.33,
+        )
+        .unwrap();
         // Mean: ∫ x φ / ∫ φ.
         let num = integrate(|x| x * lf.shape_x(x), 0.0, 3000.0, 1e-13, 4000).unwrap();
         let den = integrate(|x| lf.shape_x(x), 0.0, 3000.0, 1e-13, 4000).unwrap();
@@ -506,7 +536,8 @@ mod tests {
         assert!((paper - mm).abs() > 0.1);
         assert!(phi_m(paper) < phi_m(mm));
         // Schechter α > −1: Φ(M) peaks at x = α + 1 (textbook result).
-        let s = LuminosityFunction::new(LfShape::Schechter { alpha: -0.5 }, -20.0, 0.01, 5.33).unwrap();
+        let s =
+            LuminosityFunction::new(LfShape::Schechter { alpha: -0.5 }, -20.0, 0.01, 5.33).unwrap();
         let expect = -20.0 - 2.5 * 0.5f64.log10();
         assert!((s.mode_magnitude().unwrap() - expect).abs() < 1e-13);
     }
@@ -533,8 +564,15 @@ mod tests {
         assert!((ratio - 0.623f64.powi(-2)).abs() < 1e-12);
         assert!((lf.norm_physical(&a) / lf.norm_physical(&b) - 0.623f64.powi(3)).abs() < 1e-15);
         assert!(lf.validate().is_ok());
-        assert!(LuminosityFunction::new(LfShape::GeneralizedGamma { c: 1.0, k: 0.0 }, -19.0, 0.4, 5.33)
-            .is_err());
-        assert!(LuminosityFunction::new(LfShape::Schechter { alpha: -1.2 }, -19.0, -1.0, 5.33).is_err());
+        assert!(LuminosityFunction::new(
+            LfShape::GeneralizedGamma { c: 1.0, k: 0.0 },
+            -19.0,
+            0.4,
+            5.33
+        )
+        .is_err());
+        assert!(
+            LuminosityFunction::new(LfShape::Schechter { alpha: -1.2 }, -19.0, -1.0, 5.33).is_err()
+        );
     }
 }

@@ -69,14 +69,19 @@ pub fn redshift_of_limit(m_lim: f64, m_abs_h: f64, cosmo: &Cosmology) -> Result<
         DistanceModel::Mattig { .. } => {
             // D_L ≥ c z/H0 for q0 ≤ 1 and D_L is increasing: bracket [z_e/100, z_e] widened as needed.
             let g = |z: f64| {
-                Ok(cosmo.h_scaled_from_absolute(limiting_absolute_magnitude(m_lim, z, cosmo)) - m_abs_h)
+                Ok(
+                    cosmo.h_scaled_from_absolute(limiting_absolute_magnitude(m_lim, z, cosmo))
+                        - m_abs_h,
+                )
             };
             let mut lo = z_e * 1e-3;
             let mut hi = z_e.max(1e-300);
             while g(hi)? > 0.0 {
                 hi *= 2.0;
                 if hi > 1e3 {
-                    return Err(Error::Numerical("completeness limit beyond z = 1000".into()));
+                    return Err(Error::Numerical(
+                        "completeness limit beyond z = 1000".into(),
+                    ));
                 }
             }
             while g(lo)? < 0.0 {
@@ -158,12 +163,17 @@ mod tests {
             let c = Cosmology::euclidean(h).unwrap();
             let zc = z_complete(19.61, -16.0, &c).unwrap();
             let z0 = redshift_of_limit(19.61, -22.0, &c).unwrap();
-            assert!((completeness_percent(19.61, zc * 0.999, -22.0, -16.0, &c).unwrap() - 100.0).abs() < 1e-12);
+            assert!(
+                (completeness_percent(19.61, zc * 0.999, -22.0, -16.0, &c).unwrap() - 100.0).abs()
+                    < 1e-12
+            );
             assert!(completeness_percent(19.61, zc * 1.01, -22.0, -16.0, &c).unwrap() < 100.0);
             assert!(completeness_percent(19.61, z0 * 1.001, -22.0, -16.0, &c).unwrap() == 0.0);
             // Half-way in magnitude: M_L = −19 ⇒ ε = 50 %.
             let zh = redshift_of_limit(19.61, -19.0, &c).unwrap();
-            assert!((completeness_percent(19.61, zh, -22.0, -16.0, &c).unwrap() - 50.0).abs() < 1e-9);
+            assert!(
+                (completeness_percent(19.61, zh, -22.0, -16.0, &c).unwrap() - 50.0).abs() < 1e-9
+            );
             // Distance modulus check: at z_complete, m_L − M_max − 25 = 5 log10(c z/(100)).
             assert!((5.0 * (zc * C_KM_S_OVER_100).log10() - (19.61 + 16.0 - 25.0)).abs() < 1e-12);
         }

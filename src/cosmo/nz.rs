@@ -57,7 +57,10 @@ pub fn d_dn_dz_df_dz(lf: &LuminosityFunction, z: f64, f: f64, cosmo: &Cosmology)
 
 fn check_fluxes(f_min: f64, f_max: f64) -> Result<()> {
     if !(f_min.is_finite() && f_min > 0.0) {
-        return Err(Error::param("flux_min", format!("must be positive, got {f_min}")));
+        return Err(Error::param(
+            "flux_min",
+            format!("must be positive, got {f_min}"),
+        ));
     }
     if !(f_max.is_finite() && f_max > f_min) {
         return Err(Error::param(
@@ -84,7 +87,13 @@ fn check_fluxes(f_min: f64, f_max: f64) -> Result<()> {
 /// let b = nz::n_z_closed_form(&lf, 0.03, 5.9e4, 8.4e4, &c).unwrap();
 /// assert!(((a - b) / b).abs() < 1e-8);
 /// ```
-pub fn n_z(lf: &LuminosityFunction, z: f64, f_min: f64, f_max: f64, cosmo: &Cosmology) -> Result<f64> {
+pub fn n_z(
+    lf: &LuminosityFunction,
+    z: f64,
+    f_min: f64,
+    f_max: f64,
+    cosmo: &Cosmology,
+) -> Result<f64> {
     check_fluxes(f_min, f_max)?;
     if !(z >= 0.0 && z.is_finite()) {
         return Err(Error::param("z", format!("must be ≥ 0, got {z}")));
@@ -92,16 +101,34 @@ pub fn n_z(lf: &LuminosityFunction, z: f64, f_min: f64, f_max: f64, cosmo: &Cosm
     if z == 0.0 {
         return Ok(0.0);
     }
-    integrate(|f| dn_dz_df(lf, z, f, cosmo), f_min, f_max, NZ_REL_TOL, NZ_MAX_PANELS)
+    integrate(
+        |f| dn_dz_df(lf, z, f, cosmo),
+        f_min,
+        f_max,
+        NZ_REL_TOL,
+        NZ_MAX_PANELS,
+    )
 }
 
 /// dN/dz = ∫ ∂(dN/dΩ dz df)/∂z df by the same adaptive quadrature (tolerance relative to ∫|·|).
 ///
 /// # Errors
 /// As [`n_z`].
-pub fn dn_z_dz(lf: &LuminosityFunction, z: f64, f_min: f64, f_max: f64, cosmo: &Cosmology) -> Result<f64> {
+pub fn dn_z_dz(
+    lf: &LuminosityFunction,
+    z: f64,
+    f_min: f64,
+    f_max: f64,
+    cosmo: &Cosmology,
+) -> Result<f64> {
     check_fluxes(f_min, f_max)?;
-    integrate(|f| d_dn_dz_df_dz(lf, z, f, cosmo), f_min, f_max, NZ_REL_TOL, NZ_MAX_PANELS)
+    integrate(
+        |f| d_dn_dz_df_dz(lf, z, f, cosmo),
+        f_min,
+        f_max,
+        NZ_REL_TOL,
+        NZ_MAX_PANELS,
+    )
 }
 
 /// N(z) in closed form: (c/H0)³ z² ∫_{4πD²f_min}^{4πD²f_max} Φ dL (incomplete gamma functions).
@@ -251,12 +278,20 @@ pub fn z_pos_max_numeric(
 /// [`Error::InvalidParameter`] if z_max ≤ 0 or points < 3.
 pub fn z_grid(z_max: f64, points: usize) -> Result<Vec<f64>> {
     if !(z_max.is_finite() && z_max > 0.0) {
-        return Err(Error::param("zmax", format!("must be positive, got {z_max}")));
+        return Err(Error::param(
+            "zmax",
+            format!("must be positive, got {z_max}"),
+        ));
     }
     if points < 3 {
-        return Err(Error::param("points", format!("need at least 3, got {points}")));
+        return Err(Error::param(
+            "points",
+            format!("need at least 3, got {points}"),
+        ));
     }
-    Ok((1..=points).map(|i| z_max * i as f64 / points as f64).collect())
+    Ok((1..=points)
+        .map(|i| z_max * i as f64 / points as f64)
+        .collect())
 }
 
 /// Inputs of [`compute_nz`]: an LF, a band of apparent magnitudes and the z grid.
@@ -314,7 +349,10 @@ pub fn compute_nz(p: &NzParams) -> Result<NzResult> {
     if !(p.mag_min.is_finite() && p.mag_max.is_finite()) || p.mag_min >= p.mag_max {
         return Err(Error::param(
             "mag-min",
-            format!("must be smaller than mag-max (got {} ≥ {})", p.mag_min, p.mag_max),
+            format!(
+                "must be smaller than mag-max (got {} ≥ {})",
+                p.mag_min, p.mag_max
+            ),
         ));
     }
     let flux_min = flux_from_apparent(p.mag_max, p.lf.msun);

@@ -90,7 +90,10 @@ impl Cosmology {
     /// [`Error::InvalidParameter`] naming the bad parameter.
     pub fn validate(&self) -> Result<()> {
         if !(self.h.is_finite() && self.h > 0.0) {
-            return Err(Error::param("h", format!("must be positive, got {}", self.h)));
+            return Err(Error::param(
+                "h",
+                format!("must be positive, got {}", self.h),
+            ));
         }
         if let DistanceModel::Mattig { q0 } = self.distance {
             if !(q0.is_finite() && q0 >= 0.0) {
@@ -246,7 +249,8 @@ mod tests {
             let c = Cosmology::mattig(1.0, q0).unwrap();
             let dh = c.hubble_distance_mpc();
             for &z in &[0.05f64, 0.3, 1.0] {
-                let exact = dh / (q0 * q0) * (q0 * z + (q0 - 1.0) * ((1.0 + 2.0 * q0 * z).sqrt() - 1.0));
+                let exact =
+                    dh / (q0 * q0) * (q0 * z + (q0 - 1.0) * ((1.0 + 2.0 * q0 * z).sqrt() - 1.0));
                 assert!(((c.luminosity_distance_mpc(z) - exact) / exact).abs() < 1e-12);
             }
         }

@@ -211,14 +211,12 @@ pub fn find_root_brent<F: FnMut(f64) -> Result<f64>>(
         }
         a = b;
         fa = fb;
-        b += if d.abs() > tol1 {
-            d
-        } else {
-            tol1.copysign(xm)
-        };
+        b += if d.abs() > tol1 { d } else { tol1.copysign(xm) };
         fb = f(b)?;
     }
-    Err(Error::Numerical("Brent root finder did not converge in 200 iterations".into()))
+    Err(Error::Numerical(
+        "Brent root finder did not converge in 200 iterations".into(),
+    ))
 }
 
 #[cfg(test)]

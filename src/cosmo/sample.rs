@@ -41,8 +41,11 @@ pub const SDSS_MAIN_R_LIMIT: f64 = 17.77;
 /// assert_eq!(e.len(), 3);
 /// ```
 pub fn histogram_z(z: &[f64], bins: usize, z_lo: f64, z_hi: f64) -> Result<(Vec<f64>, Vec<u64>)> {
-    if bins == 0 || !(z_lo < z_hi) {
-        return Err(Error::param("bins", format!("need bins > 0 and z_lo < z_hi, got {bins}, [{z_lo}, {z_hi}]")));
+    if bins == 0 || z_lo.is_nan() || z_hi.is_nan() || z_lo >= z_hi {
+        return Err(Error::param(
+            "bins",
+            format!("need bins > 0 and z_lo < z_hi, got {bins}, [{z_lo}, {z_hi}]"),
+        ));
     }
     let w = (z_hi - z_lo) / bins as f64;
     let edges: Vec<f64> = (0..=bins).map(|i| z_lo + w * i as f64).collect();
@@ -59,7 +62,10 @@ pub fn histogram_z(z: &[f64], bins: usize, z_lo: f64, z_hi: f64) -> Result<(Vec<
 /// Expected counts per bin of a homogeneous volume-limited sample (Euclidean shells,
 /// ∝ z_{i+1}³ − z_i³), scaled to `total` galaxies.
 pub fn volume_limited_model(edges: &[f64], total: f64) -> Vec<f64> {
-    let w: Vec<f64> = edges.windows(2).map(|e| e[1].powi(3) - e[0].powi(3)).collect();
+    let w: Vec<f64> = edges
+        .windows(2)
+        .map(|e| e[1].powi(3) - e[0].powi(3))
+        .collect();
     let s: f64 = w.iter().sum();
     w.iter().map(|x| total * x / s).collect()
 }
@@ -84,8 +90,10 @@ pub fn flux_limited_model(
         .map(|e| count_in_flux_interval(lf, f_min, f_max, e[0], e[1], cosmo))
         .collect::<Result<Vec<_>>>()?;
     let s: f64 = w.iter().sum();
-    if !(s > 0.0) {
-        return Err(Error::Numerical("the flux-limited model predicts no galaxies".into()));
+    if s.is_nan() || s <= 0.0 {
+        return Err(Error::Numerical(
+            "the flux-limited model predicts no galaxies".into(),
+        ));
     }
     Ok(w.iter().map(|x| total * x / s).collect())
 }
@@ -128,9 +136,16 @@ pub fn compare_sample_nz(
     m_faint: f64,
     cosmo: &Cosmology,
 ) -> Result<SampleNz> {
-    let good: Vec<f64> = z.iter().copied().filter(|x| x.is_finite() && *x > 0.0).collect();
+    let good: Vec<f64> = z
+        .iter()
+        .copied()
+        .filter(|x| x.is_finite() && *x > 0.0)
+        .collect();
     if good.is_empty() {
-        return Err(Error::param("z", "no positive finite redshift in the sample"));
+        return Err(Error::param(
+            "z",
+            "no positive finite redshift in the sample",
+        ));
     }
     let z_min = good.iter().copied().fold(f64::INFINITY, f64::min);
     let z_max = good.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -166,7 +181,9 @@ mod tests {
     fn uniform_points_in_a_ball_follow_the_volume_model() {
         // Radii of points uniform in a ball: r = R u^{1/3} for u uniform (deterministic grid).
         let n = 30_000;
-        let z: Vec<f64> = (0..n).map(|i| 0.1 * ((i as f64 + 0.5) / n as f64).cbrt()).collect();
+        let z: Vec<f64> = (0..n)
+            .map(|i| 0.1 * ((i as f64 + 0.5) / n as f64).cbrt())
+            .collect();
         let (e, c) = histogram_z(&z, 10, 0.0, 0.1).unwrap();
         let m = volume_limited_model(&e, n as f64);
         for (a, b) in c.iter().zip(&m) {

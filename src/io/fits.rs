@@ -68,7 +68,10 @@ impl FitsTable {
         self.values[j].as_deref().ok_or_else(|| Error::Format {
             path: self.path.clone(),
             line: 0,
-            msg: format!("column '{}' (TFORM {}) is not numeric", self.names[j], self.types[j]),
+            msg: format!(
+                "column '{}' (TFORM {}) is not numeric",
+                self.names[j], self.types[j]
+            ),
         })
     }
 
@@ -150,11 +153,12 @@ fn parse_value(field: &str) -> Option<CardValue> {
         "" => None,
         "T" => Some(CardValue::Logical(true)),
         "F" => Some(CardValue::Logical(false)),
-        _ => v
-            .parse::<i64>()
-            .map(CardValue::Int)
-            .ok()
-            .or_else(|| v.replace(['D', 'd'], "E").parse::<f64>().ok().map(CardValue::Real)),
+        _ => v.parse::<i64>().map(CardValue::Int).ok().or_else(|| {
+            v.replace(['D', 'd'], "E")
+                .parse::<f64>()
+                .ok()
+                .map(CardValue::Real)
+        }),
     }
 }
 
@@ -171,8 +175,12 @@ fn parse_header(
             .get(p..p + FITS_CARD)
             .ok_or_else(|| format_err(path, format!("header at byte {pos} has no END card")))?;
         p += FITS_CARD;
-        let text = std::str::from_utf8(card)
-            .map_err(|_| format_err(path, format!("non-ASCII header card at byte {}", p - FITS_CARD)))?;
+        let text = std::str::from_utf8(card).map_err(|_| {
+            format_err(
+                path,
+                format!("non-ASCII header card at byte {}", p - FITS_CARD),
+            )
+        })?;
         let key = text[..8].trim_end();
         if key == "END" {
             break;
@@ -210,8 +218,12 @@ fn data_size(cards: &[(String, CardValue)], path: &Path) -> Result<usize> {
             .checked_mul(get_int(cards, &format!("NAXIS{i}"), path)?)
             .ok_or_else(|| format_err(path, "data size overflows"))?;
     }
-    let pcount = get(cards, "PCOUNT").and_then(CardValue::as_i64).unwrap_or(0);
-    let gcount = get(cards, "GCOUNT").and_then(CardValue::as_i64).unwrap_or(1);
+    let pcount = get(cards, "PCOUNT")
+        .and_then(CardValue::as_i64)
+        .unwrap_or(0);
+    let gcount = get(cards, "GCOUNT")
+        .and_then(CardValue::as_i64)
+        .unwrap_or(1);
     let size = bitpix.abs() / 8 * gcount * (pcount + n);
     usize::try_from(size).map_err(|_| format_err(path, "negative data size"))
 }
@@ -269,8 +281,8 @@ pub fn read_bintable(path: impl AsRef<Path>) -> Result<FitsTable> {
         let (cards, data_start) = parse_header(&bytes, pos, path)?;
         let size = data_size(&cards, path)?;
         let next = data_start + size.div_ceil(FITS_BLOCK) * FITS_BLOCK;
-        let is_table = !first
-            && matches!(get(&cards, "XTENSION"), Some(CardValue::Str(s)) if s == "BINTABLE");
+        let is_table =
+            !first && matches!(get(&cards, "XTENSION"), Some(CardValue::Str(s)) if s == "BINTABLE");
         first = false;
         if is_table {
             return decode_table(&bytes, &cards, data_start, path);
@@ -325,7 +337,10 @@ fn decode_table(
     if bytes.len() < need {
         return Err(format_err(
             path,
-            format!("truncated: the table needs {need} bytes, the file has {}", bytes.len()),
+            format!(
+                "truncated: the table needs {need} bytes, the file has {}",
+                bytes.len()
+            ),
         ));
     }
     let mut values = Vec::with_capacity(ncols);
@@ -367,9 +382,17 @@ fn decode_table(
                     'B' => int(i64::from(b[0])),
                     'I' => int(i64::from(i16::from_be_bytes([b[0], b[1]]))),
                     'J' => int(i64::from(i32::from_be_bytes([b[0], b[1], b[2], b[3]]))),
-                    'K' => int(i64::from_be_bytes([b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]])),
+                    'K' => int(i64::from_be_bytes([
+                        b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7],
+                    ])),
                     'E' => tzero + tscal * f64::from(f32::from_be_bytes([b[0], b[1], b[2], b[3]])),
-                    _ => tzero + tscal * f64::from_be_bytes([b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]]),
+                    _ => {
+                        tzero
+                            + tscal
+                                * f64::from_be_bytes([
+                                    b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7],
+                                ])
+                    }
                 };
                 col.push(x);
             }
@@ -393,10 +416,22 @@ mod tests {
 
     #[test]
     fn card_values() {
-        assert_eq!(parse_value(" 'BINTABLE'           / comment"), Some(CardValue::Str("BINTABLE".into())));
-        assert_eq!(parse_value(" 'O''Hara '"), Some(CardValue::Str("O'Hara".into())));
-        assert_eq!(parse_value("                   T / x"), Some(CardValue::Logical(true)));
-        assert_eq!(parse_value("               120606"), Some(CardValue::Int(120606)));
+        assert_eq!(
+            parse_value(" 'BINTABLE'           / comment"),
+            Some(CardValue::Str("BINTABLE".into()))
+        );
+        assert_eq!(
+            parse_value(" 'O''Hara '"),
+            Some(CardValue::Str("O'Hara".into()))
+        );
+        assert_eq!(
+            parse_value("                   T / x"),
+            Some(CardValue::Logical(true))
+        );
+        assert_eq!(
+            parse_value("               120606"),
+            Some(CardValue::Int(120606))
+        );
         assert_eq!(parse_value("  1.5D2"), Some(CardValue::Real(150.0)));
         assert_eq!(parse_value("  -0.25E-1 / c"), Some(CardValue::Real(-0.025)));
         assert_eq!(parse_value("   "), None);

@@ -60,7 +60,10 @@ fn draw<DB: DrawingBackend>(
         .draw_series(centres.iter().zip(&s.counts).map(|(&x, &c)| {
             // √N error bar (plotters' ErrorBar needs a feature this crate does not enable).
             let e = (c as f64).sqrt();
-            PathElement::new(vec![(x, c as f64 - e), (x, c as f64 + e)], BLACK.stroke_width(1))
+            PathElement::new(
+                vec![(x, c as f64 - e), (x, c as f64 + e)],
+                BLACK.stroke_width(1),
+            )
         }))
         .map_err(|e| e.to_string())?;
     let blue = RGBColor(30, 90, 200);
@@ -100,12 +103,28 @@ fn draw<DB: DrawingBackend>(
 ///
 /// # Errors
 /// [`Error::Io`] if a file cannot be written.
-pub fn plot_sample_nz(png: &Path, svg: &Path, s: &SampleNz, title: &str, flux_label: &str) -> Result<()> {
+pub fn plot_sample_nz(
+    png: &Path,
+    svg: &Path,
+    s: &SampleNz,
+    title: &str,
+    flux_label: &str,
+) -> Result<()> {
     super::register_fonts();
     let size = (900, 600);
-    draw(BitMapBackend::new(png, size).into_drawing_area(), s, title, flux_label)
-        .map_err(|e| plot_err(png, e))?;
-    draw(SVGBackend::new(svg, size).into_drawing_area(), s, title, flux_label)
-        .map_err(|e| plot_err(svg, e))?;
+    draw(
+        BitMapBackend::new(png, size).into_drawing_area(),
+        s,
+        title,
+        flux_label,
+    )
+    .map_err(|e| plot_err(png, e))?;
+    draw(
+        SVGBackend::new(svg, size).into_drawing_area(),
+        s,
+        title,
+        flux_label,
+    )
+    .map_err(|e| plot_err(svg, e))?;
     Ok(())
 }
