@@ -37,6 +37,7 @@ fn three_lfs() -> Vec<LuminosityFunction> {
 #[test]
 fn quadrature_matches_mpmath_reference_to_1e8() {
     let r = reference();
+    let (mut worst_q, mut worst_c, mut compared) = (0.0f64, 0.0f64, 0);
     for h in [0.623, 1.0] {
         let c = Cosmology::euclidean(h).unwrap();
         for e in r["nz"].as_array().unwrap() {
@@ -47,8 +48,11 @@ fn quadrature_matches_mpmath_reference_to_1e8() {
             let want = e["n"].as_f64().unwrap();
             let got = nz::n_z(&lf, z, f_min, f_max, &c).unwrap();
             let closed = nz::n_z_closed_form(&lf, z, f_min, f_max, &c).unwrap();
-            // Values below 1e-250 of the peak are underflow territory: compare only meaningful ones.
+            // Values below 1e-200 are near underflow: compare only meaningful ones.
             if want > 1e-200 {
+                compared += 1;
+                worst_q = worst_q.max((got / want - 1.0).abs());
+                worst_c = worst_c.max((closed / want - 1.0).abs());
                 assert!((got / want - 1.0).abs() < 1e-8, "{e}: quad {got} vs {want}");
                 assert!(
                     (closed / want - 1.0).abs() < 1e-10,
@@ -57,6 +61,8 @@ fn quadrature_matches_mpmath_reference_to_1e8() {
             }
         }
     }
+    assert!(compared >= 60, "{compared}");
+    println!("N(z) vs mpmath over {compared} cases: quadrature {worst_q:e}, closed form {worst_c:e}");
 }
 
 #[test]
@@ -82,6 +88,7 @@ fn quadrature_matches_closed_form_over_wide_bands() {
 
 #[test]
 fn analytic_and_numeric_maximum_agree_at_fixed_flux() {
+    let mut worst = 0.0f64;
     for h in [0.623, 1.0] {
         let c = Cosmology::euclidean(h).unwrap();
         for lf in three_lfs() {
@@ -89,13 +96,13 @@ fn analytic_and_numeric_maximum_agree_at_fixed_flux() {
                 let f = flux_from_apparent(m, lf.msun);
                 let za = nz::z_pos_max_analytic(&lf, f, &c).unwrap();
                 let zn = nz::z_pos_max_numeric_at_flux(&lf, f, 4.0 * za, 400, &c).unwrap();
-                assert!(
-                    ((zn - za) / za).abs() < 1e-6,
-                    "{lf:?} m={m}: numeric {zn} analytic {za}"
-                );
+                let rel = ((zn - za) / za).abs();
+                worst = worst.max(rel);
+                assert!(rel < 1e-6, "{lf:?} m={m}: numeric {zn} analytic {za}");
             }
         }
     }
+    println!("largest relative difference numeric vs analytic z_pos-max: {worst:e}");
 }
 
 #[test]

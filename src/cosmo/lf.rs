@@ -527,8 +527,15 @@ mod tests {
         // Mode of Φ(L): zero of the log-slope; mode of Φ(M): zero of p + 1 − k x^k.
         let xm = lf.mode_luminosity_over_lstar().unwrap();
         assert!(lf.log_slope_x(xm).abs() < 1e-12);
+        // ... and a maximum of Φ(L) itself, evaluated from the printed eq. (lf4).
+        let (c, k) = (2.3f64, 0.6f64);
+        let printed = |x: f64| k * x.powf(c * k - 1.0) * (-x.powf(k)).exp() / gamma(c);
+        assert!((printed(xm) / lf.shape_x(xm) - 1.0).abs() < 1e-13);
+        assert!(printed(xm) > printed(xm * (1.0 + 1e-4)) && printed(xm) > printed(xm * (1.0 - 1e-4)));
+        assert!((xm - ((c * k - 1.0) / k).powf(1.0 / k)).abs() < 1e-14);
         let phi_m = |m: f64| lf.phi_m_h(m);
         let mm = lf.mode_magnitude().unwrap();
+        assert!((mm - (-20.3 - 2.5 * 2.3f64.log10() / 0.6)).abs() < 1e-12);
         let d = 1e-4;
         assert!(phi_m(mm) > phi_m(mm - d) && phi_m(mm) > phi_m(mm + d));
         // The paper's eq. (mode4magni) is a different magnitude (the L-mode), not the Φ(M) mode.

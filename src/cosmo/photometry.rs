@@ -267,10 +267,10 @@ mod tests {
         assert!((0.4 * 10f64.ln() - 0.921).abs() < 1e-4);
         assert!((2.5 / 10f64.ln() - 1.0857).abs() < 1e-4);
         assert!((4.0 * std::f64::consts::PI / 1e10 / 0.1256e-8 - 1.0).abs() < 1e-3);
-        // The rounded forms agree with the exact ones to ~0.3 % in flux over 10 < m < 20.
+        // The rounded forms agree with the exact ones to 0.04 % in flux over 10 < m < 20.
         for &m in &[10.0, 15.27, 20.0] {
             let r = flux_from_apparent_paper(m, 5.33) / flux_from_apparent(m, 5.33);
-            assert!((r - 1.0).abs() < 3e-3, "{r}");
+            assert!((r - 1.0).abs() < 5e-4, "{r}");
         }
     }
 
