@@ -389,3 +389,54 @@ fn sample_nz_reads_the_sdss_sample_when_present() {
     assert_eq!(got.iter().sum::<u64>(), 120_606);
     assert_eq!(got, want);
 }
+
+#[test]
+fn nz_figure_draws_the_presets() {
+    let (png, svg) = (tmp("f.png"), tmp("f.svg"));
+    let j = run_json(&[
+        "lf",
+        "nz-figure",
+        "--mag-min",
+        "15.27",
+        "--mag-max",
+        "15.65",
+        "--lfs",
+        "schechter,ml,gengamma",
+        "--out-png",
+        png.to_str().unwrap(),
+        "--out-svg",
+        svg.to_str().unwrap(),
+    ]);
+    let c = j["curves"].as_array().unwrap();
+    assert_eq!(c.len(), 3);
+    let want = reference()["zmax_band"][0]["z_pos_max"].as_f64().unwrap();
+    assert!((c[0]["z_pos_max_numeric"].as_f64().unwrap() / want - 1.0).abs() < 1e-8);
+    // M–L and its generalized-gamma twin have the same maximum.
+    let (a, b) = (
+        c[1]["z_pos_max_numeric"].as_f64().unwrap(),
+        c[2]["z_pos_max_numeric"].as_f64().unwrap(),
+    );
+    assert!((a / b - 1.0).abs() < 1e-9);
+    assert!(std::fs::metadata(&png).unwrap().len() > 10_000);
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
+    let out = bin()
+        .args([
+            "lf",
+            "nz-figure",
+            "--mag-min",
+            "15",
+            "--mag-max",
+            "16",
+            "--lfs",
+            "foo",
+        ])
+        .args([
+            "--out-png",
+            png.to_str().unwrap(),
+            "--out-svg",
+            svg.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}

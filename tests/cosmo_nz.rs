@@ -62,7 +62,9 @@ fn quadrature_matches_mpmath_reference_to_1e8() {
         }
     }
     assert!(compared >= 60, "{compared}");
-    println!("N(z) vs mpmath over {compared} cases: quadrature {worst_q:e}, closed form {worst_c:e}");
+    println!(
+        "N(z) vs mpmath over {compared} cases: quadrature {worst_q:e}, closed form {worst_c:e}"
+    );
 }
 
 #[test]

@@ -9,6 +9,8 @@
 //!                [--points N] [--out eps.csv]
 //! vorocosm lf sample-nz [--data FILE] [--bins N] [--mag-bright M] [--mag-faint M]
 //!                [--out-png FILE] [--out-svg FILE] [--out FILE]
+//! vorocosm lf nz-figure --mag-min M1 --mag-max M2 [--lfs schechter,ml,gengamma] [--h H]
+//!                [--zmax Z] [--points N] --out-png FILE --out-svg FILE
 //! ```
 //! Magnitudes of LF parameters and of the completeness range are M − 5 log10 h; Φ*, Ψ* are in
 //! h³ Mpc⁻³; fluxes are in L_sun/Mpc².
@@ -36,6 +38,36 @@ enum LfCommand {
     Completeness(CompletenessArgs),
     /// Redshift histogram of a FITS catalog beside the volume- and flux-limited models.
     SampleNz(SampleArgs),
+    /// Figure of the N(z) of the paper's preset LFs for one band (PNG and SVG).
+    NzFigure(FigureArgs),
+}
+
+#[derive(Args, Debug)]
+struct FigureArgs {
+    /// Brightest apparent magnitude of the band.
+    #[arg(long, value_parser = parse_number, allow_hyphen_values = true)]
+    mag_min: f64,
+    /// Faintest apparent magnitude of the band.
+    #[arg(long, value_parser = parse_number, allow_hyphen_values = true)]
+    mag_max: f64,
+    /// Preset LFs to draw (comma-separated: schechter, ml, gengamma).
+    #[arg(long, default_value = "schechter,ml")]
+    lfs: String,
+    /// Dimensionless Hubble parameter (does not change the curves).
+    #[arg(long, default_value_t = 1.0, value_parser = parse_number, allow_hyphen_values = true)]
+    h: f64,
+    /// Largest redshift of the grid.
+    #[arg(long, default_value_t = 0.15, value_parser = parse_number, allow_hyphen_values = true)]
+    zmax: f64,
+    /// Number of grid points.
+    #[arg(long, default_value_t = 300)]
+    points: usize,
+    /// PNG figure.
+    #[arg(long)]
+    out_png: PathBuf,
+    /// SVG figure.
+    #[arg(long)]
+    out_svg: PathBuf,
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug)]
@@ -157,7 +189,52 @@ pub fn run(args: LfArgs) -> Result<()> {
         LfCommand::Nz(a) => run_nz(a),
         LfCommand::Completeness(a) => run_completeness(a),
         LfCommand::SampleNz(a) => run_sample(a),
+        LfCommand::NzFigure(a) => run_figure(a),
     }
+}
+
+fn run_figure(a: FigureArgs) -> Result<()> {
+    let cosmo = Cosmology::euclidean(a.h)?;
+    let mut curves = Vec::new();
+    let mut summary = Vec::new();
+    for name in a.lfs.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let (lf, label) = match name {
+            "schechter" => (LuminosityFunction::schechter_2dfgrs(), "Schechter 2dFGRS"),
+            "ml" => (LuminosityFunction::mass_luminosity_2dfgrs(), "M–L 2dFGRS"),
+            "gengamma" => (
+                LuminosityFunction::generalized_gamma_2dfgrs(),
+                "generalized gamma (k = 1/a)",
+            ),
+            other => bail!("unknown LF '{other}' in --lfs (use schechter, ml, gengamma)"),
+        };
+        let r = nz::compute_nz(&nz::NzParams {
+            lf,
+            cosmo,
+            mag_min: a.mag_min,
+            mag_max: a.mag_max,
+            z_max: a.zmax,
+            points: a.points,
+        })?;
+        summary.push(json!({"lf": name, "z_pos_max_numeric": r.z_pos_max_numeric, "z_pos_max_analytic": r.z_pos_max_analytic}));
+        curves.push(vorocosm::plot::nz::ModelCurve {
+            label: label.to_string(),
+            z: r.z,
+            n: r.n,
+            z_max: r.z_pos_max_numeric,
+        });
+    }
+    if curves.is_empty() {
+        bail!("--lfs is empty");
+    }
+    let title = format!("N(z) for {} ≤ m ≤ {} (M_sun = 5.33)", a.mag_min, a.mag_max);
+    vorocosm::plot::nz::plot_model_nz(&a.out_png, &a.out_svg, &curves, &title)?;
+    println!(
+        "{}",
+        serde_json::to_string_pretty(
+            &json!({"curves": summary, "out_png": a.out_png, "out_svg": a.out_svg})
+        )?
+    );
+    Ok(())
 }
 
 fn build_lf(a: &NzArgs) -> Result<LuminosityFunction> {

@@ -45,7 +45,11 @@ pub fn count_in_flux_interval(
         .unwrap_or_else(|_| super::nz::z_crit(lf, f_min, cosmo));
     let zp_lo = z_pos_max_analytic(lf, f_max, cosmo)
         .unwrap_or_else(|_| super::nz::z_crit(lf, f_max, cosmo));
+    // Beyond 128 z_pos-max(f_min), x ≥ 128² (p+2)/k: N(z) is below e^{-16000}.
     let z_end = z2.min(zp_hi * 128.0);
+    if z_end <= z1 {
+        return Ok(0.0);
+    }
     let mut cuts = vec![z1];
     for b in [1.0 / 16.0, 0.125, 0.25, 0.5, 1.0]
         .iter()

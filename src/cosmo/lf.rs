@@ -359,6 +359,61 @@ impl LuminosityFunction {
         self.mode_luminosity_over_lstar()
             .map(|x| self.mstar - 2.5 * x.log10())
     }
+
+    /// Cumulative distribution of magnitudes (M − 5 log10 h) for galaxies restricted to
+    /// [m1, m2]: the fraction with magnitude ≤ m (brighter than m), in closed form. This is the
+    /// normalisation "over the magnitude range in use" that a Schechter LF with α < −1 needs,
+    /// and what a mock catalog samples from ([`Self::quantile_magnitude`]).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] if m1 ≥ m2.
+    ///
+    /// # Examples
+    /// ```
+    /// use vorocosm::cosmo::lf::LuminosityFunction;
+    /// let lf = LuminosityFunction::schechter_2dfgrs();
+    /// assert_eq!(lf.cdf_magnitude(-23.0, -23.0, -16.0).unwrap(), 0.0);
+    /// assert!((lf.cdf_magnitude(-16.0, -23.0, -16.0).unwrap() - 1.0).abs() < 1e-15);
+    /// ```
+    pub fn cdf_magnitude(&self, m: f64, m1: f64, m2: f64) -> Result<f64> {
+        let total = self.density_between_magnitudes(m1, m2)?;
+        if m <= m1 {
+            return Ok(0.0);
+        }
+        if m >= m2 {
+            return Ok(1.0);
+        }
+        Ok((self.density_between_magnitudes(m1, m)? / total).clamp(0.0, 1.0))
+    }
+
+    /// The magnitude (M − 5 log10 h) whose [`Self::cdf_magnitude`] on [m1, m2] is `u` ∈ [0, 1],
+    /// by Brent's method to 1e-12 mag: maps uniform deviates to LF-distributed magnitudes.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] if m1 ≥ m2 or u ∉ [0, 1].
+    pub fn quantile_magnitude(&self, u: f64, m1: f64, m2: f64) -> Result<f64> {
+        if !(0.0..=1.0).contains(&u) {
+            return Err(Error::param("u", format!("must be in [0, 1], got {u}")));
+        }
+        let total = self.density_between_magnitudes(m1, m2)?;
+        if u == 0.0 {
+            return Ok(m1);
+        }
+        if u == 1.0 {
+            return Ok(m2);
+        }
+        super::quad::find_root_brent(
+            |m| {
+                if m <= m1 {
+                    return Ok(-u);
+                }
+                Ok(self.density_between_magnitudes(m1, m)? / total - u)
+            },
+            m1,
+            m2,
+            1e-12,
+        )
+    }
 }
 
 /// Γ(s, u1) − Γ(s, u2) (unregularised upper incomplete gamma) for any real s when u1 > 0, and
@@ -380,9 +435,9 @@ pub fn upper_gamma(s: f64, u: f64) -> f64 {
         }
         return gamma_ui(s, u);
     }
-    if s == 0.0 || (s.fract() == 0.0) {
-        // Integer s ≤ 0 would divide by zero in the recurrence; use a tiny offset-free route:
-        // Γ(0, u) = E1(u) through the recurrence from s = 1 is singular, so integrate directly.
+    if s.fract() == 0.0 {
+        // Integer s ≤ 0 (e.g. Γ(0, u) = E1(u)) would divide by zero in the recurrence:
+        // integrate directly instead.
         return upper_gamma_by_quadrature(s, u);
     }
     (upper_gamma(s + 1.0, u) - (s * u.ln() - u).exp()) / s
@@ -531,7 +586,9 @@ mod tests {
         let (c, k) = (2.3f64, 0.6f64);
         let printed = |x: f64| k * x.powf(c * k - 1.0) * (-x.powf(k)).exp() / gamma(c);
         assert!((printed(xm) / lf.shape_x(xm) - 1.0).abs() < 1e-13);
-        assert!(printed(xm) > printed(xm * (1.0 + 1e-4)) && printed(xm) > printed(xm * (1.0 - 1e-4)));
+        assert!(
+            printed(xm) > printed(xm * (1.0 + 1e-4)) && printed(xm) > printed(xm * (1.0 - 1e-4))
+        );
         assert!((xm - ((c * k - 1.0) / k).powf(1.0 / k)).abs() < 1e-14);
         let phi_m = |m: f64| lf.phi_m_h(m);
         let mm = lf.mode_magnitude().unwrap();
@@ -547,6 +604,22 @@ mod tests {
             LuminosityFunction::new(LfShape::Schechter { alpha: -0.5 }, -20.0, 0.01, 5.33).unwrap();
         let expect = -20.0 - 2.5 * 0.5f64.log10();
         assert!((s.mode_magnitude().unwrap() - expect).abs() < 1e-13);
+    }
+
+    #[test]
+    fn magnitude_cdf_and_quantile() {
+        let lf = LuminosityFunction::schechter_2dfgrs();
+        let (m1, m2) = (-23.0, -16.0);
+        let total = integrate(|m| lf.phi_m_h(m), m1, m2, 1e-13, 500).unwrap();
+        for &m in &[-22.0, -20.5, -19.79, -17.0] {
+            let q = integrate(|t| lf.phi_m_h(t), m1, m, 1e-13, 500).unwrap() / total;
+            let c = lf.cdf_magnitude(m, m1, m2).unwrap();
+            assert!((q - c).abs() < 1e-12, "{m}: {q} {c}");
+            let back = lf.quantile_magnitude(c, m1, m2).unwrap();
+            assert!((back - m).abs() < 1e-9, "{m}: {back}");
+        }
+        assert!(lf.quantile_magnitude(1.5, m1, m2).is_err());
+        assert!(lf.cdf_magnitude(-20.0, m2, m1).is_err());
     }
 
     #[test]

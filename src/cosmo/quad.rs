@@ -64,8 +64,9 @@ fn gk15<F: Fn(f64) -> f64>(f: &F, a: f64, b: f64) -> (f64, f64, f64) {
 /// Adaptive Gauss–Kronrod (7, 15) quadrature of `f` over `[a, b]`.
 ///
 /// Subdivides the panel with the largest error estimate until the total error estimate is at most
-/// `rel_tol · ∫|f|` (or ∫|f| < [`TINY_INTEGRAL`]) (so that integrands that change sign, such as derivatives near a maximum, are
-/// held to the same scale as their magnitude). Returns the integral.
+/// `rel_tol · ∫|f|`, so that integrands that change sign (derivatives near a maximum) are held
+/// to the scale of their magnitude; integrals with ∫|f| < [`TINY_INTEGRAL`] are accepted as
+/// computed. Returns the integral.
 ///
 /// # Errors
 /// [`Error::Numerical`] if the tolerance is not reached within `max_panels` panels or the

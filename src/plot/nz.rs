@@ -128,3 +128,106 @@ pub fn plot_sample_nz(
     .map_err(|e| plot_err(svg, e))?;
     Ok(())
 }
+
+/// One model N(z) curve with its photometric maximum, for [`plot_model_nz`].
+#[derive(Debug, Clone)]
+pub struct ModelCurve {
+    /// Legend text.
+    pub label: String,
+    /// Redshifts.
+    pub z: Vec<f64>,
+    /// N(z) (galaxies sr⁻¹ per unit z).
+    pub n: Vec<f64>,
+    /// Position of the maximum (drawn as a vertical dotted line).
+    pub z_max: f64,
+}
+
+fn draw_models<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    curves: &[ModelCurve],
+    title: &str,
+) -> std::result::Result<(), String> {
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let xmax = curves
+        .iter()
+        .flat_map(|c| c.z.iter().copied())
+        .fold(0.0f64, f64::max);
+    let ymax = curves
+        .iter()
+        .flat_map(|c| c.n.iter().copied())
+        .fold(0.0f64, f64::max)
+        * 1.08;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(42)
+        .y_label_area_size(80)
+        .build_cartesian_2d(0.0..xmax.max(1e-6), 0.0..ymax.max(1e-300))
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .x_desc("redshift z")
+        .y_desc("N(z)  [galaxies sr⁻¹ per unit z]")
+        .y_label_formatter(&|v| format!("{v:.2e}"))
+        .label_style(("sans-serif", 15))
+        .axis_desc_style(("sans-serif", 17))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    let palette = [
+        RGBColor(200, 40, 40),
+        RGBColor(30, 90, 200),
+        RGBColor(20, 140, 60),
+        RGBColor(120, 60, 160),
+    ];
+    for (i, c) in curves.iter().enumerate() {
+        let col = palette[i % palette.len()];
+        chart
+            .draw_series(LineSeries::new(
+                c.z.iter().copied().zip(c.n.iter().copied()),
+                col.stroke_width(2),
+            ))
+            .map_err(|e| e.to_string())?
+            .label(format!("{} (max at z = {:.4})", c.label, c.z_max))
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
+        chart
+            .draw_series(DashedLineSeries::new(
+                vec![(c.z_max, 0.0), (c.z_max, ymax)],
+                3,
+                4,
+                col.stroke_width(1),
+            ))
+            .map_err(|e| e.to_string())?;
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .label_font(("sans-serif", 14))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|e| e.to_string())?;
+    root.present().map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+/// Draws model N(z) curves with their maxima to a PNG and an SVG file.
+///
+/// # Errors
+/// [`Error::Io`] if a file cannot be written.
+pub fn plot_model_nz(png: &Path, svg: &Path, curves: &[ModelCurve], title: &str) -> Result<()> {
+    super::register_fonts();
+    let size = (900, 600);
+    draw_models(
+        BitMapBackend::new(png, size).into_drawing_area(),
+        curves,
+        title,
+    )
+    .map_err(|e| plot_err(png, e))?;
+    draw_models(
+        SVGBackend::new(svg, size).into_drawing_area(),
+        curves,
+        title,
+    )
+    .map_err(|e| plot_err(svg, e))?;
+    Ok(())
+}
