@@ -27,12 +27,13 @@ fn tmp(name: &str) -> PathBuf {
 }
 
 /// Writes a 3-row table with columns:
-/// FLAG 2L (T/F/undefined), BYTE B, SHORT I, USHORT I (TZERO 32768), INT J (TNULL), LONG K,
+/// FLAG 2L (T/F/undefined), BYTE B, BITS 10X, SHORT I, USHORT I (TZERO 32768), INT J (TNULL), LONG K,
 /// VEC 3E, DBL D (TSCAL 0.5, TZERO 10), NAME 4A.
 fn write_test_file(path: &Path) {
     let cols = [
         ("FLAG", "2L"),
         ("BYTE", "B"),
+        ("BITS", "10X"),
         ("SHORT", "I"),
         ("USHORT", "I"),
         ("INT", "J"),
@@ -41,7 +42,7 @@ fn write_test_file(path: &Path) {
         ("DBL", "D"),
         ("NAME", "4A"),
     ];
-    let row_len = 2 + 1 + 2 + 2 + 4 + 8 + 12 + 8 + 4;
+    let row_len = 2 + 1 + 2 + 2 + 2 + 4 + 8 + 12 + 8 + 4;
     let mut cards = vec![
         card("XTENSION= 'BINTABLE'           / binary table extension"),
         card("BITPIX  =                    8"),
@@ -57,13 +58,13 @@ fn write_test_file(path: &Path) {
         cards.push(card(&format!("TTYPE{k:<3}= '{n:<8}'")));
         cards.push(card(&format!("TFORM{k:<3}= '{f:<8}'")));
     }
-    cards.push(card("TZERO4  =                32768"));
+    cards.push(card("TZERO5  =                32768"));
     cards.push(card(
-        "TNULL5  =          -1999999999 / row 1 of INT is null",
+        "TNULL6  =          -1999999999 / row 1 of INT is null",
     ));
-    cards.push(card("TSCAL8  =                  0.5"));
-    cards.push(card("TZERO8  =                 10.0"));
-    cards.push(card("TUNIT8  = 'Mpc     '"));
+    cards.push(card("TSCAL9  =                  0.5"));
+    cards.push(card("TZERO9  =                 10.0"));
+    cards.push(card("TUNIT9  = 'Mpc     '"));
     let primary = header_block(&[
         card("SIMPLE  =                    T"),
         card("BITPIX  =                    8"),
@@ -75,6 +76,7 @@ fn write_test_file(path: &Path) {
         data.push(if r % 2 == 0 { b'T' } else { b'F' });
         data.push([b'F', b'T', 0][r as usize]); // 0 = undefined logical
         data.push(200 + r as u8);
+        data.extend_from_slice(&[0xAB, 0xC0]); // 10 bits in 2 bytes
         data.extend_from_slice(&(-1234i16 + r as i16).to_be_bytes());
         data.extend_from_slice(&((60000u16 - r as u16) as i32 - 32768).to_be_bytes()[2..]);
         data.extend_from_slice(&(-2_000_000_000i32 + r as i32).to_be_bytes());
@@ -103,9 +105,10 @@ fn reads_every_numeric_tform_with_repeats_and_scaling() {
     assert_eq!(t.nrows, 3);
     assert_eq!(
         t.names,
-        ["FLAG", "BYTE", "SHORT", "USHORT", "INT", "LONG", "VEC", "DBL", "NAME"]
+        ["FLAG", "BYTE", "BITS", "SHORT", "USHORT", "INT", "LONG", "VEC", "DBL", "NAME"]
     );
-    assert_eq!(t.repeats, [2, 1, 1, 1, 1, 1, 3, 1, 4]);
+    assert_eq!(t.repeats, [2, 1, 10, 1, 1, 1, 1, 3, 1, 4]);
+    assert!(t.column("BITS").is_err());
     let flag = t.column("flag").unwrap();
     assert_eq!(flag[..5], [1.0, 0.0, 0.0, 1.0, 1.0]);
     assert!(flag[5].is_nan());
@@ -129,7 +132,7 @@ fn reads_every_numeric_tform_with_repeats_and_scaling() {
     for (r, x) in d.iter().enumerate() {
         assert_eq!(*x, 10.0 + 0.5 * std::f64::consts::PI * (r + 1) as f64);
     }
-    assert_eq!(t.units[7].as_deref(), Some("Mpc"));
+    assert_eq!(t.units[8].as_deref(), Some("Mpc"));
     assert!(t.column("NAME").is_err());
     assert!(t.scalar_column("VEC").is_err());
     let e = t.column("ra").unwrap_err().to_string();
@@ -171,10 +174,10 @@ fn rejects_non_fits_and_missing_files() {
         .to_string()
         .contains("truncated"));
     let text = String::from_utf8_lossy(&bytes[2880..2 * 2880]).replace(
-        "NAXIS1  =                   43",
-        "NAXIS1  =                   44",
+        "NAXIS1  =                   45",
+        "NAXIS1  =                   46",
     );
-    assert!(text.contains("NAXIS1  =                   44"));
+    assert!(text.contains("NAXIS1  =                   46"));
     let mut bad = bytes[..2880].to_vec();
     bad.extend_from_slice(text.as_bytes());
     bad.extend_from_slice(&bytes[2 * 2880..]);
@@ -251,8 +254,30 @@ fn reads_the_sdss_dr7_sample_when_present() {
 /// so 'F' (0x46) reads as true. (If a later fitsrs fixes this, this test says so.)
 #[test]
 fn fitsrs_reads_logical_false_as_true() {
+    // A one-column table FLAG 2L with rows T F / F T / T <undefined>.
     let p = tmp("logical.fits");
-    write_test_file(&p);
+    let mut bytes = header_block(&[
+        card("SIMPLE  =                    T"),
+        card("BITPIX  =                    8"),
+        card("NAXIS   =                    0"),
+        card("EXTEND  =                    T"),
+    ]);
+    bytes.extend_from_slice(&header_block(&[
+        card("XTENSION= 'BINTABLE'"),
+        card("BITPIX  =                    8"),
+        card("NAXIS   =                    2"),
+        card("NAXIS1  =                    2"),
+        card("NAXIS2  =                    3"),
+        card("PCOUNT  =                    0"),
+        card("GCOUNT  =                    1"),
+        card("TFIELDS =                    1"),
+        card("TTYPE1  = 'FLAG    '"),
+        card("TFORM1  = '2L      '"),
+    ]));
+    let mut data = b"TFFTT\0".to_vec();
+    data.resize(2880, 0);
+    bytes.extend_from_slice(&data);
+    std::fs::write(&p, &bytes).unwrap();
     let f = std::fs::File::open(&p).unwrap();
     let mut hdus = fitsrs::Fits::from_reader(std::io::BufReader::new(f));
     let mut flags = Vec::new();
@@ -267,7 +292,35 @@ fn fitsrs_reads_logical_false_as_true() {
             }
         }
     }
-    // The file holds T F / F T / T <undefined>; fitsrs reports T T / T T / T F.
+    // fitsrs reports T T / T T / T F.
     assert_eq!(flags, [true, true, true, true, true, false]);
-    assert_eq!(read_bintable(&p).unwrap().column("FLAG").unwrap()[1], 0.0);
+    let ours = read_bintable(&p).unwrap();
+    let f = ours.column("FLAG").unwrap();
+    assert_eq!(f[..5], [1.0, 0.0, 0.0, 1.0, 1.0]);
+    assert!(f[5].is_nan());
+}
+
+#[test]
+fn skips_an_image_extension_before_the_table() {
+    let p = tmp("table_only.fits");
+    write_test_file(&p);
+    let bytes = std::fs::read(&p).unwrap();
+    let mut out = bytes[..2880].to_vec(); // primary header
+    out.extend_from_slice(&header_block(&[
+        card("XTENSION= 'IMAGE   '"),
+        card("BITPIX  =                   16"),
+        card("NAXIS   =                    2"),
+        card("NAXIS1  =                    3"),
+        card("NAXIS2  =                    5"),
+        card("PCOUNT  =                    0"),
+        card("GCOUNT  =                    1"),
+    ]));
+    let mut img = vec![0x7fu8; 30];
+    img.resize(2880, 0);
+    out.extend_from_slice(&img);
+    out.extend_from_slice(&bytes[2880..]);
+    let q = tmp("image_then_table.fits");
+    std::fs::write(&q, &out).unwrap();
+    let t = read_bintable(&q).unwrap();
+    assert_eq!(t.scalar_column("BYTE").unwrap(), [200.0, 201.0, 202.0]);
 }
