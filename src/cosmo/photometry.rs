@@ -19,6 +19,11 @@ use serde::{Deserialize, Serialize};
 /// Speed of light in km/s.
 pub const C_KM_S: f64 = 299_792.458;
 
+/// The paper's h (H0 = 62.3 km s⁻¹ Mpc⁻¹, Sandage et al. 2006), dimensionless. The paper also
+/// uses h = 1; with magnitudes quoted as M − 5 log10 h the photometric maximum does not depend
+/// on the choice.
+pub const H_PAPER: f64 = 0.623;
+
 /// Distance model used to convert a redshift into a luminosity distance.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum DistanceModel {
