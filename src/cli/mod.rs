@@ -7,6 +7,7 @@ use std::process::ExitCode;
 
 pub mod cells;
 pub mod common;
+pub mod lf;
 pub mod reproduce;
 
 /// Exact Voronoi geometry for the large-scale structure of the universe.
@@ -24,6 +25,8 @@ enum Command {
     Cells(cells::CellsArgs),
     /// Run the paper's experiments (embedded default configuration) and write a report.
     Reproduce(reproduce::ReproduceArgs),
+    /// Luminosity functions, N(z), the photometric maximum and Malmquist completeness.
+    Lf(lf::LfArgs),
 }
 
 /// Parses the command line, runs the sub-command and maps errors to exit code 2.
@@ -32,6 +35,7 @@ pub fn run() -> ExitCode {
     let result: anyhow::Result<()> = match cli.command {
         Command::Cells(a) => cells::run(a),
         Command::Reproduce(a) => reproduce::run(a),
+        Command::Lf(a) => lf::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

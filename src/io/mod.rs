@@ -1,3 +1,4 @@
 //! Readers and writers of file formats (CSV, JSON, FITS, meshes). Nothing else lives here.
 
 pub mod csv;
+pub mod fits;
