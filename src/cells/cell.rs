@@ -480,12 +480,13 @@ impl ClipCell {
         }
         // Zero-length edges: consecutive vertices k1 = (x, y, z), k2 = (x, z, w) coincide iff k1
         // lies exactly on plane w. Each edge is seen from both faces; test it once.
-        for li in 0..loops.len() {
-            let x = loops[li].0;
-            let n = loops[li].1.len();
+        let mut merges: Vec<(u32, u32)> = Vec::new();
+        for (x, lp) in &loops {
+            let x = *x;
+            let n = lp.len();
             for i in 0..n {
-                let k1 = loops[li].1[i] as usize;
-                let k2 = loops[li].1[(i + 1) % n] as usize;
+                let k1 = lp[i] as usize;
+                let k2 = lp[(i + 1) % n] as usize;
                 let t1 = self.verts[k1].t;
                 let t2 = self.verts[k2].t;
                 // The shared planes are x and z; w is the plane of t2 not in t1.
@@ -502,9 +503,15 @@ impl ClipCell {
                     Some(&z) => z,
                     None => return Err(Error::Internal(format!("cell {}: broken edge", self.own))),
                 };
-                if x < z && self.unperturbed_side(k1, w) == 0 {
-                    dsu.union(k1 as u32, k2 as u32);
+                if x < z {
+                    merges.push((k1 as u32, ((k2 as u32) << 16) | w as u32));
                 }
+            }
+        }
+        for (k1, packed) in merges {
+            let (k2, w) = (packed >> 16, (packed & 0xffff) as u16);
+            if self.unperturbed_side(k1 as usize, w) == 0 {
+                dsu.union(k1, k2);
             }
         }
         // Merged vertex classes, numbered in order of first appearance.
@@ -635,7 +642,7 @@ impl ClipCell {
                 order.reverse();
             }
             let start = (0..order.len())
-                .min_by_key(|&i| face_key(&groups[order[i] as usize], self.own, neighbor, shift).0)
+                .min_by_key(|&i| face_key(groups[order[i] as usize], self.own, neighbor, shift).0)
                 .unwrap_or(0);
             order.rotate_left(start);
             let fpts: Vec<Vec3> = order

@@ -73,7 +73,7 @@ impl Domain {
                 }
             }
             let side = hi - lo;
-            if side < MIN_COORDINATE_MAGNITUDE || side > MAX_COORDINATE_MAGNITUDE {
+            if !(MIN_COORDINATE_MAGNITUDE..=MAX_COORDINATE_MAGNITUDE).contains(&side) {
                 return Err(Error::DegenerateDomain(format!(
                     "box side {side:e} on axis {k} is outside the supported range [1e-40, 1e50]"
                 )));

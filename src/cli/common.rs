@@ -114,7 +114,7 @@ impl SeedDomainArgs {
             }
             let bx = Aabb::new([b[0], b[1], b[2]], [b[3], b[4], b[5]]);
             for k in 0..3 {
-                if !(bx.hi[k] > bx.lo[k]) {
+                if bx.hi[k] <= bx.lo[k] {
                     bail!(
                         "--box has zero or negative extent on axis {k}: {} .. {}",
                         bx.lo[k],
@@ -125,7 +125,7 @@ impl SeedDomainArgs {
             return Ok(bx);
         }
         let l = self.side.unwrap_or(1.0);
-        if !(l > 0.0) {
+        if l <= 0.0 {
             bail!("--side must be positive, got {l}");
         }
         Ok(Aabb::new([0.0; 3], [l; 3]))
