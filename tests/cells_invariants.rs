@@ -45,3 +45,49 @@ fn no_unresolved_degeneracies() {
     check(s, d);
     assert_eq!(exact_path_counters().2, 0);
 }
+
+#[test]
+fn vertex_plane_side_is_exact_and_consistent() {
+    // Poisson: the exact side agrees with the float position away from the plane.
+    let d = Domain::periodic([0.0; 3], [1.0; 3]);
+    let s = SeedSet::poisson(300, &d.bounds, 5).unwrap();
+    let t = Tessellation::new(s, d).unwrap();
+    let n = [0.3, -0.5, 0.8];
+    let off = 0.1;
+    let mut checked = 0;
+    for c in t.cells() {
+        let c = c.unwrap();
+        for k in 0..c.n_vertices() {
+            let v = c.vertices[k];
+            let val = n[0] * v[0] + n[1] * v[1] + n[2] * v[2] - off;
+            let s = t.vertex_plane_side(&c, k, &n, off).unwrap();
+            if val.abs() > 1e-9 {
+                assert_eq!(s, if val > 0.0 { 1 } else { -1 });
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 1000);
+    // A cubic lattice cut exactly through vertices: every copy of a vertex on the plane z = 0.25
+    // is classified the same way (on the plane counts as below), in every cell.
+    let d = Domain::periodic([0.0; 3], [1.0; 3]);
+    let s = SeedSet::lattice(Lattice::Sc, 4, &d.bounds).unwrap();
+    let t = Tessellation::new(s, d).unwrap();
+    let mut above = 0;
+    let mut below_or_on = 0;
+    for c in t.cells() {
+        let c = c.unwrap();
+        for k in 0..c.n_vertices() {
+            let z = c.vertices[k][2];
+            let s = t.vertex_plane_side(&c, k, &[0.0, 0.0, 1.0], 0.25).unwrap();
+            if (z - 0.25).abs() < 1e-12 {
+                assert_eq!(s, -1, "vertex on the plane must count as below");
+                below_or_on += 1;
+            } else {
+                assert_eq!(s, if z > 0.25 { 1 } else { -1 });
+                above += (s > 0) as usize;
+            }
+        }
+    }
+    assert!(above > 0 && below_or_on > 0);
+}

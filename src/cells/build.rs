@@ -262,6 +262,83 @@ impl Tessellation {
         Ok(())
     }
 
+    /// Exact side of vertex `k` of `cell` against the plane `n·x = d` (absolute coordinates,
+    /// exact input numbers), the plane symbolically shifted by +ε: +1 above, −1 on or below.
+    /// Every cell that has the vertex gets the same answer, so sections built on it have no gaps
+    /// or duplicates even when the plane passes exactly through vertices, edges or faces.
+    ///
+    /// # Errors
+    /// `k` out of range.
+    pub fn vertex_plane_side(&self, cell: &Cell, k: usize, n: &Vec3, d: f64) -> Result<i8> {
+        use crate::geom::predicates::{FPlane, FVertex, XPlane};
+        use crate::geom::Expansion;
+        if k >= cell.n_vertices() {
+            return Err(Error::param("vertex", format!("{k} out of range")));
+        }
+        let key = cell.vertex_keys(k)[0];
+        let base = cell.vframe[k];
+        let m = key
+            .0
+            .iter()
+            .copied()
+            .filter(|g| g.0 >= 0)
+            .min()
+            .unwrap_or((cell.id as i64, [0; 3]));
+        let pm = self.seed(m.0 as u32);
+        let mut srcs: Vec<PlaneSrc> = Vec::with_capacity(3);
+        let mut skipped = false;
+        let b = &self.domain.bounds;
+        for g in key.0.iter() {
+            if *g == m && !skipped {
+                skipped = true;
+                continue;
+            }
+            if g.0 >= 0 {
+                srcs.push(PlaneSrc::Bisector {
+                    q: self.seed(g.0 as u32),
+                    shift: std::array::from_fn(|a| g.1[a] - m.1[a]),
+                });
+            } else {
+                let w = (-g.0 - 1) as usize;
+                let (axis, upper) = (w / 2, w % 2 == 1);
+                srcs.push(PlaneSrc::Wall {
+                    axis,
+                    upper,
+                    w: if upper { b.hi[axis] } else { b.lo[axis] },
+                });
+            }
+        }
+        if srcs.len() != 3 {
+            return Err(Error::Internal("malformed vertex key".into()));
+        }
+        let f: Vec<FPlane> = srcs
+            .iter()
+            .map(|s| FPlane::new(s, &pm, &self.period))
+            .collect();
+        let x: Vec<XPlane> = srcs
+            .iter()
+            .map(|s| XPlane::new(s, &pm, &self.period))
+            .collect();
+        let hint = FVertex::new(&f[0], &f[1], &f[2]);
+        // Frame origin: the cell's seed image... the frame seed m at `base` periods from the
+        // cell's seed, i.e. at p_m + base∘L in absolute coordinates.
+        let origin: [Expansion; 3] = std::array::from_fn(|a| {
+            let e = Expansion::from_f64(pm[a]);
+            if base[a] == 0 {
+                e
+            } else {
+                e.add(&Expansion::product2(base[a] as f64, self.period[a]))
+            }
+        });
+        Ok(crate::geom::predicates::vertex_plane_side(
+            [&x[0], &x[1], &x[2]],
+            &hint,
+            &origin,
+            n,
+            d,
+        ))
+    }
+
     fn box_planes(&self, p: &Vec3, own: u32) -> [(Gen, PlaneSrc); 6] {
         let b = &self.domain.bounds;
         std::array::from_fn(|i| {

@@ -56,6 +56,10 @@ pub struct Cell {
     pub vkey_start: Vec<u32>,
     /// Perturbed vertex keys (see `vkey_start`).
     pub vkeys: Vec<VertexKey>,
+    /// For vertex `k`: the periodic shift, relative to this cell's seed, of the frame seed (the
+    /// smallest seed) of its first key `vkeys[vkey_start[k]]` (zero outside periodic domains).
+    /// Together they locate the exact vertex: see `Tessellation::vertex_plane_side`.
+    pub vframe: Vec<[i32; 3]>,
     /// Faces.
     pub faces: Vec<Face>,
     /// CSR start of each face's vertex loop in `face_verts`.
@@ -603,6 +607,7 @@ impl ClipCell {
         cell.vkey_start.push(0);
         for g in groups.iter() {
             canon.push(self.canonical_position(&g[0].0, g[0].1));
+            cell.vframe.push(g[0].1);
             cell.vkeys.extend(g.iter().map(|x| x.0));
             cell.vkey_start.push(cell.vkeys.len() as u32);
         }

@@ -467,6 +467,57 @@ pub fn side_exact_sos(rows: [&XPlane; 4], gens: [Gen; 4], own: u32) -> (SideSign
     (0, 0)
 }
 
+/// Side of an exact vertex against an input plane `n·x = d` (absolute coordinates), with the
+/// plane symbolically shifted by `+ε`: returns +1 when `n·v > d`, −1 when `n·v ≤ d` (a vertex
+/// exactly on the plane counts as below, the same way in every cell that has it).
+///
+/// The vertex is given by its three planes in the frame of a seed whose absolute position is
+/// `origin` (an exact sum of input numbers: seed coordinates plus period multiples), and `hint`
+/// is its `f64` homogeneous form for the filter.
+pub fn vertex_plane_side(
+    planes: [&XPlane; 3],
+    hint: &FVertex,
+    origin: &[Expansion; 3],
+    n: &[f64; 3],
+    d: f64,
+) -> SideSign {
+    // Filter: val = n·(o + v) − d with v = H/Hw.
+    if let Some(err) = hint.position_error() {
+        let v = hint.position();
+        let o: [f64; 3] = std::array::from_fn(|k| origin[k].estimate());
+        let x: [f64; 3] = std::array::from_fn(|k| o[k] + v[k]);
+        let val = n[0] * x[0] + n[1] * x[1] + n[2] * x[2] - d;
+        let l1 = n[0].abs() + n[1].abs() + n[2].abs();
+        let mag = l1 * (x[0].abs().max(x[1].abs()).max(x[2].abs()) + err) + d.abs();
+        let bound = (l1 * err + gamma(8.0) * mag) * BOUND_INFLATION;
+        if val > bound {
+            return 1;
+        }
+        if val < -bound {
+            return -1;
+        }
+    }
+    FILTER_FAILURES.fetch_add(1, Ordering::Relaxed);
+    let h = exact_vertex(planes[0], planes[1], planes[2]);
+    // n·H_xyz + (n·o − d)·H_w, times sign(H_w).
+    let no = origin[0]
+        .scale(n[0])
+        .add(&origin[1].scale(n[1]))
+        .add(&origin[2].scale(n[2]))
+        .sub(&Expansion::from_f64(d));
+    let val = h[0]
+        .scale(n[0])
+        .add(&h[1].scale(n[1]))
+        .add(&h[2].scale(n[2]))
+        .add(&no.mul(&h[3]));
+    let s = val.sign() * h[3].sign();
+    if s == 0 {
+        -1
+    } else {
+        s
+    }
+}
+
 /// Sign of `robust::orient3d(a, b, c, d)` (exact; Shewchuk's convention, see module docs).
 pub fn orient3d_sign(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]) -> i8 {
     let c3 = |p: [f64; 3]| robust::Coord3D {
