@@ -9,7 +9,7 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::hint::black_box;
-use vorocosm::cells::stats::{CellNumbers, CellStats};
+use vorocosm::cells::stats::CellStats;
 use vorocosm::prelude::*;
 
 fn seeds(kind: &str, n: usize, side: f64) -> SeedSet {
@@ -30,15 +30,10 @@ fn run_vorocosm(s: &SeedSet, periodic: bool, side: f64) -> f64 {
     };
     let t = Tessellation::new(s.clone(), d).unwrap();
     let mut st = CellStats::default();
-    t.visit(
-        &Selection::All,
-        Order::Spatial,
-        |c| CellNumbers::from(c),
-        |c| {
-            st.add(&c);
-            Ok(())
-        },
-    )
+    t.visit_numbers(&Selection::All, Order::Spatial, |c| {
+        st.add(&c);
+        Ok(())
+    })
     .unwrap();
     st.summary().volume_sum
 }

@@ -1,6 +1,6 @@
 //! Cells per second on Poisson seeds: `cargo run --release --example throughput -- N [periodic]`.
 use std::time::Instant;
-use vorocosm::cells::stats::{CellNumbers, CellStats};
+use vorocosm::cells::stats::CellStats;
 use vorocosm::prelude::*;
 
 fn main() {
@@ -19,15 +19,10 @@ fn main() {
     let tb = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
     let mut st = CellStats::default();
-    t.visit(
-        &Selection::All,
-        Order::Spatial,
-        |c: &Cell| CellNumbers::from(c),
-        |c| {
-            st.add(&c);
-            Ok(())
-        },
-    )
+    t.visit_numbers(&Selection::All, Order::Spatial, |c| {
+        st.add(&c);
+        Ok(())
+    })
     .unwrap();
     let dt = t1.elapsed().as_secs_f64();
     let s = st.summary();

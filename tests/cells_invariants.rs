@@ -91,3 +91,42 @@ fn vertex_plane_side_is_exact_and_consistent() {
     }
     assert!(above > 0 && below_or_on > 0);
 }
+
+#[test]
+fn fast_numbers_agree_with_full_cells() {
+    use vorocosm::cells::stats::CellNumbers;
+    use vorocosm::cells::Scratch;
+    for (seeds, d) in [
+        (
+            SeedSet::poisson(1500, &Domain::cube(1.0).bounds, 8).unwrap(),
+            Domain::cube(1.0),
+        ),
+        (
+            SeedSet::poisson(1500, &Domain::cube(1.0).bounds, 9).unwrap(),
+            Domain::periodic([0.0; 3], [1.0; 3]),
+        ),
+        (
+            SeedSet::lattice(Lattice::Fcc, 4, &Domain::cube(1.0).bounds).unwrap(),
+            Domain::periodic([0.0; 3], [1.0; 3]),
+        ),
+    ] {
+        let t = Tessellation::new(seeds, d).unwrap();
+        let mut s = Scratch::default();
+        for id in 0..t.len() as u32 {
+            let full = CellNumbers::from(&t.cell(id).unwrap());
+            let fast = t.numbers_with(id, &mut s).unwrap();
+            assert_eq!(
+                (fast.faces, fast.vertices, fast.edges),
+                (full.faces, full.vertices, full.edges)
+            );
+            assert_eq!(fast.touches_wall, full.touches_wall);
+            assert!(
+                (fast.volume - full.volume).abs() <= 1e-12 * full.volume,
+                "{} vs {}",
+                fast.volume,
+                full.volume
+            );
+            assert!((fast.area - full.area).abs() <= 1e-12 * full.area);
+        }
+    }
+}

@@ -4,7 +4,7 @@
 //! `cargo test --release --test stats_poisson -- --ignored`.
 //! The default test uses 10^5 seeds and 5-sigma bounds.
 
-use vorocosm::cells::stats::{CellNumbers, CellStats};
+use vorocosm::cells::stats::CellStats;
 use vorocosm::prelude::*;
 
 struct Moments {
@@ -28,7 +28,7 @@ fn run(n: usize, seed: u64) -> Moments {
     let mut b = vec![CellStats::default(); nb];
     let mut all = CellStats::default();
     let mut i = 0;
-    t.visit(&Selection::All, Order::Id, |c| CellNumbers::from(c), |c| {
+    t.visit_numbers(&Selection::All, Order::Id, |c| {
         all.add(&c);
         b[(i / per).min(nb - 1)].add(&c);
         i += 1;
@@ -68,7 +68,10 @@ fn check(m: &Moments, nsigma: f64) {
     // In a simple polyhedron E = 3V/2 and F = 2 + V/2 exactly (Poisson cells are simple).
     assert!((m.edges - 1.5 * m.vertices).abs() < 1e-9);
     assert!((m.faces - (2.0 + 0.5 * m.vertices)).abs() < 1e-9);
-    assert!((m.vvar - 0.1790).abs() < nsigma * m.vvar_se + 0.0003, "volume variance");
+    assert!(
+        (m.vvar - 0.1790).abs() < nsigma * m.vvar_se + 0.0003,
+        "volume variance"
+    );
 }
 
 #[test]

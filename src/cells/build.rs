@@ -4,6 +4,7 @@
 use super::cell::Cell;
 use super::clip::ClipCell;
 use super::domain::Domain;
+use super::stats::CellNumbers;
 use crate::config::{PROGRESS_MIN_CELLS, STREAM_CHUNK};
 use crate::error::{Error, Result};
 use crate::geom::predicates::{Gen, PlaneSrc, U};
@@ -228,20 +229,7 @@ impl Tessellation {
         S: FnMut(T) -> Result<()>,
     {
         let ids = self.selection_ids(sel, order)?;
-        let bar = if self.progress && ids.len() >= PROGRESS_MIN_CELLS {
-            let b = indicatif::ProgressBar::with_draw_target(
-                Some(ids.len() as u64),
-                indicatif::ProgressDrawTarget::stderr(),
-            );
-            if let Ok(st) = indicatif::ProgressStyle::with_template(
-                "{spinner} cells {pos}/{len} [{elapsed_precise}, eta {eta}] {per_sec}",
-            ) {
-                b.set_style(st);
-            }
-            Some(b)
-        } else {
-            None
-        };
+        let bar = self.progress_bar(ids.len());
         for chunk in ids.chunks(STREAM_CHUNK) {
             let out: Vec<Result<T>> = chunk
                 .par_iter()
@@ -359,6 +347,88 @@ impl Tessellation {
     }
 
     fn compute(&self, pos: usize, s: &mut Scratch) -> Result<Cell> {
+        self.clip_at(pos, s)?;
+        s.cc.finish()
+    }
+
+    /// The numbers of the cell of seed `id` (volume, area, faces, vertices, edges), without
+    /// building the full [`Cell`]: the fast path of summaries. Identical combinatorics to
+    /// [`Tessellation::cell`]; volumes and areas agree to rounding (they use cell-frame rather
+    /// than canonical vertex positions).
+    ///
+    /// # Errors
+    /// As [`Tessellation::cell_with`].
+    pub fn numbers_with(&self, id: u32, s: &mut Scratch) -> Result<CellNumbers> {
+        if id as usize >= self.n {
+            return Err(Error::param(
+                "id",
+                format!("{id} is not a seed id (n = {})", self.n),
+            ));
+        }
+        let pos = self.grid.pos_of[id as usize] as usize;
+        self.clip_at(pos, s)?;
+        if s.cc.degenerate {
+            let c = s.cc.finish()?;
+            return Ok(CellNumbers::from(&c));
+        }
+        let (volume, area, faces, vertices, edges, touches_wall) = s.cc.fast_numbers()?;
+        Ok(CellNumbers {
+            volume,
+            area,
+            faces,
+            vertices,
+            edges,
+            touches_wall,
+        })
+    }
+
+    /// Like [`Tessellation::visit`] but hands each cell's [`CellNumbers`] (fast path, no full
+    /// cell is built) to `sink`.
+    ///
+    /// # Errors
+    /// The first error of a cell or of the sink.
+    pub fn visit_numbers<S>(&self, sel: &Selection, order: Order, mut sink: S) -> Result<()>
+    where
+        S: FnMut(CellNumbers) -> Result<()>,
+    {
+        let ids = self.selection_ids(sel, order)?;
+        let bar = self.progress_bar(ids.len());
+        for chunk in ids.chunks(STREAM_CHUNK) {
+            let out: Vec<Result<CellNumbers>> = chunk
+                .par_iter()
+                .map_init(Scratch::default, |s, &id| self.numbers_with(id, s))
+                .collect();
+            for r in out {
+                sink(r?)?;
+            }
+            if let Some(b) = &bar {
+                b.inc(chunk.len() as u64);
+            }
+        }
+        if let Some(b) = bar {
+            b.finish_and_clear();
+        }
+        Ok(())
+    }
+
+    fn progress_bar(&self, len: usize) -> Option<indicatif::ProgressBar> {
+        if self.progress && len >= PROGRESS_MIN_CELLS {
+            let b = indicatif::ProgressBar::with_draw_target(
+                Some(len as u64),
+                indicatif::ProgressDrawTarget::stderr(),
+            );
+            if let Ok(st) = indicatif::ProgressStyle::with_template(
+                "{spinner} cells {pos}/{len} [{elapsed_precise}, eta {eta}] {per_sec}",
+            ) {
+                b.set_style(st);
+            }
+            Some(b)
+        } else {
+            None
+        }
+    }
+
+    fn clip_at(&self, pos: usize, s: &mut Scratch) -> Result<()> {
         let g = &self.grid;
         let p = g.pts[pos];
         let own = g.ids[pos];
@@ -453,6 +523,10 @@ impl Tessellation {
                             continue;
                         }
                         let lin = g.block_index(&bi);
+                        let reach2 = {
+                            let r = reach * (1.0 + 1e-9);
+                            r * r
+                        };
                         for k in g.block_range(lin) {
                             let q = g.pts[k];
                             let id = g.ids[k];
@@ -467,13 +541,18 @@ impl Tessellation {
                             }
                             let r: Vec3 = std::array::from_fn(|a| (q[a] + sl[a]) - p[a]);
                             let d2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+                            // Prune now what can never clip (the reach only shrinks; the margin covers
+                            // the rounding of d2).
+                            if d2 > reach2 {
+                                continue;
+                            }
                             s.cand.push((d2, k as u32, shift));
                         }
                     }
                 }
             }
-            s.cand
-                .sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            // d2 >= 0, so its bit pattern orders like the value; ties by grid position.
+            s.cand.sort_unstable_by_key(|c| (c.0.to_bits(), c.1));
             for ci in 0..s.cand.len() {
                 let (d2, k, shift) = s.cand[ci];
                 let reach = 2.0 * s.cc.radius_bound() + slack;
@@ -498,6 +577,6 @@ impl Tessellation {
         if s.cc.unresolved {
             return Err(Error::UnresolvedDegeneracy { seed: own as usize });
         }
-        s.cc.finish()
+        Ok(())
     }
 }

@@ -53,6 +53,12 @@ pub(crate) struct ClipCell {
     pub(crate) coord_cache: Vec<(i64, Vec3)>,
     /// Set when a tie could not be resolved by the symbolic perturbation.
     pub unresolved: bool,
+    /// Set when any exact tie (zero unperturbed sign) occurred: only then can the perturbed
+    /// polytope have zero-length edges or zero-area faces to merge.
+    pub degenerate: bool,
+    /// Scratch of the fast measures: per-plane corner starts, corners.
+    m_start: Vec<u32>,
+    m_corners: Vec<(u32, u16, u16)>,
     /// Largest vertex position error bound.
     pub e_max: f64,
     px: Vec<f64>,
@@ -62,7 +68,6 @@ pub(crate) struct ClipCell {
     edges: Vec<(u16, u16)>,
     ekeys: Vec<u32>,
     nxt: Vec<u16>,
-    kept: Vec<Vert>,
 }
 
 const NONE16: u16 = u16::MAX;
@@ -78,6 +83,7 @@ impl ClipCell {
         self.exact.clear();
         self.verts.clear();
         self.unresolved = false;
+        self.degenerate = false;
         for (gen, src) in box_planes {
             let f = FPlane::new(&src, &p, &period);
             self.planes.push(LPlane { gen, src, f });
@@ -162,11 +168,99 @@ impl ClipCell {
         self.ensure_exact(&[t[0], t[1], t[2], e]);
         let x = |i: u16| self.exact[i as usize].as_ref().expect("ensured");
         let g = |i: u16| self.planes[i as usize].gen;
-        side_exact_sos(
+        let r = side_exact_sos(
             [x(t[0]), x(t[1]), x(t[2]), x(e)],
             [g(t[0]), g(t[1]), g(t[2]), g(e)],
             self.own,
-        )
+        );
+        if r.0 == 0 {
+            self.degenerate = true;
+        }
+        r
+    }
+
+    /// The cell's numbers without building a [`crate::cells::Cell`]: valid only when
+    /// `!self.degenerate` (then the perturbed polytope is the true one: no merging needed).
+    /// Returns (volume, area, faces, vertices, edges, touches_wall), using cell-frame positions.
+    pub fn fast_numbers(&mut self) -> Result<(f64, f64, u32, u32, u32, bool)> {
+        let nv = self.verts.len();
+        let np = self.planes.len();
+        self.m_start.clear();
+        self.m_start.resize(np + 2, 0);
+        for v in &self.verts {
+            for &p in &v.t {
+                self.m_start[p as usize + 2] += 1;
+            }
+        }
+        for i in 0..np {
+            self.m_start[i + 2] += self.m_start[i + 1];
+        }
+        self.m_corners.clear();
+        self.m_corners.resize(3 * nv, (0, 0, 0));
+        for (k, v) in self.verts.iter().enumerate() {
+            let t = v.t;
+            for r in 0..3 {
+                let (x, y, z) = (t[r], t[(r + 1) % 3], t[(r + 2) % 3]);
+                let slot = &mut self.m_start[x as usize + 1];
+                self.m_corners[*slot as usize] = (k as u32, y, z);
+                *slot += 1;
+            }
+        }
+        let (mut vol, mut area) = (0.0, 0.0);
+        let mut faces = 0u32;
+        let mut wall = false;
+        for x in 0..np {
+            let cs = &self.m_corners[self.m_start[x] as usize..self.m_start[x + 1] as usize];
+            if cs.is_empty() {
+                continue;
+            }
+            if cs.len() < 3 {
+                return Err(Error::Internal(format!(
+                    "cell {}: face with {} corners",
+                    self.own,
+                    cs.len()
+                )));
+            }
+            faces += 1;
+            if matches!(self.planes[x].gen, Gen::Wall(_)) {
+                wall = true;
+            }
+            let o = self.verts[cs[0].0 as usize].pos;
+            let (mut z, mut prev) = (cs[0].2, [0.0f64; 3]);
+            let mut first = true;
+            let mut a = [0.0f64; 3];
+            let mut steps = 0usize;
+            loop {
+                let Some(&(k, _, z2)) = cs.iter().find(|c| c.1 == z) else {
+                    return Err(Error::Internal(format!(
+                        "cell {}: broken face fan",
+                        self.own
+                    )));
+                };
+                steps += 1;
+                if k == cs[0].0 || steps > cs.len() {
+                    break;
+                }
+                let p = self.verts[k as usize].pos;
+                let rel = [p[0] - o[0], p[1] - o[1], p[2] - o[2]];
+                if !first {
+                    let c = crate::geom::cross(&prev, &rel);
+                    a = [a[0] + c[0], a[1] + c[1], a[2] + c[2]];
+                    vol += crate::geom::dot(&o, &c);
+                }
+                first = false;
+                prev = rel;
+                z = z2;
+            }
+            if steps != cs.len() {
+                return Err(Error::Internal(format!(
+                    "cell {}: face fan is not one cycle",
+                    self.own
+                )));
+            }
+            area += 0.5 * crate::geom::norm(&a);
+        }
+        Ok((vol / 6.0, area, faces, nv as u32, (3 * nv / 2) as u32, wall))
     }
 
     /// Unperturbed exact sign of vertex `k` against plane `e` (0 when it lies on the plane).
@@ -179,16 +273,20 @@ impl ClipCell {
     }
 
     fn update_r2max(&mut self) {
-        self.r2max = self.verts.iter().fold(0.0, |m, v| m.max(v.r2));
-        self.e_max = self.verts.iter().fold(0.0, |m, v| m.max(v.err));
-        self.px.clear();
-        self.py.clear();
-        self.pz.clear();
-        for v in &self.verts {
-            self.px.push(v.pos[0]);
-            self.py.push(v.pos[1]);
-            self.pz.push(v.pos[2]);
+        let n = self.verts.len();
+        self.px.resize(n, 0.0);
+        self.py.resize(n, 0.0);
+        self.pz.resize(n, 0.0);
+        let (mut r2, mut e) = (0.0f64, 0.0f64);
+        for (k, v) in self.verts.iter().enumerate() {
+            r2 = r2.max(v.r2);
+            e = e.max(v.err);
+            self.px[k] = v.pos[0];
+            self.py[k] = v.pos[1];
+            self.pz[k] = v.pos[2];
         }
+        self.r2max = r2;
+        self.e_max = e;
     }
 
     /// Cheap certified pre-test: `false` when no vertex can be beyond the plane, so the full
@@ -293,21 +391,19 @@ impl ClipCell {
         if self.nxt.len() < self.planes.len() {
             self.nxt.resize(self.planes.len(), NONE16);
         }
-        self.ekeys.clear();
-        self.ekeys.extend(
-            self.edges
-                .iter()
-                .map(|&(a, b)| ((a as u32) << 16) | b as u32),
-        );
-        self.ekeys.sort_unstable();
         let mut first = NONE16;
+        if m > 16 {
+            self.ekeys.clear();
+            self.ekeys
+                .extend(self.edges.iter().map(|&(a, b)| ((a as u32) << 16) | b as u32));
+            self.ekeys.sort_unstable();
+        }
         for i in 0..m {
             let (a, b) = self.edges[i];
-            let rev = ((b as u32) << 16) | a as u32;
-            let interior = if m <= 12 {
-                self.ekeys.contains(&rev)
+            let interior = if m <= 16 {
+                self.edges.iter().any(|&(c, d)| c == b && d == a)
             } else {
-                self.ekeys.binary_search(&rev).is_ok()
+                self.ekeys.binary_search(&(((b as u32) << 16) | a as u32)).is_ok()
             };
             if !interior {
                 if self.nxt[a as usize] != NONE16 {
@@ -324,14 +420,9 @@ impl ClipCell {
                 }
             }
         }
-        // Keep the inside vertices, then append the new ones along the cycle.
-        self.kept.clear();
-        for k in 0..nv {
-            if self.side[k] < 0 {
-                self.kept.push(self.verts[k]);
-            }
-        }
-        std::mem::swap(&mut self.verts, &mut self.kept);
+        // New vertices along the cycle take the slots of removed ones (in index order), then
+        // are appended; the inside vertices stay where they are.
+        let mut hole = 0usize;
         let mut x = first;
         let mut count = 0usize;
         loop {
@@ -344,12 +435,35 @@ impl ClipCell {
                 )));
             }
             let v = self.make_vertex([x, y, e]);
-            self.verts.push(v);
+            while hole < nv && self.side[hole] <= 0 {
+                hole += 1;
+            }
+            if hole < nv {
+                self.verts[hole] = v;
+                hole += 1;
+            } else {
+                self.verts.push(v);
+            }
             count += 1;
             x = y;
             if x == first {
                 break;
             }
+        }
+        // Removed vertices left over (fewer new than removed): compact them away.
+        while hole < nv && self.side[hole] <= 0 {
+            hole += 1;
+        }
+        if hole < nv {
+            let mut w = hole;
+            for k in hole..self.verts.len() {
+                let keep = k >= nv || self.side[k] <= 0;
+                if keep {
+                    self.verts[w] = self.verts[k];
+                    w += 1;
+                }
+            }
+            self.verts.truncate(w);
         }
         self.reset_nxt();
         if count != boundary {

@@ -46,15 +46,10 @@ pub fn run(a: CellsArgs) -> anyhow::Result<()> {
             writeln!(w, "{}", vorocosm::io::csv::FACES_HEADER)?;
         }
         if cw.is_none() && fw.is_none() {
-            t.visit(
-                &Selection::All,
-                Order::Spatial,
-                |c| CellNumbers::from(c),
-                |n| {
-                    stats.add(&n);
-                    Ok(())
-                },
-            )?;
+            t.visit_numbers(&Selection::All, Order::Spatial, |n| {
+                stats.add(&n);
+                Ok(())
+            })?;
         } else {
             let mut io_err: Option<std::io::Error> = None;
             t.visit(

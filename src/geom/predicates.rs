@@ -143,6 +143,18 @@ pub struct FPlane {
     pub md: f64,
     /// Bound on the error of d.
     pub ed: f64,
+    /// Relative error bound of the row: `en ≤ rho·mn` and `ed ≤ rho·md`.
+    pub rho: f64,
+}
+
+/// `max(e/m)` with `0/0 = 0`.
+#[inline]
+fn ratio(e: f64, m: f64) -> f64 {
+    if e == 0.0 {
+        0.0
+    } else {
+        e / m * (1.0 + 2.0 * U)
+    }
 }
 
 impl FPlane {
@@ -182,6 +194,7 @@ impl FPlane {
                     en,
                     md: d.abs(),
                     ed,
+                    rho: ratio(en, mn).max(ratio(ed, d.abs())),
                 }
             }
             PlaneSrc::Wall { axis, upper, w } => {
@@ -189,13 +202,15 @@ impl FPlane {
                 let x = w - p[axis];
                 let (nk, d) = if upper { (1.0, x) } else { (-1.0, -x) };
                 n[axis] = nk;
+                let ed = U * (1.0 + 4.0 * U) * d.abs();
                 FPlane {
                     n,
                     d,
                     mn: 1.0,
                     en: 0.0,
                     md: d.abs(),
-                    ed: U * (1.0 + 4.0 * U) * d.abs(),
+                    ed,
+                    rho: ratio(ed, d.abs()),
                 }
             }
         }
@@ -268,11 +283,6 @@ pub struct FVertex {
     pub e_hw: f64,
 }
 
-#[inline]
-fn d3(ma: f64, ea: f64, mb: f64, eb: f64, mc: f64, ec: f64) -> f64 {
-    // (ma+ea)(mb+eb)(mc+ec) - ma mb mc, without cancellation.
-    ea * (mb + eb) * (mc + ec) + ma * eb * (mc + ec) + ma * mb * ec
-}
 
 impl FVertex {
     /// The homogeneous vertex of planes `a, b, c` (in that order; orientation is the caller's).
@@ -289,15 +299,15 @@ impl FVertex {
             + da * (nb[0] * nc[2] - nb[2] * nc[0]));
         let hz = na[0] * (nb[1] * dc - db * nc[1]) - na[1] * (nb[0] * dc - db * nc[0])
             + da * (nb[0] * nc[1] - nb[1] * nc[0]);
+        // Every term of every minor is a product of one entry of each row, and each row's
+        // entries carry relative errors ≤ rho: the propagated error of a product is at most
+        // (Π(1+ρ) − 1) times its magnitude, expanded without cancellation.
+        let (ra, rb, rc) = (a.rho, b.rho, c.rho);
+        let g = (ra + rb + rc) + (ra * rb + rb * rc + ra * rc) + ra * rb * rc + gamma(6.0);
         let pw = 6.0 * a.mn * b.mn * c.mn;
-        let e_hw =
-            (6.0 * d3(a.mn, a.en, b.mn, b.en, c.mn, c.en) + gamma(6.0) * pw) * BOUND_INFLATION;
+        let e_hw = pw * g * BOUND_INFLATION;
         let pxyz = 2.0 * (a.md * b.mn * c.mn + a.mn * b.md * c.mn + a.mn * b.mn * c.md);
-        let exyz_in = 2.0
-            * (d3(a.md, a.ed, b.mn, b.en, c.mn, c.en)
-                + d3(a.mn, a.en, b.md, b.ed, c.mn, c.en)
-                + d3(a.mn, a.en, b.mn, b.en, c.md, c.ed));
-        let e_hxyz = (exyz_in + gamma(6.0) * pxyz) * BOUND_INFLATION;
+        let e_hxyz = pxyz * g * BOUND_INFLATION;
         let hx1 = hx.abs() + hy.abs() + hz.abs();
         let g4 = gamma(4.0);
         FVertex {

@@ -5,7 +5,7 @@
 //! Poisson–Voronoi cell statistics against their exact values. Each later experiment of the paper
 //! is added here as its engine lands; the report lists those not yet available.
 
-use crate::cells::stats::{CellNumbers, CellStats};
+use crate::cells::stats::CellStats;
 use crate::cells::validate::validate_tessellation;
 use crate::cells::{Domain, Order, Selection, Tessellation};
 use crate::error::{Error, Result};
@@ -160,17 +160,12 @@ fn statistics(cfg: &ReproduceConfig) -> Result<(Vec<StatRow>, (f64, usize))> {
     let mut all = CellStats::default();
     let mut i = 0usize;
     let start = Instant::now();
-    t.visit(
-        &Selection::All,
-        Order::Id,
-        |c| CellNumbers::from(c),
-        |c| {
-            all.add(&c);
-            batches[(i / per).min(nb - 1)].add(&c);
-            i += 1;
-            Ok(())
-        },
-    )?;
+    t.visit_numbers(&Selection::All, Order::Id, |c| {
+        all.add(&c);
+        batches[(i / per).min(nb - 1)].add(&c);
+        i += 1;
+        Ok(())
+    })?;
     let secs = start.elapsed().as_secs_f64();
     let pi2 = std::f64::consts::PI.powi(2);
     let sums: Vec<_> = batches.iter().map(|b| b.summary()).collect();
