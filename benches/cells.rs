@@ -97,5 +97,70 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+/// The side test of clipping, three ways, on the same 4096 random (vertex, plane) queries:
+/// ours (vertex built once, filtered test per plane, exact fallback when uncertain),
+/// `geogram_predicates::side4_3d` (filtered, per call from five points), and robust's adaptive
+/// `insphere` × `orient3d` (per call).
+fn bench_predicates(c: &mut Criterion) {
+    use rand::{RngExt, SeedableRng};
+    use vorocosm::geom::predicates::{insphere_sign, side_filtered, FPlane, FVertex, PlaneSrc};
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(3);
+    let mut pt = || {
+        [
+            rng.random::<f64>(),
+            rng.random::<f64>(),
+            rng.random::<f64>(),
+        ]
+    };
+    let q: Vec<[[f64; 3]; 5]> = (0..4096).map(|_| [pt(), pt(), pt(), pt(), pt()]).collect();
+    let per = [1.0; 3];
+    let bis = |q: [f64; 3]| PlaneSrc::Bisector { q, shift: [0; 3] };
+    let pre: Vec<(FVertex, FPlane)> = q
+        .iter()
+        .map(|x| {
+            let f: Vec<FPlane> = (1..5)
+                .map(|i| FPlane::new(&bis(x[i]), &x[0], &per))
+                .collect();
+            (FVertex::new(&f[0], &f[1], &f[2]), f[3])
+        })
+        .collect();
+    let mut g = c.benchmark_group("predicates/side_4096");
+    g.throughput(Throughput::Elements(q.len() as u64));
+    g.bench_function("vorocosm_filtered_cached_vertex", |b| {
+        b.iter(|| {
+            pre.iter()
+                .map(|(v, f)| side_filtered(v, f).unwrap_or(0) as i64)
+                .sum::<i64>()
+        })
+    });
+    g.bench_function("vorocosm_build_plane_and_vertex_then_test", |b| {
+        b.iter(|| {
+            q.iter()
+                .map(|x| {
+                    let f: Vec<FPlane> = (1..5)
+                        .map(|i| FPlane::new(&bis(x[i]), &x[0], &per))
+                        .collect();
+                    side_filtered(&FVertex::new(&f[0], &f[1], &f[2]), &f[3]).unwrap_or(0) as i64
+                })
+                .sum::<i64>()
+        })
+    });
+    g.bench_function("geogram_side4_3d", |b| {
+        b.iter(|| {
+            q.iter()
+                .map(|x| geogram_predicates::side4_3d(&x[0], &x[1], &x[2], &x[3], &x[4]) as i64)
+                .sum::<i64>()
+        })
+    });
+    g.bench_function("robust_insphere_orient3d", |b| {
+        b.iter(|| {
+            q.iter()
+                .map(|x| insphere_sign(x[0], x[1], x[2], x[3], x[4]) as i64)
+                .sum::<i64>()
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench_predicates, bench);
 criterion_main!(benches);

@@ -394,8 +394,11 @@ impl ClipCell {
         let mut first = NONE16;
         if m > 16 {
             self.ekeys.clear();
-            self.ekeys
-                .extend(self.edges.iter().map(|&(a, b)| ((a as u32) << 16) | b as u32));
+            self.ekeys.extend(
+                self.edges
+                    .iter()
+                    .map(|&(a, b)| ((a as u32) << 16) | b as u32),
+            );
             self.ekeys.sort_unstable();
         }
         for i in 0..m {
@@ -403,7 +406,9 @@ impl ClipCell {
             let interior = if m <= 16 {
                 self.edges.iter().any(|&(c, d)| c == b && d == a)
             } else {
-                self.ekeys.binary_search(&(((b as u32) << 16) | a as u32)).is_ok()
+                self.ekeys
+                    .binary_search(&(((b as u32) << 16) | a as u32))
+                    .is_ok()
             };
             if !interior {
                 if self.nxt[a as usize] != NONE16 {

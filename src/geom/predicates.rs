@@ -283,7 +283,6 @@ pub struct FVertex {
     pub e_hw: f64,
 }
 
-
 impl FVertex {
     /// The homogeneous vertex of planes `a, b, c` (in that order; orientation is the caller's).
     pub fn new(a: &FPlane, b: &FPlane, c: &FPlane) -> FVertex {
