@@ -289,27 +289,40 @@ impl ClipCell {
         self.e_max = e;
     }
 
-    /// Cheap certified pre-test: `false` when no vertex can be beyond the plane, so the full
-    /// per-vertex test is skipped. Uses only the vertex positions and global error bounds.
+    /// Certified classification from the vertex positions alone: `side[k]` = +1 (certainly
+    /// beyond the plane), −1 (certainly inside) or 0 (undecided: the per-vertex filter and the
+    /// exact test decide). Returns (number certainly beyond, any undecided). The slack bounds
+    /// |n_exact·v_exact − n·pos| + |d_exact − d| + the rounding of `n·pos`, using the global
+    /// bounds on vertex distances and position errors.
     #[inline]
-    pub fn may_cut(&self, f: &FPlane) -> bool {
+    fn classify_by_position(&mut self, f: &FPlane) -> (usize, bool) {
         let [nx, ny, nz] = f.n;
         let l2 = (nx * nx + ny * ny + nz * nz).sqrt();
         let l1 = nx.abs() + ny.abs() + nz.abs();
         let r = self.radius_bound();
         let e = self.e_max;
-        let slack = l2 * (1.0 + 4.0 * U) * e
+        let slack = (l2 * (1.0 + 4.0 * U) * e
             + 1.75 * f.en * (r + e)
             + f.ed
-            + 4.0 * U * (1.0 + 1e-6) * (l1 * (r + e) + f.md);
-        let t = f.d - slack * (1.0 + 64.0 * U);
+            + 4.0 * U * (1.0 + 1e-6) * (l1 * (r + e) + f.md))
+            * (1.0 + 64.0 * U);
+        let (lo, hi) = (f.d - slack, f.d + slack);
         let n = self.px.len();
+        self.side.clear();
+        self.side.resize(n, 0);
         let (px, py, pz) = (&self.px[..n], &self.py[..n], &self.pz[..n]);
-        let mut hit = false;
+        let side = &mut self.side[..n];
+        let mut nout = 0usize;
+        let mut undecided = 0usize;
         for k in 0..n {
-            hit |= nx * px[k] + ny * py[k] + nz * pz[k] >= t;
+            let v = nx * px[k] + ny * py[k] + nz * pz[k];
+            let out = (v > hi) as i8;
+            let inn = (v < lo) as i8;
+            side[k] = out - inn;
+            nout += out as usize;
+            undecided += (1 - out - inn) as usize;
         }
-        hit
+        (nout, undecided > 0)
     }
 
     /// Certified upper bound on the distance from the seed to the farthest vertex.
@@ -324,21 +337,19 @@ impl ClipCell {
     /// [`Error::Internal`] if the removed region is not a disk (a broken invariant).
     pub fn clip(&mut self, gen: Gen, src: PlaneSrc) -> Result<bool> {
         let f = FPlane::new(&src, &self.p, &self.period);
-        if !self.may_cut(&f) {
-            return Ok(false);
-        }
         let nv = self.verts.len();
-        self.side.clear();
-        self.side.resize(nv, 0);
-        let mut nout = 0usize;
-        let mut pending = false;
-        for k in 0..nv {
-            let s = side_filtered(&self.verts[k].fv, &f).unwrap_or(0);
-            if s == 0 {
-                pending = true;
+        let (mut nout, mut pending) = self.classify_by_position(&f);
+        if pending {
+            // The per-vertex filter (tighter: each vertex's own error bounds).
+            pending = false;
+            for k in 0..nv {
+                if self.side[k] == 0 {
+                    let s = side_filtered(&self.verts[k].fv, &f).unwrap_or(0);
+                    pending |= s == 0;
+                    self.side[k] = s;
+                    nout += (s > 0) as usize;
+                }
             }
-            self.side[k] = s;
-            nout += (s > 0) as usize;
         }
         if nout == 0 && !pending {
             return Ok(false);
