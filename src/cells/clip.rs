@@ -39,7 +39,7 @@ pub(crate) struct Vert {
 }
 
 /// A convex cell under construction, with reusable buffers.
-#[derive(Debug, Default)]
+#[derive(Debug)]
 pub(crate) struct ClipCell {
     pub p: Vec3,
     pub own: u32,
@@ -67,10 +67,45 @@ pub(crate) struct ClipCell {
     side: Vec<i8>,
     edges: Vec<(u16, u16)>,
     ekeys: Vec<u32>,
+    ekey: [u32; ETAB],
+    estamp: [u32; ETAB],
+    estamp_gen: u32,
     nxt: Vec<u16>,
 }
 
+impl Default for ClipCell {
+    fn default() -> Self {
+        ClipCell {
+            p: [0.0; 3],
+            own: 0,
+            period: [0.0; 3],
+            planes: Vec::new(),
+            exact: Vec::new(),
+            verts: Vec::new(),
+            r2max: 0.0,
+            unresolved: false,
+            degenerate: false,
+            m_start: Vec::new(),
+            m_corners: Vec::new(),
+            coord_cache: Vec::new(),
+            e_max: 0.0,
+            px: Vec::new(),
+            py: Vec::new(),
+            pz: Vec::new(),
+            side: Vec::new(),
+            edges: Vec::new(),
+            ekeys: Vec::new(),
+            ekey: [0; ETAB],
+            estamp: [0; ETAB],
+            estamp_gen: 0,
+            nxt: Vec::new(),
+        }
+    }
+}
+
 const NONE16: u16 = u16::MAX;
+/// Slots of the per-clip edge hash table (a power of two).
+const ETAB: usize = 128;
 
 impl ClipCell {
     /// Resets to the box `[lo, hi]` around seed `p` (cell-relative planes). `gens` and `srcs`
@@ -403,23 +438,46 @@ impl ClipCell {
             self.nxt.resize(self.planes.len(), NONE16);
         }
         let mut first = NONE16;
-        if m > 16 {
+        // Interior dual edges come in opposite pairs: detect them with a small open-addressing
+        // table stamped per clip (no clearing), or by sorting when the removed region is large.
+        let small = m <= ETAB / 2;
+        if small {
+            self.estamp_gen = self.estamp_gen.wrapping_add(1);
+            if self.estamp_gen == 0 {
+                self.estamp = [0; ETAB];
+                self.estamp_gen = 1;
+            }
+            for &(a, b) in &self.edges {
+                let key = ((a as u32) << 16) | b as u32;
+                let mut h = (key.wrapping_mul(0x9E37_79B1) >> 25) as usize & (ETAB - 1);
+                while self.estamp[h] == self.estamp_gen {
+                    h = (h + 1) & (ETAB - 1);
+                }
+                self.estamp[h] = self.estamp_gen;
+                self.ekey[h] = key;
+            }
+        } else {
             self.ekeys.clear();
-            self.ekeys.extend(
-                self.edges
-                    .iter()
-                    .map(|&(a, b)| ((a as u32) << 16) | b as u32),
-            );
+            self.ekeys
+                .extend(self.edges.iter().map(|&(a, b)| ((a as u32) << 16) | b as u32));
             self.ekeys.sort_unstable();
         }
         for i in 0..m {
             let (a, b) = self.edges[i];
-            let interior = if m <= 16 {
-                self.edges.iter().any(|&(c, d)| c == b && d == a)
+            let rev = ((b as u32) << 16) | a as u32;
+            let interior = if small {
+                let mut h = (rev.wrapping_mul(0x9E37_79B1) >> 25) as usize & (ETAB - 1);
+                let mut found = false;
+                while self.estamp[h] == self.estamp_gen {
+                    if self.ekey[h] == rev {
+                        found = true;
+                        break;
+                    }
+                    h = (h + 1) & (ETAB - 1);
+                }
+                found
             } else {
-                self.ekeys
-                    .binary_search(&(((b as u32) << 16) | a as u32))
-                    .is_ok()
+                self.ekeys.binary_search(&rev).is_ok()
             };
             if !interior {
                 if self.nxt[a as usize] != NONE16 {
