@@ -464,7 +464,17 @@ impl Tessellation {
                 .max()
                 .unwrap_or(0)
         };
+        // Reach: candidates farther than 2R (+ slack for the rounding of distances) can never
+        // clip; R only shrinks, so the reach is refreshed only after a cut.
+        let reach_of = |cc: &ClipCell| {
+            let r = (2.0 * cc.radius_bound() + slack) * (1.0 + 1e-9);
+            r * r
+        };
+        let mut reach2 = reach_of(&s.cc);
         let mut shell: i64 = 0;
+        // Per-axis data of the current shell: for each offset d in -shell..=shell, the block
+        // index, the image shift and the squared gap from p to that block slab.
+        let mut axis: [Vec<(usize, i32, f64)>; 3] = Default::default();
         loop {
             if shell > max_shell {
                 break;
@@ -474,75 +484,79 @@ impl Tessellation {
             } else {
                 (shell - 1) as f64 * bw_min + gap
             };
-            let reach = 2.0 * s.cc.radius_bound() + slack;
-            if lb_shell * (1.0 - 1e-12) > reach {
+            if lb_shell * lb_shell * (1.0 - 1e-12) > reach2 {
                 break;
             }
+            for k in 0..3 {
+                axis[k].clear();
+                for d in -shell..=shell {
+                    let c = pb[k] as i64 + d;
+                    let (q, r) = if periodic {
+                        let (mut q, mut r) = (0i64, c);
+                        while r < 0 {
+                            r += nb[k];
+                            q -= 1;
+                        }
+                        while r >= nb[k] {
+                            r -= nb[k];
+                            q += 1;
+                        }
+                        (q, r)
+                    } else if c < 0 || c >= nb[k] {
+                        (0, -1)
+                    } else {
+                        (0, c)
+                    };
+                    let lo = g.block_lo(k, c);
+                    let hi = g.block_lo(k, c + 1);
+                    let gk = if p[k] < lo {
+                        lo - p[k]
+                    } else if p[k] > hi {
+                        p[k] - hi
+                    } else {
+                        0.0
+                    };
+                    axis[k].push((
+                        if r < 0 { usize::MAX } else { r as usize },
+                        q as i32,
+                        gk * gk,
+                    ));
+                }
+            }
             s.cand.clear();
-            for dx in -shell..=shell {
-                for dy in -shell..=shell {
-                    for dz in -shell..=shell {
-                        if dx.abs().max(dy.abs()).max(dz.abs()) != shell {
+            let w = (2 * shell + 1) as usize;
+            for ix in 0..w {
+                let (bx, sx, gx) = axis[0][ix];
+                if bx == usize::MAX || gx * (1.0 - 1e-12) > reach2 {
+                    continue;
+                }
+                for iy in 0..w {
+                    let (by, sy, gy) = axis[1][iy];
+                    if by == usize::MAX || (gx + gy) * (1.0 - 1e-12) > reach2 {
+                        continue;
+                    }
+                    let edge_xy = ix == 0 || ix == w - 1 || iy == 0 || iy == w - 1;
+                    for iz in 0..w {
+                        // Only the shell's surface: interior blocks were done before.
+                        if !edge_xy && iz != 0 && iz != w - 1 {
                             continue;
                         }
-                        let d = [dx, dy, dz];
-                        let mut bi = [0usize; 3];
-                        let mut shift = [0i32; 3];
-                        let mut ok = true;
-                        let mut lb2 = 0.0;
-                        for k in 0..3 {
-                            let c = pb[k] as i64 + d[k];
-                            let (q, r) = if periodic {
-                                (c.div_euclid(nb[k]), c.rem_euclid(nb[k]))
-                            } else {
-                                if c < 0 || c >= nb[k] {
-                                    ok = false;
-                                    break;
-                                }
-                                (0, c)
-                            };
-                            bi[k] = r as usize;
-                            shift[k] = q as i32;
-                            // Gap between p and the block (in the image frame).
-                            let lo = g.block_lo(k, c);
-                            let hi = g.block_lo(k, c + 1);
-                            let gk = if p[k] < lo {
-                                lo - p[k]
-                            } else if p[k] > hi {
-                                p[k] - hi
-                            } else {
-                                0.0
-                            };
-                            lb2 += gk * gk;
-                        }
-                        if !ok {
+                        let (bz, sz, gz) = axis[2][iz];
+                        if bz == usize::MAX || (gx + gy + gz) * (1.0 - 1e-12) > reach2 {
                             continue;
                         }
-                        let reach = 2.0 * s.cc.radius_bound() + slack;
-                        if lb2.sqrt() * (1.0 - 1e-12) > reach {
-                            continue;
-                        }
-                        let lin = g.block_index(&bi);
-                        let reach2 = {
-                            let r = reach * (1.0 + 1e-9);
-                            r * r
-                        };
+                        let shift = [sx, sy, sz];
+                        let sl: Vec3 = std::array::from_fn(|a| shift[a] as f64 * self.period[a]);
+                        let self_axis = shift.iter().filter(|&&x| x != 0).count() <= 1;
+                        let lin = g.block_index(&[bx, by, bz]);
                         for k in g.block_range(lin) {
                             let q = g.pts[k];
-                            let id = g.ids[k];
-                            let sl: Vec3 =
-                                std::array::from_fn(|a| shift[a] as f64 * self.period[a]);
-                            if id == own {
-                                // Self images: the six axis images are already the initial box.
-                                let nz = shift.iter().filter(|&&x| x != 0).count();
-                                if nz <= 1 {
-                                    continue;
-                                }
+                            // Self images: the six axis images are already the initial box.
+                            if self_axis && g.ids[k] == own {
+                                continue;
                             }
                             let r: Vec3 = std::array::from_fn(|a| (q[a] + sl[a]) - p[a]);
                             let d2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-                            // Prune now what can never clip (the reach only shrinks; the margin covers
-                            // the rounding of d2).
                             if d2 > reach2 {
                                 continue;
                             }
@@ -555,8 +569,7 @@ impl Tessellation {
             s.cand.sort_unstable_by_key(|c| (c.0.to_bits(), c.1));
             for ci in 0..s.cand.len() {
                 let (d2, k, shift) = s.cand[ci];
-                let reach = 2.0 * s.cc.radius_bound() + slack;
-                if d2.sqrt() * (1.0 - 1e-12) > reach {
+                if d2 > reach2 {
                     break;
                 }
                 let q = g.pts[k as usize];
@@ -570,7 +583,11 @@ impl Tessellation {
                         z: p[2],
                     });
                 }
-                s.cc.clip(Gen::Seed { id, shift }, PlaneSrc::Bisector { q, shift })?;
+                if s.cc
+                    .clip(Gen::Seed { id, shift }, PlaneSrc::Bisector { q, shift })?
+                {
+                    reach2 = reach_of(&s.cc);
+                }
             }
             shell += 1;
         }

@@ -458,8 +458,11 @@ impl ClipCell {
             }
         } else {
             self.ekeys.clear();
-            self.ekeys
-                .extend(self.edges.iter().map(|&(a, b)| ((a as u32) << 16) | b as u32));
+            self.ekeys.extend(
+                self.edges
+                    .iter()
+                    .map(|&(a, b)| ((a as u32) << 16) | b as u32),
+            );
             self.ekeys.sort_unstable();
         }
         for i in 0..m {
