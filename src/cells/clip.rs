@@ -64,6 +64,7 @@ pub(crate) struct ClipCell {
     px: Vec<f64>,
     py: Vec<f64>,
     pz: Vec<f64>,
+    vals: Vec<f64>,
     side: Vec<i8>,
     edges: Vec<(u16, u16)>,
     ekeys: Vec<u32>,
@@ -92,6 +93,7 @@ impl Default for ClipCell {
             px: Vec::new(),
             py: Vec::new(),
             pz: Vec::new(),
+            vals: Vec::new(),
             side: Vec::new(),
             edges: Vec::new(),
             ekeys: Vec::new(),
@@ -307,6 +309,28 @@ impl ClipCell {
         self.exact_side(v.t, e).0
     }
 
+    fn update_maxima(&mut self) {
+        let (mut r2, mut e) = (0.0f64, 0.0f64);
+        for v in &self.verts {
+            r2 = r2.max(v.r2);
+            e = e.max(v.err);
+        }
+        self.r2max = r2;
+        self.e_max = e;
+    }
+
+    fn rebuild_soa(&mut self) {
+        let n = self.verts.len();
+        self.px.resize(n, 0.0);
+        self.py.resize(n, 0.0);
+        self.pz.resize(n, 0.0);
+        for (k, v) in self.verts.iter().enumerate() {
+            self.px[k] = v.pos[0];
+            self.py[k] = v.pos[1];
+            self.pz[k] = v.pos[2];
+        }
+    }
+
     fn update_r2max(&mut self) {
         let n = self.verts.len();
         self.px.resize(n, 0.0);
@@ -343,17 +367,26 @@ impl ClipCell {
             * (1.0 + 64.0 * U);
         let (lo, hi) = (f.d - slack, f.d + slack);
         let n = self.px.len();
+        self.vals.resize(n, 0.0);
+        {
+            let (px, py, pz) = (&self.px[..n], &self.py[..n], &self.pz[..n]);
+            let vals = &mut self.vals[..n];
+            for k in 0..n {
+                vals[k] = nx * px[k] + ny * py[k] + nz * pz[k];
+            }
+        }
         self.side.clear();
+        if !self.vals.iter().any(|&v| v >= lo) {
+            // Every vertex certainly inside: the common case of a plane that misses the cell.
+            return (0, false);
+        }
         self.side.resize(n, 0);
-        let (px, py, pz) = (&self.px[..n], &self.py[..n], &self.pz[..n]);
-        let side = &mut self.side[..n];
         let mut nout = 0usize;
         let mut undecided = 0usize;
-        for k in 0..n {
-            let v = nx * px[k] + ny * py[k] + nz * pz[k];
+        for (sd, &v) in self.side.iter_mut().zip(self.vals.iter()) {
             let out = (v > hi) as i8;
             let inn = (v < lo) as i8;
-            side[k] = out - inn;
+            *sd = out - inn;
             nout += out as usize;
             undecided += (1 - out - inn) as usize;
         }
@@ -517,9 +550,15 @@ impl ClipCell {
             }
             if hole < nv {
                 self.verts[hole] = v;
+                self.px[hole] = v.pos[0];
+                self.py[hole] = v.pos[1];
+                self.pz[hole] = v.pos[2];
                 hole += 1;
             } else {
                 self.verts.push(v);
+                self.px.push(v.pos[0]);
+                self.py.push(v.pos[1]);
+                self.pz.push(v.pos[2]);
             }
             count += 1;
             x = y;
@@ -541,6 +580,7 @@ impl ClipCell {
                 }
             }
             self.verts.truncate(w);
+            self.rebuild_soa();
         }
         self.reset_nxt();
         if count != boundary {
@@ -549,7 +589,7 @@ impl ClipCell {
                 self.own, boundary, count
             )));
         }
-        self.update_r2max();
+        self.update_maxima();
         Ok(true)
     }
 
