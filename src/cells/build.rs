@@ -536,12 +536,11 @@ impl Tessellation {
                         continue;
                     }
                     let edge_xy = ix == 0 || ix == w - 1 || iy == 0 || iy == w - 1;
-                    for iz in 0..w {
+                    for (iz, &(bz, sz, gz)) in axis[2].iter().enumerate() {
                         // Only the shell's surface: interior blocks were done before.
                         if !edge_xy && iz != 0 && iz != w - 1 {
                             continue;
                         }
-                        let (bz, sz, gz) = axis[2][iz];
                         if bz == usize::MAX || (gx + gy + gz) * (1.0 - 1e-12) > reach2 {
                             continue;
                         }
