@@ -162,3 +162,43 @@ fn walls_never_leave_ties_unresolved() {
         assert!((r.volume_sum - 1.0).abs() < 1e-12);
     }
 }
+
+/// Regression (proptest, grid_walls): a seed exactly at a box corner; its wall faces contain the
+/// seed, which the outward-normal check must accept.
+#[test]
+fn grid_walls_proptest_1_seed_on_corner() {
+    check(vec![[0.0, 0.0, 0.0], [0.0, 0.0, 0.125]], false).unwrap();
+}
+
+/// Regression (proptest, clustered): four seeds within 3e-4 of each other and nearly coplanar;
+/// ill-conditioned vertices must still give volumes summing to the box to 1e-12.
+#[test]
+fn clustered_proptest_1_ill_conditioned_vertices() {
+    let mut p = vec![
+        [0.46935989919390103, 0.10394902327787803, 0.1],
+        [0.4693241637531675, 0.10426201241954562, 0.1],
+        [0.46908823429603935, 0.10412219803874286, 0.1],
+        [0.4693241637531675, 0.10412219803874286, 0.09983870514589185],
+        [0.1, 0.1, 0.5717647525394927],
+    ];
+    p.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    check(p, false).unwrap();
+}
+
+/// Regression (proptest, grid_periodic): two seeds in a unit periodic box on a 1/8 grid: cells
+/// touch several images of the same two seeds exactly degenerately; the engine must refuse
+/// with `UnresolvedDegeneracy` rather than return inconsistent cells.
+#[test]
+fn grid_periodic_proptest_1_two_seeds_refused() {
+    let d = Domain::periodic([0.0; 3], [1.0; 3]);
+    let t = Tessellation::new(
+        SeedSet::new(vec![[0.625, 0.0, 0.375], [0.5, 0.375, 0.25]]),
+        d,
+    )
+    .unwrap();
+    let r = validate_tessellation(&t);
+    assert!(
+        matches!(r, Err(Error::UnresolvedDegeneracy { .. })),
+        "{r:?}"
+    );
+}
