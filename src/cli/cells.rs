@@ -51,19 +51,31 @@ pub fn run(a: CellsArgs) -> anyhow::Result<()> {
                 Ok(())
             })?;
         } else {
+            // Rows are formatted in parallel (in the map), written in id order (in the sink).
+            let (want_c, want_f) = (cw.is_some(), fw.is_some());
             let mut io_err: Option<std::io::Error> = None;
             t.visit(
                 &Selection::All,
                 Order::Id,
-                |c| c.clone(),
                 |c| {
-                    stats.add(&CellNumbers::from(&c));
+                    let mut row = Vec::new();
+                    let mut frows = Vec::new();
+                    if want_c {
+                        let _ = vorocosm::io::csv::write_cell_row(&mut row, c);
+                    }
+                    if want_f {
+                        let _ = vorocosm::io::csv::write_face_rows(&mut frows, c);
+                    }
+                    (CellNumbers::from(c), row, frows)
+                },
+                |(n, row, frows)| {
+                    stats.add(&n);
                     let r = (|| -> std::io::Result<()> {
                         if let Some(w) = cw.as_mut() {
-                            vorocosm::io::csv::write_cell_row(w, &c)?;
+                            w.write_all(&row)?;
                         }
                         if let Some(w) = fw.as_mut() {
-                            vorocosm::io::csv::write_face_rows(w, &c)?;
+                            w.write_all(&frows)?;
                         }
                         Ok(())
                     })();
