@@ -8,6 +8,7 @@ use std::process::ExitCode;
 pub mod cells;
 pub mod common;
 pub mod lf;
+pub mod mesh;
 pub mod reproduce;
 
 /// Exact Voronoi geometry for the large-scale structure of the universe.
@@ -27,6 +28,8 @@ enum Command {
     Reproduce(reproduce::ReproduceArgs),
     /// Luminosity functions, N(z), the photometric maximum and Malmquist completeness.
     Lf(lf::LfArgs),
+    /// Exact face meshes for ParaView and other viewers (VTK, VTU, PLY, OBJ).
+    Mesh(mesh::MeshArgs),
 }
 
 /// Parses the command line, runs the sub-command and maps errors to exit code 2.
@@ -36,6 +39,7 @@ pub fn run() -> ExitCode {
         Command::Cells(a) => cells::run(a),
         Command::Reproduce(a) => reproduce::run(a),
         Command::Lf(a) => lf::run(a),
+        Command::Mesh(a) => mesh::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

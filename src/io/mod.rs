@@ -2,3 +2,7 @@
 
 pub mod csv;
 pub mod fits;
+pub mod mesh;
+pub mod obj;
+pub mod ply;
+pub mod vtk;
