@@ -8,7 +8,7 @@ use vorocosm::geom::Aabb;
 use vorocosm::io::mesh::{build_mesh, read_ids, write_mesh, MeshFormat, MeshSelection};
 
 /// Output format names of `--format`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FormatArg {
     /// VTK legacy unstructured grid (ASCII).
     Vtk,
@@ -25,9 +25,10 @@ pub enum FormatArg {
 pub struct MeshArgs {
     #[command(flatten)]
     pub sd: SeedDomainArgs,
-    /// Output format.
-    #[arg(long, value_enum)]
-    pub format: FormatArg,
+    /// Output format: vtk (legacy), vtu (XML), ply (binary little-endian; --ascii for text),
+    /// obj (required).
+    #[arg(long, value_name = "vtk|vtu|ply|obj")]
+    pub format: Option<String>,
     /// Each face once with both cell ids (cell, neighbor; neighbor < 0 = wall), instead of one
     /// closed polyhedron per cell.
     #[arg(long)]
@@ -39,9 +40,9 @@ pub struct MeshArgs {
     /// PLY only: write ASCII instead of binary little-endian.
     #[arg(long)]
     pub ascii: bool,
-    /// Output file.
+    /// Output file (required).
     #[arg(long, value_name = "FILE")]
-    pub out: PathBuf,
+    pub out: Option<PathBuf>,
 }
 
 /// Parses a `--select` value.
@@ -91,16 +92,33 @@ pub fn parse_select(s: &str) -> anyhow::Result<MeshSelection> {
     })
 }
 
+/// Parses a `--format` value (checked here rather than by clap so that the error is one line).
+pub fn parse_format(s: &str) -> anyhow::Result<FormatArg> {
+    Ok(match s.to_ascii_lowercase().as_str() {
+        "vtk" => FormatArg::Vtk,
+        "vtu" => FormatArg::Vtu,
+        "ply" => FormatArg::Ply,
+        "obj" => FormatArg::Obj,
+        _ => bail!("--format '{s}': expected vtk, vtu, ply or obj"),
+    })
+}
+
 /// Runs the sub-command.
 pub fn run(a: MeshArgs) -> anyhow::Result<()> {
+    let fmt = parse_format(
+        a.format
+            .as_deref()
+            .context("--format vtk|vtu|ply|obj is required")?,
+    )?;
+    let out = a.out.clone().context("--out FILE is required")?;
     let sel = match &a.select {
         Some(s) => parse_select(s)?,
         None => MeshSelection::All,
     };
-    if a.ascii && a.format != FormatArg::Ply {
+    if a.ascii && fmt != FormatArg::Ply {
         bail!("--ascii only applies to --format ply (VTK, VTU and OBJ are written as text)");
     }
-    let format = match a.format {
+    let format = match fmt {
         FormatArg::Vtk => MeshFormat::Vtk,
         FormatArg::Vtu => MeshFormat::Vtu,
         FormatArg::Ply if a.ascii => MeshFormat::PlyAscii,
@@ -114,11 +132,11 @@ pub fn run(a: MeshArgs) -> anyhow::Result<()> {
         let start = Instant::now();
         let m = build_mesh(&t, &sel, a.faces_only)?;
         let bytes = m.heap_bytes();
-        write_mesh(&a.out, &m, format)?;
+        write_mesh(&out, &m, format)?;
         let seconds = start.elapsed().as_secs_f64();
         let wall_faces = m.face_neighbor.iter().filter(|&&n| n < 0).count();
         let j = serde_json::json!({
-            "out": a.out.display().to_string(),
+            "out": out.display().to_string(),
             "format": format!("{format:?}"),
             "faces_only": a.faces_only,
             "cells": m.cells.len(),
