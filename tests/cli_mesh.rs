@@ -37,7 +37,14 @@ fn fails(args: &[&str], needle: &str) {
 fn every_format_from_the_command_line() {
     let vtk = tmp("a.vtk");
     let j = run_json(&[
-        "mesh", "--lattice", "sc", "--per-side", "3", "--format", "vtk", "--out",
+        "mesh",
+        "--lattice",
+        "sc",
+        "--per-side",
+        "3",
+        "--format",
+        "vtk",
+        "--out",
         vtk.to_str().unwrap(),
     ]);
     assert_eq!(j["cells"], 27);
@@ -45,12 +52,24 @@ fn every_format_from_the_command_line() {
     let r = read_vtk(&std::fs::read_to_string(&vtk).unwrap());
     assert_eq!(r.cells.len(), 27);
     assert_eq!(r.points.len(), 64);
-    assert!(r.data["volume"].iter().all(|&v| (v - 1.0 / 27.0).abs() < 1e-15));
+    assert!(r.data["volume"]
+        .iter()
+        .all(|&v| (v - 1.0 / 27.0).abs() < 1e-15));
 
     let vtu = tmp("a.vtu");
     run_json(&[
-        "mesh", "--poisson", "100", "--seed", "5", "--box", "0,0,0,2,1,1", "--format", "vtu",
-        "--faces-only", "--out", vtu.to_str().unwrap(),
+        "mesh",
+        "--poisson",
+        "100",
+        "--seed",
+        "5",
+        "--box",
+        "0,0,0,2,1,1",
+        "--format",
+        "vtu",
+        "--faces-only",
+        "--out",
+        vtu.to_str().unwrap(),
     ]);
     let r = read_vtu(&std::fs::read_to_string(&vtu).unwrap());
     assert!(r.cells.is_empty() && !r.faces.is_empty());
@@ -58,8 +77,17 @@ fn every_format_from_the_command_line() {
 
     let ply = tmp("a.ply");
     let j = run_json(&[
-        "mesh", "--poisson", "200", "--periodic", "--format", "ply", "--faces-only",
-        "--select", "sphere:0.5,0.5,0.5,0.3", "--out", ply.to_str().unwrap(),
+        "mesh",
+        "--poisson",
+        "200",
+        "--periodic",
+        "--format",
+        "ply",
+        "--faces-only",
+        "--select",
+        "sphere:0.5,0.5,0.5,0.3",
+        "--out",
+        ply.to_str().unwrap(),
     ]);
     let r = read_ply(&std::fs::read(&ply).unwrap());
     assert_eq!(r.faces.len() as u64, j["faces"].as_u64().unwrap());
@@ -68,18 +96,37 @@ fn every_format_from_the_command_line() {
 
     let plya = tmp("b.ply");
     run_json(&[
-        "mesh", "--poisson", "200", "--periodic", "--format", "ply", "--faces-only", "--ascii",
-        "--select", "sphere:0.5,0.5,0.5,0.3", "--out", plya.to_str().unwrap(),
+        "mesh",
+        "--poisson",
+        "200",
+        "--periodic",
+        "--format",
+        "ply",
+        "--faces-only",
+        "--ascii",
+        "--select",
+        "sphere:0.5,0.5,0.5,0.3",
+        "--out",
+        plya.to_str().unwrap(),
     ]);
-    assert!(std::fs::read_to_string(&plya).unwrap().contains("format ascii 1.0"));
+    assert!(std::fs::read_to_string(&plya)
+        .unwrap()
+        .contains("format ascii 1.0"));
     assert_eq!(read_ply(&std::fs::read(&plya).unwrap()), r);
 
     let ids = tmp("ids.txt");
     std::fs::write(&ids, "0 1 2\n5\n").unwrap();
     let obj = tmp("a.obj");
     let j = run_json(&[
-        "mesh", "--poisson", "50", "--format", "obj", "--select",
-        &format!("ids:{}", ids.display()), "--out", obj.to_str().unwrap(),
+        "mesh",
+        "--poisson",
+        "50",
+        "--format",
+        "obj",
+        "--select",
+        &format!("ids:{}", ids.display()),
+        "--out",
+        obj.to_str().unwrap(),
     ]);
     assert_eq!(j["cells"], 4);
     let r = read_obj(&std::fs::read_to_string(&obj).unwrap());
@@ -88,8 +135,17 @@ fn every_format_from_the_command_line() {
 
     let plane = tmp("p.vtk");
     let j = run_json(&[
-        "mesh", "--lattice", "sc", "--per-side", "4", "--format", "vtk", "--select",
-        "plane:1,0,0,1/2", "--out", plane.to_str().unwrap(),
+        "mesh",
+        "--lattice",
+        "sc",
+        "--per-side",
+        "4",
+        "--format",
+        "vtk",
+        "--select",
+        "plane:1,0,0,1/2",
+        "--out",
+        plane.to_str().unwrap(),
     ]);
     assert_eq!(j["cells"], 16);
     std::fs::remove_dir_all(vtk.parent().unwrap()).unwrap();
@@ -99,19 +155,149 @@ fn every_format_from_the_command_line() {
 fn bad_input_is_one_line_and_exit_2() {
     let out = tmp("x.vtk");
     let o = out.to_str().unwrap();
-    fails(&["mesh", "--poisson", "10", "--format", "stl", "--out", o], "stl");
+    fails(
+        &["mesh", "--poisson", "10", "--format", "stl", "--out", o],
+        "stl",
+    );
     fails(&["mesh", "--poisson", "10", "--format", "vtk"], "--out");
-    fails(&["mesh", "--poisson", "10", "--format", "vtk", "--select", "cube:1", "--out", o], "cube");
-    fails(&["mesh", "--poisson", "10", "--format", "vtk", "--select", "box:0,0,0,1", "--out", o], "6 numbers");
-    fails(&["mesh", "--poisson", "10", "--format", "vtk", "--select", "box:1,0,0,0,1,1", "--out", o], "lower corner");
-    fails(&["mesh", "--poisson", "10", "--format", "vtk", "--select", "sphere:0,0,0,-1", "--out", o], "radius");
-    fails(&["mesh", "--poisson", "10", "--format", "vtk", "--select", "sphere:a,0,0,1", "--out", o], "not a number");
-    fails(&["mesh", "--poisson", "10", "--format", "vtk", "--select", "plane:0,0,0,1", "--out", o], "normal");
-    fails(&["mesh", "--poisson", "10", "--format", "vtk", "--select", "ids:/nonexistent/ids", "--out", o], "ids");
-    fails(&["mesh", "--poisson", "10", "--format", "vtk", "--ascii", "--out", o], "--ascii");
-    fails(&["mesh", "--poisson", "10", "--format", "vtk", "--out", "/nonexistent/dir/x.vtk"], "/nonexistent/dir/x.vtk");
+    fails(
+        &[
+            "mesh",
+            "--poisson",
+            "10",
+            "--format",
+            "vtk",
+            "--select",
+            "cube:1",
+            "--out",
+            o,
+        ],
+        "cube",
+    );
+    fails(
+        &[
+            "mesh",
+            "--poisson",
+            "10",
+            "--format",
+            "vtk",
+            "--select",
+            "box:0,0,0,1",
+            "--out",
+            o,
+        ],
+        "6 numbers",
+    );
+    fails(
+        &[
+            "mesh",
+            "--poisson",
+            "10",
+            "--format",
+            "vtk",
+            "--select",
+            "box:1,0,0,0,1,1",
+            "--out",
+            o,
+        ],
+        "lower corner",
+    );
+    fails(
+        &[
+            "mesh",
+            "--poisson",
+            "10",
+            "--format",
+            "vtk",
+            "--select",
+            "sphere:0,0,0,-1",
+            "--out",
+            o,
+        ],
+        "radius",
+    );
+    fails(
+        &[
+            "mesh",
+            "--poisson",
+            "10",
+            "--format",
+            "vtk",
+            "--select",
+            "sphere:a,0,0,1",
+            "--out",
+            o,
+        ],
+        "not a number",
+    );
+    fails(
+        &[
+            "mesh",
+            "--poisson",
+            "10",
+            "--format",
+            "vtk",
+            "--select",
+            "plane:0,0,0,1",
+            "--out",
+            o,
+        ],
+        "normal",
+    );
+    fails(
+        &[
+            "mesh",
+            "--poisson",
+            "10",
+            "--format",
+            "vtk",
+            "--select",
+            "ids:/nonexistent/ids",
+            "--out",
+            o,
+        ],
+        "ids",
+    );
+    fails(
+        &[
+            "mesh",
+            "--poisson",
+            "10",
+            "--format",
+            "vtk",
+            "--ascii",
+            "--out",
+            o,
+        ],
+        "--ascii",
+    );
+    fails(
+        &[
+            "mesh",
+            "--poisson",
+            "10",
+            "--format",
+            "vtk",
+            "--out",
+            "/nonexistent/dir/x.vtk",
+        ],
+        "/nonexistent/dir/x.vtk",
+    );
     let ids = tmp("bad_ids.txt");
     std::fs::write(&ids, "3\n99\n").unwrap();
-    fails(&["mesh", "--poisson", "10", "--format", "vtk", "--select", &format!("ids:{}", ids.display()), "--out", o], "99");
+    fails(
+        &[
+            "mesh",
+            "--poisson",
+            "10",
+            "--format",
+            "vtk",
+            "--select",
+            &format!("ids:{}", ids.display()),
+            "--out",
+            o,
+        ],
+        "99",
+    );
     fails(&["mesh", "--format", "vtk", "--out", o], "no seeds");
 }

@@ -70,13 +70,19 @@ fn check_closed(t: &Tessellation) -> Report {
         let (a, b) = (cell[f] as i64, nb[f] as i64);
         if b >= 0 {
             assert_ne!(a, b);
-            assert!(pairs.insert((a.min(b), a.max(b))), "face {a}|{b} written twice");
+            assert!(
+                pairs.insert((a.min(b), a.max(b))),
+                "face {a}|{b} written twice"
+            );
         }
     }
     // Per cell: its faces (reversed where it is the neighbour) are a closed oriented surface.
     let mut of_cell: HashMap<i64, Vec<Vec<usize>>> = HashMap::new();
     for (f, loop_) in r.faces.iter().enumerate() {
-        of_cell.entry(cell[f] as i64).or_default().push(loop_.clone());
+        of_cell
+            .entry(cell[f] as i64)
+            .or_default()
+            .push(loop_.clone());
         if nb[f] >= 0.0 {
             let mut rev = loop_.clone();
             rev.reverse();
@@ -111,12 +117,18 @@ fn check_closed(t: &Tessellation) -> Report {
         if fs.len() < 3 {
             assert_eq!(fs.len(), 2, "edge {e:?} in {} face(s)", fs.len());
             let (f0, f1) = (fs[0], fs[1]);
-            assert!(nb[f0] < 0.0 && nb[f1] < 0.0 && nb[f0] != nb[f1], "edge {e:?}");
+            assert!(
+                nb[f0] < 0.0 && nb[f1] < 0.0 && nb[f0] != nb[f1],
+                "edge {e:?}"
+            );
             assert_eq!(cell[f0], cell[f1]);
             box_edges += 1;
         }
     }
-    assert!(box_edges >= 12, "the 12 box edges are made of Voronoi edges");
+    assert!(
+        box_edges >= 12,
+        "the 12 box edges are made of Voronoi edges"
+    );
     // Euler characteristic of the cell complex of a ball.
     let (v, e, f, c) = (
         r.points.len() as i64,
@@ -124,7 +136,11 @@ fn check_closed(t: &Tessellation) -> Report {
         r.faces.len() as i64,
         n_cells as i64,
     );
-    assert_eq!(v - e + f - c, 1, "V−E+F−C of the complex (V={v} E={e} F={f} C={c})");
+    assert_eq!(
+        v - e + f - c,
+        1,
+        "V−E+F−C of the complex (V={v} E={e} F={f} C={c})"
+    );
     // Every point is used.
     let used: HashSet<usize> = r.faces.iter().flatten().copied().collect();
     assert_eq!(used.len(), r.points.len());
@@ -162,7 +178,12 @@ fn cubic_lattice_welds_to_k_plus_one_cubed_points() {
 fn degenerate_bcc_fcc_lattices_are_closed() {
     // Side K: spacing 1, every seed and vertex coordinate exact, so the exact tessellation is
     // the degenerate lattice one and coinciding vertices are the same vertex.
-    for (lat, k) in [(Lattice::Bcc, 2usize), (Lattice::Bcc, 3), (Lattice::Fcc, 2), (Lattice::Fcc, 3)] {
+    for (lat, k) in [
+        (Lattice::Bcc, 2usize),
+        (Lattice::Bcc, 3),
+        (Lattice::Fcc, 2),
+        (Lattice::Fcc, 3),
+    ] {
         let d = Domain::cube(k as f64);
         let t = tess(SeedSet::lattice(lat, k, &d.bounds).unwrap(), d);
         let rep = check_closed(&t);
@@ -203,14 +224,20 @@ fn rounded_lattice_has_more_vertices_than_distinct_positions() {
             changed = false;
             for &q in g {
                 if !reached.contains(&q)
-                    && reached.iter().any(|&p| edges.contains(&(p.min(q), p.max(q))))
+                    && reached
+                        .iter()
+                        .any(|&p| edges.contains(&(p.min(q), p.max(q))))
                 {
                     reached.push(q);
                     changed = true;
                 }
             }
         }
-        assert_eq!(reached.len(), g.len(), "coincident points {g:?} not joined by edges");
+        assert_eq!(
+            reached.len(),
+            g.len(),
+            "coincident points {g:?} not joined by edges"
+        );
     }
     assert!(groups > 0);
 }

@@ -3,7 +3,9 @@
 //! agreement between formats.
 
 mod mesh_readers;
-use mesh_readers::{closed_surface, polyhedron_volume, read_obj, read_ply, read_vtk, read_vtu, ReadMesh};
+use mesh_readers::{
+    closed_surface, polyhedron_volume, read_obj, read_ply, read_vtk, read_vtu, ReadMesh,
+};
 use vorocosm::io::mesh::{build_mesh, write_mesh, Mesh, MeshFormat, MeshSelection};
 use vorocosm::io::{obj, ply, vtk};
 use vorocosm::prelude::*;
@@ -54,7 +56,11 @@ fn check_polyhedra(r: &ReadMesh, t: &Tessellation, ids: &[u32]) {
         assert_eq!(v, cell.n_vertices());
         let refs: Vec<&[usize]> = loops.iter().map(|f| f.as_slice()).collect();
         let vol = polyhedron_volume(&r.points, &refs);
-        assert!(((vol - volume[c]) / volume[c]).abs() < 1e-12, "cell {c}: {vol} vs {}", volume[c]);
+        assert!(
+            ((vol - volume[c]) / volume[c]).abs() < 1e-12,
+            "cell {c}: {vol} vs {}",
+            volume[c]
+        );
         assert_eq!(volume[c], cell.volume, "volume written exactly");
         let a: f64 = loops.iter().map(|f| newell_area(&r.points, f)).sum();
         assert!(((a - area[c]) / area[c]).abs() < 1e-12);
@@ -62,7 +68,10 @@ fn check_polyhedra(r: &ReadMesh, t: &Tessellation, ids: &[u32]) {
     }
     if ids.len() == t.len() {
         let bv = t.domain().volume();
-        assert!(((total - bv) / bv).abs() < 1e-12, "Σ volumes {total} vs {bv}");
+        assert!(
+            ((total - bv) / bv).abs() < 1e-12,
+            "Σ volumes {total} vs {bv}"
+        );
     }
 }
 
@@ -163,14 +172,21 @@ fn write_mesh_files_and_formats_agree() {
     }
     assert!(faces.windows(2).all(|w| w[0] == w[1]));
     std::fs::remove_dir_all(&dir).unwrap();
-    let bad = write_mesh(std::path::Path::new("/nonexistent/dir/m.vtk"), &m, MeshFormat::Vtk);
+    let bad = write_mesh(
+        std::path::Path::new("/nonexistent/dir/m.vtk"),
+        &m,
+        MeshFormat::Vtk,
+    );
     assert!(matches!(bad, Err(Error::Io { .. })));
 }
 
 #[test]
 fn output_is_identical_for_any_thread_count() {
     let run = |threads: usize| -> Vec<u8> {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         pool.install(|| {
             let t = poisson(3000, Domain::cube(1.0), 8);
             let m: Mesh = build_mesh(&t, &MeshSelection::All, true).unwrap();

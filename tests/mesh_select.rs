@@ -79,7 +79,14 @@ fn plane_through_lattice_faces_selects_the_layer_above() {
     // A generic plane: the cut cells are those with vertices on both sides (no vertex near it).
     let t = poisson(400, 5);
     let (n, off) = ([0.3, -0.5, 0.8], 0.21);
-    let ids = selection_ids(&t, &MeshSelection::Plane { normal: n, offset: off }).unwrap();
+    let ids = selection_ids(
+        &t,
+        &MeshSelection::Plane {
+            normal: n,
+            offset: off,
+        },
+    )
+    .unwrap();
     let mut naive = Vec::new();
     for c in t.cells() {
         let c = c.unwrap();
@@ -88,7 +95,10 @@ fn plane_through_lattice_faces_selects_the_layer_above() {
             .iter()
             .map(|v| n[0] * v[0] + n[1] * v[1] + n[2] * v[2] - off)
             .collect();
-        assert!(s.iter().all(|x| x.abs() > 1e-9), "test plane too close to a vertex");
+        assert!(
+            s.iter().all(|x| x.abs() > 1e-9),
+            "test plane too close to a vertex"
+        );
         if s.iter().any(|&x| x > 0.0) && s.iter().any(|&x| x < 0.0) {
             naive.push(c.id);
         }
@@ -105,7 +115,10 @@ fn ids_from_file() {
     let ids = read_ids(&p).unwrap();
     assert_eq!(ids, vec![7, 3, 12, 3]);
     let m = build_mesh(&t, &MeshSelection::Ids(ids), true).unwrap();
-    assert_eq!(m.cells.iter().map(|c| c.id).collect::<Vec<_>>(), vec![3, 7, 12]);
+    assert_eq!(
+        m.cells.iter().map(|c| c.id).collect::<Vec<_>>(),
+        vec![3, 7, 12]
+    );
     assert_eq!(m.n_faces(), expected_faces(&t, &[3, 7, 12]));
     std::fs::write(&p, "1\n2\nx3\n").unwrap();
     let e = read_ids(&p).unwrap_err().to_string();

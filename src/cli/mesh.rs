@@ -47,9 +47,9 @@ pub struct MeshArgs {
 
 /// Parses a `--select` value.
 pub fn parse_select(s: &str) -> anyhow::Result<MeshSelection> {
-    let (kind, rest) = s
-        .split_once(':')
-        .with_context(|| format!("--select '{s}': expected box:..., sphere:..., plane:... or ids:FILE"))?;
+    let (kind, rest) = s.split_once(':').with_context(|| {
+        format!("--select '{s}': expected box:..., sphere:..., plane:... or ids:FILE")
+    })?;
     let nums = |n: usize| -> anyhow::Result<Vec<f64>> {
         let v = parse_list(rest).map_err(|e| anyhow::anyhow!("--select {kind}: {e}"))?;
         if v.len() != n {

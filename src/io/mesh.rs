@@ -243,7 +243,11 @@ impl FaceFilter {
         if neighbor == id as i64 {
             return shift > [0, 0, 0];
         }
-        let nsel = self.selected.get(neighbor as usize).copied().unwrap_or(false);
+        let nsel = self
+            .selected
+            .get(neighbor as usize)
+            .copied()
+            .unwrap_or(false);
         !nsel || (id as i64) < neighbor
     }
 
@@ -527,8 +531,7 @@ pub fn selection_ids(t: &Tessellation, sel: &MeshSelection) -> Result<Vec<u32>> 
     Ok(match sel {
         MeshSelection::All => t.selection_ids(&Selection::All, Order::Id)?,
         MeshSelection::Box(b) => {
-            if !(0..3).all(|k| b.lo[k].is_finite() && b.hi[k].is_finite() && b.lo[k] <= b.hi[k])
-            {
+            if !(0..3).all(|k| b.lo[k].is_finite() && b.hi[k].is_finite() && b.lo[k] <= b.hi[k]) {
                 return Err(Error::param("select", "box needs x0<=x1, y0<=y1, z0<=z1"));
             }
             (0..n)

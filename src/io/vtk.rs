@@ -26,7 +26,7 @@ fn write_points<W: Write>(w: &mut W, m: &Mesh) -> Result<()> {
 }
 
 /// Distinct points of cell `c`, in order of first use.
-fn cell_points(m: &Mesh, c: usize, seen: &mut Vec<u32>) -> Vec<u32> {
+fn cell_points(m: &Mesh, c: usize, seen: &mut [u32]) -> Vec<u32> {
     let mut out = Vec::new();
     for f in m.cell_faces(c) {
         for &p in m.face(f) {
@@ -194,7 +194,12 @@ pub fn write_vtu<W: Write>(w: &mut W, m: &Mesh) -> Result<()> {
         writeln!(w, "      <CellData Scalars=\"cell\">")?;
         data_array(w, "Int64", "cell", m.face_cell.iter())?;
         data_array(w, "Int64", "neighbor", m.face_neighbor.iter())?;
-        data_array(w, "Float64", "area", m.face_area.iter().map(|a| format!("{a:e}")))?;
+        data_array(
+            w,
+            "Float64",
+            "area",
+            m.face_area.iter().map(|a| format!("{a:e}")),
+        )?;
     } else {
         let mut seen = vec![u32::MAX; m.points.len()];
         let mut conn = Vec::new();

@@ -197,8 +197,8 @@ pub fn render_mesh_rgb(mesh: &Mesh, view: &View, title: Option<&str>) -> Result<
     let cam = Camera::fit(mesh, view);
     let mut buf = vec![0u8; view.width as usize * view.height as usize * 3];
     {
-        let root = BitMapBackend::with_buffer(&mut buf, (view.width, view.height))
-            .into_drawing_area();
+        let root =
+            BitMapBackend::with_buffer(&mut buf, (view.width, view.height)).into_drawing_area();
         draw(root, mesh, &cam, title).map_err(|e| Error::Numerical(format!("render: {e}")))?;
     }
     Ok((buf, cam))

@@ -36,7 +36,8 @@ impl<'a> Tokens<'a> {
         T::Err: std::fmt::Debug,
     {
         let w = self.word();
-        w.parse().unwrap_or_else(|e| panic!("bad number {w}: {e:?}"))
+        w.parse()
+            .unwrap_or_else(|e| panic!("bad number {w}: {e:?}"))
     }
     fn peek(&mut self) -> Option<&&'a str> {
         self.it.peek()
@@ -170,7 +171,10 @@ pub fn read_vtu(text: &str) -> ReadMesh {
     let np: usize = attr(piece, "NumberOfPoints").unwrap().parse().unwrap();
     let nc: usize = attr(piece, "NumberOfCells").unwrap().parse().unwrap();
     let a = xml_arrays(text);
-    assert_eq!(attr(&a["Points"].0, "NumberOfComponents").as_deref(), Some("3"));
+    assert_eq!(
+        attr(&a["Points"].0, "NumberOfComponents").as_deref(),
+        Some("3")
+    );
     let p: Vec<f64> = nums(&a["Points"].1);
     assert_eq!(p.len(), 3 * np);
     let mut m = ReadMesh {
@@ -228,6 +232,9 @@ pub fn read_vtu(text: &str) -> ReadMesh {
     m
 }
 
+/// A PLY property: (name, type, list count type).
+type Prop = (String, String, Option<String>);
+
 /// PLY, ASCII or binary little-endian, any scalar property types the spec allows.
 pub fn read_ply(bytes: &[u8]) -> ReadMesh {
     let hdr_end = bytes
@@ -240,7 +247,7 @@ pub fn read_ply(bytes: &[u8]) -> ReadMesh {
     assert_eq!(lines.next(), Some("ply"));
     let mut format = "";
     // elements: (name, count, props: (name, type, list count type))
-    let mut elems: Vec<(String, usize, Vec<(String, String, Option<String>)>)> = Vec::new();
+    let mut elems: Vec<(String, usize, Vec<Prop>)> = Vec::new();
     for l in lines {
         let w: Vec<&str> = l.split_whitespace().collect();
         match w.first().copied() {
@@ -336,9 +343,11 @@ pub fn read_obj(text: &str) -> ReadMesh {
     for l in text.lines() {
         let w: Vec<&str> = l.split_whitespace().collect();
         match w.first().copied() {
-            Some("v") => m
-                .points
-                .push([w[1].parse().unwrap(), w[2].parse().unwrap(), w[3].parse().unwrap()]),
+            Some("v") => m.points.push([
+                w[1].parse().unwrap(),
+                w[2].parse().unwrap(),
+                w[3].parse().unwrap(),
+            ]),
             Some("f") => {
                 let f: Vec<usize> = w[1..]
                     .iter()
