@@ -245,3 +245,18 @@ fn periodic_degenerate_fcc_polyhedra_are_closed() {
         assert_eq!(faces.len(), 12);
     }
 }
+
+#[test]
+fn periodic_cell_touching_its_own_image_at_a_degenerate_vertex() {
+    // Three seeds on a 1/4 grid of the unit periodic box: cells touch their own images, and
+    // degenerate vertices carry keys in which the cell's own seed appears twice (two images), so
+    // the image of those keys is chosen among candidates a whole period apart. A wrong choice
+    // would weld vertices one period apart: the cells would not close or not fill the box.
+    let d = Domain::periodic([0.0; 3], [1.0; 3]);
+    let s = SeedSet::new(vec![[0.0, 0.0, 0.25], [0.5, 0.5, 0.0], [0.75, 0.5, 0.25]]);
+    let t = Tessellation::new(s, d).unwrap();
+    let m = build_mesh(&t, &MeshSelection::All, false).unwrap();
+    assert!(m.n_keys > m.points.len(), "degenerate vertices present");
+    let r = read_vtk(&text(|w| vtk::write_vtk_legacy(w, &m)));
+    check_polyhedra(&r, &t, &[0, 1, 2]);
+}
