@@ -38,7 +38,7 @@
 //! appended. The formats need counts and point indices before the connectivity (VTK legacy,
 //! PLY), and a degenerate vertex may only be recognised as one point after later cells are seen,
 //! so the output itself is buffered: points (24 bytes each), the key → point table (≈ 100 bytes
-//! per perturbed vertex key), the face loops (4 bytes per face vertex) and the per-face and
+//! per perturbed vertex key, packed), the face loops (4 bytes per face vertex) and the per-face and
 //! per-cell data. For a Poisson tessellation that is ≈ 1.3 kB per cell in polyhedra mode
 //! ([`Mesh::heap_bytes`] and the `vorocosm mesh` summary report the actual figure).
 
@@ -358,12 +358,58 @@ impl FaceFilter {
     }
 }
 
+/// A weld node packed into 32 bytes (ids as `u32`, walls as `u32::MAX − k`, shifts as `i8`):
+/// a third of the unpacked key's size, which dominates the builder's memory. Nodes that do not
+/// fit (shifts beyond ±127 periods, ids within 6 of `u32::MAX`) stay unpacked in a second table;
+/// a node always takes the same branch, so the two tables never hold the same node.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+struct PackedNode {
+    ids: [u32; 4],
+    shifts: [[i8; 3]; 4],
+    frame: [i8; 3],
+}
+
+fn pack_node(node: &(VertexKey, [i32; 3])) -> Option<PackedNode> {
+    let i8_of = |v: &[i32; 3]| -> Option<[i8; 3]> {
+        Some([
+            i8::try_from(v[0]).ok()?,
+            i8::try_from(v[1]).ok()?,
+            i8::try_from(v[2]).ok()?,
+        ])
+    };
+    let mut ids = [0u32; 4];
+    let mut shifts = [[0i8; 3]; 4];
+    for (k, g) in node.0 .0.iter().enumerate() {
+        ids[k] = if g.0 >= 0 {
+            let id = u32::try_from(g.0).ok()?;
+            if id >= u32::MAX - 6 {
+                return None;
+            }
+            id
+        } else {
+            // Walls −1 … −6 → u32::MAX … u32::MAX − 5.
+            let w = u32::try_from(-g.0).ok()?;
+            if w > 6 {
+                return None;
+            }
+            u32::MAX - (w - 1)
+        };
+        shifts[k] = i8_of(&g.1)?;
+    }
+    Some(PackedNode {
+        ids,
+        shifts,
+        frame: i8_of(&node.1)?,
+    })
+}
+
 /// The sequential half of the visitor: interns keys, unites the keys of a vertex, appends faces.
 #[derive(Debug, Default)]
 pub struct MeshBuilder {
     faces_only: bool,
     periodic: bool,
-    node_of: HashMap<(VertexKey, [i32; 3]), u32>,
+    node_of: HashMap<PackedNode, u32>,
+    node_of_wide: HashMap<(VertexKey, [i32; 3]), u32>,
     parent: Vec<u32>,
     node_pos: Vec<Vec3>,
     mesh: Mesh,
@@ -400,7 +446,10 @@ impl MeshBuilder {
 
     fn intern(&mut self, node: (VertexKey, [i32; 3]), pos: Vec3) -> u32 {
         let next = self.parent.len() as u32;
-        let id = *self.node_of.entry(node).or_insert(next);
+        let id = match pack_node(&node) {
+            Some(p) => *self.node_of.entry(p).or_insert(next),
+            None => *self.node_of_wide.entry(node).or_insert(next),
+        };
         if id == next {
             self.parent.push(next);
             self.node_pos.push(pos);
@@ -444,9 +493,12 @@ impl MeshBuilder {
 
     /// Heap bytes held so far (points, key table, faces).
     pub fn heap_bytes(&self) -> usize {
-        let entry = std::mem::size_of::<((VertexKey, [i32; 3]), u32)>() + 8;
+        // Entry plus one control byte; capacity() is a lower bound of the allocated buckets.
+        let entry = std::mem::size_of::<(PackedNode, u32)>() + 1;
+        let wide = std::mem::size_of::<((VertexKey, [i32; 3]), u32)>() + 1;
         self.mesh.heap_bytes()
             + self.node_of.capacity() * entry
+            + self.node_of_wide.capacity() * wide
             + self.parent.capacity() * 4
             + self.node_pos.capacity() * 24
     }
@@ -680,4 +732,44 @@ pub fn read_ids(path: &Path) -> Result<Vec<u32>> {
         });
     }
     Ok(ids)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn node(g: [(i64, [i32; 3]); 4], frame: [i32; 3]) -> (VertexKey, [i32; 3]) {
+        (VertexKey(g), frame)
+    }
+
+    #[test]
+    fn packed_nodes_are_injective_and_wide_ones_fall_back() {
+        let z = [0; 3];
+        let a = node([(-6, z), (-1, z), (0, z), (7, [1, 0, -1])], z);
+        let b = node([(-5, z), (-1, z), (0, z), (7, [1, 0, -1])], z);
+        let c = node([(-6, z), (-1, z), (0, z), (7, [1, 0, -1])], [0, 0, 1]);
+        let d = node([(-6, z), (-1, z), (0, z), (7, [1, 0, 0])], z);
+        let e = node([(-6, z), (-1, z), (1, z), (7, [1, 0, -1])], z);
+        let p: Vec<PackedNode> = [a, b, c, d, e]
+            .iter()
+            .map(|n| pack_node(n).unwrap())
+            .collect();
+        for i in 0..p.len() {
+            for j in 0..i {
+                assert_ne!(p[i], p[j], "{i} {j}");
+            }
+        }
+        assert_eq!(p[0].ids, [u32::MAX - 5, u32::MAX, 0, 7]);
+        assert!(pack_node(&node([(0, z), (1, [128, 0, 0]), (2, z), (3, z)], z)).is_none());
+        assert!(pack_node(&node([(0, z), (1, z), (2, z), (3, z)], [0, -129, 0])).is_none());
+        assert!(pack_node(&node([(0, z), (1, z), (2, z), (u32::MAX as i64 - 3, z)], z)).is_none());
+        // The builder interns packed and wide nodes alike.
+        let mut bld = MeshBuilder::new(true, true);
+        let w = node([(0, z), (1, [300, 0, 0]), (2, z), (3, z)], z);
+        let i0 = bld.intern(w, [0.0; 3]);
+        let i1 = bld.intern(a, [1.0; 3]);
+        assert_eq!(bld.intern(w, [0.0; 3]), i0);
+        assert_eq!(bld.intern(a, [1.0; 3]), i1);
+        assert_ne!(i0, i1);
+    }
 }

@@ -201,28 +201,46 @@ pub fn write_vtu<W: Write>(w: &mut W, m: &Mesh) -> Result<()> {
             m.face_area.iter().map(|a| format!("{a:e}")),
         )?;
     } else {
+        // Streamed from the mesh (no copy of the face stream): each array is one pass.
         let mut seen = vec![u32::MAX; m.points.len()];
-        let mut conn = Vec::new();
-        let mut offs = Vec::with_capacity(nc);
-        let mut faces: Vec<u64> = Vec::new();
-        let mut foffs = Vec::with_capacity(nc);
-        for c in 0..nc {
-            conn.extend(cell_points(m, c, &mut seen));
-            offs.push(conn.len());
-            let r = m.cell_faces(c);
-            faces.push(r.len() as u64);
-            for f in r {
-                let l = m.face(f);
-                faces.push(l.len() as u64);
-                faces.extend(l.iter().map(|&p| p as u64));
-            }
-            foffs.push(faces.len());
-        }
-        data_array(w, "Int64", "connectivity", conn.iter())?;
-        data_array(w, "Int64", "offsets", offs.iter())?;
+        data_array(
+            w,
+            "Int64",
+            "connectivity",
+            (0..nc).flat_map(|c| cell_points(m, c, &mut seen)),
+        )?;
+        seen.fill(u32::MAX);
+        data_array(
+            w,
+            "Int64",
+            "offsets",
+            (0..nc).scan(0usize, |acc, c| {
+                *acc += cell_points(m, c, &mut seen).len();
+                Some(*acc)
+            }),
+        )?;
         data_array(w, "UInt8", "types", (0..nc).map(|_| VTK_POLYHEDRON))?;
-        data_array(w, "Int64", "faces", faces.iter())?;
-        data_array(w, "Int64", "faceoffsets", foffs.iter())?;
+        data_array(
+            w,
+            "Int64",
+            "faces",
+            (0..nc).flat_map(|c| {
+                let r = m.cell_faces(c);
+                std::iter::once(r.len() as u32).chain(r.flat_map(|f| {
+                    let l = m.face(f);
+                    std::iter::once(l.len() as u32).chain(l.iter().copied())
+                }))
+            }),
+        )?;
+        data_array(
+            w,
+            "Int64",
+            "faceoffsets",
+            (0..nc).scan(0usize, |acc, c| {
+                *acc += 1 + m.cell_faces(c).map(|f| 1 + m.face(f).len()).sum::<usize>();
+                Some(*acc)
+            }),
+        )?;
         writeln!(w, "      </Cells>")?;
         writeln!(w, "      <CellData Scalars=\"seed_id\">")?;
         data_array(w, "Int64", "seed_id", m.cells.iter().map(|c| c.id))?;
