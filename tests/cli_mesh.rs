@@ -300,4 +300,18 @@ fn bad_input_is_one_line_and_exit_2() {
         "99",
     );
     fails(&["mesh", "--format", "vtk", "--out", o], "no seeds");
+    fails(
+        &[
+            "mesh",
+            "--poisson",
+            "10",
+            "--format",
+            "vtk",
+            "--select",
+            "sphere:5,5,5,0.1",
+            "--out",
+            o,
+        ],
+        "no cell selected",
+    );
 }

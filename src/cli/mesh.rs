@@ -131,6 +131,12 @@ pub fn run(a: MeshArgs) -> anyhow::Result<()> {
         let t = a.sd.tessellation()?;
         let start = Instant::now();
         let m = build_mesh(&t, &sel, a.faces_only)?;
+        if m.cells.is_empty() {
+            bail!(
+                "--select {}: no cell selected (nothing to write)",
+                a.select.as_deref().unwrap_or("all")
+            );
+        }
         let bytes = m.heap_bytes();
         write_mesh(&out, &m, format)?;
         let seconds = start.elapsed().as_secs_f64();

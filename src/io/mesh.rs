@@ -37,10 +37,12 @@
 //! Cells are streamed ([`Tessellation::visit`]); a cell's geometry is dropped once its faces are
 //! appended. The formats need counts and point indices before the connectivity (VTK legacy,
 //! PLY), and a degenerate vertex may only be recognised as one point after later cells are seen,
-//! so the output itself is buffered: points (24 bytes each), the key → point table (≈ 100 bytes
-//! per perturbed vertex key, packed), the face loops (4 bytes per face vertex) and the per-face and
-//! per-cell data. For a Poisson tessellation that is ≈ 1.3 kB per cell in polyhedra mode
-//! ([`Mesh::heap_bytes`] and the `vorocosm mesh` summary report the actual figure).
+//! so the output itself is buffered: points (24 bytes each), the key → point table (36 bytes per
+//! perturbed vertex key, packed, plus hash-table slack), the face loops (4 bytes per face vertex)
+//! and the per-face and per-cell data. For a Poisson tessellation of 1e5 cells that measured
+//! 1.6 kB per cell at the builder's peak in polyhedra mode (1.2 kB in face mode), 2.3 kB of
+//! resident memory per cell in all ([`Mesh::heap_bytes`], [`Mesh::builder_bytes`] and the
+//! `vorocosm mesh` summary report the actual figures; docs/mesh.md has the table).
 
 use crate::cells::{Cell, Order, Selection, Tessellation, VertexKey};
 use crate::error::{Error, Result};
@@ -56,7 +58,8 @@ pub enum MeshSelection {
     /// The reported cells whose seed lies in the closed box.
     Box(Aabb),
     /// The reported cells whose seed lies in the closed ball `|s − center| ≤ radius` (evaluated
-    /// in `f64`; this picks cells, it decides no topology).
+    /// in `f64`; this picks cells, it decides no topology). In a periodic box the distance is not
+    /// wrapped: the ball is taken in the box's coordinates.
     Sphere {
         /// Centre.
         center: Vec3,
@@ -673,7 +676,8 @@ pub fn build_mesh(t: &Tessellation, sel: &MeshSelection, faces_only: bool) -> Re
 /// the formats store.
 pub fn write_mesh(path: &Path, mesh: &Mesh, format: MeshFormat) -> Result<()> {
     if mesh.points.len() > i32::MAX as usize
-        || mesh.cells.last().is_some_and(|c| c.id > i32::MAX as u32)
+        || mesh.cells.iter().any(|c| c.id > i32::MAX as u32)
+        || mesh.face_neighbor.iter().any(|&n| n > i32::MAX as i64)
     {
         return Err(Error::param(
             "mesh",
