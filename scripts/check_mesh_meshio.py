@@ -18,6 +18,14 @@ meshio 5.3.5 cannot read every valid file, and the script works around what it c
   * PLY: meshio's binary reader reads face properties column by column (the PLY layout is row by
     row), and its ASCII reader rejects per-face data with mixed polygon sizes -> skipped;
   * .obj is read as is.
+
+If the `vtk` Python package is installed as well (`pip install vtk`, 9.x), the same files and the
+legacy .vtk (polyhedra and POLYDATA) and PLY (binary and ASCII) files are also read with VTK's own
+readers (those ParaView uses): numbers of points and cells, the names of the cell-data arrays,
+and the volume of every polyhedron VTK returns, computed by vtkMassProperties on its faces, against
+the `volume` cell data (relative 1e-12) and the box. (vtkCellSizeFilter is not used: it
+tetrahedralises polyhedra and is off by up to ~9 % on Poisson cells, by its own documentation
+"the accuracy may be diminished"; vtkMassProperties on the same VTK-read faces agrees to 1e-14.)
 """
 import json
 import re
@@ -108,7 +116,76 @@ def main():
             ok = len(m.points) == j["points"] and nf == j["faces"]
             print(f"{name} obj: points {len(m.points)} faces {nf}: {'ok' if ok else 'FAIL'}")
             failures += not ok
+        failures += check_vtk(d)
     sys.exit(1 if failures else 0)
+
+
+def check_vtk(d):
+    try:
+        import vtk
+        from vtk.util.numpy_support import vtk_to_numpy
+    except ImportError:
+        print("vtk not installed: VTK reader checks skipped")
+        return 0
+    failures = 0
+    args = ["--poisson", "300", "--seed", "7", "--box", "0,0,0,2,1,1"]
+    files = {
+        "p.vtk": ([], vtk.vtkUnstructuredGridReader),
+        "p.vtu": ([], vtk.vtkXMLUnstructuredGridReader),
+        "f.vtk": (["--faces-only"], vtk.vtkPolyDataReader),
+        "f.vtu": (["--faces-only"], vtk.vtkXMLUnstructuredGridReader),
+        "f.ply": (["--faces-only"], vtk.vtkPLYReader),
+        "fa.ply": (["--faces-only", "--ascii"], vtk.vtkPLYReader),
+        "p.obj": ([], vtk.vtkOBJReader),
+    }
+    for name, (extra, reader) in files.items():
+        fmt = name.split(".")[1]
+        j = run([*args, *extra, "--format", fmt], d / name)
+        r = reader()
+        r.SetFileName(str(d / name))
+        r.Update()
+        o = r.GetOutput()
+        cd = o.GetCellData()
+        arrays = {cd.GetArrayName(i) for i in range(cd.GetNumberOfArrays())}
+        n_cells = o.GetNumberOfCells()
+        expect_cells = j["cells"] if name.startswith("p.vt") else j["faces"]
+        ok = o.GetNumberOfPoints() == j["points"] and n_cells == expect_cells
+        if name.startswith("p.vt"):
+            ok &= arrays >= {"seed_id", "volume", "surface_area", "n_faces"}
+            ok &= all(o.GetCellType(i) == 42 for i in range(n_cells))
+            vol = vtk_to_numpy(cd.GetArray("volume"))
+            mp = []
+            for i in range(n_cells):
+                c = o.GetCell(i)
+                pd = vtk.vtkPolyData()
+                pd.SetPoints(o.GetPoints())
+                polys = vtk.vtkCellArray()
+                for k in range(c.GetNumberOfFaces()):
+                    f = c.GetFace(k)
+                    polys.InsertNextCell(f.GetNumberOfPoints())
+                    for q in range(f.GetNumberOfPoints()):
+                        polys.InsertCellPoint(f.GetPointId(q))
+                pd.SetPolys(polys)
+                tf = vtk.vtkTriangleFilter()
+                tf.SetInputData(pd)
+                tf.Update()
+                m = vtk.vtkMassProperties()
+                m.SetInputData(tf.GetOutput())
+                m.Update()
+                mp.append(m.GetVolume())
+            mp = np.array(mp)
+            rel = float(np.max(np.abs(mp - vol) / vol))
+            ok &= rel < 1e-12 and abs(mp.sum() - 2.0) < 2e-12
+            extra_msg = f" max rel volume diff {rel:.2e}, sum {mp.sum()!r}"
+        elif fmt in ("vtk", "vtu"):
+            ok &= arrays >= {"cell", "neighbor", "area"}
+            extra_msg = ""
+        else:
+            extra_msg = ""
+        print(f"VTK {name}: points {o.GetNumberOfPoints()} cells {n_cells} arrays {sorted(arrays)}"
+              f"{extra_msg}: {'ok' if ok else 'FAIL'}")
+        failures += not ok
+    return failures
 
 
 if __name__ == "__main__":

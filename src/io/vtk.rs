@@ -7,6 +7,9 @@
 //! * Face mode: polygons (`.vtk`: `POLYDATA` / `POLYGONS`; `.vtu`: `VTK_POLYGON`, type 7) with
 //!   the cell data `cell`, `neighbor` (int; negative = wall −1 … −6) and `area` (double).
 //!
+//! Legacy cell data are written as one `FIELD` block (VTK's legacy reader loads every array of a
+//! `FIELD`, but only the first of several `SCALARS` unless told otherwise).
+//!
 //! Floats are written with Rust's shortest round-trip formatting (`{:e}`), so reading a file back
 //! gives the written `f64` values bit for bit.
 
@@ -88,11 +91,12 @@ pub fn write_vtk_legacy<W: Write>(w: &mut W, m: &Mesh) -> Result<()> {
             writeln!(w)?;
         }
         writeln!(w, "CELL_DATA {nf}")?;
-        writeln!(w, "SCALARS cell int 1\nLOOKUP_TABLE default")?;
+        writeln!(w, "FIELD FieldData 3")?;
+        writeln!(w, "cell 1 {nf} int")?;
         write_lines(w, m.face_cell.iter())?;
-        writeln!(w, "SCALARS neighbor int 1\nLOOKUP_TABLE default")?;
+        writeln!(w, "neighbor 1 {nf} int")?;
         write_lines(w, m.face_neighbor.iter())?;
-        writeln!(w, "SCALARS area double 1\nLOOKUP_TABLE default")?;
+        writeln!(w, "area 1 {nf} double")?;
         write_lines(w, m.face_area.iter().map(|a| format!("{a:e}")))?;
         return Ok(());
     }
@@ -121,13 +125,14 @@ pub fn write_vtk_legacy<W: Write>(w: &mut W, m: &Mesh) -> Result<()> {
     writeln!(w, "CELL_TYPES {nc}")?;
     write_lines(w, (0..nc).map(|_| VTK_POLYHEDRON))?;
     writeln!(w, "CELL_DATA {nc}")?;
-    writeln!(w, "SCALARS seed_id int 1\nLOOKUP_TABLE default")?;
+    writeln!(w, "FIELD FieldData 4")?;
+    writeln!(w, "seed_id 1 {nc} int")?;
     write_lines(w, m.cells.iter().map(|c| c.id))?;
-    writeln!(w, "SCALARS volume double 1\nLOOKUP_TABLE default")?;
+    writeln!(w, "volume 1 {nc} double")?;
     write_lines(w, m.cells.iter().map(|c| format!("{:e}", c.volume)))?;
-    writeln!(w, "SCALARS surface_area double 1\nLOOKUP_TABLE default")?;
+    writeln!(w, "surface_area 1 {nc} double")?;
     write_lines(w, m.cells.iter().map(|c| format!("{:e}", c.area)))?;
-    writeln!(w, "SCALARS n_faces int 1\nLOOKUP_TABLE default")?;
+    writeln!(w, "n_faces 1 {nc} int")?;
     write_lines(w, m.cells.iter().map(|c| c.n_faces))?;
     Ok(())
 }

@@ -106,6 +106,20 @@ pub fn read_vtk(text: &str) -> ReadMesh {
                 types = (0..n).map(|_| t.num()).collect();
             }
             "CELL_DATA" => n_data = t.num(),
+            "FIELD" => {
+                let _name = t.word();
+                let k: usize = t.num();
+                for _ in 0..k {
+                    let name = t.word().to_string();
+                    let comps: usize = t.num();
+                    let tuples: usize = t.num();
+                    let _ty = t.word();
+                    assert_eq!(comps, 1);
+                    assert_eq!(tuples, n_data, "FIELD array length = CELL_DATA count");
+                    let v: Vec<f64> = (0..tuples).map(|_| t.num()).collect();
+                    m.data.insert(name, v);
+                }
+            }
             "SCALARS" => {
                 let name = t.word().to_string();
                 let _ty = t.word();
