@@ -407,6 +407,23 @@ fn pack_node(node: &(VertexKey, [i32; 3])) -> Option<PackedNode> {
 }
 
 /// The sequential half of the visitor: interns keys, unites the keys of a vertex, appends faces.
+///
+/// [`build_mesh`] is this loop; write it yourself to mesh cells you pick on the fly:
+/// ```
+/// use vorocosm::prelude::*;
+/// use vorocosm::io::mesh::{FaceFilter, MeshBuilder};
+/// let d = Domain::cube(1.0);
+/// let t = Tessellation::new(SeedSet::poisson(100, &d.bounds, 1).unwrap(), d).unwrap();
+/// let ids: Vec<u32> = (0..100).filter(|&i| t.seed(i)[2] < 0.5).collect();
+/// let filter = FaceFilter::new(true, false, &ids, t.len());
+/// let mut b = MeshBuilder::new(true, false);
+/// t.visit(&Selection::Ids(ids.clone()), Order::Id, |c| filter.extract(&t, c), |p| {
+///     b.push(p?);
+///     Ok(())
+/// }).unwrap();
+/// let m = b.finish().unwrap();
+/// assert_eq!(m.cells.len(), ids.len());
+/// ```
 #[derive(Debug, Default)]
 pub struct MeshBuilder {
     faces_only: bool,
