@@ -30,6 +30,8 @@ pub struct ReproduceConfig {
     pub batches: usize,
     /// Lattice cells per side for the lattice checks (a power of two keeps the lattice exact).
     pub lattice_per_side: usize,
+    /// Seeds of the exported face-mesh example (walls, unit cube).
+    pub mesh_seeds: usize,
 }
 
 impl Default for ReproduceConfig {
@@ -40,6 +42,7 @@ impl Default for ReproduceConfig {
             statistics_seeds: 200_000,
             batches: 20,
             lattice_per_side: 8,
+            mesh_seeds: 300,
         }
     }
 }
@@ -62,6 +65,92 @@ pub struct StatRow {
     pub z: f64,
 }
 
+/// One band of the photometric-maximum table.
+#[derive(Clone, Debug, Serialize)]
+pub struct PhotometryRow {
+    /// Luminosity function.
+    pub lf: String,
+    /// Band (bJ magnitudes).
+    pub band: (f64, f64),
+    /// Flux limits (L_sun/Mpc²).
+    pub flux: (f64, f64),
+    /// Numeric maximum of N(z) between the two fluxes.
+    pub z_numeric: f64,
+    /// Analytic z_pos-max at the band's central flux.
+    pub z_analytic_mid: f64,
+    /// Analytic bounds (at the bright and faint flux).
+    pub z_analytic_bounds: (f64, f64),
+}
+
+fn photometry() -> Result<Vec<PhotometryRow>> {
+    use crate::cosmo::lf::LuminosityFunction;
+    use crate::cosmo::nz::{compute_nz, NzParams};
+    use crate::cosmo::photometry::Cosmology;
+    let mut rows = Vec::new();
+    let lfs = [
+        ("Schechter", LuminosityFunction::schechter_2dfgrs()),
+        (
+            "mass-luminosity",
+            LuminosityFunction::mass_luminosity_2dfgrs(),
+        ),
+        (
+            "generalized gamma",
+            LuminosityFunction::generalized_gamma_2dfgrs(),
+        ),
+    ];
+    for (name, lf) in lfs {
+        for band in [(15.27, 15.65), (16.77, 18.40), (15.02, 15.31)] {
+            let r = compute_nz(&NzParams {
+                lf: lf.clone(),
+                cosmo: Cosmology::euclidean(crate::cosmo::photometry::H_PAPER)?,
+                mag_min: band.0,
+                mag_max: band.1,
+                z_max: 0.3,
+                points: 300,
+            })?;
+            rows.push(PhotometryRow {
+                lf: name.into(),
+                band,
+                flux: (r.flux_min, r.flux_max),
+                z_numeric: r.z_pos_max_numeric,
+                z_analytic_mid: r.z_pos_max_analytic,
+                z_analytic_bounds: (
+                    r.z_pos_max_analytic_at_flux_max,
+                    r.z_pos_max_analytic_at_flux_min,
+                ),
+            });
+        }
+    }
+    Ok(rows)
+}
+
+fn meshes(cfg: &ReproduceConfig, out_dir: &Path) -> Result<Vec<(String, usize, usize, usize)>> {
+    use crate::io::mesh::{build_mesh, write_mesh, MeshFormat, MeshSelection};
+    let d = Domain::cube(1.0);
+    let s = SeedSet::poisson(cfg.mesh_seeds, &d.bounds, cfg.seed)?;
+    let t = Tessellation::new(s, d)?;
+    let mut out = Vec::new();
+    for (faces_only, name, fmt) in [
+        (false, "cells.vtu", MeshFormat::Vtu),
+        (true, "faces.ply", MeshFormat::PlyBinary),
+    ] {
+        let m = build_mesh(&t, &MeshSelection::All, faces_only)?;
+        let p = out_dir.join(name);
+        write_mesh(&p, &m, fmt)?;
+        out.push((name.to_string(), m.points.len(), m.n_faces(), m.cells.len()));
+        if faces_only {
+            let png = out_dir.join("faces.png");
+            crate::plot::faces::render_mesh_png(
+                &png,
+                &m,
+                &crate::plot::faces::View::default(),
+                Some("Voronoi faces (exact, welded)"),
+            )?;
+        }
+    }
+    Ok(out)
+}
+
 /// Everything `reproduce` measured.
 #[derive(Clone, Debug, Serialize)]
 pub struct ReproduceReport {
@@ -75,6 +164,10 @@ pub struct ReproduceReport {
     pub statistics: Vec<StatRow>,
     /// Cells per second of the statistics run, and threads.
     pub throughput: (f64, usize),
+    /// The photometric maximum of the paper's bJ bands (2dFGRS parameter sets).
+    pub photometry: Vec<PhotometryRow>,
+    /// The exported face meshes: (file, points, faces, cells).
+    pub meshes: Vec<(String, usize, usize, usize)>,
     /// Experiments of the paper not yet available in this build.
     pub not_yet: Vec<String>,
 }
@@ -237,12 +330,12 @@ pub fn run_reproduce(cfg: &ReproduceConfig, out_dir: &Path) -> Result<ReproduceR
     let inv = invariants(cfg)?;
     let lat = lattices(cfg)?;
     let (stats, thr) = statistics(cfg)?;
+    let phot = photometry()?;
+    let mesh = meshes(cfg, out_dir)?;
     let not_yet = vec![
         "exact plane, wedge, survey-slice and sphere sections V_p(2,3), V_s(2,3) (issue: sections)"
             .to_string(),
         "stereology against the Meijer-G curves f(r), F_A (issue: analytic models)".to_string(),
-        "luminosity functions and the photometric maximum (issue: photometry)".to_string(),
-        "face meshes for ParaView (issue: meshes)".to_string(),
         "mock galaxy catalogs, correlation function, the paper's lattice method".to_string(),
     ];
     let rep = ReproduceReport {
@@ -251,6 +344,8 @@ pub fn run_reproduce(cfg: &ReproduceConfig, out_dir: &Path) -> Result<ReproduceR
         lattices: lat,
         statistics: stats,
         throughput: thr,
+        photometry: phot,
+        meshes: mesh,
         not_yet,
     };
     let mut md = String::new();
@@ -289,6 +384,34 @@ pub fn run_reproduce(cfg: &ReproduceConfig, out_dir: &Path) -> Result<ReproduceR
         "\nThroughput: {:.0} cells/s on {} threads (wall clock, this run).\n",
         rep.throughput.0, rep.throughput.1
     );
+    let _ = writeln!(
+        md,
+        "## Photometric maximum (2dFGRS parameter sets, h = 0.623, Euclidean)\n\n| LF | bJ band | flux range (L☉/Mpc²) | z max numeric | z_pos-max analytic (mid) | analytic bounds |\n|---|---|---|---|---|---|"
+    );
+    for r in &rep.photometry {
+        let _ = writeln!(
+            md,
+            "| {} | {:.2}–{:.2} | {:.1}–{:.1} | {:.6} | {:.6} | {:.6}–{:.6} |",
+            r.lf,
+            r.band.0,
+            r.band.1,
+            r.flux.0,
+            r.flux.1,
+            r.z_numeric,
+            r.z_analytic_mid,
+            r.z_analytic_bounds.0,
+            r.z_analytic_bounds.1
+        );
+    }
+    let _ = writeln!(
+        md,
+        "\n## Face meshes ({} Poisson seeds, unit cube)\n\n| file | points | faces | cells |\n|---|---|---|---|",
+        cfg.mesh_seeds
+    );
+    for (f, p, n, c) in &rep.meshes {
+        let _ = writeln!(md, "| {f} | {p} | {n} | {c} |");
+    }
+    let _ = writeln!(md, "\nRendered: `faces.png`.\n");
     let _ = writeln!(md, "## Not yet available\n");
     for s in &rep.not_yet {
         let _ = writeln!(md, "- {s}");
