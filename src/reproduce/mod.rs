@@ -101,7 +101,7 @@ fn photometry() -> Result<Vec<PhotometryRow>> {
     for (name, lf) in lfs {
         for band in [(15.27, 15.65), (16.77, 18.40), (15.02, 15.31)] {
             let r = compute_nz(&NzParams {
-                lf: lf.clone(),
+                lf,
                 cosmo: Cosmology::euclidean(crate::cosmo::photometry::H_PAPER)?,
                 mag_min: band.0,
                 mag_max: band.1,
