@@ -1,1 +1,15 @@
 //! Sections of the tessellation by planes, wedges and spheres.
+//!
+//! * [`plane`]: exact plane ∩ cell polygons (V_p(2,3)), many planes in one pass, plane families
+//!   (explicit, axis, the paper's random perpendicular triples).
+//! * [`power2d`]: the independent check — a plane section is the 2D power diagram of the
+//!   projected seeds with weights −(distance to the plane)².
+//! * [`sphere`]: sphere ∩ cells (V_s(2,3)): circular-arc regions, solid angles by Gauss–Bonnet.
+//! * [`polygon`]: convex polygon clipping helpers.
+
+pub mod plane;
+pub mod polygon;
+pub mod power2d;
+pub mod sphere;
+
+pub use plane::{section_planes, visit_sections, Plane, SectionPolygon};

@@ -1,0 +1,836 @@
+//! Exact plane sections of Voronoi cells (V_p(2,3)).
+//!
+//! A plane `n·x = d` cuts a convex cell in a convex polygon. Its combinatorics — which cell
+//! vertices lie above the plane, hence which cell edges are crossed and in which order — are
+//! decided exactly, with the plane symbolically shifted by `+ε` (a vertex exactly on the plane is
+//! below it, in every cell that has it): see [`vertex_side`]. Only then are the crossing points
+//! computed in `f64`, each from the two endpoints of its edge taken in a canonical order (by
+//! vertex key), so that the polygons of two adjacent cells share their common edge
+//! bit-for-bit in non-periodic domains.
+//!
+//! Many planes are handled in one pass over the cells ([`section_planes`],
+//! [`visit_sections`]): each cell is computed once and tested against every plane, after a
+//! bounding-sphere filter (every vertex of a cell lies within `max |v − seed|` of its seed).
+//!
+//! ```
+//! use vorocosm::prelude::*;
+//! use vorocosm::sections::plane::{section_planes, Plane};
+//! let d = Domain::cube(1.0);
+//! let t = Tessellation::new(SeedSet::poisson(300, &d.bounds, 3).unwrap(), d).unwrap();
+//! let polys = section_planes(&t, &[Plane::new([0.0, 0.0, 1.0], 0.4).unwrap()]).unwrap();
+//! let area: f64 = polys.iter().map(|p| p.area).sum();
+//! assert!((area - 1.0).abs() < 1e-12);
+//! ```
+
+use crate::cells::{Cell, GenKey, Order, Selection, Tessellation, VertexKey};
+use crate::error::{Error, Result};
+use crate::geom::predicates::{FPlane, FVertex, PlaneSrc, XPlane, U};
+use crate::geom::{add, dot, norm, polygon_area_vector, polygon_perimeter, scale, sub, Aabb, Vec3};
+use crate::geom::Expansion;
+use rand::{RngExt, SeedableRng};
+
+/// A section plane `n·x = d` (the normal need not be a unit vector; the exact predicates use
+/// `n` and `d` as given).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Plane {
+    /// Normal (non-zero).
+    pub n: Vec3,
+    /// Offset.
+    pub d: f64,
+}
+
+impl Plane {
+    /// The plane `n·x = d`.
+    ///
+    /// # Errors
+    /// A zero or non-finite normal, or a non-finite offset.
+    pub fn new(n: Vec3, d: f64) -> Result<Plane> {
+        if !(n.iter().all(|x| x.is_finite()) && d.is_finite()) {
+            return Err(Error::param(
+                "plane",
+                format!("coefficients must be finite, got {n:?}, {d}"),
+            ));
+        }
+        if n == [0.0; 3] {
+            return Err(Error::param("plane", "the normal is the zero vector"));
+        }
+        Ok(Plane { n, d })
+    }
+
+    /// The axis-aligned plane `x_axis = c` (axis 0, 1, 2).
+    ///
+    /// # Errors
+    /// `axis > 2` or `c` not finite.
+    pub fn axis(axis: usize, c: f64) -> Result<Plane> {
+        if axis > 2 {
+            return Err(Error::param("axis", format!("must be 0, 1 or 2, got {axis}")));
+        }
+        let mut n = [0.0; 3];
+        n[axis] = 1.0;
+        Plane::new(n, c)
+    }
+
+    /// The plane through `p` with normal `n`.
+    ///
+    /// # Errors
+    /// As [`Plane::new`].
+    pub fn through(n: Vec3, p: &Vec3) -> Result<Plane> {
+        Plane::new(n, dot(&n, p))
+    }
+
+    /// The axis when the plane is axis-aligned (exactly one non-zero normal component).
+    pub fn aligned_axis(&self) -> Option<usize> {
+        let nz: Vec<usize> = (0..3).filter(|&k| self.n[k] != 0.0).collect();
+        (nz.len() == 1).then(|| nz[0])
+    }
+
+    /// Unit normal.
+    pub fn unit_normal(&self) -> Vec3 {
+        scale(&self.n, 1.0 / norm(&self.n))
+    }
+
+    /// Signed distance of `p` from the plane (positive on the side `n` points to).
+    pub fn signed_distance(&self, p: &Vec3) -> f64 {
+        (dot(&self.n, p) - self.d) / norm(&self.n)
+    }
+
+    /// Whether the plane cuts the interior of the box (some corner strictly on each side).
+    pub fn meets_interior(&self, b: &Aabb) -> bool {
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        for c in corners(b) {
+            let v = dot(&self.n, &c) - self.d;
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+        lo < 0.0 && hi > 0.0
+    }
+
+    /// The convex polygon `plane ∩ box` (counter-clockwise seen from the side `n` points to),
+    /// empty when the plane misses the box interior.
+    pub fn box_polygon(&self, b: &Aabb) -> Vec<Vec3> {
+        if !self.meets_interior(b) {
+            return Vec::new();
+        }
+        let u = self.unit_normal();
+        // A square in the plane, larger than the box, clipped by the six box faces.
+        let c = b.center();
+        let p0 = sub(&c, &scale(&u, self.signed_distance(&c)));
+        let (e1, e2) = basis(&u);
+        let r = 2.0 * norm(&b.size()) + norm(&sub(&p0, &c));
+        let mut poly: Vec<Vec3> = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+            .iter()
+            .map(|&(a, bb)| add(&p0, &add(&scale(&e1, a * r), &scale(&e2, bb * r))))
+            .collect();
+        for axis in 0..3 {
+            poly = crate::sections::polygon::clip_axis(&poly, axis, b.lo[axis], false);
+            poly = crate::sections::polygon::clip_axis(&poly, axis, b.hi[axis], true);
+        }
+        poly
+    }
+}
+
+/// The eight corners of a box.
+pub(crate) fn corners(b: &Aabb) -> [Vec3; 8] {
+    std::array::from_fn(|i| {
+        [
+            if i & 1 == 0 { b.lo[0] } else { b.hi[0] },
+            if i & 2 == 0 { b.lo[1] } else { b.hi[1] },
+            if i & 4 == 0 { b.lo[2] } else { b.hi[2] },
+        ]
+    })
+}
+
+/// An orthonormal basis `(e1, e2)` of the plane orthogonal to the unit vector `u`, with
+/// `e1 × e2 = u`.
+pub fn basis(u: &Vec3) -> (Vec3, Vec3) {
+    let a = if u[0].abs() <= u[1].abs() && u[0].abs() <= u[2].abs() {
+        [1.0, 0.0, 0.0]
+    } else if u[1].abs() <= u[2].abs() {
+        [0.0, 1.0, 0.0]
+    } else {
+        [0.0, 0.0, 1.0]
+    };
+    let e1 = crate::geom::cross(&a, u);
+    let e1 = scale(&e1, 1.0 / norm(&e1));
+    let e2 = crate::geom::cross(u, &e1);
+    (e1, e2)
+}
+
+/// The paper's stereology protocol: `k` triples of mutually perpendicular planes, each triple
+/// with a uniformly random orientation (a Haar-random rotation) through a uniformly random point
+/// of `bounds`. Plane `3i + j` is axis `j` of triple `i`. Deterministic for a given `rng_seed`.
+///
+/// # Errors
+/// `k == 0`.
+pub fn random_triples(k: usize, bounds: &Aabb, rng_seed: u64) -> Result<Vec<Plane>> {
+    if k == 0 {
+        return Err(Error::param("triples", "K must be at least 1"));
+    }
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(rng_seed);
+    let mut out = Vec::with_capacity(3 * k);
+    for _ in 0..k {
+        // Uniform random unit quaternion (Shoemake).
+        let (u1, u2, u3): (f64, f64, f64) = (rng.random(), rng.random(), rng.random());
+        let tau = std::f64::consts::TAU;
+        let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
+        let q = [
+            a * (tau * u2).sin(),
+            a * (tau * u2).cos(),
+            b * (tau * u3).sin(),
+            b * (tau * u3).cos(),
+        ];
+        let (x, y, z, w) = (q[0], q[1], q[2], q[3]);
+        let cols = [
+            [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y + w * z), 2.0 * (x * z - w * y)],
+            [2.0 * (x * y - w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z + w * x)],
+            [2.0 * (x * z + w * y), 2.0 * (y * z - w * x), 1.0 - 2.0 * (x * x + y * y)],
+        ];
+        let p: Vec3 = std::array::from_fn(|i| {
+            let r: f64 = rng.random();
+            bounds.lo[i] + r * (bounds.hi[i] - bounds.lo[i])
+        });
+        for c in cols {
+            out.push(Plane::through(c, &p)?);
+        }
+    }
+    Ok(out)
+}
+
+/// Where a vertex of a section polygon comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PointTag {
+    /// The crossing of the cell edge between the faces with these two generators (neighbour
+    /// seed id ≥ 0 with its periodic shift, or wall id < 0), in the cell's frame.
+    Edge(GenKey, GenKey),
+    /// A cell vertex lying exactly on the plane.
+    Vertex(VertexKey),
+    /// A corner created by clipping to the box (periodic oblique planes) or the inner box.
+    Clip,
+}
+
+/// One polygon of a plane section: plane ∩ cell (or ∩ a periodic image of the cell).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SectionPolygon {
+    /// Index of the plane in the list given.
+    pub plane: usize,
+    /// Cell (seed id).
+    pub cell: u32,
+    /// Periodic image of the cell the polygon belongs to (zero outside periodic domains).
+    pub shift: [i32; 3],
+    /// Vertices in 3D, counter-clockwise seen from the side the plane normal points to.
+    pub vertices: Vec<Vec3>,
+    /// Origin of each vertex.
+    pub tags: Vec<PointTag>,
+    /// Area.
+    pub area: f64,
+    /// Perimeter.
+    pub perimeter: f64,
+    /// Number of sides (distinct vertices).
+    pub n_sides: usize,
+    /// Cut by the domain boundary, cell touching a wall, or in the amplify guard.
+    pub boundary: bool,
+}
+
+/// Exact side of vertex `k` of `cell`, translated by `shift` periods, against the plane
+/// `n·x = d` shifted by `+ε`: +1 above (`n·v > d`), −1 below or on.
+///
+/// For `shift = [0; 3]` this is [`Tessellation::vertex_plane_side`]; the translated form is what
+/// periodic sections need (the test of `v + shift∘L` is exact: the period multiple enters the
+/// exact origin of the vertex's frame).
+///
+/// # Errors
+/// `k` out of range or a malformed vertex key.
+pub fn vertex_side(
+    t: &Tessellation,
+    cell: &Cell,
+    k: usize,
+    n: &Vec3,
+    d: f64,
+    shift: [i32; 3],
+) -> Result<i8> {
+    if shift == [0; 3] {
+        return t.vertex_plane_side(cell, k, n, d);
+    }
+    if k >= cell.n_vertices() {
+        return Err(Error::param("vertex", format!("{k} out of range")));
+    }
+    let period = t.domain().period();
+    let key = cell.vertex_keys(k)[0];
+    let base: [i32; 3] = std::array::from_fn(|a| cell.vframe[k][a] + shift[a]);
+    let m = key
+        .0
+        .iter()
+        .copied()
+        .filter(|g| g.0 >= 0)
+        .min()
+        .unwrap_or((cell.id as i64, [0; 3]));
+    let pm = t.seed(m.0 as u32);
+    let mut srcs: Vec<PlaneSrc> = Vec::with_capacity(3);
+    let mut skipped = false;
+    let b = &t.domain().bounds;
+    for g in key.0.iter() {
+        if *g == m && !skipped {
+            skipped = true;
+            continue;
+        }
+        if g.0 >= 0 {
+            srcs.push(PlaneSrc::Bisector {
+                q: t.seed(g.0 as u32),
+                shift: std::array::from_fn(|a| g.1[a] - m.1[a]),
+            });
+        } else {
+            let w = (-g.0 - 1) as usize;
+            let (axis, upper) = (w / 2, w % 2 == 1);
+            srcs.push(PlaneSrc::Wall {
+                axis,
+                upper,
+                w: if upper { b.hi[axis] } else { b.lo[axis] },
+            });
+        }
+    }
+    if srcs.len() != 3 {
+        return Err(Error::Internal("malformed vertex key".into()));
+    }
+    let f: Vec<FPlane> = srcs.iter().map(|s| FPlane::new(s, &pm, &period)).collect();
+    let x: Vec<XPlane> = srcs.iter().map(|s| XPlane::new(s, &pm, &period)).collect();
+    let hint = FVertex::new(&f[0], &f[1], &f[2]);
+    let origin: [Expansion; 3] = std::array::from_fn(|a| {
+        let e = Expansion::from_f64(pm[a]);
+        if base[a] == 0 {
+            e
+        } else {
+            e.add(&Expansion::product2(base[a] as f64, period[a]))
+        }
+    });
+    Ok(crate::geom::predicates::vertex_plane_side(
+        [&x[0], &x[1], &x[2]],
+        &hint,
+        &origin,
+        n,
+        d,
+    ))
+}
+
+/// Side of a vertex with an exact "on the plane" flag: `(side, on)` where `side` is as in
+/// [`vertex_side`] and `on` is true when the vertex lies exactly on the plane.
+///
+/// A certified `f64` filter decides clear cases from the stored vertex position: the engine's
+/// canonical positions are within `1024·u·|v − p_m|` of the exact vertex (`p_m` the frame seed;
+/// exact-fallback positions are closer), plus the rounding of the frame origin; the filter
+/// allows four times that plus the rounding of `n·x − d`. Otherwise the exact predicate is
+/// evaluated for the plane and for its opposite.
+fn classify(
+    t: &Tessellation,
+    cell: &Cell,
+    k: usize,
+    pl: &Plane,
+    shift: [i32; 3],
+    lmax: f64,
+) -> Result<(i8, bool)> {
+    let v = cell.vertices[k];
+    let x: Vec3 = if shift == [0; 3] {
+        v
+    } else {
+        let per = t.domain().period();
+        std::array::from_fn(|a| v[a] + shift[a] as f64 * per[a])
+    };
+    let val = dot(&pl.n, &x) - pl.d;
+    let l1 = pl.n[0].abs() + pl.n[1].abs() + pl.n[2].abs();
+    let xm = x[0].abs().max(x[1].abs()).max(x[2].abs());
+    let sm = cell.seed[0].abs().max(cell.seed[1].abs()).max(cell.seed[2].abs());
+    // Position error bound (absolute, per coordinate).
+    let pos_err = 4.0 * (1024.0 * U * 2.0 * (xm + sm + 2.0 * lmax) + 8.0 * U * (xm + lmax));
+    let bound = l1 * pos_err + 8.0 * U * (l1 * xm + pl.d.abs());
+    if val > bound {
+        return Ok((1, false));
+    }
+    if val < -bound {
+        return Ok((-1, false));
+    }
+    let s = vertex_side(t, cell, k, &pl.n, pl.d, shift)?;
+    if s > 0 {
+        return Ok((1, false));
+    }
+    let neg = [-pl.n[0], -pl.n[1], -pl.n[2]];
+    let s2 = vertex_side(t, cell, k, &neg, -pl.d, shift)?;
+    // n·v ≤ d and −n·v ≤ −d: exactly on.
+    Ok((-1, s2 < 0))
+}
+
+fn face_key(cell: &Cell, f: usize) -> GenKey {
+    (cell.faces[f].neighbor, cell.faces[f].shift)
+}
+
+/// Scratch for [`section_cell`].
+#[derive(Debug, Default)]
+pub struct PlaneScratch {
+    side: Vec<i8>,
+    on: Vec<bool>,
+    // (start edge, end edge, face)
+    fe: Vec<((u32, u32), (u32, u32), u32)>,
+}
+
+/// Radius of the bounding sphere of a cell about its seed.
+pub fn cell_radius(cell: &Cell) -> f64 {
+    cell.vertices
+        .iter()
+        .map(|v| norm(&sub(v, &cell.seed)))
+        .fold(0.0, f64::max)
+}
+
+/// The section of one cell image (`cell + shift∘L`) by one plane, or `None` when the plane
+/// misses it (or touches it only in a point or a segment). `boundary` and the plane index are
+/// filled in by the caller.
+///
+/// # Errors
+/// Internal inconsistencies of the cell (never expected).
+pub fn section_cell(
+    t: &Tessellation,
+    cell: &Cell,
+    pl: &Plane,
+    shift: [i32; 3],
+    s: &mut PlaneScratch,
+) -> Result<Option<SectionPolygon>> {
+    let nv = cell.n_vertices();
+    let lmax = {
+        let p = t.domain().period();
+        let b = &t.domain().bounds;
+        p[0].max(p[1]).max(p[2])
+            + b.lo.iter().chain(b.hi.iter()).fold(0.0f64, |m, x| m.max(x.abs()))
+    };
+    s.side.clear();
+    s.on.clear();
+    let (mut n_above, mut n_below) = (0usize, 0usize);
+    for k in 0..nv {
+        let (sd, on) = classify(t, cell, k, pl, shift, lmax)?;
+        if sd > 0 {
+            n_above += 1;
+        } else {
+            n_below += 1;
+        }
+        s.side.push(sd);
+        s.on.push(on);
+    }
+    if n_above == 0 || n_below == 0 {
+        return Ok(None);
+    }
+    // Per face: the (+ → −) edge starts its polygon side, the (− → +) edge ends it.
+    s.fe.clear();
+    for f in 0..cell.n_faces() {
+        let l = cell.face_vertices(f);
+        let m = l.len();
+        let mut st = None;
+        let mut en = None;
+        for i in 0..m {
+            let (a, b) = (l[i], l[(i + 1) % m]);
+            let (sa, sb) = (s.side[a as usize], s.side[b as usize]);
+            if sa > 0 && sb < 0 {
+                if st.is_some() {
+                    return Err(Error::Internal(format!(
+                        "cell {}: face {f} crossed more than twice",
+                        cell.id
+                    )));
+                }
+                st = Some((a.min(b), a.max(b)));
+            } else if sa < 0 && sb > 0 {
+                if en.is_some() {
+                    return Err(Error::Internal(format!(
+                        "cell {}: face {f} crossed more than twice",
+                        cell.id
+                    )));
+                }
+                en = Some((a.min(b), a.max(b)));
+            }
+        }
+        match (st, en) {
+            (Some(a), Some(b)) => s.fe.push((a, b, f as u32)),
+            (None, None) => {}
+            _ => {
+                return Err(Error::Internal(format!(
+                    "cell {}: face {f} crossed once",
+                    cell.id
+                )))
+            }
+        }
+    }
+    let m = s.fe.len();
+    let mut order: Vec<usize> = Vec::with_capacity(m);
+    let mut cur = 0usize;
+    for _ in 0..m {
+        order.push(cur);
+        let end = s.fe[cur].1;
+        match s.fe.iter().position(|e| e.0 == end) {
+            Some(nx) => cur = nx,
+            None => {
+                return Err(Error::Internal(format!(
+                    "cell {}: open section polygon",
+                    cell.id
+                )))
+            }
+        }
+        if cur == 0 {
+            break;
+        }
+    }
+    if order.len() != m || cur != 0 {
+        return Err(Error::Internal(format!(
+            "cell {}: section polygon is not one cycle",
+            cell.id
+        )));
+    }
+    let per = t.domain().period();
+    let shifted = |v: &Vec3| -> Vec3 {
+        if shift == [0; 3] {
+            *v
+        } else {
+            std::array::from_fn(|a| v[a] + shift[a] as f64 * per[a])
+        }
+    };
+    let mut verts: Vec<Vec3> = Vec::with_capacity(m);
+    let mut tags: Vec<PointTag> = Vec::with_capacity(m);
+    let mut last_on: Option<u32> = None;
+    for &i in &order {
+        // The edge where face i's side ends: between face i and the next face.
+        let (a, b) = s.fe[i].1;
+        let (below, above) = if s.side[a as usize] < 0 { (a, b) } else { (b, a) };
+        if s.on[below as usize] {
+            if last_on == Some(below) {
+                continue;
+            }
+            last_on = Some(below);
+            verts.push(shifted(&cell.vertices[below as usize]));
+            tags.push(PointTag::Vertex(cell.vertex_keys(below as usize)[0]));
+            continue;
+        }
+        last_on = None;
+        // Canonical endpoint order: by vertex key.
+        let (p, q) = if cell.vertex_keys(a as usize)[0] <= cell.vertex_keys(b as usize)[0] {
+            (a, b)
+        } else {
+            (b, a)
+        };
+        let _ = above;
+        let vp = shifted(&cell.vertices[p as usize]);
+        let vq = shifted(&cell.vertices[q as usize]);
+        let dv = sub(&vq, &vp);
+        let den = dot(&pl.n, &dv);
+        let tt = if den != 0.0 {
+            ((pl.d - dot(&pl.n, &vp)) / den).clamp(0.0, 1.0)
+        } else {
+            0.5
+        };
+        verts.push(add(&vp, &scale(&dv, tt)));
+        let inext = s.fe.iter().position(|e| e.0 == s.fe[i].1).unwrap_or(i);
+        tags.push(PointTag::Edge(
+            face_key(cell, s.fe[i].2 as usize),
+            face_key(cell, s.fe[inext].2 as usize),
+        ));
+    }
+    if verts.len() > 1 {
+        if let (Some(PointTag::Vertex(a)), Some(PointTag::Vertex(b))) = (tags.first(), tags.last())
+        {
+            if a == b {
+                verts.pop();
+                tags.pop();
+            }
+        }
+    }
+    if verts.len() < 3 {
+        return Ok(None);
+    }
+    Ok(Some(finish(pl, cell.id, shift, verts, tags, false)))
+}
+
+fn finish(
+    pl: &Plane,
+    cell: u32,
+    shift: [i32; 3],
+    vertices: Vec<Vec3>,
+    tags: Vec<PointTag>,
+    boundary: bool,
+) -> SectionPolygon {
+    let av = polygon_area_vector(&vertices);
+    let area = dot(&av, &pl.unit_normal()).abs();
+    SectionPolygon {
+        plane: 0,
+        cell,
+        shift,
+        n_sides: vertices.len(),
+        perimeter: polygon_perimeter(&vertices),
+        area,
+        vertices,
+        tags,
+        boundary,
+    }
+}
+
+/// Clips a section polygon to a box; returns whether anything was cut.
+fn clip_to_box(p: &mut SectionPolygon, b: &Aabb, pl: &Plane) -> bool {
+    let inside = p.vertices.iter().all(|v| b.contains(v));
+    if inside {
+        return false;
+    }
+    let mut poly = p.vertices.clone();
+    let mut tg = p.tags.clone();
+    for axis in 0..3 {
+        (poly, tg) = crate::sections::polygon::clip_axis_tagged(&poly, &tg, axis, b.lo[axis], false);
+        (poly, tg) = crate::sections::polygon::clip_axis_tagged(&poly, &tg, axis, b.hi[axis], true);
+    }
+    let mut q = finish(pl, p.cell, p.shift, poly, tg, true);
+    q.plane = p.plane;
+    *p = q;
+    true
+}
+
+/// Checks a list of planes against the analysis box (the inner box under an amplify guard).
+///
+/// # Errors
+/// A plane that does not cut the interior of the box.
+pub fn check_planes(t: &Tessellation, planes: &[Plane]) -> Result<()> {
+    let b = analysis_box(t);
+    for (i, p) in planes.iter().enumerate() {
+        Plane::new(p.n, p.d)?;
+        if !p.meets_interior(&b) {
+            return Err(Error::param(
+                "plane",
+                format!(
+                    "plane {i} ({:?}·x = {}) does not cut the interior of the domain",
+                    p.n, p.d
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The box sections refer to: the inner box under an amplify guard, else the domain box.
+pub fn analysis_box(t: &Tessellation) -> Aabb {
+    match t.inner() {
+        Some(b) => *b,
+        None => t.domain().bounds,
+    }
+}
+
+/// All section polygons of one cell with all planes (bounding-sphere filter first).
+///
+/// Conventions: walls — polygons lie in the box; `boundary` when the cell touches a wall.
+/// Periodic — every periodic image of the cell that meets the plane is sectioned; polygons of
+/// axis-aligned planes are kept whole (they tile one period of the plane, `boundary` false);
+/// polygons of oblique planes are clipped to the box (`boundary` true when clipped). Amplify
+/// guard — only the cells of inner-box seeds are visited; polygons reaching outside the inner
+/// box are kept whole and flagged `boundary`.
+///
+/// # Errors
+/// As [`section_cell`].
+pub fn section_cell_all(
+    t: &Tessellation,
+    cell: &Cell,
+    planes: &[Plane],
+    s: &mut PlaneScratch,
+) -> Result<Vec<SectionPolygon>> {
+    let mut out = Vec::new();
+    let r = cell_radius(cell);
+    let periodic = t.domain().periodic;
+    let per = t.domain().period();
+    let b = t.domain().bounds;
+    let slack = 1e-9 * (r + per[0].max(per[1]).max(per[2]) + norm(&cell.seed));
+    for (ip, pl) in planes.iter().enumerate() {
+        let un = norm(&pl.n);
+        let axis = pl.aligned_axis();
+        let mut shifts: Vec<[i32; 3]> = Vec::with_capacity(1);
+        if periodic {
+            for sx in -1..=1 {
+                for sy in -1..=1 {
+                    for sz in -1..=1 {
+                        let sh = [sx, sy, sz];
+                        if let Some(a) = axis {
+                            if (0..3).any(|k| k != a && sh[k] != 0) {
+                                continue;
+                            }
+                        }
+                        shifts.push(sh);
+                    }
+                }
+            }
+        } else {
+            shifts.push([0; 3]);
+        }
+        for sh in shifts {
+            let c: Vec3 = std::array::from_fn(|k| cell.seed[k] + sh[k] as f64 * per[k]);
+            let dist = (dot(&pl.n, &c) - pl.d) / un;
+            if dist.abs() > r + slack {
+                continue;
+            }
+            if periodic && axis.is_none() {
+                // The image must reach the box.
+                if (0..3).any(|k| c[k] + r + slack < b.lo[k] || c[k] - r - slack > b.hi[k]) {
+                    continue;
+                }
+            }
+            if let Some(mut p) = section_cell(t, cell, pl, sh, s)? {
+                p.plane = ip;
+                if periodic {
+                    if axis.is_none() {
+                        clip_to_box(&mut p, &b, pl);
+                        if p.vertices.len() < 3 || p.area == 0.0 {
+                            continue;
+                        }
+                    }
+                } else {
+                    p.boundary = cell.touches_wall;
+                    if let Some(inner) = t.inner() {
+                        if !p.vertices.iter().all(|v| inner.contains(v)) {
+                            p.boundary = true;
+                        }
+                    }
+                }
+                out.push(p);
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Streams the sections of all reported cells by all planes, one cell at a time in id order:
+/// `sink` receives each cell's polygons (possibly none). One pass over the cells.
+///
+/// # Errors
+/// An invalid plane (see [`check_planes`]), errors of the cells, or of the sink.
+pub fn visit_sections<S>(t: &Tessellation, planes: &[Plane], order: Order, mut sink: S) -> Result<()>
+where
+    S: FnMut(Vec<SectionPolygon>) -> Result<()>,
+{
+    check_planes(t, planes)?;
+    t.visit(
+        &Selection::All,
+        order,
+        |c| {
+            let mut s = PlaneScratch::default();
+            section_cell_all(t, c, planes, &mut s)
+        },
+        |r| sink(r?),
+    )
+}
+
+/// All section polygons of all planes, in cell-id order (within a cell: plane order).
+///
+/// # Errors
+/// As [`visit_sections`].
+pub fn section_planes(t: &Tessellation, planes: &[Plane]) -> Result<Vec<SectionPolygon>> {
+    let mut out = Vec::new();
+    visit_sections(t, planes, Order::Id, |v| {
+        out.extend(v);
+        Ok(())
+    })?;
+    Ok(out)
+}
+
+/// Summary statistics of plane sections.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct SectionSummary {
+    /// Number of interior polygons (`boundary` false).
+    pub polygons: usize,
+    /// Total area of the interior polygons.
+    pub total_area: f64,
+    /// Mean number of sides of the interior polygons.
+    pub mean_vertices: f64,
+    /// Mean area of the interior polygons.
+    pub mean_area: f64,
+    /// Variance of area / mean area over the interior polygons (unbiased, n − 1).
+    pub var_area_normalized: f64,
+    /// Number of all polygons.
+    pub polygons_all: usize,
+    /// Total area of all polygons.
+    pub total_area_all: f64,
+}
+
+/// Accumulates a [`SectionSummary`].
+#[derive(Clone, Debug, Default)]
+pub struct SummaryAcc {
+    n: usize,
+    sa: f64,
+    sa2: f64,
+    sv: f64,
+    n_all: usize,
+    sa_all: f64,
+}
+
+impl SummaryAcc {
+    /// Adds a polygon.
+    pub fn add(&mut self, p: &SectionPolygon) {
+        self.n_all += 1;
+        self.sa_all += p.area;
+        if !p.boundary {
+            self.n += 1;
+            self.sa += p.area;
+            self.sa2 += p.area * p.area;
+            self.sv += p.n_sides as f64;
+        }
+    }
+
+    /// The summary.
+    pub fn summary(&self) -> SectionSummary {
+        let n = self.n as f64;
+        let mean = if self.n > 0 { self.sa / n } else { f64::NAN };
+        let var = if self.n > 1 {
+            (self.sa2 - self.sa * self.sa / n) / (n - 1.0)
+        } else {
+            f64::NAN
+        };
+        SectionSummary {
+            polygons: self.n,
+            total_area: self.sa,
+            mean_vertices: if self.n > 0 { self.sv / n } else { f64::NAN },
+            mean_area: mean,
+            var_area_normalized: var / (mean * mean),
+            polygons_all: self.n_all,
+            total_area_all: self.sa_all,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::prelude::*;
+
+    /// The f64 filter of `classify` never disagrees with the exact predicate, also for planes
+    /// through vertices; the translated test equals the untranslated one on a translated plane.
+    #[test]
+    fn filter_agrees_with_exact_predicate() {
+        for periodic in [false, true] {
+            let d = if periodic {
+                Domain::periodic([0.0; 3], [1.0; 3])
+            } else {
+                Domain::cube(1.0)
+            };
+            let t = Tessellation::new(SeedSet::poisson(60, &d.bounds, 4).unwrap(), d).unwrap();
+            let lmax = 2.0;
+            for id in 0..20u32 {
+                let c = t.cell(id).unwrap();
+                let mut planes = random_triples(2, &d.bounds, id as u64).unwrap();
+                // Planes through a vertex of the cell (in f64 these are within rounding of it).
+                let v = c.vertices[0];
+                planes.push(Plane::through([0.3, 0.5, -0.2], &v).unwrap());
+                planes.push(Plane::axis(2, v[2]).unwrap());
+                for pl in &planes {
+                    for k in 0..c.n_vertices() {
+                        let (s, on) = classify(&t, &c, k, pl, [0; 3], lmax).unwrap();
+                        let e = t.vertex_plane_side(&c, k, &pl.n, pl.d).unwrap();
+                        assert_eq!(s, e);
+                        if on {
+                            assert!((dot(&pl.n, &c.vertices[k]) - pl.d).abs() < 1e-14);
+                        }
+                    }
+                }
+                // Axis plane z = 0.5 vs the image translated by one period: z + 1 > 1.5.
+                for k in 0..c.n_vertices() {
+                    let a = vertex_side(&t, &c, k, &[0.0, 0.0, 1.0], 1.5, [0, 0, 1]).unwrap();
+                    let b = t.vertex_plane_side(&c, k, &[0.0, 0.0, 1.0], 0.5).unwrap();
+                    assert_eq!(a, b);
+                }
+            }
+        }
+    }
+}

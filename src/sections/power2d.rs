@@ -1,0 +1,1 @@
+//! 2D power diagrams by clipping (test oracle for plane sections).
