@@ -9,6 +9,7 @@ pub mod cells;
 pub mod common;
 pub mod lf;
 pub mod reproduce;
+pub mod section;
 
 /// Exact Voronoi geometry for the large-scale structure of the universe.
 #[derive(Parser, Debug)]
@@ -27,6 +28,8 @@ enum Command {
     Reproduce(reproduce::ReproduceArgs),
     /// Luminosity functions, N(z), the photometric maximum and Malmquist completeness.
     Lf(lf::LfArgs),
+    /// Exact sections of the cells by planes (V_p(2,3)) or spheres (V_s(2,3)).
+    Section(section::SectionArgs),
 }
 
 /// Parses the command line, runs the sub-command and maps errors to exit code 2.
@@ -36,6 +39,7 @@ pub fn run() -> ExitCode {
         Command::Cells(a) => cells::run(a),
         Command::Reproduce(a) => reproduce::run(a),
         Command::Lf(a) => lf::run(a),
+        Command::Section(a) => section::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
