@@ -5,11 +5,15 @@
 //! * [`power2d`]: the independent check — a plane section is the 2D power diagram of the
 //!   projected seeds with weights −(distance to the plane)².
 //! * [`sphere`]: sphere ∩ cells (V_s(2,3)): circular-arc regions, solid angles by Gauss–Bonnet.
+//! * [`wedge`], [`slice`]: dihedral wedges (exact clipping of face polygons) and survey slices
+//!   (RA range × Dec band × distance range; 2dFGRS and CfA2 presets).
 //! * [`polygon`]: convex polygon clipping helpers.
 
 pub mod plane;
 pub mod polygon;
 pub mod power2d;
+pub mod slice;
 pub mod sphere;
+pub mod wedge;
 
 pub use plane::{section_planes, visit_sections, Plane, SectionPolygon};

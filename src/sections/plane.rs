@@ -312,6 +312,72 @@ pub fn vertex_side(
     ))
 }
 
+/// The exact position of vertex `k` of `cell` (translated by `shift` periods) in homogeneous
+/// form: `x = N / W` with `N` and `W` exact expansions of the input numbers.
+///
+/// # Errors
+/// `k` out of range or a malformed vertex key.
+pub fn exact_vertex_abs(
+    t: &Tessellation,
+    cell: &Cell,
+    k: usize,
+    shift: [i32; 3],
+) -> Result<([Expansion; 3], Expansion)> {
+    if k >= cell.n_vertices() {
+        return Err(Error::param("vertex", format!("{k} out of range")));
+    }
+    let period = t.domain().period();
+    let key = cell.vertex_keys(k)[0];
+    let base: [i32; 3] = std::array::from_fn(|a| cell.vframe[k][a] + shift[a]);
+    let m = key
+        .0
+        .iter()
+        .copied()
+        .filter(|g| g.0 >= 0)
+        .min()
+        .unwrap_or((cell.id as i64, [0; 3]));
+    let pm = t.seed(m.0 as u32);
+    let mut srcs: Vec<PlaneSrc> = Vec::with_capacity(3);
+    let mut skipped = false;
+    let b = &t.domain().bounds;
+    for g in key.0.iter() {
+        if *g == m && !skipped {
+            skipped = true;
+            continue;
+        }
+        if g.0 >= 0 {
+            srcs.push(PlaneSrc::Bisector {
+                q: t.seed(g.0 as u32),
+                shift: std::array::from_fn(|a| g.1[a] - m.1[a]),
+            });
+        } else {
+            let w = (-g.0 - 1) as usize;
+            let (axis, upper) = (w / 2, w % 2 == 1);
+            srcs.push(PlaneSrc::Wall {
+                axis,
+                upper,
+                w: if upper { b.hi[axis] } else { b.lo[axis] },
+            });
+        }
+    }
+    if srcs.len() != 3 {
+        return Err(Error::Internal("malformed vertex key".into()));
+    }
+    let x: Vec<XPlane> = srcs.iter().map(|s| XPlane::new(s, &pm, &period)).collect();
+    let h = crate::geom::predicates::exact_vertex(&x[0], &x[1], &x[2]);
+    let origin: [Expansion; 3] = std::array::from_fn(|a| {
+        let e = Expansion::from_f64(pm[a]);
+        if base[a] == 0 {
+            e
+        } else {
+            e.add(&Expansion::product2(base[a] as f64, period[a]))
+        }
+    });
+    let w = h[3].clone();
+    let n: [Expansion; 3] = std::array::from_fn(|a| h[a].add(&origin[a].mul(&w)));
+    Ok((n, w))
+}
+
 /// Side of a vertex with an exact "on the plane" flag: `(side, on)` where `side` is as in
 /// [`vertex_side`] and `on` is true when the vertex lies exactly on the plane.
 ///
@@ -320,7 +386,7 @@ pub fn vertex_side(
 /// exact-fallback positions are closer), plus the rounding of the frame origin; the filter
 /// allows four times that plus the rounding of `n·x − d`. Otherwise the exact predicate is
 /// evaluated for the plane and for its opposite.
-fn classify(
+pub(crate) fn classify(
     t: &Tessellation,
     cell: &Cell,
     k: usize,
