@@ -435,6 +435,7 @@ pub struct PlaneScratch {
     on: Vec<bool>,
     // (start edge, end edge, face)
     fe: Vec<((u32, u32), (u32, u32), u32)>,
+    order: Vec<usize>,
 }
 
 /// Radius of the bounding sphere of a cell about its seed.
@@ -521,7 +522,8 @@ pub fn section_cell(
         }
     }
     let m = s.fe.len();
-    let mut order: Vec<usize> = Vec::with_capacity(m);
+    let mut order = std::mem::take(&mut s.order);
+    order.clear();
     let mut cur = 0usize;
     for _ in 0..m {
         order.push(cur);
@@ -545,6 +547,20 @@ pub fn section_cell(
             cell.id
         )));
     }
+    let result = polygon_points(t, cell, pl, shift, s, &order);
+    s.order = order;
+    result
+}
+
+fn polygon_points(
+    t: &Tessellation,
+    cell: &Cell,
+    pl: &Plane,
+    shift: [i32; 3],
+    s: &PlaneScratch,
+    order: &[usize],
+) -> Result<Option<SectionPolygon>> {
+    let m = order.len();
     let per = t.domain().period();
     let shifted = |v: &Vec3| -> Vec3 {
         if shift == [0; 3] {
@@ -556,7 +572,7 @@ pub fn section_cell(
     let mut verts: Vec<Vec3> = Vec::with_capacity(m);
     let mut tags: Vec<PointTag> = Vec::with_capacity(m);
     let mut last_on: Option<u32> = None;
-    for &i in &order {
+    for &i in order {
         // The edge where face i's side ends: between face i and the next face.
         let (a, b) = s.fe[i].1;
         let (below, above) = if s.side[a as usize] < 0 { (a, b) } else { (b, a) };
@@ -704,25 +720,19 @@ pub fn section_cell_all(
     for (ip, pl) in planes.iter().enumerate() {
         let un = norm(&pl.n);
         let axis = pl.aligned_axis();
-        let mut shifts: Vec<[i32; 3]> = Vec::with_capacity(1);
-        if periodic {
-            for sx in -1..=1 {
-                for sy in -1..=1 {
-                    for sz in -1..=1 {
-                        let sh = [sx, sy, sz];
-                        if let Some(a) = axis {
-                            if (0..3).any(|k| k != a && sh[k] != 0) {
-                                continue;
-                            }
-                        }
-                        shifts.push(sh);
-                    }
+        // Periodic images to test: all 27 (oblique planes) or the 3 along the axis.
+        let n_sh = if periodic { 27 } else { 1 };
+        for si in 0..n_sh {
+            let sh: [i32; 3] = if periodic {
+                [si / 9 - 1, (si / 3) % 3 - 1, si % 3 - 1]
+            } else {
+                [0; 3]
+            };
+            if let Some(a) = axis {
+                if periodic && (0..3).any(|k| k != a && sh[k] != 0) {
+                    continue;
                 }
             }
-        } else {
-            shifts.push([0; 3]);
-        }
-        for sh in shifts {
             let c: Vec3 = std::array::from_fn(|k| cell.seed[k] + sh[k] as f64 * per[k]);
             let dist = (dot(&pl.n, &c) - pl.d) / un;
             if dist.abs() > r + slack {
