@@ -11,23 +11,31 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;
 use std::time::Instant;
 use vorocosm::prelude::*;
-use vorocosm::sections::plane::{random_triples, section_cell_all, PlaneScratch, Plane};
+use vorocosm::sections::plane::{random_triples, section_cell_all, Plane, PlaneScratch};
 
 fn setup(n: usize) -> (Tessellation, Vec<Plane>) {
     let inner = Domain::cube(1.0);
     let d = inner.amplified(1.2).unwrap();
     let s = SeedSet::poisson(n, &d.bounds, 7).unwrap();
-    let t = Tessellation::new(s, d).unwrap().with_inner(inner.bounds).unwrap();
+    let t = Tessellation::new(s, d)
+        .unwrap()
+        .with_inner(inner.bounds)
+        .unwrap();
     let planes = random_triples(41, &inner.bounds, 11).unwrap();
     (t, planes)
 }
 
 fn cells_only(t: &Tessellation) -> f64 {
     let mut v = 0.0;
-    t.visit(&Selection::All, Order::Spatial, |c| c.volume, |x| {
-        v += x;
-        Ok(())
-    })
+    t.visit(
+        &Selection::All,
+        Order::Spatial,
+        |c| c.volume,
+        |x| {
+            v += x;
+            Ok(())
+        },
+    )
     .unwrap();
     v
 }

@@ -16,7 +16,15 @@ fn tmp(name: &str) -> std::path::PathBuf {
 fn plane_tables_and_summary() {
     let (s, p) = (tmp("s.csv"), tmp("p.csv"));
     let out = bin()
-        .args(["section", "--poisson", "400", "--seed", "3", "--plane", "0,0,1,0.5"])
+        .args([
+            "section",
+            "--poisson",
+            "400",
+            "--seed",
+            "3",
+            "--plane",
+            "0,0,1,0.5",
+        ])
         .args(["--plane", "1,1,1,1.2", "--out"])
         .arg(&s)
         .arg("--polygons")
@@ -24,14 +32,27 @@ fn plane_tables_and_summary() {
         .arg("--summary")
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    for k in ["polygons", "total_area", "mean_vertices", "mean_area", "var_area_normalized"] {
+    for k in [
+        "polygons",
+        "total_area",
+        "mean_vertices",
+        "mean_area",
+        "var_area_normalized",
+    ] {
         assert!(j.get(k).is_some(), "missing key {k}");
     }
     let st = std::fs::read_to_string(&s).unwrap();
     let mut lines = st.lines();
-    assert_eq!(lines.next().unwrap(), "plane,cell,area,perimeter,vertices,boundary");
+    assert_eq!(
+        lines.next().unwrap(),
+        "plane,cell,area,perimeter,vertices,boundary"
+    );
     let mut area = [0.0f64; 2];
     let mut nverts = 0usize;
     let mut interior = 0usize;
@@ -59,15 +80,34 @@ fn plane_tables_and_summary() {
 #[test]
 fn triples_and_periodic() {
     let out = bin()
-        .args(["section", "--poisson", "500", "--periodic", "--triples", "2"])
+        .args([
+            "section",
+            "--poisson",
+            "500",
+            "--periodic",
+            "--triples",
+            "2",
+        ])
         .args(["--plane-seed", "5", "--summary"])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(j["planes"].as_u64(), Some(6));
     let out2 = bin()
-        .args(["section", "--poisson", "500", "--periodic", "--plane", "0,0,1,0.3", "--summary"])
+        .args([
+            "section",
+            "--poisson",
+            "500",
+            "--periodic",
+            "--plane",
+            "0,0,1,0.3",
+            "--summary",
+        ])
         .output()
         .unwrap();
     let j2: serde_json::Value = serde_json::from_slice(&out2.stdout).unwrap();
@@ -80,17 +120,31 @@ fn triples_and_periodic() {
 fn sphere_table_and_summary() {
     let s = tmp("sp.csv");
     let out = bin()
-        .args(["section", "--poisson", "300", "--sphere", "0.5,0.5,0.5,0.3", "--out"])
+        .args([
+            "section",
+            "--poisson",
+            "300",
+            "--sphere",
+            "0.5,0.5,0.5,0.3",
+            "--out",
+        ])
         .arg(&s)
         .arg("--summary")
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let om = j["total_solid_angle"].as_f64().unwrap();
     assert!((om - 4.0 * std::f64::consts::PI).abs() < 1e-10);
     let st = std::fs::read_to_string(&s).unwrap();
-    assert_eq!(st.lines().next().unwrap(), "sphere,cell,solid_angle,area,arcs");
+    assert_eq!(
+        st.lines().next().unwrap(),
+        "sphere,cell,solid_angle,area,arcs"
+    );
     let sum: f64 = st
         .lines()
         .skip(1)

@@ -2,7 +2,9 @@
 //! the mean number of sides.
 
 use vorocosm::prelude::*;
-use vorocosm::sections::plane::{random_triples, section_planes, Plane, SectionSummary, SummaryAcc};
+use vorocosm::sections::plane::{
+    random_triples, section_planes, Plane, SectionSummary, SummaryAcc,
+};
 use vorocosm::sections::SectionPolygon;
 
 /// Area of plane ∩ box by an independent route: the intersection points of the plane with the
@@ -31,7 +33,11 @@ fn box_section_area(n: [f64; 3], d: f64, lo: [f64; 3], hi: [f64; 3]) -> f64 {
     let c: [f64; 3] = std::array::from_fn(|k| pts.iter().map(|p| p[k]).sum::<f64>() / m);
     let nn = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
     let u = [n[0] / nn, n[1] / nn, n[2] / nn];
-    let a = if u[0].abs() < 0.6 { [1.0, 0.0, 0.0] } else { [0.0, 1.0, 0.0] };
+    let a = if u[0].abs() < 0.6 {
+        [1.0, 0.0, 0.0]
+    } else {
+        [0.0, 1.0, 0.0]
+    };
     let e1 = cross(a, u);
     let l = (e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]).sqrt();
     let e1 = [e1[0] / l, e1[1] / l, e1[2] / l];
@@ -64,7 +70,11 @@ fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
 }
 
 fn plane_area(polys: &[SectionPolygon], plane: usize) -> f64 {
-    polys.iter().filter(|p| p.plane == plane).map(|p| p.area).sum()
+    polys
+        .iter()
+        .filter(|p| p.plane == plane)
+        .map(|p| p.area)
+        .sum()
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -119,8 +129,7 @@ fn periodic_areas_sum_to_plane_box_area() {
         assert!(rel(got, want) < 1e-12, "axis plane {i}: {got} vs {want}");
         assert!(polys.iter().filter(|p| p.plane == i).all(|p| !p.boundary));
     }
-    for i in 3..5 {
-        let p = planes[i];
+    for (i, p) in planes.iter().enumerate().skip(3) {
         let want = box_section_area(p.n, p.d, [0.0; 3], [1.0, 1.5, 0.8]);
         let got = plane_area(&polys, i);
         assert!(rel(got, want) < 1e-12, "oblique plane {i}: {got} vs {want}");
@@ -194,7 +203,8 @@ fn bcc_cut_along_111_through_a_seed_gives_regular_hexagons() {
             for i in 0..6 {
                 let a = p.vertices[i];
                 let b = p.vertices[(i + 1) % 6];
-                let l = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt();
+                let l =
+                    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt();
                 assert!(rel(l, side) < 1e-12);
             }
         }
@@ -281,7 +291,13 @@ fn adjacent_polygons_share_edges_exactly() {
         }
         edges.sort_unstable();
         for e in &edges {
-            let f = |b: [u64; 3]| [f64::from_bits(b[0]), f64::from_bits(b[1]), f64::from_bits(b[2])];
+            let f = |b: [u64; 3]| {
+                [
+                    f64::from_bits(b[0]),
+                    f64::from_bits(b[1]),
+                    f64::from_bits(b[2]),
+                ]
+            };
             assert!(
                 edges.binary_search(&(e.1, e.0)).is_ok(),
                 "plane {ip}: edge {:?} -> {:?} without its reversed twin",
@@ -299,7 +315,10 @@ fn mean_sides_of_poisson_sections_is_six() {
     let inner = Domain::cube(1.0);
     let d = inner.amplified(1.2).unwrap();
     let s = SeedSet::poisson(20_000, &d.bounds, 2026).unwrap();
-    let t = Tessellation::new(s, d).unwrap().with_inner(inner.bounds).unwrap();
+    let t = Tessellation::new(s, d)
+        .unwrap()
+        .with_inner(inner.bounds)
+        .unwrap();
     let planes = random_triples(3, &inner.bounds, 99).unwrap();
     let polys = section_planes(&t, &planes).unwrap();
     let mut acc = SummaryAcc::default();
@@ -319,7 +338,10 @@ fn mean_sides_of_poisson_sections_is_six() {
     assert_eq!(s.polygons, sides.len());
     assert!((s.mean_vertices - mean).abs() < 1e-12);
     // Polygons sharing a plane are correlated only weakly; 4 standard errors.
-    assert!((mean - 6.0).abs() < 4.0 * se, "mean sides {mean} ± {se} (n = {n})");
+    assert!(
+        (mean - 6.0).abs() < 4.0 * se,
+        "mean sides {mean} ± {se} (n = {n})"
+    );
     assert!(n > 3000.0);
 }
 

@@ -27,7 +27,11 @@ fn compare(
         }
         assert_eq!(found.len(), 1, "plane {ip}, site {k}: power area {a2}");
         let p = found[0];
-        assert!((p.area - a2).abs() < 1e-10 * a2, "plane {ip}: {} vs {a2}", p.area);
+        assert!(
+            (p.area - a2).abs() < 1e-10 * a2,
+            "plane {ip}: {} vs {a2}",
+            p.area
+        );
         assert_eq!(p.n_sides, c.len(), "plane {ip}, site {k}");
         for v in c {
             let x = frame.lift(v);

@@ -4,7 +4,9 @@
 use std::f64::consts::PI;
 use vorocosm::prelude::*;
 use vorocosm::sections::plane::Plane;
-use vorocosm::sections::slice::{preset_2dfgrs, preset_cfa2, slice_face_pieces, visit_slice, Slice};
+use vorocosm::sections::slice::{
+    preset_2dfgrs, preset_cfa2, slice_face_pieces, visit_slice, Slice,
+};
 use vorocosm::sections::wedge::{wedge_face_pieces, Wedge};
 
 fn area(v: &[[f64; 3]]) -> f64 {
@@ -38,18 +40,33 @@ fn clip_f64(poly: &[[f64; 3]], pl: &Plane) -> Vec<[f64; 3]> {
 fn wedge_pieces_agree_with_plain_clipping() {
     let d = Domain::cube(1.0);
     let t = Tessellation::new(SeedSet::poisson(300, &d.bounds, 4).unwrap(), d).unwrap();
-    let w = Wedge::about_axis([0.43, 0.51, 0.5], [0.1, 0.2, 1.0], [1.0, 0.0, 0.0], 0.3, 0.3 + 75f64.to_radians()).unwrap();
+    let w = Wedge::about_axis(
+        [0.43, 0.51, 0.5],
+        [0.1, 0.2, 1.0],
+        [1.0, 0.0, 0.0],
+        0.3,
+        0.3 + 75f64.to_radians(),
+    )
+    .unwrap();
     let mut n_cut = 0;
     let mut total = 0.0;
     for c in t.cells() {
         let c = c.unwrap();
         let pieces = wedge_face_pieces(&t, &c, &w).unwrap();
         for f in 0..c.n_faces() {
-            let poly: Vec<[f64; 3]> = c.face_vertices(f).iter().map(|&k| c.vertices[k as usize]).collect();
+            let poly: Vec<[f64; 3]> = c
+                .face_vertices(f)
+                .iter()
+                .map(|&k| c.vertices[k as usize])
+                .collect();
             let r = clip_f64(&clip_f64(&poly, &w.planes[0]), &w.planes[1]);
             let want = if r.is_empty() { 0.0 } else { area(&r) };
             let got: f64 = pieces.iter().filter(|p| p.face == f).map(|p| p.area).sum();
-            assert!((got - want).abs() < 1e-12, "cell {} face {f}: {got} vs {want}", c.id);
+            assert!(
+                (got - want).abs() < 1e-12,
+                "cell {} face {f}: {got} vs {want}",
+                c.id
+            );
             if pieces.iter().any(|p| p.face == f && !p.whole) {
                 n_cut += 1;
             }
@@ -131,13 +148,23 @@ fn slice_area_on_a_face_perpendicular_to_the_line_of_sight() {
     let s = Slice::equatorial([0.0; 3], 0.0, 75.0, 3.0, (0.0, 10.0)).unwrap();
     let a = 0.5f64;
     let y = 0.5 * 37.5f64.to_radians().tan();
-    let prim = |y: f64| 0.5 * (y * (a * a + y * y).sqrt() + a * a * (y + (a * a + y * y).sqrt()).ln());
+    let prim =
+        |y: f64| 0.5 * (y * (a * a + y * y).sqrt() + a * a * (y + (a * a + y * y).sqrt()).ln());
     let want = 2.0 * 1.5f64.to_radians().tan() * (prim(y) - prim(-y));
     let c = t.cell(0).unwrap();
     let pieces = slice_face_pieces(&t, &c, &s, 2e-4, 1e-2).unwrap();
     let p = pieces.iter().find(|p| p.neighbor == 1).unwrap();
-    assert!(p.area_error < 0.02 * want, "error bound {} vs {want}", p.area_error);
-    assert!((p.area - want).abs() <= p.area_error, "{} vs {want} ± {}", p.area, p.area_error);
+    assert!(
+        p.area_error < 0.02 * want,
+        "error bound {} vs {want}",
+        p.area_error
+    );
+    assert!(
+        (p.area - want).abs() <= p.area_error,
+        "{} vs {want} ± {}",
+        p.area,
+        p.area_error
+    );
 }
 
 #[test]
@@ -160,7 +187,12 @@ fn slice_area_on_the_equatorial_plane_is_a_sector() {
     })
     .unwrap();
     assert!(got.1 < 0.01 * want);
-    assert!((got.0 - want).abs() <= got.1, "{} vs {want} ± {}", got.0, got.1);
+    assert!(
+        (got.0 - want).abs() <= got.1,
+        "{} vs {want} ± {}",
+        got.0,
+        got.1
+    );
 }
 
 #[test]

@@ -6,7 +6,10 @@ use vorocosm::prelude::*;
 use vorocosm::sections::sphere::{section_spheres, Sphere};
 
 fn total(regs: &[vorocosm::sections::sphere::SphereRegion], i: usize) -> f64 {
-    regs.iter().filter(|r| r.sphere == i).map(|r| r.solid_angle).sum()
+    regs.iter()
+        .filter(|r| r.sphere == i)
+        .map(|r| r.solid_angle)
+        .sum()
 }
 
 #[test]
@@ -74,7 +77,10 @@ fn sphere_inside_one_cell_is_one_region() {
             .iter()
             .map(|f| {
                 let q = t.seed(f.neighbor as u32);
-                0.5 * (0..3).map(|k| (q[k] - c.seed[k]).powi(2)).sum::<f64>().sqrt()
+                0.5 * (0..3)
+                    .map(|k| (q[k] - c.seed[k]).powi(2))
+                    .sum::<f64>()
+                    .sqrt()
             })
             .fold(f64::INFINITY, f64::min);
         let s = Sphere::new(c.seed, 0.5 * dmin).unwrap();
@@ -101,16 +107,33 @@ fn cubic_lattice_closed_forms() {
         // At a lattice vertex: 8 octants.
         (Sphere::new([0.5; 3], 0.3 * h).unwrap(), vec![PI / 2.0; 8]),
         // At a face centre: two hemispheres.
-        (Sphere::new([0.625, 0.625, 0.5], 0.3 * h).unwrap(), vec![2.0 * PI; 2]),
+        (
+            Sphere::new([0.625, 0.625, 0.5], 0.3 * h).unwrap(),
+            vec![2.0 * PI; 2],
+        ),
         // At an edge midpoint: four quarters.
-        (Sphere::new([0.5, 0.5, 0.625], 0.3 * h).unwrap(), vec![PI; 4]),
+        (
+            Sphere::new([0.5, 0.5, 0.625], 0.3 * h).unwrap(),
+            vec![PI; 4],
+        ),
         // A cap: centre 0.4h from the seed towards x, radius 0.2h: δ = 0.1h, cap 2π(1 − δ/R).
-        (Sphere::new([0.625 + 0.1, 0.625, 0.625], 0.2 * h).unwrap(), vec![3.0 * PI, PI]),
+        (
+            Sphere::new([0.625 + 0.1, 0.625, 0.625], 0.2 * h).unwrap(),
+            vec![3.0 * PI, PI],
+        ),
         // Radius 0.6h about a seed: the cube keeps the sphere minus six caps (one component,
         // six loops): 4π − 12π(1 − 5/6) = 2π; each neighbour gets a cap of π/3.
         (
             Sphere::new([0.625; 3], 0.6 * h).unwrap(),
-            vec![2.0 * PI, PI / 3.0, PI / 3.0, PI / 3.0, PI / 3.0, PI / 3.0, PI / 3.0],
+            vec![
+                2.0 * PI,
+                PI / 3.0,
+                PI / 3.0,
+                PI / 3.0,
+                PI / 3.0,
+                PI / 3.0,
+                PI / 3.0,
+            ],
         ),
     ];
     for (ci, (s, want)) in cases.iter().enumerate() {
@@ -156,7 +179,11 @@ fn rod_cell_gives_two_caps() {
         }
     }
     let omega = 2.0 * sum * hq * hq / (r * r);
-    assert!((mid.solid_angle - omega).abs() < 1e-6 * omega, "{} vs {omega}", mid.solid_angle);
+    assert!(
+        (mid.solid_angle - omega).abs() < 1e-6 * omega,
+        "{} vs {omega}",
+        mid.solid_angle
+    );
 }
 
 #[test]

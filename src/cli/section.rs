@@ -112,7 +112,11 @@ pub fn run(a: SectionArgs) -> anyhow::Result<()> {
             if k == 0 {
                 bail!("--triples K needs K >= 1, got 0");
             }
-            random_triples(k, &vorocosm::sections::plane::analysis_box(&t), a.plane_seed)?
+            random_triples(
+                k,
+                &vorocosm::sections::plane::analysis_box(&t),
+                a.plane_seed,
+            )?
         } else {
             let mut v = Vec::new();
             for NumList(p) in &a.plane {

@@ -25,8 +25,8 @@
 use crate::cells::{Cell, GenKey, Order, Selection, Tessellation, VertexKey};
 use crate::error::{Error, Result};
 use crate::geom::predicates::{FPlane, FVertex, PlaneSrc, XPlane, U};
-use crate::geom::{add, dot, norm, polygon_area_vector, polygon_perimeter, scale, sub, Aabb, Vec3};
 use crate::geom::Expansion;
+use crate::geom::{add, dot, norm, polygon_area_vector, polygon_perimeter, scale, sub, Aabb, Vec3};
 use rand::{RngExt, SeedableRng};
 
 /// A section plane `n·x = d` (the normal need not be a unit vector; the exact predicates use
@@ -63,7 +63,10 @@ impl Plane {
     /// `axis > 2` or `c` not finite.
     pub fn axis(axis: usize, c: f64) -> Result<Plane> {
         if axis > 2 {
-            return Err(Error::param("axis", format!("must be 0, 1 or 2, got {axis}")));
+            return Err(Error::param(
+                "axis",
+                format!("must be 0, 1 or 2, got {axis}"),
+            ));
         }
         let mut n = [0.0; 3];
         n[axis] = 1.0;
@@ -182,9 +185,21 @@ pub fn random_triples(k: usize, bounds: &Aabb, rng_seed: u64) -> Result<Vec<Plan
         ];
         let (x, y, z, w) = (q[0], q[1], q[2], q[3]);
         let cols = [
-            [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y + w * z), 2.0 * (x * z - w * y)],
-            [2.0 * (x * y - w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z + w * x)],
-            [2.0 * (x * z + w * y), 2.0 * (y * z - w * x), 1.0 - 2.0 * (x * x + y * y)],
+            [
+                1.0 - 2.0 * (y * y + z * z),
+                2.0 * (x * y + w * z),
+                2.0 * (x * z - w * y),
+            ],
+            [
+                2.0 * (x * y - w * z),
+                1.0 - 2.0 * (x * x + z * z),
+                2.0 * (y * z + w * x),
+            ],
+            [
+                2.0 * (x * z + w * y),
+                2.0 * (y * z - w * x),
+                1.0 - 2.0 * (x * x + y * y),
+            ],
         ];
         let p: Vec3 = std::array::from_fn(|i| {
             let r: f64 = rng.random();
@@ -404,7 +419,10 @@ pub(crate) fn classify(
     let val = dot(&pl.n, &x) - pl.d;
     let l1 = pl.n[0].abs() + pl.n[1].abs() + pl.n[2].abs();
     let xm = x[0].abs().max(x[1].abs()).max(x[2].abs());
-    let sm = cell.seed[0].abs().max(cell.seed[1].abs()).max(cell.seed[2].abs());
+    let sm = cell.seed[0]
+        .abs()
+        .max(cell.seed[1].abs())
+        .max(cell.seed[2].abs());
     // Position error bound (absolute, per coordinate).
     let pos_err = 4.0 * (1024.0 * U * 2.0 * (xm + sm + 2.0 * lmax) + 8.0 * U * (xm + lmax));
     let bound = l1 * pos_err + 8.0 * U * (l1 * xm + pl.d.abs());
@@ -428,13 +446,16 @@ fn face_key(cell: &Cell, f: usize) -> GenKey {
     (cell.faces[f].neighbor, cell.faces[f].shift)
 }
 
+/// A crossed face: (start edge, end edge, face index).
+type FaceCrossing = ((u32, u32), (u32, u32), u32);
+
 /// Scratch for [`section_cell`].
 #[derive(Debug, Default)]
 pub struct PlaneScratch {
     side: Vec<i8>,
     on: Vec<bool>,
     // (start edge, end edge, face)
-    fe: Vec<((u32, u32), (u32, u32), u32)>,
+    fe: Vec<FaceCrossing>,
     order: Vec<usize>,
 }
 
@@ -464,7 +485,10 @@ pub fn section_cell(
         let p = t.domain().period();
         let b = &t.domain().bounds;
         p[0].max(p[1]).max(p[2])
-            + b.lo.iter().chain(b.hi.iter()).fold(0.0f64, |m, x| m.max(x.abs()))
+            + b.lo
+                .iter()
+                .chain(b.hi.iter())
+                .fold(0.0f64, |m, x| m.max(x.abs()))
     };
     s.side.clear();
     s.on.clear();
@@ -575,7 +599,11 @@ fn polygon_points(
     for &i in order {
         // The edge where face i's side ends: between face i and the next face.
         let (a, b) = s.fe[i].1;
-        let (below, above) = if s.side[a as usize] < 0 { (a, b) } else { (b, a) };
+        let (below, above) = if s.side[a as usize] < 0 {
+            (a, b)
+        } else {
+            (b, a)
+        };
         if s.on[below as usize] {
             if last_on == Some(below) {
                 continue;
@@ -656,7 +684,8 @@ fn clip_to_box(p: &mut SectionPolygon, b: &Aabb, pl: &Plane) -> bool {
     let mut poly = p.vertices.clone();
     let mut tg = p.tags.clone();
     for axis in 0..3 {
-        (poly, tg) = crate::sections::polygon::clip_axis_tagged(&poly, &tg, axis, b.lo[axis], false);
+        (poly, tg) =
+            crate::sections::polygon::clip_axis_tagged(&poly, &tg, axis, b.lo[axis], false);
         (poly, tg) = crate::sections::polygon::clip_axis_tagged(&poly, &tg, axis, b.hi[axis], true);
     }
     let mut q = finish(pl, p.cell, p.shift, poly, tg, true);
@@ -773,7 +802,12 @@ pub fn section_cell_all(
 ///
 /// # Errors
 /// An invalid plane (see [`check_planes`]), errors of the cells, or of the sink.
-pub fn visit_sections<S>(t: &Tessellation, planes: &[Plane], order: Order, mut sink: S) -> Result<()>
+pub fn visit_sections<S>(
+    t: &Tessellation,
+    planes: &[Plane],
+    order: Order,
+    mut sink: S,
+) -> Result<()>
 where
     S: FnMut(Vec<SectionPolygon>) -> Result<()>,
 {

@@ -62,7 +62,10 @@ impl Slice {
         }
         let h = std::f64::consts::FRAC_PI_2;
         if !(dec.0 < dec.1 && dec.0 >= -h && dec.1 <= h) {
-            return Err(Error::param("slice", "needs -90° ≤ dec_min < dec_max ≤ 90°"));
+            return Err(Error::param(
+                "slice",
+                "needs -90° ≤ dec_min < dec_max ≤ 90°",
+            ));
         }
         if !(r.0 >= 0.0 && r.0 < r.1) {
             return Err(Error::param("slice", "needs 0 ≤ r_min < r_max"));
@@ -76,7 +79,13 @@ impl Slice {
     ///
     /// # Errors
     /// As [`Slice::new`].
-    pub fn equatorial(observer: Vec3, ra_center_deg: f64, width_deg: f64, alpha_deg: f64, r: (f64, f64)) -> Result<Slice> {
+    pub fn equatorial(
+        observer: Vec3,
+        ra_center_deg: f64,
+        width_deg: f64,
+        alpha_deg: f64,
+        r: (f64, f64),
+    ) -> Result<Slice> {
         let c = ra_center_deg.to_radians();
         let w = 0.5 * width_deg.to_radians();
         let a = 0.5 * alpha_deg.to_radians();
@@ -88,7 +97,13 @@ impl Slice {
     /// # Errors
     /// An RA opening outside (0, π].
     pub fn wedge(&self) -> Result<Wedge> {
-        Wedge::about_axis(self.observer, [0.0, 0.0, 1.0], [1.0, 0.0, 0.0], self.ra_min, self.ra_max)
+        Wedge::about_axis(
+            self.observer,
+            [0.0, 0.0, 1.0],
+            [1.0, 0.0, 0.0],
+            self.ra_min,
+            self.ra_max,
+        )
     }
 
     /// Half-thickness in z of an equatorial slice (`dec = ±α/2`) at cylindrical radius `rho`:
@@ -105,13 +120,17 @@ impl Slice {
         // (relative 1e-10 of the magnitudes involved); the exact evaluation below otherwise.
         let r: Vec3 = sub(p, &self.observer);
         let rr = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-        let mag = rr + p.iter().chain(self.observer.iter()).fold(0.0f64, |m, x| m.max(x * x));
+        let mag = rr
+            + p.iter()
+                .chain(self.observer.iter())
+                .fold(0.0f64, |m, x| m.max(x * x));
         let tol = 1e-10 * mag;
         let tol1 = 1e-10 * mag.sqrt();
         let mut margins = [0.0f64; 6];
         for (j, pl) in w.planes.iter().enumerate() {
             let l1 = pl.n[0].abs() + pl.n[1].abs() + pl.n[2].abs();
-            margins[j] = (pl.n[0] * p[0] + pl.n[1] * p[1] + pl.n[2] * p[2] - pl.d) / (l1 * tol1 + pl.d.abs() * 1e-10 + f64::MIN_POSITIVE);
+            margins[j] = (pl.n[0] * p[0] + pl.n[1] * p[1] + pl.n[2] * p[2] - pl.d)
+                / (l1 * tol1 + pl.d.abs() * 1e-10 + f64::MIN_POSITIVE);
         }
         margins[2] = (rr - self.r_min * self.r_min) / (tol + 1e-10 * self.r_min * self.r_min);
         margins[3] = (self.r_max * self.r_max - rr) / (tol + 1e-10 * self.r_max * self.r_max);
@@ -200,7 +219,13 @@ pub struct SlicePiece {
 ///
 /// # Errors
 /// `tol` or `coarse` not positive, and errors of the wedge clipping.
-pub fn slice_face_pieces(t: &Tessellation, cell: &Cell, s: &Slice, tol: f64, coarse: f64) -> Result<Vec<SlicePiece>> {
+pub fn slice_face_pieces(
+    t: &Tessellation,
+    cell: &Cell,
+    s: &Slice,
+    tol: f64,
+    coarse: f64,
+) -> Result<Vec<SlicePiece>> {
     if !(tol > 0.0 && coarse >= tol) {
         return Err(Error::param("tol", "needs 0 < tol ≤ coarse"));
     }
@@ -230,9 +255,21 @@ fn tri_area(t: &[Vec3; 3]) -> f64 {
     0.5 * norm(&crate::geom::cross(&sub(&t[1], &t[0]), &sub(&t[2], &t[0])))
 }
 
-fn subdivide(s: &Slice, t: [Vec3; 3], tol: f64, coarse: f64, depth: u32, acc: &mut (f64, f64, bool)) {
+fn subdivide(
+    s: &Slice,
+    t: [Vec3; 3],
+    tol: f64,
+    coarse: f64,
+    depth: u32,
+    acc: &mut (f64, f64, bool),
+) {
     let c = scale(&add(&add(&t[0], &t[1]), &t[2]), 1.0 / 3.0);
-    let ins = [s.contains(&t[0]), s.contains(&t[1]), s.contains(&t[2]), s.contains(&c)];
+    let ins = [
+        s.contains(&t[0]),
+        s.contains(&t[1]),
+        s.contains(&t[2]),
+        s.contains(&c),
+    ];
     let n_in = ins.iter().filter(|&&b| b).count();
     if n_in > 0 {
         acc.2 = true;
@@ -255,7 +292,12 @@ fn subdivide(s: &Slice, t: [Vec3; 3], tol: f64, coarse: f64, depth: u32, acc: &m
     let m01 = scale(&add(&t[0], &t[1]), 0.5);
     let m12 = scale(&add(&t[1], &t[2]), 0.5);
     let m20 = scale(&add(&t[2], &t[0]), 0.5);
-    for tt in [[t[0], m01, m20], [m01, t[1], m12], [m20, m12, t[2]], [m01, m12, m20]] {
+    for tt in [
+        [t[0], m01, m20],
+        [m01, t[1], m12],
+        [m20, m12, t[2]],
+        [m01, m12, m20],
+    ] {
         subdivide(s, tt, tol, coarse, depth + 1, acc);
     }
 }
@@ -276,7 +318,14 @@ pub fn owns_face(cell: &Cell, f: usize) -> bool {
 ///
 /// # Errors
 /// As [`slice_face_pieces`] and errors of the sink.
-pub fn visit_slice<S>(t: &Tessellation, s: &Slice, tol: f64, coarse: f64, order: Order, mut sink: S) -> Result<()>
+pub fn visit_slice<S>(
+    t: &Tessellation,
+    s: &Slice,
+    tol: f64,
+    coarse: f64,
+    order: Order,
+    mut sink: S,
+) -> Result<()>
 where
     S: FnMut(Vec<SlicePiece>) -> Result<()>,
 {

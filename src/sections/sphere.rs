@@ -193,6 +193,9 @@ fn half_spaces(t: &Tessellation, cell: &Cell) -> Vec<HalfSpace> {
         .collect()
 }
 
+/// Identity of a circle–circle intersection point: (circle, circle, which of the two).
+type PointId = (usize, usize, bool);
+
 struct Circle {
     hs: usize,
     delta: f64,
@@ -272,7 +275,7 @@ pub fn sphere_cell(
     };
     // Breakpoints: (circle, θ, id) with id = (min, max, ±).
     let nc = circles.len();
-    let mut bps: Vec<Vec<(f64, (usize, usize, bool))>> = vec![Vec::new(); nc];
+    let mut bps: Vec<Vec<(f64, PointId)>> = vec![Vec::new(); nc];
     let mut pts: Vec<((usize, usize, bool), Vec3)> = Vec::new();
     for f in 0..nc {
         for g in f + 1..nc {
@@ -503,7 +506,10 @@ pub fn check_spheres(t: &Tessellation, spheres: &[Sphere]) -> Result<()> {
             if 2.0 * s.r >= p[0].min(p[1]).min(p[2]) {
                 return Err(Error::param(
                     "sphere",
-                    format!("sphere {i}: diameter {} not below the smallest period", 2.0 * s.r),
+                    format!(
+                        "sphere {i}: diameter {} not below the smallest period",
+                        2.0 * s.r
+                    ),
                 ));
             }
         } else if (0..3).any(|k| s.c[k] - s.r < b.lo[k] || s.c[k] + s.r > b.hi[k]) {

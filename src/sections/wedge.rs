@@ -29,7 +29,13 @@ impl Wedge {
     ///
     /// # Errors
     /// A zero axis, a reference direction parallel to it, or an opening outside (0, π].
-    pub fn about_axis(o: Vec3, axis: Vec3, ref_dir: Vec3, phi_min: f64, phi_max: f64) -> Result<Wedge> {
+    pub fn about_axis(
+        o: Vec3,
+        axis: Vec3,
+        ref_dir: Vec3,
+        phi_min: f64,
+        phi_max: f64,
+    ) -> Result<Wedge> {
         let la = norm(&axis);
         if !(la > 0.0 && la.is_finite()) {
             return Err(Error::param("wedge", "the axis is zero or not finite"));
@@ -37,14 +43,20 @@ impl Wedge {
         let a = scale(&axis, 1.0 / la);
         let r = sub(&ref_dir, &scale(&a, dot(&ref_dir, &a)));
         let lr = norm(&r);
-        if !(lr > 1e-12 * norm(&ref_dir)) {
-            return Err(Error::param("wedge", "the reference direction is parallel to the axis"));
+        if lr.is_nan() || lr <= 1e-12 * norm(&ref_dir) {
+            return Err(Error::param(
+                "wedge",
+                "the reference direction is parallel to the axis",
+            ));
         }
         let span = phi_max - phi_min;
         if !(span > 0.0 && span <= std::f64::consts::PI) {
             return Err(Error::param(
                 "wedge",
-                format!("the opening must be in (0, 180] degrees, got {}", span.to_degrees()),
+                format!(
+                    "the opening must be in (0, 180] degrees, got {}",
+                    span.to_degrees()
+                ),
             ));
         }
         let e1 = scale(&r, 1.0 / lr);
@@ -107,7 +119,9 @@ impl ExactCache<'_> {
         if self.v[k as usize].is_none() {
             self.v[k as usize] = Some(exact_vertex_abs(self.t, self.cell, k as usize, [0; 3])?);
         }
-        let (n, w) = self.v[k as usize].as_ref().ok_or_else(|| Error::Internal("cache".into()))?;
+        let (n, w) = self.v[k as usize]
+            .as_ref()
+            .ok_or_else(|| Error::Internal("cache".into()))?;
         let val = n[0]
             .scale(pl.n[0])
             .add(&n[1].scale(pl.n[1]))
@@ -153,12 +167,16 @@ pub fn wedge_face_pieces(t: &Tessellation, cell: &Cell, w: &Wedge) -> Result<Vec
     let lmax = {
         let p = t.domain().period();
         let b = &t.domain().bounds;
-        p[0].max(p[1]).max(p[2]) + b.lo.iter().chain(b.hi.iter()).fold(0.0f64, |m, x| m.max(x.abs()))
+        p[0].max(p[1]).max(p[2])
+            + b.lo
+                .iter()
+                .chain(b.hi.iter())
+                .fold(0.0f64, |m, x| m.max(x.abs()))
     };
     let mut side = [vec![0i8; nv], vec![0i8; nv]];
     for (j, pl) in w.planes.iter().enumerate() {
-        for k in 0..nv {
-            side[j][k] = classify(t, cell, k, pl, [0; 3], lmax)?.0;
+        for (k, sk) in side[j].iter_mut().enumerate() {
+            *sk = classify(t, cell, k, pl, [0; 3], lmax)?.0;
         }
     }
     let [p1, p2] = w.planes;
@@ -184,7 +202,9 @@ pub fn wedge_face_pieces(t: &Tessellation, cell: &Cell, w: &Wedge) -> Result<Vec
     for f in 0..cell.n_faces() {
         let l = cell.face_vertices(f);
         let m = l.len();
-        if l.iter().all(|&k| side[0][k as usize] > 0 && side[1][k as usize] > 0) {
+        if l.iter()
+            .all(|&k| side[0][k as usize] > 0 && side[1][k as usize] > 0)
+        {
             let vs: Vec<Vec3> = l.iter().map(|&k| cell.vertices[k as usize]).collect();
             out.push(FacePiece {
                 cell: cell.id,
@@ -196,7 +216,8 @@ pub fn wedge_face_pieces(t: &Tessellation, cell: &Cell, w: &Wedge) -> Result<Vec
             });
             continue;
         }
-        if l.iter().all(|&k| side[0][k as usize] < 0) || l.iter().all(|&k| side[1][k as usize] < 0) {
+        if l.iter().all(|&k| side[0][k as usize] < 0) || l.iter().all(|&k| side[1][k as usize] < 0)
+        {
             continue;
         }
         // Clip by p1 (combinatorial).
