@@ -311,22 +311,25 @@ fn adjacent_polygons_share_edges_exactly() {
 
 #[test]
 fn mean_sides_of_poisson_sections_is_six() {
-    // Walls with the amplify guard: interior polygons of 9 random planes (3 triples).
+    // Walls with the amplify guard, 9 random planes (3 triples). All polygons of the cells of
+    // inner-box seeds: a selection by seed position, unbiased for the polygon shape. (The
+    // interior-only mean, which drops polygons crossing the inner box, favours small polygons
+    // and comes out near 5.97 for large runs: an edge effect, not a property of V_p(2,3).)
     let inner = Domain::cube(1.0);
     let d = inner.amplified(1.2).unwrap();
     let s = SeedSet::poisson(20_000, &d.bounds, 2026).unwrap();
-    let t = Tessellation::new(s, d)
-        .unwrap()
-        .with_inner(inner.bounds)
-        .unwrap();
+    let t = Tessellation::new(s, d).unwrap().with_inner(inner.bounds).unwrap();
     let planes = random_triples(3, &inner.bounds, 99).unwrap();
     let polys = section_planes(&t, &planes).unwrap();
     let mut acc = SummaryAcc::default();
     let mut sides: Vec<f64> = Vec::new();
+    let mut n_interior = 0;
     for p in &polys {
         acc.add(p);
+        sides.push(p.n_sides as f64);
+        assert!(!t.cell(p.cell).unwrap().touches_wall);
         if !p.boundary {
-            sides.push(p.n_sides as f64);
+            n_interior += 1;
             assert!(p.vertices.iter().all(|v| inner.bounds.contains(v)));
         }
     }
@@ -335,13 +338,10 @@ fn mean_sides_of_poisson_sections_is_six() {
     let mean = sides.iter().sum::<f64>() / n;
     let var = sides.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0);
     let se = (var / n).sqrt();
-    assert_eq!(s.polygons, sides.len());
-    assert!((s.mean_vertices - mean).abs() < 1e-12);
-    // Polygons sharing a plane are correlated only weakly; 4 standard errors.
-    assert!(
-        (mean - 6.0).abs() < 4.0 * se,
-        "mean sides {mean} ± {se} (n = {n})"
-    );
+    assert_eq!(s.polygons, n_interior);
+    assert_eq!(s.polygons_all, sides.len());
+    assert!((s.mean_vertices_all - mean).abs() < 1e-12);
+    assert!((mean - 6.0).abs() < 3.0 * se, "mean sides {mean} ± {se} (n = {n})");
     assert!(n > 3000.0);
 }
 

@@ -191,6 +191,7 @@ pub fn run(a: SectionArgs) -> anyhow::Result<()> {
                 "var_area_normalized": s.var_area_normalized,
                 "polygons_all": s.polygons_all,
                 "total_area_all": s.total_area_all,
+                "mean_vertices_all": s.mean_vertices_all,
                 "seeds": t.len(),
                 "periodic": t.domain().periodic,
                 "amplify": a.sd.amplify,

@@ -853,6 +853,10 @@ pub struct SectionSummary {
     pub polygons_all: usize,
     /// Total area of all polygons.
     pub total_area_all: f64,
+    /// Mean number of sides of all polygons (under an amplify guard: all polygons of the cells
+    /// of inner-box seeds, a selection by seed position that does not favour small polygons,
+    /// unlike the interior-only mean).
+    pub mean_vertices_all: f64,
 }
 
 /// Accumulates a [`SectionSummary`].
@@ -864,6 +868,7 @@ pub struct SummaryAcc {
     sv: f64,
     n_all: usize,
     sa_all: f64,
+    sv_all: f64,
 }
 
 impl SummaryAcc {
@@ -871,6 +876,7 @@ impl SummaryAcc {
     pub fn add(&mut self, p: &SectionPolygon) {
         self.n_all += 1;
         self.sa_all += p.area;
+        self.sv_all += p.n_sides as f64;
         if !p.boundary {
             self.n += 1;
             self.sa += p.area;
@@ -896,6 +902,11 @@ impl SummaryAcc {
             var_area_normalized: var / (mean * mean),
             polygons_all: self.n_all,
             total_area_all: self.sa_all,
+            mean_vertices_all: if self.n_all > 0 {
+                self.sv_all / self.n_all as f64
+            } else {
+                f64::NAN
+            },
         }
     }
 }
