@@ -47,9 +47,9 @@ fn cells_plus_sections(t: &Tessellation, planes: &[Plane]) -> (f64, f64) {
         &Selection::All,
         Order::Spatial,
         |c| {
-            let mut s = PlaneScratch::default();
-            let polys = section_cell_all(t, c, planes, &mut s).unwrap();
-            (c.volume, polys.iter().map(|p| p.area).sum::<f64>())
+            let mut out = CellSections::default();
+            with_scratch(|s| section_cell_into(t, c, planes, s, &mut out)).unwrap();
+            (c.volume, out.meta.iter().map(|p| p.area).sum::<f64>())
         },
         |(x, y)| {
             v += x;

@@ -318,7 +318,10 @@ fn mean_sides_of_poisson_sections_is_six() {
     let inner = Domain::cube(1.0);
     let d = inner.amplified(1.2).unwrap();
     let s = SeedSet::poisson(20_000, &d.bounds, 2026).unwrap();
-    let t = Tessellation::new(s, d).unwrap().with_inner(inner.bounds).unwrap();
+    let t = Tessellation::new(s, d)
+        .unwrap()
+        .with_inner(inner.bounds)
+        .unwrap();
     let planes = random_triples(3, &inner.bounds, 99).unwrap();
     let polys = section_planes(&t, &planes).unwrap();
     let mut acc = SummaryAcc::default();
@@ -341,7 +344,10 @@ fn mean_sides_of_poisson_sections_is_six() {
     assert_eq!(s.polygons, n_interior);
     assert_eq!(s.polygons_all, sides.len());
     assert!((s.mean_vertices_all - mean).abs() < 1e-12);
-    assert!((mean - 6.0).abs() < 3.0 * se, "mean sides {mean} ± {se} (n = {n})");
+    assert!(
+        (mean - 6.0).abs() < 3.0 * se,
+        "mean sides {mean} ± {se} (n = {n})"
+    );
     assert!(n > 3000.0);
 }
 

@@ -5,7 +5,7 @@ use anyhow::{bail, Context};
 use std::io::Write;
 use std::path::PathBuf;
 use vorocosm::cells::Order;
-use vorocosm::sections::plane::{random_triples, visit_sections, Plane, SummaryAcc};
+use vorocosm::sections::plane::{random_triples, visit_sections_flat, Plane, SummaryAcc};
 use vorocosm::sections::sphere::{visit_sphere_sections, Sphere};
 
 /// Exact plane or sphere sections of the Voronoi cells.
@@ -142,9 +142,9 @@ pub fn run(a: SectionArgs) -> anyhow::Result<()> {
         } else {
             Order::Id
         };
-        visit_sections(&t, &planes, order, |polys| {
-            for p in polys {
-                acc.add(&p);
+        visit_sections_flat(&t, &planes, order, |cs| {
+            for (p, verts, _) in cs.iter() {
+                acc.add_meta(p);
                 let r = (|| -> std::io::Result<()> {
                     if let Some(w) = w.as_mut() {
                         writeln!(
@@ -159,7 +159,7 @@ pub fn run(a: SectionArgs) -> anyhow::Result<()> {
                         )?;
                     }
                     if let Some(w) = pw.as_mut() {
-                        for (k, v) in p.vertices.iter().enumerate() {
+                        for (k, v) in verts.iter().enumerate() {
                             writeln!(w, "{},{},{},{},{},{}", p.plane, p.cell, k, v[0], v[1], v[2])?;
                         }
                     }

@@ -22,7 +22,7 @@
 //! assert!((area - 1.0).abs() < 1e-12);
 //! ```
 
-use crate::cells::{Cell, GenKey, Order, Selection, Tessellation, VertexKey};
+use crate::cells::{Cell, GenKey, Order, Selection, Tessellation};
 use crate::error::{Error, Result};
 use crate::geom::predicates::{FPlane, FVertex, PlaneSrc, XPlane, U};
 use crate::geom::Expansion;
@@ -218,8 +218,9 @@ pub enum PointTag {
     /// The crossing of the cell edge between the faces with these two generators (neighbour
     /// seed id ≥ 0 with its periodic shift, or wall id < 0), in the cell's frame.
     Edge(GenKey, GenKey),
-    /// A cell vertex lying exactly on the plane.
-    Vertex(VertexKey),
+    /// A cell vertex lying exactly on the plane (its index in the cell; its global identity is
+    /// `cell.vertex_keys(k)`).
+    Vertex(u32),
     /// A corner created by clipping to the box (periodic oblique planes) or the inner box.
     Clip,
 }
@@ -457,6 +458,20 @@ pub struct PlaneScratch {
     // (start edge, end edge, face)
     fe: Vec<FaceCrossing>,
     order: Vec<usize>,
+    pv: Vec<Vec3>,
+    pt: Vec<PointTag>,
+}
+
+thread_local! {
+    static SCRATCH: std::cell::RefCell<PlaneScratch> = std::cell::RefCell::new(PlaneScratch::default());
+}
+
+/// Runs `f` with this thread's reusable [`PlaneScratch`] (no allocations per cell).
+pub fn with_scratch<R>(f: impl FnOnce(&mut PlaneScratch) -> R) -> R {
+    SCRATCH.with(|s| match s.try_borrow_mut() {
+        Ok(mut g) => f(&mut g),
+        Err(_) => f(&mut PlaneScratch::default()),
+    })
 }
 
 /// Radius of the bounding sphere of a cell about its seed.
@@ -480,11 +495,10 @@ pub fn section_cell(
     shift: [i32; 3],
     s: &mut PlaneScratch,
 ) -> Result<Option<SectionPolygon>> {
-    let nv = cell.n_vertices();
+    let per = t.domain().period();
     let lmax = {
-        let p = t.domain().period();
         let b = &t.domain().bounds;
-        p[0].max(p[1]).max(p[2])
+        per[0].max(per[1]).max(per[2])
             + b.lo
                 .iter()
                 .chain(b.hi.iter())
@@ -492,9 +506,38 @@ pub fn section_cell(
     };
     s.side.clear();
     s.on.clear();
+    // One filter bound for the whole cell (as in `classify`, with the largest vertex
+    // coordinate of the cell image in place of the vertex's own).
+    let sh: Vec3 = std::array::from_fn(|a| shift[a] as f64 * per[a]);
+    let xm = cell
+        .vertices
+        .iter()
+        .map(|v| {
+            (v[0] + sh[0])
+                .abs()
+                .max((v[1] + sh[1]).abs())
+                .max((v[2] + sh[2]).abs())
+        })
+        .fold(0.0f64, f64::max);
+    let sm = cell.seed[0]
+        .abs()
+        .max(cell.seed[1].abs())
+        .max(cell.seed[2].abs());
+    let l1 = pl.n[0].abs() + pl.n[1].abs() + pl.n[2].abs();
+    let pos_err = 4.0 * (1024.0 * U * 2.0 * (xm + sm + 2.0 * lmax) + 8.0 * U * (xm + lmax));
+    let bound = l1 * pos_err + 8.0 * U * (l1 * xm + pl.d.abs());
+    let dsh = pl.d - dot(&pl.n, &sh);
     let (mut n_above, mut n_below) = (0usize, 0usize);
-    for k in 0..nv {
-        let (sd, on) = classify(t, cell, k, pl, shift, lmax)?;
+    for (k, v) in cell.vertices.iter().enumerate() {
+        // n·(v + sh) − d, evaluated as n·v − (d − n·sh); the filter bound covers both roundings.
+        let val = dot(&pl.n, v) - dsh;
+        let (sd, on) = if val > 2.0 * bound {
+            (1, false)
+        } else if val < -2.0 * bound {
+            (-1, false)
+        } else {
+            classify(t, cell, k, pl, shift, lmax)?
+        };
         if sd > 0 {
             n_above += 1;
         } else {
@@ -571,11 +614,22 @@ pub fn section_cell(
             cell.id
         )));
     }
-    let result = polygon_points(t, cell, pl, shift, s, &order);
+    let mut verts = std::mem::take(&mut s.pv);
+    let mut tags = std::mem::take(&mut s.pt);
+    verts.clear();
+    tags.clear();
+    let ok = polygon_points(t, cell, pl, shift, s, &order, &mut verts, &mut tags);
     s.order = order;
-    result
+    if ok {
+        Ok(Some(finish(pl, cell.id, shift, verts, tags, false)))
+    } else {
+        s.pv = verts;
+        s.pt = tags;
+        Ok(None)
+    }
 }
 
+#[allow(clippy::too_many_arguments)]
 fn polygon_points(
     t: &Tessellation,
     cell: &Cell,
@@ -583,7 +637,9 @@ fn polygon_points(
     shift: [i32; 3],
     s: &PlaneScratch,
     order: &[usize],
-) -> Result<Option<SectionPolygon>> {
+    verts: &mut Vec<Vec3>,
+    tags: &mut Vec<PointTag>,
+) -> bool {
     let m = order.len();
     let per = t.domain().period();
     let shifted = |v: &Vec3| -> Vec3 {
@@ -593,8 +649,7 @@ fn polygon_points(
             std::array::from_fn(|a| v[a] + shift[a] as f64 * per[a])
         }
     };
-    let mut verts: Vec<Vec3> = Vec::with_capacity(m);
-    let mut tags: Vec<PointTag> = Vec::with_capacity(m);
+    let _ = m;
     let mut last_on: Option<u32> = None;
     for &i in order {
         // The edge where face i's side ends: between face i and the next face.
@@ -610,7 +665,7 @@ fn polygon_points(
             }
             last_on = Some(below);
             verts.push(shifted(&cell.vertices[below as usize]));
-            tags.push(PointTag::Vertex(cell.vertex_keys(below as usize)[0]));
+            tags.push(PointTag::Vertex(below));
             continue;
         }
         last_on = None;
@@ -646,10 +701,7 @@ fn polygon_points(
             }
         }
     }
-    if verts.len() < 3 {
-        return Ok(None);
-    }
-    Ok(Some(finish(pl, cell.id, shift, verts, tags, false)))
+    verts.len() >= 3
 }
 
 fn finish(
@@ -740,7 +792,22 @@ pub fn section_cell_all(
     planes: &[Plane],
     s: &mut PlaneScratch,
 ) -> Result<Vec<SectionPolygon>> {
-    let mut out = Vec::new();
+    let mut out = CellSections::default();
+    section_cell_into(t, cell, planes, s, &mut out)?;
+    Ok(out.into_polys())
+}
+
+/// As [`section_cell_all`], appending to flat buffers (no allocation per polygon).
+///
+/// # Errors
+/// As [`section_cell`].
+pub fn section_cell_into(
+    t: &Tessellation,
+    cell: &Cell,
+    planes: &[Plane],
+    s: &mut PlaneScratch,
+    out: &mut CellSections,
+) -> Result<()> {
     let r = cell_radius(cell);
     let periodic = t.domain().periodic;
     let per = t.domain().period();
@@ -790,11 +857,13 @@ pub fn section_cell_all(
                         }
                     }
                 }
-                out.push(p);
+                out.push(&p);
+                s.pv = p.vertices;
+                s.pt = p.tags;
             }
         }
     }
-    Ok(out)
+    Ok(())
 }
 
 /// Streams the sections of all reported cells by all planes, one cell at a time in id order:
@@ -811,13 +880,108 @@ pub fn visit_sections<S>(
 where
     S: FnMut(Vec<SectionPolygon>) -> Result<()>,
 {
+    // The polygons cross from the worker threads to the sink's thread as one flat record per
+    // cell (three buffers instead of two per polygon).
+    visit_sections_flat(t, planes, order, |f| sink(f.into_polys()))
+}
+
+/// Per-polygon numbers of a [`CellSections`] record.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PolygonMeta {
+    /// Plane index.
+    pub plane: usize,
+    /// Cell (seed id).
+    pub cell: u32,
+    /// Periodic image of the cell.
+    pub shift: [i32; 3],
+    /// Area.
+    pub area: f64,
+    /// Perimeter.
+    pub perimeter: f64,
+    /// Boundary flag (see [`SectionPolygon::boundary`]).
+    pub boundary: bool,
+    /// Number of sides; the vertices are the next `n_sides` entries of the flat buffers.
+    pub n_sides: usize,
+}
+
+/// The section polygons of one cell in flat buffers: cheap to stream between threads.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct CellSections {
+    /// One entry per polygon, in order.
+    pub meta: Vec<PolygonMeta>,
+    /// The polygons' vertices, concatenated.
+    pub vertices: Vec<Vec3>,
+    /// The vertices' tags, concatenated.
+    pub tags: Vec<PointTag>,
+}
+
+impl CellSections {
+    /// Appends a polygon.
+    pub fn push(&mut self, p: &SectionPolygon) {
+        self.meta.push(PolygonMeta {
+            plane: p.plane,
+            cell: p.cell,
+            shift: p.shift,
+            area: p.area,
+            perimeter: p.perimeter,
+            boundary: p.boundary,
+            n_sides: p.vertices.len(),
+        });
+        self.vertices.extend_from_slice(&p.vertices);
+        self.tags.extend_from_slice(&p.tags);
+    }
+
+    /// The polygons as (numbers, vertices, tags).
+    pub fn iter(&self) -> impl Iterator<Item = (&PolygonMeta, &[Vec3], &[PointTag])> + '_ {
+        let mut at = 0usize;
+        self.meta.iter().map(move |m| {
+            let r = at..at + m.n_sides;
+            at += m.n_sides;
+            (m, &self.vertices[r.clone()], &self.tags[r])
+        })
+    }
+
+    /// Converts to [`SectionPolygon`]s.
+    pub fn into_polys(self) -> Vec<SectionPolygon> {
+        self.iter()
+            .map(|(m, v, tg)| SectionPolygon {
+                plane: m.plane,
+                cell: m.cell,
+                shift: m.shift,
+                vertices: v.to_vec(),
+                tags: tg.to_vec(),
+                area: m.area,
+                perimeter: m.perimeter,
+                n_sides: m.n_sides,
+                boundary: m.boundary,
+            })
+            .collect()
+    }
+}
+
+/// Streams the sections of all reported cells as flat per-cell records (the fastest form:
+/// no allocation per polygon). One pass over the cells.
+///
+/// # Errors
+/// As [`visit_sections`].
+pub fn visit_sections_flat<S>(
+    t: &Tessellation,
+    planes: &[Plane],
+    order: Order,
+    mut sink: S,
+) -> Result<()>
+where
+    S: FnMut(CellSections) -> Result<()>,
+{
     check_planes(t, planes)?;
     t.visit(
         &Selection::All,
         order,
         |c| {
-            let mut s = PlaneScratch::default();
-            section_cell_all(t, c, planes, &mut s)
+            with_scratch(|s| {
+                let mut out = CellSections::default();
+                section_cell_into(t, c, planes, s, &mut out).map(|_| out)
+            })
         },
         |r| sink(r?),
     )
@@ -859,6 +1023,11 @@ pub struct SectionSummary {
     pub mean_vertices_all: f64,
 }
 
+struct SideArea {
+    area: f64,
+    n_sides: usize,
+}
+
 /// Accumulates a [`SectionSummary`].
 #[derive(Clone, Debug, Default)]
 pub struct SummaryAcc {
@@ -874,10 +1043,20 @@ pub struct SummaryAcc {
 impl SummaryAcc {
     /// Adds a polygon.
     pub fn add(&mut self, p: &SectionPolygon) {
+        self.add_numbers(p.area, p.n_sides, p.boundary);
+    }
+
+    /// Adds a polygon given by its numbers.
+    pub fn add_meta(&mut self, m: &PolygonMeta) {
+        self.add_numbers(m.area, m.n_sides, m.boundary);
+    }
+
+    fn add_numbers(&mut self, area: f64, n_sides: usize, boundary: bool) {
+        let p = SideArea { area, n_sides };
         self.n_all += 1;
         self.sa_all += p.area;
         self.sv_all += p.n_sides as f64;
-        if !p.boundary {
+        if !boundary {
             self.n += 1;
             self.sa += p.area;
             self.sa2 += p.area * p.area;
