@@ -11,7 +11,9 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;
 use std::time::Instant;
 use vorocosm::prelude::*;
-use vorocosm::sections::plane::{random_triples, section_cell_all, Plane, PlaneScratch};
+use vorocosm::sections::plane::{
+    random_triples, section_cell_into, with_scratch, CellSections, Plane,
+};
 
 fn setup(n: usize) -> (Tessellation, Vec<Plane>) {
     let inner = Domain::cube(1.0);
