@@ -199,6 +199,15 @@ fn lonlat_polylines_and_bad_spheres() {
             assert!(p.0.abs() <= PI && p.1.abs() <= PI / 2.0);
         }
     }
+    use vorocosm::sections::sphere::hammer_aitoff;
+    let (x, y) = hammer_aitoff(0.0, PI / 2.0);
+    assert!(x.abs() < 1e-15 && (y - 2f64.sqrt()).abs() < 1e-15);
+    for r in &regs {
+        for p in r.arcs_lonlat(&s, 32).iter().flatten() {
+            let (x, y) = hammer_aitoff(p.0, p.1);
+            assert!(x * x / 8.0 + y * y / 2.0 <= 1.0 + 1e-12);
+        }
+    }
     assert!(Sphere::new([0.5; 3], 0.0).is_err());
     assert!(section_spheres(&t, &[Sphere::new([0.9, 0.5, 0.5], 0.2).unwrap()]).is_err());
 }

@@ -154,6 +154,22 @@ pub fn lonlat(z: &Vec3) -> (f64, f64) {
     (z[1].atan2(z[0]), (z[2] / r).clamp(-1.0, 1.0).asin())
 }
 
+/// The Hammer–Aitoff projection of (longitude, latitude) in radians:
+/// `x = 2√2 cos φ sin(λ/2) / √(1 + cos φ cos(λ/2))`, `y = √2 sin φ / √(1 + cos φ cos(λ/2))`;
+/// the whole sphere maps into the ellipse `x²/8 + y²/2 ≤ 1`.
+///
+/// ```
+/// use vorocosm::sections::sphere::hammer_aitoff;
+/// let (x, y) = hammer_aitoff(std::f64::consts::PI, 0.0);
+/// assert!((x - 2.0 * 2f64.sqrt()).abs() < 1e-15 && y == 0.0);
+/// ```
+pub fn hammer_aitoff(lon: f64, lat: f64) -> (f64, f64) {
+    let c = lat.cos();
+    let d = (1.0 + c * (0.5 * lon).cos()).sqrt();
+    let s2 = std::f64::consts::SQRT_2;
+    (2.0 * s2 * c * (0.5 * lon).sin() / d, s2 * lat.sin() / d)
+}
+
 /// A face half-space relative to the cell image's seed: `m̂·y ≤ h`.
 struct HalfSpace {
     face: GenKey,
