@@ -5,7 +5,7 @@
 //! * [`power2d`]: the independent check — a plane section is the 2D power diagram of the
 //!   projected seeds with weights −(distance to the plane)².
 //! * [`sphere`]: sphere ∩ cells (V_s(2,3)): circular-arc regions, solid angles by Gauss–Bonnet.
-//! * [`wedge`], [`slice`]: dihedral wedges (exact clipping of face polygons) and survey slices
+//! * [`wedge`], [`slice`](mod@slice): dihedral wedges (exact clipping of face polygons) and survey slices
 //!   (RA range × Dec band × distance range; 2dFGRS and CfA2 presets).
 //! * [`polygon`]: convex polygon clipping helpers.
 
