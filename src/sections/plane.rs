@@ -640,7 +640,6 @@ fn polygon_points(
     verts: &mut Vec<Vec3>,
     tags: &mut Vec<PointTag>,
 ) -> bool {
-    let m = order.len();
     let per = t.domain().period();
     let shifted = |v: &Vec3| -> Vec3 {
         if shift == [0; 3] {
@@ -649,16 +648,11 @@ fn polygon_points(
             std::array::from_fn(|a| v[a] + shift[a] as f64 * per[a])
         }
     };
-    let _ = m;
     let mut last_on: Option<u32> = None;
     for &i in order {
         // The edge where face i's side ends: between face i and the next face.
         let (a, b) = s.fe[i].1;
-        let (below, above) = if s.side[a as usize] < 0 {
-            (a, b)
-        } else {
-            (b, a)
-        };
+        let below = if s.side[a as usize] < 0 { a } else { b };
         if s.on[below as usize] {
             if last_on == Some(below) {
                 continue;
@@ -675,7 +669,6 @@ fn polygon_points(
         } else {
             (b, a)
         };
-        let _ = above;
         let vp = shifted(&cell.vertices[p as usize]);
         let vq = shifted(&cell.vertices[q as usize]);
         let dv = sub(&vq, &vp);
@@ -1023,11 +1016,6 @@ pub struct SectionSummary {
     pub mean_vertices_all: f64,
 }
 
-struct SideArea {
-    area: f64,
-    n_sides: usize,
-}
-
 /// Accumulates a [`SectionSummary`].
 #[derive(Clone, Debug, Default)]
 pub struct SummaryAcc {
@@ -1052,15 +1040,14 @@ impl SummaryAcc {
     }
 
     fn add_numbers(&mut self, area: f64, n_sides: usize, boundary: bool) {
-        let p = SideArea { area, n_sides };
         self.n_all += 1;
-        self.sa_all += p.area;
-        self.sv_all += p.n_sides as f64;
+        self.sa_all += area;
+        self.sv_all += n_sides as f64;
         if !boundary {
             self.n += 1;
-            self.sa += p.area;
-            self.sa2 += p.area * p.area;
-            self.sv += p.n_sides as f64;
+            self.sa += area;
+            self.sa2 += area * area;
+            self.sv += n_sides as f64;
         }
     }
 
