@@ -10,6 +10,7 @@ pub mod common;
 pub mod lf;
 pub mod mesh;
 pub mod reproduce;
+pub mod section;
 
 /// Exact Voronoi geometry for the large-scale structure of the universe.
 #[derive(Parser, Debug)]
@@ -30,6 +31,8 @@ enum Command {
     Lf(lf::LfArgs),
     /// Exact face meshes for ParaView and other viewers (VTK, VTU, PLY, OBJ).
     Mesh(mesh::MeshArgs),
+    /// Exact sections of the cells by planes (V_p(2,3)) or spheres (V_s(2,3)).
+    Section(section::SectionArgs),
 }
 
 /// Parses the command line, runs the sub-command and maps errors to exit code 2.
@@ -40,6 +43,7 @@ pub fn run() -> ExitCode {
         Command::Reproduce(a) => reproduce::run(a),
         Command::Lf(a) => lf::run(a),
         Command::Mesh(a) => mesh::run(a),
+        Command::Section(a) => section::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
