@@ -1,1 +1,3 @@
 //! Readers and writers of file formats (CSV, JSON, FITS, meshes).
+
+pub mod table;

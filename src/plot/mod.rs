@@ -3,6 +3,8 @@
 //! plotters is built without system fonts (`ab_glyph`), so a font must be registered once
 //! before any text is drawn: call [`register_fonts`] at the start of every plotting function.
 
+pub mod histogram;
+
 use std::sync::Once;
 
 static FONTS: Once = Once::new();
