@@ -40,6 +40,11 @@ fn variates_of_f_a_give_a_small_d_max() {
         fa.chi2
     );
     assert!(row("exp").chi2 > 10.0 * fa.chi2);
+    // FN(x; d) is H(x; c) with c = (3d + 1)/2: both fits give the same curve and χ² (as in the
+    // paper's Table tablechisquare, 250.8 for c = 5.8 and d = 3.53).
+    let (k, f) = (row("kiang"), row("fn"));
+    assert!((k.parameters["c"] - (3.0 * f.parameters["d"] + 1.0) / 2.0).abs() < 1e-6);
+    assert!((k.chi2 - f.chi2).abs() < 1e-6 * k.chi2);
     assert!(row("kiang").chi2 > fa.chi2);
     // Files: CSV tables and PNG + SVG figures.
     for f in [

@@ -219,17 +219,10 @@ impl MeijerG {
         (self.m + self.n) as f64 - 0.5 * (self.a.len() + self.b.len()) as f64
     }
 
-    /// The method [`MeijerG::eval`] uses for these orders.
+    /// The method [`MeijerG::eval`] uses for these orders (the inversion used for p > q keeps
+    /// c*).
     pub fn method(&self) -> Method {
-        let (p, q) = (self.a.len(), self.b.len());
-        if p > q {
-            // The inverted function has the same c*.
-            if self.c_star() > 0.0 {
-                Method::MellinBarnes
-            } else {
-                Method::Slater
-            }
-        } else if self.c_star() > 0.0 {
+        if self.c_star() > 0.0 {
             Method::MellinBarnes
         } else {
             Method::Slater
@@ -475,11 +468,12 @@ impl MeijerG {
                 }
             }
             let sigma = best.1;
-            for (s, left) in self.poles_between(hi - 1.0, lo + 1.0)? {
-                if (left && s > sigma) || (!left && s < sigma) {
-                    corrections.push((s, left));
-                }
-            }
+            corrections.extend(
+                poles
+                    .iter()
+                    .copied()
+                    .filter(|&(s, left)| (left && s > sigma) || (!left && s < sigma)),
+            );
             sigma
         };
         // Reference scale.
