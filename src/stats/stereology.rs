@@ -11,7 +11,7 @@
 //!   tablechisquare), and the parameter-free f_A on the areas;
 //! * with an output directory: CSV tables and PNG + SVG histograms with the fitted curves.
 
-use super::fit::{evaluate_model, fit_model, FitMethod, FitModel, FitOptions};
+use super::fit::{evaluate_model, fit_model, FitMethod, FitModel, FitOptions, FitResult};
 use super::gof::ks_test;
 use super::histogram::{ExpectedRule, Histogram};
 use super::moments::sample_moments;
@@ -84,6 +84,20 @@ pub struct ModelRow {
     pub bins: usize,
     /// KS distance against the model's DF.
     pub d_max: f64,
+}
+
+impl ModelRow {
+    fn new(r: FitResult, variable: &str) -> Self {
+        ModelRow {
+            model: r.model,
+            variable: variable.into(),
+            parameters: r.parameters,
+            method: r.method,
+            chi2: r.chi2,
+            bins: r.bins,
+            d_max: r.d_max,
+        }
+    }
 }
 
 /// What the stereology command reports (serialized as its JSON summary).
@@ -169,26 +183,12 @@ pub fn analyze_section_areas(
     ] {
         let r = fit_model(data, model, &opts)?;
         fitted.push((model, r.parameters[model.parameter()]));
-        rows.push(ModelRow {
-            model: r.model,
-            variable: var.into(),
-            parameters: r.parameters,
-            method: r.method,
-            chi2: r.chi2,
-            bins: r.bins,
-            d_max: r.d_max,
-        });
+        rows.push(ModelRow::new(r, var));
     }
-    let r = evaluate_model(areas, FitModel::PvtArea, 1.0, &opts)?;
-    rows.push(ModelRow {
-        model: r.model,
-        variable: "area".into(),
-        parameters: r.parameters,
-        method: r.method,
-        chi2: r.chi2,
-        bins: r.bins,
-        d_max: r.d_max,
-    });
+    rows.push(ModelRow::new(
+        evaluate_model(areas, FitModel::PvtArea, 1.0, &opts)?,
+        "area",
+    ));
 
     let mut files = Vec::new();
     if let Some(dir) = out_dir {
