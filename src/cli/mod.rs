@@ -7,7 +7,10 @@ use std::process::ExitCode;
 
 pub mod cells;
 pub mod common;
+pub mod curve;
+pub mod fit;
 pub mod lf;
+pub mod meijer_g;
 pub mod mesh;
 pub mod reproduce;
 pub mod section;
@@ -33,6 +36,12 @@ enum Command {
     Mesh(mesh::MeshArgs),
     /// Exact sections of the cells by planes (V_p(2,3)) or spheres (V_s(2,3)).
     Section(section::SectionArgs),
+    /// Evaluate a named analytic curve of the paper (PDF, DF or SF) at points.
+    Curve(curve::CurveArgs),
+    /// Evaluate the Meijer G-function G^{m,n}_{p,q}(z | a; b) for real parameters.
+    MeijerG(meijer_g::MeijerGArgs),
+    /// Fit the paper's one-parameter models to a CSV column (χ², KS d_max).
+    Fit(fit::FitArgs),
 }
 
 /// Parses the command line, runs the sub-command and maps errors to exit code 2.
@@ -44,6 +53,9 @@ pub fn run() -> ExitCode {
         Command::Lf(a) => lf::run(a),
         Command::Mesh(a) => mesh::run(a),
         Command::Section(a) => section::run(a),
+        Command::Curve(a) => curve::run(a),
+        Command::MeijerG(a) => meijer_g::run(a),
+        Command::Fit(a) => fit::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -5,4 +5,5 @@ pub mod fits;
 pub mod mesh;
 pub mod obj;
 pub mod ply;
+pub mod table;
 pub mod vtk;

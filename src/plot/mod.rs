@@ -4,6 +4,7 @@
 //! before any text is drawn: call [`register_fonts`] at the start of every plotting function.
 
 pub mod faces;
+pub mod histogram;
 pub mod nz;
 
 use std::sync::Once;
