@@ -14,6 +14,7 @@ pub mod meijer_g;
 pub mod mesh;
 pub mod reproduce;
 pub mod section;
+pub mod stereology;
 
 /// Exact Voronoi geometry for the large-scale structure of the universe.
 #[derive(Parser, Debug)]
@@ -36,6 +37,8 @@ enum Command {
     Mesh(mesh::MeshArgs),
     /// Exact sections of the cells by planes (V_p(2,3)) or spheres (V_s(2,3)).
     Section(section::SectionArgs),
+    /// The paper's stereology check on exact sections: areas against F_A and fitted models.
+    Stereology(stereology::StereologyArgs),
     /// Evaluate a named analytic curve of the paper (PDF, DF or SF) at points.
     Curve(curve::CurveArgs),
     /// Evaluate the Meijer G-function G^{m,n}_{p,q}(z | a; b) for real parameters.
@@ -53,6 +56,7 @@ pub fn run() -> ExitCode {
         Command::Lf(a) => lf::run(a),
         Command::Mesh(a) => mesh::run(a),
         Command::Section(a) => section::run(a),
+        Command::Stereology(a) => stereology::run(a),
         Command::Curve(a) => curve::run(a),
         Command::MeijerG(a) => meijer_g::run(a),
         Command::Fit(a) => fit::run(a),

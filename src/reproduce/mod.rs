@@ -38,6 +38,21 @@ pub struct ReproduceConfig {
     pub section_triples: usize,
 }
 
+/// The stereology result of the section run (areas in units of λ^{-2/3}).
+#[derive(Clone, Debug, Serialize)]
+pub struct StereologyOutcome {
+    /// Interior polygons analysed.
+    pub polygons: usize,
+    /// KS d_max of the areas against the paper's F_A.
+    pub ks_dmax_area: f64,
+    /// Sample mean area and the F_A model's.
+    pub mean_area: (f64, f64),
+    /// Sample variance of the area and the model's.
+    pub var_area: (f64, f64),
+    /// Fitted models: (model, variable, parameters, χ², d_max).
+    pub models: Vec<(String, String, String, f64, f64)>,
+}
+
 impl Default for ReproduceConfig {
     fn default() -> Self {
         ReproduceConfig {
@@ -130,7 +145,7 @@ fn photometry() -> Result<Vec<PhotometryRow>> {
     Ok(rows)
 }
 
-fn sections(cfg: &ReproduceConfig) -> Result<Vec<StatRow>> {
+fn sections(cfg: &ReproduceConfig, out_dir: &Path) -> Result<(Vec<StatRow>, StereologyOutcome)> {
     use crate::sections::plane::{random_triples, section_planes};
     use crate::sections::sphere::{section_spheres, Sphere};
     let inner = Domain::cube(1.0);
@@ -139,6 +154,46 @@ fn sections(cfg: &ReproduceConfig) -> Result<Vec<StatRow>> {
     let t = Tessellation::new(s, outer)?.with_inner(inner.bounds)?;
     let planes = random_triples(cfg.section_triples, &inner.bounds, cfg.seed)?;
     let polys = section_planes(&t, &planes)?;
+    // Stereology on the interior polygons (the paper's selection), areas in λ^{-2/3}.
+    let lambda = t.len() as f64 / t.domain().volume();
+    let unit = lambda.powf(2.0 / 3.0);
+    let areas: Vec<f64> = polys
+        .iter()
+        .filter(|p| !p.boundary)
+        .map(|p| p.area * unit)
+        .collect();
+    let sdir = out_dir.join("stereology");
+    std::fs::create_dir_all(&sdir).map_err(|e| Error::Io {
+        path: sdir.clone(),
+        source: e,
+    })?;
+    let st =
+        crate::stats::stereology::analyze_section_areas(&areas, &Default::default(), Some(&sdir))?;
+    let js = serde_json::to_value(&st).map_err(|e| Error::Internal(e.to_string()))?;
+    let a = &st.moments.area;
+    let models = js["models"]
+        .as_array()
+        .map(|v| {
+            v.iter()
+                .map(|m| {
+                    (
+                        m["model"].as_str().unwrap_or("?").to_string(),
+                        m["variable"].as_str().unwrap_or("?").to_string(),
+                        m["parameters"].to_string(),
+                        m["chi2"].as_f64().unwrap_or(f64::NAN),
+                        m["d_max"].as_f64().unwrap_or(f64::NAN),
+                    )
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    let stereo = StereologyOutcome {
+        polygons: st.polygons,
+        ks_dmax_area: st.ks_dmax_area,
+        mean_area: (a.sample.mean, a.model.mean),
+        var_area: (a.sample.variance, a.model.variance),
+        models,
+    };
     // Mean number of sides of all sections of inner-seed cells, batch means over planes (the
     // interior-only subset is biased towards small polygons, see docs/sections.md).
     let np = planes.len();
@@ -185,7 +240,7 @@ fn sections(cfg: &ReproduceConfig) -> Result<Vec<StatRow>> {
         source: "4π".into(),
         z: 0.0,
     });
-    Ok(rows)
+    Ok((rows, stereo))
 }
 
 fn meshes(cfg: &ReproduceConfig, out_dir: &Path) -> Result<Vec<(String, usize, usize, usize)>> {
@@ -234,6 +289,8 @@ pub struct ReproduceReport {
     pub meshes: Vec<(String, usize, usize, usize)>,
     /// Exact plane and sphere sections.
     pub sections: Vec<StatRow>,
+    /// The paper's stereology check on the exact sections.
+    pub stereology: Option<StereologyOutcome>,
     /// Experiments of the paper not yet available in this build.
     pub not_yet: Vec<String>,
 }
@@ -398,11 +455,9 @@ pub fn run_reproduce(cfg: &ReproduceConfig, out_dir: &Path) -> Result<ReproduceR
     let (stats, thr) = statistics(cfg)?;
     let phot = photometry()?;
     let mesh = meshes(cfg, out_dir)?;
-    let sect = sections(cfg)?;
-    let not_yet = vec![
-        "stereology against the Meijer-G curves f(r), F_A (issue: analytic models)".to_string(),
-        "mock galaxy catalogs, correlation function, the paper's lattice method".to_string(),
-    ];
+    let (sect, stereo) = sections(cfg, out_dir)?;
+    let not_yet =
+        vec!["mock galaxy catalogs, correlation function, the paper's lattice method".to_string()];
     let rep = ReproduceReport {
         config: cfg.clone(),
         invariants: inv,
@@ -412,6 +467,7 @@ pub fn run_reproduce(cfg: &ReproduceConfig, out_dir: &Path) -> Result<ReproduceR
         photometry: phot,
         meshes: mesh,
         sections: sect,
+        stereology: Some(stereo),
         not_yet,
     };
     let mut md = String::new();
@@ -463,6 +519,16 @@ pub fn run_reproduce(cfg: &ReproduceConfig, out_dir: &Path) -> Result<ReproduceR
             "| {} | {:.10} | {:.5} | {:.10} | {:+.2} | {} |",
             r.name, r.value, r.stderr, r.expected, r.z, r.source
         );
+    }
+    if let Some(st) = &rep.stereology {
+        let _ = writeln!(
+            md,
+            "\n### Stereology on the exact sections ({} interior polygons, areas in λ^(-2/3))\n\nKS d_max of the areas against the paper's F_A: **{:.4}** (the paper reports 0.039 for 100,168 polygons of its pixel lattice). Mean area {:.4} (F_A: {:.4}), variance {:.4} (F_A: {:.4}). Tables and figures: `stereology/`.\n\n| model | variable | fitted parameters | χ² | d_max |\n|---|---|---|---|---|",
+            st.polygons, st.ks_dmax_area, st.mean_area.0, st.mean_area.1, st.var_area.0, st.var_area.1
+        );
+        for (m, v, p, c, d) in &st.models {
+            let _ = writeln!(md, "| {m} | {v} | {p} | {c:.1} | {d:.4} |");
+        }
     }
     let _ = writeln!(md);
     let _ = writeln!(

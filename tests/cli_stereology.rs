@@ -1,0 +1,77 @@
+//! `vorocosm stereology` on exact sections: interface and bad input.
+
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_vorocosm"))
+}
+
+#[test]
+fn small_run_reports_the_documented_keys_and_files() {
+    let dir = std::env::temp_dir().join(format!("vorocosm-stereo-{}", std::process::id()));
+    let out = bin()
+        .args([
+            "stereology",
+            "--poisson",
+            "4000",
+            "--amplify",
+            "1.2",
+            "--triples",
+            "3",
+            "--bins",
+            "20",
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for k in [
+        "polygons",
+        "ks_dmax_area",
+        "models",
+        "mean_sides_all",
+        "mean_sides_interior",
+    ] {
+        assert!(j.get(k).is_some(), "missing {k}");
+    }
+    let n = j["polygons"].as_u64().unwrap();
+    assert!(n > 1000, "{n}");
+    let d = j["ks_dmax_area"].as_f64().unwrap();
+    assert!(d > 0.0 && d < 1.0);
+    // Mean number of sides of all sections is 6 exactly in expectation.
+    let s = j["mean_sides_all"].as_f64().unwrap();
+    assert!((s - 6.0).abs() < 0.05, "{s}");
+    assert!(!j["models"].as_array().unwrap().is_empty());
+    for f in [
+        "summary.json",
+        "moments.csv",
+        "chi2.csv",
+        "hist_area.png",
+        "hist_area.svg",
+    ] {
+        assert!(dir.join(f).exists(), "missing {f}");
+    }
+}
+
+#[test]
+fn bad_parameters_exit_2() {
+    for args in [
+        vec!["stereology", "--poisson", "100", "--triples", "0"],
+        vec!["stereology", "--poisson", "100", "--bins", "1"],
+        vec!["stereology", "--poisson", "1"],
+    ] {
+        let out = bin().args(&args).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.starts_with("error:") && !err.contains("panicked"),
+            "{err}"
+        );
+    }
+}
