@@ -13,6 +13,17 @@ use crate::seeds::grid::Grid;
 use crate::seeds::SeedSet;
 use rayon::prelude::*;
 
+/// The exact description of a cell vertex (see [`Tessellation::vertex_frame`]).
+#[derive(Clone, Debug)]
+pub struct VertexFrame {
+    /// The vertex's three planes, exact, in the frame of its key's smallest seed.
+    pub planes: [crate::geom::predicates::XPlane; 3],
+    /// Their `f64` homogeneous vertex with certified error bounds (for filters).
+    pub hint: crate::geom::predicates::FVertex,
+    /// Exact absolute position of the frame's origin.
+    pub origin: [crate::geom::Expansion; 3],
+}
+
 /// Which cells to compute.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Selection {
@@ -250,21 +261,21 @@ impl Tessellation {
         Ok(())
     }
 
-    /// Exact side of vertex `k` of `cell` against the plane `n·x = d` (absolute coordinates,
-    /// exact input numbers), the plane symbolically shifted by +ε: +1 above, −1 on or below.
-    /// Every cell that has the vertex gets the same answer, so sections built on it have no gaps
-    /// or duplicates even when the plane passes exactly through vertices, edges or faces.
+    /// The exact description of vertex `k` of `cell`, translated by `shift` periods: its three
+    /// planes in the frame of its key's smallest seed (exact and `f64` forms) and the exact
+    /// absolute position of that frame's origin. Combinatorial questions about the vertex are
+    /// answered from this, never from its `f64` position.
     ///
     /// # Errors
-    /// `k` out of range.
-    pub fn vertex_plane_side(&self, cell: &Cell, k: usize, n: &Vec3, d: f64) -> Result<i8> {
+    /// `k` out of range or a malformed vertex key.
+    pub fn vertex_frame(&self, cell: &Cell, k: usize, shift: [i32; 3]) -> Result<VertexFrame> {
         use crate::geom::predicates::{FPlane, FVertex, XPlane};
         use crate::geom::Expansion;
         if k >= cell.n_vertices() {
             return Err(Error::param("vertex", format!("{k} out of range")));
         }
         let key = cell.vertex_keys(k)[0];
-        let base = cell.vframe[k];
+        let base: [i32; 3] = std::array::from_fn(|a| cell.vframe[k][a] + shift[a]);
         let m = key
             .0
             .iter()
@@ -273,9 +284,9 @@ impl Tessellation {
             .min()
             .unwrap_or((cell.id as i64, [0; 3]));
         let pm = self.seed(m.0 as u32);
+        let b = &self.domain.bounds;
         let mut srcs: Vec<PlaneSrc> = Vec::with_capacity(3);
         let mut skipped = false;
-        let b = &self.domain.bounds;
         for g in key.0.iter() {
             if *g == m && !skipped {
                 skipped = true;
@@ -299,17 +310,9 @@ impl Tessellation {
         if srcs.len() != 3 {
             return Err(Error::Internal("malformed vertex key".into()));
         }
-        let f: Vec<FPlane> = srcs
-            .iter()
-            .map(|s| FPlane::new(s, &pm, &self.period))
-            .collect();
-        let x: Vec<XPlane> = srcs
-            .iter()
-            .map(|s| XPlane::new(s, &pm, &self.period))
-            .collect();
-        let hint = FVertex::new(&f[0], &f[1], &f[2]);
-        // Frame origin: the cell's seed image... the frame seed m at `base` periods from the
-        // cell's seed, i.e. at p_m + base∘L in absolute coordinates.
+        let f: [FPlane; 3] = std::array::from_fn(|i| FPlane::new(&srcs[i], &pm, &self.period));
+        let planes: [XPlane; 3] = std::array::from_fn(|i| XPlane::new(&srcs[i], &pm, &self.period));
+        // Frame origin: the frame seed's image at `base` periods from the cell's seed.
         let origin: [Expansion; 3] = std::array::from_fn(|a| {
             let e = Expansion::from_f64(pm[a]);
             if base[a] == 0 {
@@ -318,10 +321,43 @@ impl Tessellation {
                 e.add(&Expansion::product2(base[a] as f64, self.period[a]))
             }
         });
+        Ok(VertexFrame {
+            planes,
+            hint: FVertex::new(&f[0], &f[1], &f[2]),
+            origin,
+        })
+    }
+
+    /// Exact side of vertex `k` of `cell` against the plane `n·x = d` (absolute coordinates,
+    /// exact input numbers), the plane symbolically shifted by +ε: +1 above, −1 on or below.
+    /// Every cell that has the vertex gets the same answer, so sections built on it have no gaps
+    /// or duplicates even when the plane passes exactly through vertices, edges or faces.
+    ///
+    /// # Errors
+    /// `k` out of range.
+    pub fn vertex_plane_side(&self, cell: &Cell, k: usize, n: &Vec3, d: f64) -> Result<i8> {
+        self.vertex_plane_side_shifted(cell, k, n, d, [0; 3])
+    }
+
+    /// [`Tessellation::vertex_plane_side`] for the vertex translated by `shift` periods (the
+    /// periodic image of the cell that a section meets).
+    ///
+    /// # Errors
+    /// `k` out of range.
+    pub fn vertex_plane_side_shifted(
+        &self,
+        cell: &Cell,
+        k: usize,
+        n: &Vec3,
+        d: f64,
+        shift: [i32; 3],
+    ) -> Result<i8> {
+        let vf = self.vertex_frame(cell, k, shift)?;
+        let [a, b, c] = &vf.planes;
         Ok(crate::geom::predicates::vertex_plane_side(
-            [&x[0], &x[1], &x[2]],
-            &hint,
-            &origin,
+            [a, b, c],
+            &vf.hint,
+            &vf.origin,
             n,
             d,
         ))

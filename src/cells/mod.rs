@@ -15,6 +15,6 @@ mod domain;
 pub mod stats;
 pub mod validate;
 
-pub use build::{Order, Scratch, Selection, Tessellation};
+pub use build::{Order, Scratch, Selection, Tessellation, VertexFrame};
 pub use cell::{Cell, Face, GenKey, VertexKey};
 pub use domain::{wall_name, Domain};

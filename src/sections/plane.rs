@@ -24,7 +24,7 @@
 
 use crate::cells::{Cell, GenKey, Order, Selection, Tessellation};
 use crate::error::{Error, Result};
-use crate::geom::predicates::{FPlane, FVertex, PlaneSrc, XPlane, U};
+use crate::geom::predicates::U;
 use crate::geom::Expansion;
 use crate::geom::{add, dot, norm, polygon_area_vector, polygon_perimeter, scale, sub, Aabb, Vec3};
 use rand::{RngExt, SeedableRng};
@@ -265,67 +265,7 @@ pub fn vertex_side(
     d: f64,
     shift: [i32; 3],
 ) -> Result<i8> {
-    if shift == [0; 3] {
-        return t.vertex_plane_side(cell, k, n, d);
-    }
-    if k >= cell.n_vertices() {
-        return Err(Error::param("vertex", format!("{k} out of range")));
-    }
-    let period = t.domain().period();
-    let key = cell.vertex_keys(k)[0];
-    let base: [i32; 3] = std::array::from_fn(|a| cell.vframe[k][a] + shift[a]);
-    let m = key
-        .0
-        .iter()
-        .copied()
-        .filter(|g| g.0 >= 0)
-        .min()
-        .unwrap_or((cell.id as i64, [0; 3]));
-    let pm = t.seed(m.0 as u32);
-    let mut srcs: Vec<PlaneSrc> = Vec::with_capacity(3);
-    let mut skipped = false;
-    let b = &t.domain().bounds;
-    for g in key.0.iter() {
-        if *g == m && !skipped {
-            skipped = true;
-            continue;
-        }
-        if g.0 >= 0 {
-            srcs.push(PlaneSrc::Bisector {
-                q: t.seed(g.0 as u32),
-                shift: std::array::from_fn(|a| g.1[a] - m.1[a]),
-            });
-        } else {
-            let w = (-g.0 - 1) as usize;
-            let (axis, upper) = (w / 2, w % 2 == 1);
-            srcs.push(PlaneSrc::Wall {
-                axis,
-                upper,
-                w: if upper { b.hi[axis] } else { b.lo[axis] },
-            });
-        }
-    }
-    if srcs.len() != 3 {
-        return Err(Error::Internal("malformed vertex key".into()));
-    }
-    let f: Vec<FPlane> = srcs.iter().map(|s| FPlane::new(s, &pm, &period)).collect();
-    let x: Vec<XPlane> = srcs.iter().map(|s| XPlane::new(s, &pm, &period)).collect();
-    let hint = FVertex::new(&f[0], &f[1], &f[2]);
-    let origin: [Expansion; 3] = std::array::from_fn(|a| {
-        let e = Expansion::from_f64(pm[a]);
-        if base[a] == 0 {
-            e
-        } else {
-            e.add(&Expansion::product2(base[a] as f64, period[a]))
-        }
-    });
-    Ok(crate::geom::predicates::vertex_plane_side(
-        [&x[0], &x[1], &x[2]],
-        &hint,
-        &origin,
-        n,
-        d,
-    ))
+    t.vertex_plane_side_shifted(cell, k, n, d, shift)
 }
 
 /// The exact position of vertex `k` of `cell` (translated by `shift` periods) in homogeneous
@@ -339,56 +279,10 @@ pub fn exact_vertex_abs(
     k: usize,
     shift: [i32; 3],
 ) -> Result<([Expansion; 3], Expansion)> {
-    if k >= cell.n_vertices() {
-        return Err(Error::param("vertex", format!("{k} out of range")));
-    }
-    let period = t.domain().period();
-    let key = cell.vertex_keys(k)[0];
-    let base: [i32; 3] = std::array::from_fn(|a| cell.vframe[k][a] + shift[a]);
-    let m = key
-        .0
-        .iter()
-        .copied()
-        .filter(|g| g.0 >= 0)
-        .min()
-        .unwrap_or((cell.id as i64, [0; 3]));
-    let pm = t.seed(m.0 as u32);
-    let mut srcs: Vec<PlaneSrc> = Vec::with_capacity(3);
-    let mut skipped = false;
-    let b = &t.domain().bounds;
-    for g in key.0.iter() {
-        if *g == m && !skipped {
-            skipped = true;
-            continue;
-        }
-        if g.0 >= 0 {
-            srcs.push(PlaneSrc::Bisector {
-                q: t.seed(g.0 as u32),
-                shift: std::array::from_fn(|a| g.1[a] - m.1[a]),
-            });
-        } else {
-            let w = (-g.0 - 1) as usize;
-            let (axis, upper) = (w / 2, w % 2 == 1);
-            srcs.push(PlaneSrc::Wall {
-                axis,
-                upper,
-                w: if upper { b.hi[axis] } else { b.lo[axis] },
-            });
-        }
-    }
-    if srcs.len() != 3 {
-        return Err(Error::Internal("malformed vertex key".into()));
-    }
-    let x: Vec<XPlane> = srcs.iter().map(|s| XPlane::new(s, &pm, &period)).collect();
-    let h = crate::geom::predicates::exact_vertex(&x[0], &x[1], &x[2]);
-    let origin: [Expansion; 3] = std::array::from_fn(|a| {
-        let e = Expansion::from_f64(pm[a]);
-        if base[a] == 0 {
-            e
-        } else {
-            e.add(&Expansion::product2(base[a] as f64, period[a]))
-        }
-    });
+    let vf = t.vertex_frame(cell, k, shift)?;
+    let [a, b, c] = &vf.planes;
+    let h = crate::geom::predicates::exact_vertex(a, b, c);
+    let origin = vf.origin;
     let w = h[3].clone();
     let n: [Expansion; 3] = std::array::from_fn(|a| h[a].add(&origin[a].mul(&w)));
     Ok((n, w))
