@@ -5,9 +5,23 @@ use crate::{Error, Result};
 /// Brent's root finder on a bracket [a, b] with f(a)·f(b) ≤ 0; stops when the bracket is below
 /// `xtol` (absolute) + 4ε|x|.
 pub fn find_root<F: FnMut(f64) -> f64>(mut f: F, a: f64, b: f64, xtol: f64) -> Result<f64> {
+    find_root_try(|x| Ok(f(x)), a, b, xtol)
+}
+
+/// [`find_root`] for a fallible function: errors of `f` propagate.
+///
+/// # Errors
+/// [`Error::Numerical`] if the bracket does not change sign, `f` is NaN, or 300 iterations do
+/// not converge; errors of `f`.
+pub fn find_root_try<F: FnMut(f64) -> Result<f64>>(
+    mut f: F,
+    a: f64,
+    b: f64,
+    xtol: f64,
+) -> Result<f64> {
     let (mut a, mut b) = (a, b);
-    let mut fa = f(a);
-    let mut fb = f(b);
+    let mut fa = f(a)?;
+    let mut fb = f(b)?;
     if fa == 0.0 {
         return Ok(a);
     }
@@ -79,7 +93,7 @@ pub fn find_root<F: FnMut(f64) -> f64>(mut f: F, a: f64, b: f64, xtol: f64) -> R
         } else {
             b += tol1.copysign(xm);
         }
-        fb = f(b);
+        fb = f(b)?;
         if fb.is_nan() {
             return Err(Error::Numerical(format!("function is NaN at {b}")));
         }

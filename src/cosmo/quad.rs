@@ -139,85 +139,12 @@ pub fn integrate<F: Fn(f64) -> f64>(
 /// assert!((r - 2f64.sqrt()).abs() < 1e-14);
 /// ```
 pub fn find_root_brent<F: FnMut(f64) -> Result<f64>>(
-    mut f: F,
+    f: F,
     a: f64,
     b: f64,
     tol: f64,
 ) -> Result<f64> {
-    let (mut a, mut b) = (a, b);
-    let mut fa = f(a)?;
-    let mut fb = f(b)?;
-    if fa == 0.0 {
-        return Ok(a);
-    }
-    if fb == 0.0 {
-        return Ok(b);
-    }
-    if fa.signum() == fb.signum() {
-        return Err(Error::Numerical(format!(
-            "root bracket [{a}, {b}] does not change sign ({fa:e}, {fb:e})"
-        )));
-    }
-    let (mut c, mut fc) = (a, fa);
-    let mut d = b - a;
-    let mut e = d;
-    for _ in 0..200 {
-        if fb.signum() == fc.signum() {
-            c = a;
-            fc = fa;
-            d = b - a;
-            e = d;
-        }
-        if fc.abs() < fb.abs() {
-            a = b;
-            b = c;
-            c = a;
-            fa = fb;
-            fb = fc;
-            fc = fa;
-        }
-        let tol1 = 2.0 * f64::EPSILON * b.abs() + 0.5 * tol;
-        let xm = 0.5 * (c - b);
-        if xm.abs() <= tol1 || fb == 0.0 {
-            return Ok(b);
-        }
-        if e.abs() >= tol1 && fa.abs() > fb.abs() {
-            let s = fb / fa;
-            let (mut p, mut q);
-            if a == c {
-                p = 2.0 * xm * s;
-                q = 1.0 - s;
-            } else {
-                let qq = fa / fc;
-                let r = fb / fc;
-                p = s * (2.0 * xm * qq * (qq - r) - (b - a) * (r - 1.0));
-                q = (qq - 1.0) * (r - 1.0) * (s - 1.0);
-            }
-            if p > 0.0 {
-                q = -q;
-            }
-            p = p.abs();
-            let min1 = 3.0 * xm * q - (tol1 * q).abs();
-            let min2 = (e * q).abs();
-            if 2.0 * p < min1.min(min2) {
-                e = d;
-                d = p / q;
-            } else {
-                d = xm;
-                e = d;
-            }
-        } else {
-            d = xm;
-            e = d;
-        }
-        a = b;
-        fa = fb;
-        b += if d.abs() > tol1 { d } else { tol1.copysign(xm) };
-        fb = f(b)?;
-    }
-    Err(Error::Numerical(
-        "Brent root finder did not converge in 200 iterations".into(),
-    ))
+    crate::analytic::solve::find_root_try(f, a, b, tol)
 }
 
 #[cfg(test)]
