@@ -72,7 +72,15 @@ pub struct Tessellation {
 pub struct Scratch {
     cc: ClipCell,
     cand: Vec<(f64, u32, [i32; 3])>,
+    /// Sort keys of `cand`: truncated distance bits above, candidate index below.
+    keys: Vec<u64>,
+    /// Per-axis data of the current shell (see `clip_at`).
+    axis: [Vec<(usize, i32, f64)>; 3],
 }
+
+/// Low bits of a sort key holding the candidate index (shells with more candidates are sorted
+/// by the full key instead).
+const KEY_BITS: u32 = 20;
 
 impl Tessellation {
     /// Validates `seeds` in `domain` and builds the neighbour grid.
@@ -500,6 +508,37 @@ impl Tessellation {
                 .max()
                 .unwrap_or(0)
         };
+        // Per-axis data of the current shell: for each offset d in -shell..=shell, the block
+        // index, the image shift and the squared gap from p to that block slab.
+        let mut axis = std::mem::take(&mut s.axis);
+        let r = self.shells(&mut axis, s, pb, nb, periodic, max_shell, gap, bw_min, slack, scale);
+        s.axis = axis;
+        r?;
+        if s.cc.unresolved {
+            return Err(Error::UnresolvedDegeneracy { seed: own as usize });
+        }
+        Ok(())
+    }
+
+    /// The shell loop of [`Tessellation::clip_at`]: gathers the candidates of each shell of
+    /// blocks, nearest first, and clips until the security radius closes the cell.
+    #[allow(clippy::too_many_arguments)]
+    fn shells(
+        &self,
+        axis: &mut [Vec<(usize, i32, f64)>; 3],
+        s: &mut Scratch,
+        pb: [usize; 3],
+        nb: [i64; 3],
+        periodic: bool,
+        max_shell: i64,
+        gap: f64,
+        bw_min: f64,
+        slack: f64,
+        scale: f64,
+    ) -> Result<()> {
+        let g = &self.grid;
+        let p = s.cc.p;
+        let own = s.cc.own;
         // Reach: candidates farther than 2R (+ slack for the rounding of distances) can never
         // clip; R only shrinks, so the reach is refreshed only after a cut.
         let reach_of = |cc: &ClipCell| {
@@ -508,9 +547,6 @@ impl Tessellation {
         };
         let mut reach2 = reach_of(&s.cc);
         let mut shell: i64 = 0;
-        // Per-axis data of the current shell: for each offset d in -shell..=shell, the block
-        // index, the image shift and the squared gap from p to that block slab.
-        let mut axis: [Vec<(usize, i32, f64)>; 3] = Default::default();
         loop {
             if shell > max_shell {
                 break;
@@ -600,11 +636,38 @@ impl Tessellation {
                     }
                 }
             }
-            // d2 >= 0, so its bit pattern orders like the value; ties by grid position.
-            s.cand.sort_unstable_by_key(|c| (c.0.to_bits(), c.1));
-            for ci in 0..s.cand.len() {
-                let (d2, k, shift) = s.cand[ci];
+            // d2 >= 0, so its bit pattern orders like the value. Keys keep the distance's top
+            // bits (relative precision 2^-32) above the candidate index: the order is by
+            // distance up to that precision, and the loop below stops only once the truncated
+            // distance exceeds the truncated reach, so no candidate within reach is skipped.
+            let nc = s.cand.len();
+            let keyed = nc < (1 << KEY_BITS);
+            if keyed {
+                s.keys.clear();
+                s.keys.extend(
+                    s.cand
+                        .iter()
+                        .enumerate()
+                        .map(|(i, c)| ((c.0.to_bits() >> KEY_BITS) << KEY_BITS) | i as u64),
+                );
+                s.keys.sort_unstable();
+            } else {
+                s.cand.sort_unstable_by_key(|c| (c.0.to_bits(), c.1));
+            }
+            for ci in 0..nc {
+                let (d2, k, shift) = if keyed {
+                    let key = s.keys[ci];
+                    if (key >> KEY_BITS) > (reach2.to_bits() >> KEY_BITS) {
+                        break;
+                    }
+                    s.cand[(key & ((1 << KEY_BITS) - 1)) as usize]
+                } else {
+                    s.cand[ci]
+                };
                 if d2 > reach2 {
+                    if keyed {
+                        continue;
+                    }
                     break;
                 }
                 let q = g.pts[k as usize];
@@ -618,16 +681,16 @@ impl Tessellation {
                         z: p[2],
                     });
                 }
-                if s.cc
-                    .clip(Gen::Seed { id, shift }, PlaneSrc::Bisector { q, shift })?
-                {
+                let sl: Vec3 = std::array::from_fn(|a| shift[a] as f64 * self.period[a]);
+                let r: Vec3 = std::array::from_fn(|a| (q[a] + sl[a]) - p[a]);
+                let sl_max = sl[0].abs().max(sl[1].abs()).max(sl[2].abs());
+                // Error of each component of r: two roundings of sums and one of the product.
+                let tol = 4.0 * U * (2.0 * scale + 2.0 * sl_max) * (1.0 + 1e-6);
+                if s.cc.clip_bisector(id, q, shift, &r, d2, tol)? {
                     reach2 = reach_of(&s.cc);
                 }
             }
             shell += 1;
-        }
-        if s.cc.unresolved {
-            return Err(Error::UnresolvedDegeneracy { seed: own as usize });
         }
         Ok(())
     }

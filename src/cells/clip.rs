@@ -3,16 +3,21 @@
 //! The cell is kept in the *dual* form used by meshless Voronoi codes: a list of planes and a
 //! list of vertices, each vertex an oriented triple of plane indices `(a, b, c)` (the three faces
 //! around it, counter-clockwise seen from outside, so that `H_w = det(n_a, n_b, n_c) > 0`). The
-//! triples form a triangulated sphere dual to the polytope. Because every decision is a
-//! perturbed exact sign, the polytope is always *simple* (exactly three planes per vertex).
+//! triples form a triangulated sphere dual to the polytope; each vertex also knows its three
+//! neighbours across the dual edges `a→b`, `b→c`, `c→a` (the polytope's edges), so the
+//! topology of a cut is found by looking at the removed vertices' neighbours only. Because every
+//! decision is a perturbed exact sign, the polytope is always *simple* (exactly three planes per
+//! vertex).
 //!
 //! Clipping by plane `e`: the vertices beyond `e` are removed; the boundary of the removed
 //! triangles is one cycle of dual edges `x → y` (each a polytope edge crossing `e`), and each
-//! becomes a new vertex `(x, y, e)`, keeping the orientation of the removed triangle.
+//! becomes a new vertex `(x, y, e)`, keeping the orientation of the removed triangle. Its
+//! neighbours are the kept vertex across `x → y` and the previous and next new vertices.
 
 use crate::error::{Error, Result};
 use crate::geom::predicates::{
-    exact_vertex, side_exact_sos, side_filtered, FPlane, FVertex, Gen, PlaneSrc, XPlane, U,
+    exact_vertex, side_exact_sos, side_filtered, vertex_position, FPlane, FVertex, Gen, PlaneSrc,
+    XPlane, U,
 };
 use crate::geom::Vec3;
 
@@ -29,13 +34,22 @@ pub(crate) struct LPlane {
 pub(crate) struct Vert {
     /// Local plane indices, counter-clockwise seen from outside.
     pub t: [u16; 3],
-    pub fv: FVertex,
+    /// `adj[r]`: the vertex across the dual edge `t[r] → t[r+1]`.
+    pub adj: [u16; 3],
     /// Cell-relative position.
     pub pos: Vec3,
     /// Certified upper bound on |exact position|².
     pub r2: f64,
     /// Certified bound on |position − exact position|.
     pub err: f64,
+}
+
+/// The initial cell of a periodic domain: its planes and vertices depend only on the period.
+#[derive(Clone, Debug)]
+struct PeriodicBox {
+    period: Vec3,
+    f: [FPlane; 6],
+    verts: [Vert; 8],
 }
 
 /// A convex cell under construction, with reusable buffers.
@@ -49,6 +63,8 @@ pub(crate) struct ClipCell {
     pub verts: Vec<Vert>,
     /// Certified upper bound on max |v|² over vertices.
     pub r2max: f64,
+    /// Certified upper bound on max |v| (from `r2max`).
+    rmax: f64,
     /// Seed id → coordinates of the planes' generators (built by `finish`).
     pub(crate) coord_cache: Vec<(i64, Vec3)>,
     /// Set when a tie could not be resolved by the symbolic perturbation.
@@ -56,9 +72,6 @@ pub(crate) struct ClipCell {
     /// Set when any exact tie (zero unperturbed sign) occurred: only then can the perturbed
     /// polytope have zero-length edges or zero-area faces to merge.
     pub degenerate: bool,
-    /// Scratch of the fast measures: per-plane corner starts, corners.
-    m_start: Vec<u32>,
-    m_corners: Vec<(u32, u16, u16)>,
     /// Largest vertex position error bound.
     pub e_max: f64,
     px: Vec<f64>,
@@ -66,12 +79,19 @@ pub(crate) struct ClipCell {
     pz: Vec<f64>,
     vals: Vec<f64>,
     side: Vec<i8>,
-    edges: Vec<(u16, u16)>,
-    ekeys: Vec<u32>,
-    ekey: [u32; ETAB],
-    estamp: [u32; ETAB],
-    estamp_gen: u32,
+    /// Removed vertices of the current cut, increasing.
+    outs: Vec<u16>,
+    /// Slots of the new vertices of the current cut, in cycle order.
+    ring: Vec<u16>,
+    /// Per plane `x` on the cut's boundary: the next plane `y` (dual edge `x → y`).
     nxt: Vec<u16>,
+    /// Per plane `x` on the cut's boundary: the kept vertex across `x → y` and the index of
+    /// that edge in the kept vertex's `adj`.
+    kept: Vec<(u16, u8)>,
+    /// Per plane: face already measured (scratch of `fast_numbers`).
+    pdone: Vec<bool>,
+    box_adj: Option<[[u16; 3]; 8]>,
+    pbox: Option<Box<PeriodicBox>>,
 }
 
 impl Default for ClipCell {
@@ -84,10 +104,9 @@ impl Default for ClipCell {
             exact: Vec::new(),
             verts: Vec::new(),
             r2max: 0.0,
+            rmax: 0.0,
             unresolved: false,
             degenerate: false,
-            m_start: Vec::new(),
-            m_corners: Vec::new(),
             coord_cache: Vec::new(),
             e_max: 0.0,
             px: Vec::new(),
@@ -95,23 +114,57 @@ impl Default for ClipCell {
             pz: Vec::new(),
             vals: Vec::new(),
             side: Vec::new(),
-            edges: Vec::new(),
-            ekeys: Vec::new(),
-            ekey: [0; ETAB],
-            estamp: [0; ETAB],
-            estamp_gen: 0,
+            outs: Vec::new(),
+            ring: Vec::new(),
             nxt: Vec::new(),
+            kept: Vec::new(),
+            pdone: Vec::new(),
+            box_adj: None,
+            pbox: None,
         }
     }
 }
 
 const NONE16: u16 = u16::MAX;
-/// Slots of the per-clip edge hash table (a power of two).
-const ETAB: usize = 128;
+
+/// The eight box corners as plane triples `(x-plane, y-plane, z-plane)` with x-lo/x-hi = 0/1,
+/// y = 2/3, z = 4/5, ordered so that `det(n_a, n_b, n_c) > 0`.
+fn box_triangles() -> [[u16; 3]; 8] {
+    let mut out = [[0u16; 3]; 8];
+    let mut i = 0;
+    for sx in 0..2u16 {
+        for sy in 0..2u16 {
+            for sz in 0..2u16 {
+                let (a, b, c) = (sx, 2 + sy, 4 + sz);
+                // det(n_x, n_y, n_z) = product of the three signs; swap to make it positive.
+                let neg = (sx == 0) ^ (sy == 0) ^ (sz == 0);
+                out[i] = if neg { [b, a, c] } else { [a, b, c] };
+                i += 1;
+            }
+        }
+    }
+    out
+}
+
+/// Adjacency of a closed triangulation given as oriented triples (quadratic; for the box).
+fn adjacency_of(tris: &[[u16; 3]]) -> Option<Vec<[u16; 3]>> {
+    let mut adj = vec![[NONE16; 3]; tris.len()];
+    for (k, t) in tris.iter().enumerate() {
+        for r in 0..3 {
+            let (a, b) = (t[r], t[(r + 1) % 3]);
+            let j = tris.iter().position(|u| {
+                (0..3).any(|s| u[s] == b && u[(s + 1) % 3] == a)
+            })?;
+            adj[k][r] = j as u16;
+        }
+    }
+    Some(adj)
+}
 
 impl ClipCell {
     /// Resets to the box `[lo, hi]` around seed `p` (cell-relative planes). `gens` and `srcs`
-    /// give the six planes in order x-lo, x-hi, y-lo, y-hi, z-lo, z-hi.
+    /// give the six planes in order x-lo, x-hi, y-lo, y-hi, z-lo, z-hi. In a periodic domain
+    /// the six planes are the seed's own images and the box is the same for every cell (cached).
     pub fn reset_box(&mut self, p: Vec3, own: u32, period: Vec3, box_planes: [(Gen, PlaneSrc); 6]) {
         self.p = p;
         self.own = own;
@@ -121,24 +174,73 @@ impl ClipCell {
         self.verts.clear();
         self.unresolved = false;
         self.degenerate = false;
-        for (gen, src) in box_planes {
-            let f = FPlane::new(&src, &p, &period);
-            self.planes.push(LPlane { gen, src, f });
+        let self_images = box_planes
+            .iter()
+            .all(|(g, _)| matches!(g, Gen::Seed { id, .. } if *id == own));
+        if self_images {
+            let fresh = !matches!(&self.pbox, Some(b) if b.period == period);
+            if fresh {
+                self.pbox = Some(Box::new(self.periodic_box(period, &box_planes)));
+            }
+            let pb = self.pbox.as_ref().expect("just built");
+            for (i, (gen, src)) in box_planes.into_iter().enumerate() {
+                self.planes.push(LPlane {
+                    gen,
+                    src,
+                    f: pb.f[i],
+                });
+                self.exact.push(None);
+            }
+            self.verts.extend_from_slice(&pb.verts);
+        } else {
+            for (gen, src) in box_planes {
+                let f = FPlane::new(&src, &p, &period);
+                self.planes.push(LPlane { gen, src, f });
+                self.exact.push(None);
+            }
+            self.push_box_vertices();
+        }
+        self.update_maxima();
+        self.rebuild_soa();
+    }
+
+    fn push_box_vertices(&mut self) {
+        let tris = box_triangles();
+        let adj = match self.box_adj {
+            Some(a) => a,
+            None => {
+                let v = adjacency_of(&tris).expect("the box is a closed triangulation");
+                let a: [[u16; 3]; 8] = std::array::from_fn(|k| v[k]);
+                self.box_adj = Some(a);
+                a
+            }
+        };
+        for k in 0..8 {
+            let mut v = self.make_vertex(tris[k]);
+            v.adj = adj[k];
+            self.verts.push(v);
+        }
+    }
+
+    fn periodic_box(&mut self, period: Vec3, box_planes: &[(Gen, PlaneSrc); 6]) -> PeriodicBox {
+        let f: [FPlane; 6] = std::array::from_fn(|i| match box_planes[i].1 {
+            PlaneSrc::Bisector { shift, .. } => FPlane::self_image(shift, &period),
+            src => FPlane::new(&src, &self.p, &period),
+        });
+        for (i, (gen, src)) in box_planes.iter().enumerate() {
+            self.planes.push(LPlane {
+                gen: *gen,
+                src: *src,
+                f: f[i],
+            });
             self.exact.push(None);
         }
-        for sx in 0..2u16 {
-            for sy in 0..2u16 {
-                for sz in 0..2u16 {
-                    let (a, b, c) = (sx, 2 + sy, 4 + sz);
-                    // det(n_x, n_y, n_z) = product of the three signs; swap to make it positive.
-                    let neg = (sx == 0) ^ (sy == 0) ^ (sz == 0);
-                    let t = if neg { [b, a, c] } else { [a, b, c] };
-                    let v = self.make_vertex(t);
-                    self.verts.push(v);
-                }
-            }
-        }
-        self.update_r2max();
+        self.push_box_vertices();
+        let verts: [Vert; 8] = std::array::from_fn(|k| self.verts[k]);
+        self.planes.clear();
+        self.exact.clear();
+        self.verts.clear();
+        PeriodicBox { period, f, verts }
     }
 
     fn make_vertex(&mut self, t: [u16; 3]) -> Vert {
@@ -147,13 +249,8 @@ impl ClipCell {
             &self.planes[t[1] as usize].f,
             &self.planes[t[2] as usize].f,
         );
-        let fv = FVertex::new(a, b, c);
-        let (pos, r2, err) = match fv.position_error() {
-            Some(err) => {
-                let pos = fv.position();
-                let r = (pos[0] * pos[0] + pos[1] * pos[1] + pos[2] * pos[2]).sqrt() + err;
-                (pos, r * r * (1.0 + 8.0 * U), err)
-            }
+        let (pos, err, r2) = match vertex_position(a, b, c) {
+            Some(x) => x,
             None => {
                 // Nearly degenerate vertex: take the position from the exact homogeneous form.
                 let h = self.exact_homogeneous(t);
@@ -162,16 +259,27 @@ impl ClipCell {
                 let r = (pos[0] * pos[0] + pos[1] * pos[1] + pos[2] * pos[2]).sqrt();
                 let err = 16.0 * U * r;
                 let r = r * (1.0 + 16.0 * U);
-                (pos, r * r * (1.0 + 8.0 * U), err)
+                (pos, err, r * r * (1.0 + 8.0 * U))
             }
         };
         Vert {
             t,
-            fv,
+            adj: [NONE16; 3],
             pos,
             r2,
             err,
         }
+    }
+
+    /// The filter form of vertex `k` (recomputed from its planes: needed only when the
+    /// position pass cannot decide).
+    fn fvertex(&self, k: usize) -> FVertex {
+        let t = self.verts[k].t;
+        FVertex::new(
+            &self.planes[t[0] as usize].f,
+            &self.planes[t[1] as usize].f,
+            &self.planes[t[2] as usize].f,
+        )
     }
 
     fn exact_plane(&mut self, i: usize) -> &XPlane {
@@ -219,94 +327,81 @@ impl ClipCell {
     /// The cell's numbers without building a [`crate::cells::Cell`]: valid only when
     /// `!self.degenerate` (then the perturbed polytope is the true one: no merging needed).
     /// Returns (volume, area, faces, vertices, edges, touches_wall), using cell-frame positions.
+    /// Each face is walked once through the vertex adjacency.
     pub fn fast_numbers(&mut self) -> Result<(f64, f64, u32, u32, u32, bool)> {
         let nv = self.verts.len();
         let np = self.planes.len();
-        self.m_start.clear();
-        self.m_start.resize(np + 2, 0);
-        for v in &self.verts {
-            for &p in &v.t {
-                self.m_start[p as usize + 2] += 1;
-            }
-        }
-        for i in 0..np {
-            self.m_start[i + 2] += self.m_start[i + 1];
-        }
-        self.m_corners.clear();
-        self.m_corners.resize(3 * nv, (0, 0, 0));
-        for (k, v) in self.verts.iter().enumerate() {
-            let t = v.t;
-            for r in 0..3 {
-                let (x, y, z) = (t[r], t[(r + 1) % 3], t[(r + 2) % 3]);
-                let slot = &mut self.m_start[x as usize + 1];
-                self.m_corners[*slot as usize] = (k as u32, y, z);
-                *slot += 1;
-            }
-        }
+        self.pdone.clear();
+        self.pdone.resize(np, false);
         let (mut vol, mut area) = (0.0, 0.0);
         let mut faces = 0u32;
         let mut wall = false;
-        for x in 0..np {
-            let cs = &self.m_corners[self.m_start[x] as usize..self.m_start[x + 1] as usize];
-            if cs.is_empty() {
-                continue;
-            }
-            if cs.len() < 3 {
-                return Err(Error::Internal(format!(
-                    "cell {}: face with {} corners",
-                    self.own,
-                    cs.len()
-                )));
-            }
-            faces += 1;
-            if matches!(self.planes[x].gen, Gen::Wall(_)) {
-                wall = true;
-            }
-            let o = self.verts[cs[0].0 as usize].pos;
-            let (mut z, mut prev) = (cs[0].2, [0.0f64; 3]);
-            let mut first = true;
-            let mut a = [0.0f64; 3];
-            let mut steps = 0usize;
-            loop {
-                let Some(&(k, _, z2)) = cs.iter().find(|c| c.1 == z) else {
+        let broken = |own: u32, what: &str| Error::Internal(format!("cell {own}: {what}"));
+        for k0 in 0..nv {
+            for r0 in 0..3 {
+                let x = self.verts[k0].t[r0];
+                if self.pdone[x as usize] {
+                    continue;
+                }
+                self.pdone[x as usize] = true;
+                faces += 1;
+                if matches!(self.planes[x as usize].gen, Gen::Wall(_)) {
+                    wall = true;
+                }
+                let o = self.verts[k0].pos;
+                let (mut k, mut r) = (k0, r0);
+                let mut prev = [0.0f64; 3];
+                let mut a = [0.0f64; 3];
+                let mut corners = 1usize;
+                loop {
+                    let j = self.verts[k].adj[(r + 2) % 3] as usize;
+                    if j == k0 {
+                        break;
+                    }
+                    if j >= nv || corners > nv {
+                        return Err(broken(self.own, "broken face cycle"));
+                    }
+                    let tj = self.verts[j].t;
+                    r = if tj[0] == x {
+                        0
+                    } else if tj[1] == x {
+                        1
+                    } else if tj[2] == x {
+                        2
+                    } else {
+                        return Err(broken(self.own, "face cycle leaves its plane"));
+                    };
+                    let p = self.verts[j].pos;
+                    let rel = [p[0] - o[0], p[1] - o[1], p[2] - o[2]];
+                    if corners > 1 {
+                        let c = crate::geom::cross(&prev, &rel);
+                        a = [a[0] + c[0], a[1] + c[1], a[2] + c[2]];
+                        vol += crate::geom::dot(&o, &c);
+                    }
+                    corners += 1;
+                    prev = rel;
+                    k = j;
+                }
+                if corners < 3 {
                     return Err(Error::Internal(format!(
-                        "cell {}: broken face fan",
-                        self.own
+                        "cell {}: face with {} corners",
+                        self.own, corners
                     )));
-                };
-                steps += 1;
-                if k == cs[0].0 || steps > cs.len() {
-                    break;
                 }
-                let p = self.verts[k as usize].pos;
-                let rel = [p[0] - o[0], p[1] - o[1], p[2] - o[2]];
-                if !first {
-                    let c = crate::geom::cross(&prev, &rel);
-                    a = [a[0] + c[0], a[1] + c[1], a[2] + c[2]];
-                    vol += crate::geom::dot(&o, &c);
-                }
-                first = false;
-                prev = rel;
-                z = z2;
+                area += 0.5 * crate::geom::norm(&a);
             }
-            if steps != cs.len() {
-                return Err(Error::Internal(format!(
-                    "cell {}: face fan is not one cycle",
-                    self.own
-                )));
-            }
-            area += 0.5 * crate::geom::norm(&a);
         }
         Ok((vol / 6.0, area, faces, nv as u32, (3 * nv / 2) as u32, wall))
     }
 
     /// Unperturbed exact sign of vertex `k` against plane `e` (0 when it lies on the plane).
     pub fn unperturbed_side(&mut self, k: usize, e: u16) -> i8 {
-        let v = self.verts[k];
-        if let Some(s) = side_filtered(&v.fv, &self.planes[e as usize].f) {
+        let fv = self.fvertex(k);
+        if let Some(s) = side_filtered(&fv, &self.planes[e as usize].f) {
             return s;
         }
-        self.exact_side(v.t, e).0
+        let t = self.verts[k].t;
+        self.exact_side(t, e).0
     }
 
     fn update_maxima(&mut self) {
@@ -316,6 +411,7 @@ impl ClipCell {
             e = e.max(v.err);
         }
         self.r2max = r2;
+        self.rmax = r2.sqrt() * (1.0 + 4.0 * U);
         self.e_max = e;
     }
 
@@ -331,36 +427,18 @@ impl ClipCell {
         }
     }
 
-    fn update_r2max(&mut self) {
-        let n = self.verts.len();
-        self.px.resize(n, 0.0);
-        self.py.resize(n, 0.0);
-        self.pz.resize(n, 0.0);
-        let (mut r2, mut e) = (0.0f64, 0.0f64);
-        for (k, v) in self.verts.iter().enumerate() {
-            r2 = r2.max(v.r2);
-            e = e.max(v.err);
-            self.px[k] = v.pos[0];
-            self.py[k] = v.pos[1];
-            self.pz[k] = v.pos[2];
-        }
-        self.r2max = r2;
-        self.e_max = e;
-    }
-
     /// Certified classification from the vertex positions alone: `side[k]` = +1 (certainly
     /// beyond the plane), −1 (certainly inside) or 0 (undecided: the per-vertex filter and the
     /// exact test decide). Returns (number certainly beyond, any undecided). The slack bounds
     /// |n_exact·v_exact − n·pos| + |d_exact − d| + the rounding of `n·pos`, using the global
-    /// bounds on vertex distances and position errors.
+    /// bounds on vertex distances and position errors (|n|₂ ≤ |n|₁).
     #[inline]
     fn classify_by_position(&mut self, f: &FPlane) -> (usize, bool) {
         let [nx, ny, nz] = f.n;
-        let l2 = (nx * nx + ny * ny + nz * nz).sqrt();
         let l1 = nx.abs() + ny.abs() + nz.abs();
-        let r = self.radius_bound();
+        let r = self.rmax;
         let e = self.e_max;
-        let slack = (l2 * (1.0 + 4.0 * U) * e
+        let slack = (l1 * (1.0 + 4.0 * U) * e
             + 1.75 * f.en * (r + e)
             + f.ed
             + 4.0 * U * (1.0 + 1e-6) * (l1 * (r + e) + f.md))
@@ -368,22 +446,15 @@ impl ClipCell {
         let (lo, hi) = (f.d - slack, f.d + slack);
         let n = self.px.len();
         self.vals.resize(n, 0.0);
-        {
-            let (px, py, pz) = (&self.px[..n], &self.py[..n], &self.pz[..n]);
-            let vals = &mut self.vals[..n];
-            for k in 0..n {
-                vals[k] = nx * px[k] + ny * py[k] + nz * pz[k];
-            }
-        }
-        self.side.clear();
-        if !self.vals.iter().any(|&v| v >= lo) {
-            // Every vertex certainly inside: the common case of a plane that misses the cell.
-            return (0, false);
-        }
         self.side.resize(n, 0);
+        let (px, py, pz) = (&self.px[..n], &self.py[..n], &self.pz[..n]);
+        let vals = &mut self.vals[..n];
+        for k in 0..n {
+            vals[k] = nx * px[k] + ny * py[k] + nz * pz[k];
+        }
         let mut nout = 0usize;
         let mut undecided = 0usize;
-        for (sd, &v) in self.side.iter_mut().zip(self.vals.iter()) {
+        for (sd, &v) in self.side[..n].iter_mut().zip(self.vals[..n].iter()) {
             let out = (v > hi) as i8;
             let inn = (v < lo) as i8;
             *sd = out - inn;
@@ -396,7 +467,50 @@ impl ClipCell {
     /// Certified upper bound on the distance from the seed to the farthest vertex.
     #[inline]
     pub fn radius_bound(&self) -> f64 {
-        self.r2max.sqrt() * (1.0 + 4.0 * U)
+        self.rmax
+    }
+
+    /// Clips by the bisector of the cell's seed and the image `q + shift∘period` of seed `id`,
+    /// given `r`, that image's offset from the seed as the gatherer computed it in `f64`, and
+    /// `d2 = fl(|r|²)`. `tol` bounds the error of each component of `r` (`|r − r_exact|∞`).
+    ///
+    /// A cheap pass rejects the plane when every vertex is certainly inside it (the common
+    /// case): `r·pos < d2/2 − slack` for every vertex, the slack covering the errors of `r`,
+    /// `d2`, the vertex positions and the rounding of the dot products. Otherwise the plane
+    /// is built with its certified bounds and [`ClipCell::clip`] decides.
+    ///
+    /// # Errors
+    /// As [`ClipCell::clip`].
+    #[inline]
+    pub fn clip_bisector(
+        &mut self,
+        id: u32,
+        q: Vec3,
+        shift: [i32; 3],
+        r: &Vec3,
+        d2: f64,
+        tol: f64,
+    ) -> Result<bool> {
+        let l1 = r[0].abs() + r[1].abs() + r[2].abs();
+        let rb = self.rmax + self.e_max;
+        // |n_e·v_e − r·pos| ≤ √3·tol·(rb) + |r|(e + 4u·rb·…) and ||n_e|²/2 − d2/2| ≤
+        // √3·tol·|r| + tol² + 2u·d2; doubled for the roundings of this bound itself.
+        let slack = 2.0
+            * (1.75 * tol * (rb + l1 + tol)
+                + l1 * (self.e_max + 8.0 * U * rb)
+                + 4.0 * U * d2);
+        let lo = 0.5 * d2 - slack;
+        let [nx, ny, nz] = *r;
+        let n = self.px.len();
+        let (px, py, pz) = (&self.px[..n], &self.py[..n], &self.pz[..n]);
+        let mut hit = 0usize;
+        for k in 0..n {
+            hit += (nx * px[k] + ny * py[k] + nz * pz[k] >= lo) as usize;
+        }
+        if hit == 0 {
+            return Ok(false);
+        }
+        self.clip(Gen::Seed { id, shift }, PlaneSrc::Bisector { q, shift })
     }
 
     /// Clips by the plane of `gen`/`src`. Returns whether the cell changed.
@@ -407,12 +521,15 @@ impl ClipCell {
         let f = FPlane::new(&src, &self.p, &self.period);
         let nv = self.verts.len();
         let (mut nout, mut pending) = self.classify_by_position(&f);
+        if nout == 0 && !pending {
+            return Ok(false);
+        }
         if pending {
             // The per-vertex filter (tighter: each vertex's own error bounds).
             pending = false;
             for k in 0..nv {
                 if self.side[k] == 0 {
-                    let s = side_filtered(&self.verts[k].fv, &f).unwrap_or(0);
+                    let s = side_filtered(&self.fvertex(k), &f).unwrap_or(0);
                     pending |= s == 0;
                     self.side[k] = s;
                     nout += (s > 0) as usize;
@@ -422,8 +539,8 @@ impl ClipCell {
         if nout == 0 && !pending {
             return Ok(false);
         }
-        if self.planes.len() >= NONE16 as usize - 1 {
-            return Err(Error::Internal("cell has too many planes".into()));
+        if self.planes.len() >= NONE16 as usize - 1 || nv >= NONE16 as usize - 64 {
+            return Err(Error::Internal("cell has too many planes or vertices".into()));
         }
         let e = self.planes.len() as u16;
         self.planes.push(LPlane { gen, src, f });
@@ -455,147 +572,146 @@ impl ClipCell {
                 gen, self.own
             )));
         }
-        // Dual edges of removed triangles; interior ones come in opposite pairs.
-        self.edges.clear();
-        for k in 0..nv {
-            if self.side[k] > 0 {
-                let t = self.verts[k].t;
-                self.edges.push((t[0], t[1]));
-                self.edges.push((t[1], t[2]));
-                self.edges.push((t[2], t[0]));
-            }
-        }
-        let m = self.edges.len();
-        let mut boundary = 0usize;
+        self.cut(e, nv)
+    }
+
+    /// Replaces the removed vertices (`side > 0`) by the new vertices on plane `e`.
+    fn cut(&mut self, e: u16, nv: usize) -> Result<bool> {
         if self.nxt.len() < self.planes.len() {
             self.nxt.resize(self.planes.len(), NONE16);
+            self.kept.resize(self.planes.len(), (0, 0));
         }
+        self.outs.clear();
+        for k in 0..nv {
+            if self.side[k] > 0 {
+                self.outs.push(k as u16);
+            }
+        }
+        // Boundary dual edges: from a removed vertex to a kept neighbour.
+        let mut boundary = 0usize;
         let mut first = NONE16;
-        // Interior dual edges come in opposite pairs: detect them with a small open-addressing
-        // table stamped per clip (no clearing), or by sorting when the removed region is large.
-        let small = m <= ETAB / 2;
-        if small {
-            self.estamp_gen = self.estamp_gen.wrapping_add(1);
-            if self.estamp_gen == 0 {
-                self.estamp = [0; ETAB];
-                self.estamp_gen = 1;
-            }
-            for &(a, b) in &self.edges {
-                let key = ((a as u32) << 16) | b as u32;
-                let mut h = (key.wrapping_mul(0x9E37_79B1) >> 25) as usize & (ETAB - 1);
-                while self.estamp[h] == self.estamp_gen {
-                    h = (h + 1) & (ETAB - 1);
+        for oi in 0..self.outs.len() {
+            let k = self.outs[oi] as usize;
+            let v = self.verts[k];
+            for r in 0..3 {
+                let j = v.adj[r] as usize;
+                if self.side[j] > 0 {
+                    continue;
                 }
-                self.estamp[h] = self.estamp_gen;
-                self.ekey[h] = key;
-            }
-        } else {
-            self.ekeys.clear();
-            self.ekeys.extend(
-                self.edges
-                    .iter()
-                    .map(|&(a, b)| ((a as u32) << 16) | b as u32),
-            );
-            self.ekeys.sort_unstable();
-        }
-        for i in 0..m {
-            let (a, b) = self.edges[i];
-            let rev = ((b as u32) << 16) | a as u32;
-            let interior = if small {
-                let mut h = (rev.wrapping_mul(0x9E37_79B1) >> 25) as usize & (ETAB - 1);
-                let mut found = false;
-                while self.estamp[h] == self.estamp_gen {
-                    if self.ekey[h] == rev {
-                        found = true;
-                        break;
-                    }
-                    h = (h + 1) & (ETAB - 1);
-                }
-                found
-            } else {
-                self.ekeys.binary_search(&rev).is_ok()
-            };
-            if !interior {
-                if self.nxt[a as usize] != NONE16 {
-                    self.reset_nxt();
+                let (a, b) = (v.t[r], v.t[(r + 1) % 3]);
+                let rj = self.verts[j].adj.iter().position(|&x| x as usize == k);
+                let (Some(rj), NONE16) = (rj, self.nxt[a as usize]) else {
+                    self.reset_nxt_all();
                     return Err(Error::Internal(format!(
                         "removed region of cell {} is not a disk",
                         self.own
                     )));
-                }
+                };
                 self.nxt[a as usize] = b;
+                self.kept[a as usize] = (j as u16, rj as u8);
                 boundary += 1;
-                if first == NONE16 {
-                    first = a;
-                }
+                first = a;
             }
         }
-        // New vertices along the cycle take the slots of removed ones (in index order), then
-        // are appended; the inside vertices stay where they are.
-        let mut hole = 0usize;
+        if first == NONE16 {
+            return Err(Error::Internal(format!(
+                "removed region of cell {} has no boundary",
+                self.own
+            )));
+        }
+        // New vertices along the cycle take the slots of removed ones, then are appended.
+        self.ring.clear();
         let mut x = first;
-        let mut count = 0usize;
         loop {
             let y = self.nxt[x as usize];
-            if y == NONE16 || count > boundary {
-                self.reset_nxt();
+            if y == NONE16 || self.ring.len() >= boundary {
+                self.reset_nxt_all();
                 return Err(Error::Internal(format!(
                     "boundary of removed region of cell {} is not a cycle",
                     self.own
                 )));
             }
-            let v = self.make_vertex([x, y, e]);
-            while hole < nv && self.side[hole] <= 0 {
-                hole += 1;
-            }
-            if hole < nv {
-                self.verts[hole] = v;
-                self.px[hole] = v.pos[0];
-                self.py[hole] = v.pos[1];
-                self.pz[hole] = v.pos[2];
-                hole += 1;
+            let mut v = self.make_vertex([x, y, e]);
+            let (j, rj) = self.kept[x as usize];
+            v.adj[0] = j;
+            let i = self.ring.len();
+            let slot = if i < self.outs.len() {
+                let s = self.outs[i] as usize;
+                self.verts[s] = v;
+                self.px[s] = v.pos[0];
+                self.py[s] = v.pos[1];
+                self.pz[s] = v.pos[2];
+                s
             } else {
                 self.verts.push(v);
                 self.px.push(v.pos[0]);
                 self.py.push(v.pos[1]);
                 self.pz.push(v.pos[2]);
-            }
-            count += 1;
+                self.verts.len() - 1
+            };
+            self.verts[j as usize].adj[rj as usize] = slot as u16;
+            self.ring.push(slot as u16);
             x = y;
             if x == first {
                 break;
             }
         }
-        // Removed vertices left over (fewer new than removed): compact them away.
-        while hole < nv && self.side[hole] <= 0 {
-            hole += 1;
+        for i in 0..self.ring.len() {
+            let x = self.verts[self.ring[i] as usize].t[0];
+            self.nxt[x as usize] = NONE16;
         }
-        if hole < nv {
-            let mut w = hole;
-            for k in hole..self.verts.len() {
-                let keep = k >= nv || self.side[k] <= 0;
-                if keep {
-                    self.verts[w] = self.verts[k];
-                    w += 1;
-                }
-            }
-            self.verts.truncate(w);
-            self.rebuild_soa();
-        }
-        self.reset_nxt();
-        if count != boundary {
+        if self.ring.len() != boundary {
+            self.reset_nxt_all();
             return Err(Error::Internal(format!(
                 "removed region of cell {} has {} boundary edges but a cycle of {}",
-                self.own, boundary, count
+                self.own,
+                boundary,
+                self.ring.len()
             )));
         }
+        let m = self.ring.len();
+        for i in 0..m {
+            let s = self.ring[i] as usize;
+            self.verts[s].adj[1] = self.ring[(i + 1) % m];
+            self.verts[s].adj[2] = self.ring[(i + m - 1) % m];
+        }
+        // Removed vertices left over (fewer new than removed): move the last vertices into the
+        // holes, re-pointing their neighbours.
+        let (mut lo, mut hi) = (m, self.outs.len());
+        while lo < hi {
+            let last = self.verts.len() - 1;
+            if self.outs[hi - 1] as usize == last {
+                self.verts.pop();
+                hi -= 1;
+                continue;
+            }
+            let h = self.outs[lo] as usize;
+            let v = self.verts[last];
+            self.verts[h] = v;
+            self.px[h] = v.pos[0];
+            self.py[h] = v.pos[1];
+            self.pz[h] = v.pos[2];
+            for &nb in &v.adj {
+                let a = &mut self.verts[nb as usize].adj;
+                for s in a.iter_mut() {
+                    if *s as usize == last {
+                        *s = h as u16;
+                    }
+                }
+            }
+            self.verts.pop();
+            lo += 1;
+        }
+        let n = self.verts.len();
+        self.px.truncate(n);
+        self.py.truncate(n);
+        self.pz.truncate(n);
         self.update_maxima();
         Ok(true)
     }
 
-    fn reset_nxt(&mut self) {
-        for &(a, _) in &self.edges {
-            self.nxt[a as usize] = NONE16;
-        }
+    /// Clears every boundary mark (error paths only).
+    fn reset_nxt_all(&mut self) {
+        self.nxt.fill(NONE16);
     }
 }

@@ -216,6 +216,26 @@ impl FPlane {
         }
     }
 
+    /// The bisector of the cell's seed and its own periodic image `shift∘period`, independent
+    /// of the seed's position: `n = shift∘period` exactly (`shift` has entries in −1..=1),
+    /// `d = |n|²/2` with one rounding per product and sum. Equal in exact arithmetic to
+    /// [`FPlane::new`] of `PlaneSrc::Bisector { q: p, shift }`.
+    pub fn self_image(shift: [i32; 3], period: &[f64; 3]) -> FPlane {
+        let n: [f64; 3] = std::array::from_fn(|k| shift[k] as f64 * period[k]);
+        let mn = n[0].abs().max(n[1].abs()).max(n[2].abs());
+        let d = 0.5 * (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        let ed = gamma(3.0) * d * BOUND_INFLATION;
+        FPlane {
+            n,
+            d,
+            mn,
+            en: 0.0,
+            md: d.abs(),
+            ed,
+            rho: ratio(ed, d.abs()),
+        }
+    }
+
     /// `n·x − d` in floating point (no guarantee on its sign).
     #[inline]
     pub fn eval(&self, x: &[f64; 3]) -> f64 {
@@ -286,31 +306,12 @@ pub struct FVertex {
 impl FVertex {
     /// The homogeneous vertex of planes `a, b, c` (in that order; orientation is the caller's).
     pub fn new(a: &FPlane, b: &FPlane, c: &FPlane) -> FVertex {
-        let (na, nb, nc) = (&a.n, &b.n, &c.n);
-        // Minors of the 3x4 matrix with rows (n, -d); see module docs.
-        let hw = na[0] * (nb[1] * nc[2] - nb[2] * nc[1]) - na[1] * (nb[0] * nc[2] - nb[2] * nc[0])
-            + na[2] * (nb[0] * nc[1] - nb[1] * nc[0]);
-        let (da, db, dc) = (a.d, b.d, c.d);
-        // H_x = det[[n_y, n_z, d]], H_y = -det[[n_x, n_z, d]], H_z = det[[n_x, n_y, d]].
-        let hx = na[1] * (nb[2] * dc - db * nc[2]) - na[2] * (nb[1] * dc - db * nc[1])
-            + da * (nb[1] * nc[2] - nb[2] * nc[1]);
-        let hy = -(na[0] * (nb[2] * dc - db * nc[2]) - na[2] * (nb[0] * dc - db * nc[0])
-            + da * (nb[0] * nc[2] - nb[2] * nc[0]));
-        let hz = na[0] * (nb[1] * dc - db * nc[1]) - na[1] * (nb[0] * dc - db * nc[0])
-            + da * (nb[0] * nc[1] - nb[1] * nc[0]);
-        // Every term of every minor is a product of one entry of each row, and each row's
-        // entries carry relative errors ≤ rho: the propagated error of a product is at most
-        // (Π(1+ρ) − 1) times its magnitude, expanded without cancellation.
-        let (ra, rb, rc) = (a.rho, b.rho, c.rho);
-        let g = (ra + rb + rc) + (ra * rb + rb * rc + ra * rc) + ra * rb * rc + gamma(6.0);
-        let pw = 6.0 * a.mn * b.mn * c.mn;
-        let e_hw = pw * g * BOUND_INFLATION;
-        let pxyz = 2.0 * (a.md * b.mn * c.mn + a.mn * b.md * c.mn + a.mn * b.mn * c.md);
-        let e_hxyz = pxyz * g * BOUND_INFLATION;
+        let (h, e_hxyz, e_hw) = homogeneous(a, b, c);
+        let [hx, hy, hz, hw] = h;
         let hx1 = hx.abs() + hy.abs() + hz.abs();
         let g4 = gamma(4.0);
         FVertex {
-            h: [hx, hy, hz, hw],
+            h,
             a1: hx1 + 3.0 * e_hxyz,
             bn: 3.0 * e_hxyz + g4 * hx1,
             a3: hw.abs() + e_hw,
@@ -340,6 +341,85 @@ impl FVertex {
         let err = (3f64.sqrt() * self.e_hxyz + vn * self.e_hw) / (w - self.e_hw);
         Some((err + 4.0 * U * vn) * BOUND_INFLATION)
     }
+}
+
+/// The homogeneous vertex `H` of planes `a, b, c` with certified bounds on the errors of
+/// `H_x, H_y, H_z` and of `H_w`: `H_xyz = d_a (n_b×n_c) + d_b (n_c×n_a) + d_c (n_a×n_b)`,
+/// `H_w = n_a·(n_b×n_c)` (the cofactors of the module docs, evaluated through three cross
+/// products).
+///
+/// Every term of every cofactor is a product of one entry of each row, and each row's entries
+/// carry relative errors ≤ ρ: the propagated error of a product is at most `Π(1+ρ) − 1` times its
+/// magnitude, expanded without cancellation. Each term passes through at most five roundings
+/// (product, difference, scaling, two sums), covered by `γ_6`. The sums of term magnitudes are
+/// bounded by `6 mn_a mn_b mn_c` (for `H_w`) and `2 Σ md mn mn` (for each of `H_xyz`).
+#[inline]
+pub fn homogeneous(a: &FPlane, b: &FPlane, c: &FPlane) -> ([f64; 4], f64, f64) {
+    let (na, nb, nc) = (&a.n, &b.n, &c.n);
+    let cbc = [
+        nb[1] * nc[2] - nb[2] * nc[1],
+        nb[2] * nc[0] - nb[0] * nc[2],
+        nb[0] * nc[1] - nb[1] * nc[0],
+    ];
+    let cca = [
+        nc[1] * na[2] - nc[2] * na[1],
+        nc[2] * na[0] - nc[0] * na[2],
+        nc[0] * na[1] - nc[1] * na[0],
+    ];
+    let cab = [
+        na[1] * nb[2] - na[2] * nb[1],
+        na[2] * nb[0] - na[0] * nb[2],
+        na[0] * nb[1] - na[1] * nb[0],
+    ];
+    let hw = na[0] * cbc[0] + na[1] * cbc[1] + na[2] * cbc[2];
+    let (da, db, dc) = (a.d, b.d, c.d);
+    let h = [
+        da * cbc[0] + db * cca[0] + dc * cab[0],
+        da * cbc[1] + db * cca[1] + dc * cab[1],
+        da * cbc[2] + db * cca[2] + dc * cab[2],
+        hw,
+    ];
+    let (ra, rb, rc) = (a.rho, b.rho, c.rho);
+    let g = (ra + rb + rc) + (ra * rb + rb * rc + ra * rc) + ra * rb * rc + gamma(6.0);
+    let mnn = a.mn * b.mn;
+    let e_hw = 6.0 * mnn * c.mn * g * BOUND_INFLATION;
+    let pxyz = 2.0 * (a.md * b.mn * c.mn + a.mn * (b.md * c.mn + b.mn * c.md));
+    let e_hxyz = pxyz * g * BOUND_INFLATION;
+    (h, e_hxyz, e_hw)
+}
+
+/// The position of the vertex of planes `a, b, c` with a certified bound on its error and a
+/// certified upper bound on its exact squared distance from the origin: `Some((pos, err, r2))`,
+/// or `None` when `H_w` is too uncertain (a nearly degenerate vertex: use the exact form).
+///
+/// Cheaper than [`FVertex::new`] + [`FVertex::position_error`]: one division, no square root
+/// (`|v|` is bounded by its 1-norm, and `(|v| + e)² ≤ (1+10⁻⁶)|v|² + (1+10⁶)e²`).
+#[inline]
+pub fn vertex_position(a: &FPlane, b: &FPlane, c: &FPlane) -> Option<([f64; 3], f64, f64)> {
+    let (h, e_hxyz, e_hw) = homogeneous(a, b, c);
+    let w = h[3];
+    if !(w.abs() > 2.0 * e_hw) {
+        return None;
+    }
+    let inv = 1.0 / w;
+    let v = [h[0] * inv, h[1] * inv, h[2] * inv];
+    let vn1 = v[0].abs() + v[1].abs() + v[2].abs();
+    // |H/w − H'/w'| ≤ (|ΔH| + |v'||Δw|)/(|w| − |Δw|) ≤ 2(|ΔH| + |v'||Δw|)/|w| as |w| > 2|Δw|;
+    // |v'| ≤ |v| + err is absorbed by the slack factor; the rounding of 1/w and of the three
+    // products is ≤ (2u + u²)|v| per component.
+    let err = (2.0 * (1.75 * e_hxyz + vn1 * e_hw) * inv.abs() * (1.0 + 8.0 * U) + 4.0 * U * vn1)
+        * (1.0 + 1e-9)
+        * BOUND_INFLATION;
+    let n2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    let e2 = err * err;
+    let r2 = if e2 * 1e12 <= n2 {
+        // 2|v|e ≤ 10⁻⁶|v|² + 10⁶e² ≤ 2·10⁻⁶|v|²: no square root needed.
+        (n2 * (1.0 + 1e-6) + e2 * (1.0 + 1e6)) * (1.0 + 8.0 * U)
+    } else {
+        let r = n2.sqrt() * (1.0 + 2.0 * U) + err;
+        r * r * (1.0 + 8.0 * U)
+    };
+    Some((v, err, r2))
 }
 
 /// Result of a side test: the sign of `n_e·v − d_e` (+1: clipped, −1: kept).
