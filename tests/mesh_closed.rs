@@ -197,10 +197,28 @@ fn rounded_lattice_has_more_vertices_than_distinct_positions() {
     // tessellation has edges ~1e-16 long, and their end points round to the same f64 position.
     // Welding by coordinates would merge them; the combinatorial weld keeps the mesh closed
     // (check_closed: V − E + F − C = 1, every cell a closed surface) with more points.
-    let d = Domain::cube(2.0);
-    let t = tess(SeedSet::lattice(Lattice::Bcc, 3, &d.bounds).unwrap(), d);
-    let rep = check_closed(&t);
-    assert!(rep.points > distinct_positions(&t));
+    // Which rounded lattices have such coinciding end points depends on the last bits of the
+    // vertex construction: take the first of a few candidates that has them.
+    let mut found = None;
+    for (lat, k, side) in [
+        (Lattice::Bcc, 3usize, 2.0),
+        (Lattice::Fcc, 3, 2.0),
+        (Lattice::Bcc, 3, 1.0),
+        (Lattice::Fcc, 3, 1.0),
+        (Lattice::Bcc, 5, 2.0),
+        (Lattice::Fcc, 5, 2.0),
+        (Lattice::Bcc, 3, 0.7),
+        (Lattice::Fcc, 3, 0.7),
+    ] {
+        let d = Domain::cube(side);
+        let t = tess(SeedSet::lattice(lat, k, &d.bounds).unwrap(), d);
+        let rep = check_closed(&t);
+        if rep.points > distinct_positions(&t) {
+            found = Some(rep);
+            break;
+        }
+    }
+    let rep = found.expect("no rounded lattice with coinciding vertex positions");
     // Each group of points with identical coordinates is connected by (tiny) mesh edges: they
     // are distinct vertices of the exact tessellation, not unwelded copies of one vertex.
     let r = &rep.read;

@@ -38,10 +38,6 @@ pub(crate) struct Vert {
     pub adj: [u16; 3],
     /// Cell-relative position.
     pub pos: Vec3,
-    /// Certified upper bound on |exact position|².
-    pub r2: f64,
-    /// Certified bound on |position − exact position|.
-    pub err: f64,
 }
 
 /// The initial cell of a periodic domain: its planes and vertices depend only on the period.
@@ -50,6 +46,8 @@ struct PeriodicBox {
     period: Vec3,
     f: [FPlane; 6],
     verts: [Vert; 8],
+    r2: [f64; 8],
+    err: [f64; 8],
 }
 
 /// A convex cell under construction, with reusable buffers.
@@ -74,15 +72,23 @@ pub(crate) struct ClipCell {
     pub degenerate: bool,
     /// Largest vertex position error bound.
     pub e_max: f64,
+    /// Vertex positions, structure of arrays (synchronised with `verts`).
     px: Vec<f64>,
     py: Vec<f64>,
     pz: Vec<f64>,
+    /// Per vertex: certified upper bound on |exact position|².
+    vr2: Vec<f64>,
+    /// Per vertex: certified bound on |position − exact position|.
+    verr: Vec<f64>,
+    /// `n·pos` of the plane being tested.
     vals: Vec<f64>,
-    side: Vec<i8>,
+    /// Per vertex: equal to `stamp` when removed by the current cut.
+    mark: Vec<u32>,
+    stamp: u32,
     /// Removed vertices of the current cut, increasing.
     outs: Vec<u16>,
-    /// Slots of the new vertices of the current cut, in cycle order.
-    ring: Vec<u16>,
+    /// Vertices the position pass could not classify.
+    undec: Vec<u16>,
     /// Per plane `x` on the cut's boundary: the next plane `y` (dual edge `x → y`).
     nxt: Vec<u16>,
     /// Per plane `x` on the cut's boundary: the kept vertex across `x → y` and the index of
@@ -112,10 +118,13 @@ impl Default for ClipCell {
             px: Vec::new(),
             py: Vec::new(),
             pz: Vec::new(),
+            vr2: Vec::new(),
+            verr: Vec::new(),
             vals: Vec::new(),
-            side: Vec::new(),
+            mark: Vec::new(),
+            stamp: 0,
             outs: Vec::new(),
-            ring: Vec::new(),
+            undec: Vec::new(),
             nxt: Vec::new(),
             kept: Vec::new(),
             pdone: Vec::new(),
@@ -192,6 +201,10 @@ impl ClipCell {
                 self.exact.push(None);
             }
             self.verts.extend_from_slice(&pb.verts);
+            self.vr2.clear();
+            self.vr2.extend_from_slice(&pb.r2);
+            self.verr.clear();
+            self.verr.extend_from_slice(&pb.err);
         } else {
             for (gen, src) in box_planes {
                 let f = FPlane::new(&src, &p, &period);
@@ -205,6 +218,8 @@ impl ClipCell {
     }
 
     fn push_box_vertices(&mut self) {
+        self.vr2.clear();
+        self.verr.clear();
         let tris = box_triangles();
         let adj = match self.box_adj {
             Some(a) => a,
@@ -216,9 +231,11 @@ impl ClipCell {
             }
         };
         for k in 0..8 {
-            let mut v = self.make_vertex(tris[k]);
+            let (mut v, r2, err) = self.make_vertex(tris[k]);
             v.adj = adj[k];
             self.verts.push(v);
+            self.vr2.push(r2);
+            self.verr.push(err);
         }
     }
 
@@ -237,13 +254,23 @@ impl ClipCell {
         }
         self.push_box_vertices();
         let verts: [Vert; 8] = std::array::from_fn(|k| self.verts[k]);
+        let r2: [f64; 8] = std::array::from_fn(|k| self.vr2[k]);
+        let err: [f64; 8] = std::array::from_fn(|k| self.verr[k]);
         self.planes.clear();
         self.exact.clear();
         self.verts.clear();
-        PeriodicBox { period, f, verts }
+        PeriodicBox {
+            period,
+            f,
+            verts,
+            r2,
+            err,
+        }
     }
 
-    fn make_vertex(&mut self, t: [u16; 3]) -> Vert {
+    /// A new vertex of planes `t` with its certified squared-distance bound and position error.
+    #[inline(always)]
+    fn make_vertex(&mut self, t: [u16; 3]) -> (Vert, f64, f64) {
         let (a, b, c) = (
             &self.planes[t[0] as usize].f,
             &self.planes[t[1] as usize].f,
@@ -251,24 +278,30 @@ impl ClipCell {
         );
         let (pos, err, r2) = match vertex_position(a, b, c) {
             Some(x) => x,
-            None => {
-                // Nearly degenerate vertex: take the position from the exact homogeneous form.
-                let h = self.exact_homogeneous(t);
-                let w = h[3];
-                let pos = [h[0] / w, h[1] / w, h[2] / w];
-                let r = (pos[0] * pos[0] + pos[1] * pos[1] + pos[2] * pos[2]).sqrt();
-                let err = 16.0 * U * r;
-                let r = r * (1.0 + 16.0 * U);
-                (pos, err, r * r * (1.0 + 8.0 * U))
-            }
+            None => self.exact_position(t),
         };
-        Vert {
-            t,
-            adj: [NONE16; 3],
-            pos,
+        (
+            Vert {
+                t,
+                adj: [NONE16; 3],
+                pos,
+            },
             r2,
             err,
-        }
+        )
+    }
+
+    /// Nearly degenerate vertex: the position from the exact homogeneous form.
+    #[cold]
+    #[inline(never)]
+    fn exact_position(&mut self, t: [u16; 3]) -> (Vec3, f64, f64) {
+        let h = self.exact_homogeneous(t);
+        let w = h[3];
+        let pos = [h[0] / w, h[1] / w, h[2] / w];
+        let r = (pos[0] * pos[0] + pos[1] * pos[1] + pos[2] * pos[2]).sqrt();
+        let err = 16.0 * U * r;
+        let r = r * (1.0 + 16.0 * U);
+        (pos, err, r * r * (1.0 + 8.0 * U))
     }
 
     /// The filter form of vertex `k` (recomputed from its planes: needed only when the
@@ -405,10 +438,12 @@ impl ClipCell {
     }
 
     fn update_maxima(&mut self) {
+        let n = self.verts.len();
         let (mut r2, mut e) = (0.0f64, 0.0f64);
-        for v in &self.verts {
-            r2 = r2.max(v.r2);
-            e = e.max(v.err);
+        for (&a, &b) in self.vr2[..n].iter().zip(self.verr[..n].iter()) {
+            // Select form (not f64::max): vectorises; the values are never NaN.
+            r2 = if a > r2 { a } else { r2 };
+            e = if b > e { b } else { e };
         }
         self.r2max = r2;
         self.rmax = r2.sqrt() * (1.0 + 4.0 * U);
@@ -427,13 +462,14 @@ impl ClipCell {
         }
     }
 
-    /// Certified classification from the vertex positions alone: `side[k]` = +1 (certainly
-    /// beyond the plane), −1 (certainly inside) or 0 (undecided: the per-vertex filter and the
-    /// exact test decide). Returns (number certainly beyond, any undecided). The slack bounds
-    /// |n_exact·v_exact − n·pos| + |d_exact − d| + the rounding of `n·pos`, using the global
-    /// bounds on vertex distances and position errors (|n|₂ ≤ |n|₁).
+    /// Certified classification from the vertex positions alone: fills `outs` with the
+    /// vertices certainly beyond the plane and `undec` with those it cannot decide (the
+    /// per-vertex filter and the exact test decide those); the others are certainly inside.
+    /// The slack bounds |n_exact·v_exact − n·pos| + |d_exact − d| + the rounding of `n·pos`,
+    /// using the global bounds on vertex distances and position errors (|n|₂ ≤ |n|₁).
+    /// `vals_ready`: `vals` already holds `n·pos` for this `n`.
     #[inline]
-    fn classify_by_position(&mut self, f: &FPlane) -> (usize, bool) {
+    fn classify_by_position(&mut self, f: &FPlane, vals_ready: bool) {
         let [nx, ny, nz] = f.n;
         let l1 = nx.abs() + ny.abs() + nz.abs();
         let r = self.rmax;
@@ -445,23 +481,25 @@ impl ClipCell {
             * (1.0 + 64.0 * U);
         let (lo, hi) = (f.d - slack, f.d + slack);
         let n = self.px.len();
-        self.vals.resize(n, 0.0);
-        self.side.resize(n, 0);
-        let (px, py, pz) = (&self.px[..n], &self.py[..n], &self.pz[..n]);
-        let vals = &mut self.vals[..n];
-        for k in 0..n {
-            vals[k] = nx * px[k] + ny * py[k] + nz * pz[k];
+        if !vals_ready {
+            self.vals.resize(n, 0.0);
+            let (px, py, pz) = (&self.px[..n], &self.py[..n], &self.pz[..n]);
+            let vals = &mut self.vals[..n];
+            for k in 0..n {
+                vals[k] = nx * px[k] + ny * py[k] + nz * pz[k];
+            }
         }
-        let mut nout = 0usize;
-        let mut undecided = 0usize;
-        for (sd, &v) in self.side[..n].iter_mut().zip(self.vals[..n].iter()) {
-            let out = (v > hi) as i8;
-            let inn = (v < lo) as i8;
-            *sd = out - inn;
-            nout += out as usize;
-            undecided += (1 - out - inn) as usize;
+        self.outs.clear();
+        self.undec.clear();
+        for (k, &v) in self.vals[..n].iter().enumerate() {
+            if v >= lo {
+                if v > hi {
+                    self.outs.push(k as u16);
+                } else {
+                    self.undec.push(k as u16);
+                }
+            }
         }
-        (nout, undecided > 0)
     }
 
     /// Certified upper bound on the distance from the seed to the farthest vertex.
@@ -502,41 +540,34 @@ impl ClipCell {
         let lo = 0.5 * d2 - slack;
         let [nx, ny, nz] = *r;
         let n = self.px.len();
+        self.vals.resize(n, 0.0);
         let (px, py, pz) = (&self.px[..n], &self.py[..n], &self.pz[..n]);
+        let vals = &mut self.vals[..n];
         let mut hit = 0usize;
         for k in 0..n {
-            hit += (nx * px[k] + ny * py[k] + nz * pz[k] >= lo) as usize;
+            let v = nx * px[k] + ny * py[k] + nz * pz[k];
+            vals[k] = v;
+            hit += (v >= lo) as usize;
         }
         if hit == 0 {
             return Ok(false);
         }
-        self.clip(Gen::Seed { id, shift }, PlaneSrc::Bisector { q, shift })
+        let src = PlaneSrc::Bisector { q, shift };
+        let f = FPlane::new(&src, &self.p, &self.period);
+        // `vals` were computed with `r`; reuse them when the plane's normal is the same f64
+        // vector (always for unshifted neighbours).
+        let ready = f.n == *r;
+        self.clip_plane(Gen::Seed { id, shift }, src, f, ready)
     }
 
-    /// Clips by the plane of `gen`/`src`. Returns whether the cell changed.
+    /// Clips by the plane `f` of `gen`/`src`. Returns whether the cell changed.
     ///
     /// # Errors
     /// [`Error::Internal`] if the removed region is not a disk (a broken invariant).
-    pub fn clip(&mut self, gen: Gen, src: PlaneSrc) -> Result<bool> {
-        let f = FPlane::new(&src, &self.p, &self.period);
+    fn clip_plane(&mut self, gen: Gen, src: PlaneSrc, f: FPlane, vals_ready: bool) -> Result<bool> {
         let nv = self.verts.len();
-        let (mut nout, mut pending) = self.classify_by_position(&f);
-        if nout == 0 && !pending {
-            return Ok(false);
-        }
-        if pending {
-            // The per-vertex filter (tighter: each vertex's own error bounds).
-            pending = false;
-            for k in 0..nv {
-                if self.side[k] == 0 {
-                    let s = side_filtered(&self.fvertex(k), &f).unwrap_or(0);
-                    pending |= s == 0;
-                    self.side[k] = s;
-                    nout += (s > 0) as usize;
-                }
-            }
-        }
-        if nout == 0 && !pending {
+        self.classify_by_position(&f, vals_ready);
+        if self.outs.is_empty() && self.undec.is_empty() {
             return Ok(false);
         }
         if self.planes.len() >= NONE16 as usize - 1 || nv >= NONE16 as usize - 64 {
@@ -545,28 +576,15 @@ impl ClipCell {
         let e = self.planes.len() as u16;
         self.planes.push(LPlane { gen, src, f });
         self.exact.push(None);
-        if pending {
-            for k in 0..nv {
-                if self.side[k] == 0 {
-                    let t = self.verts[k].t;
-                    let mut s = self.exact_side(t, e).1;
-                    if s == 0 {
-                        // Unresolvable tie: keep the vertex (a consistent choice for this
-                        // cell); the builder refuses the cell afterwards.
-                        self.unresolved = true;
-                        s = -1;
-                    }
-                    self.side[k] = s;
-                    nout += (s > 0) as usize;
-                }
-            }
-            if nout == 0 {
+        if !self.undec.is_empty() {
+            self.resolve_undecided(e);
+            if self.outs.is_empty() {
                 self.planes.pop();
                 self.exact.pop();
                 return Ok(false);
             }
         }
-        if nout == nv {
+        if self.outs.len() == nv {
             return Err(Error::Internal(format!(
                 "plane {:?} removes every vertex of cell {}",
                 gen, self.own
@@ -575,17 +593,53 @@ impl ClipCell {
         self.cut(e, nv)
     }
 
-    /// Replaces the removed vertices (`side > 0`) by the new vertices on plane `e`.
+    /// Decides the vertices of `undec` against plane `e` with the per-vertex filter, then the
+    /// exact perturbed predicate; adds the clipped ones to `outs` (kept increasing).
+    #[cold]
+    #[inline(never)]
+    fn resolve_undecided(&mut self, e: u16) {
+        let f = self.planes[e as usize].f;
+        for i in 0..self.undec.len() {
+            let k = self.undec[i] as usize;
+            let s = match side_filtered(&self.fvertex(k), &f) {
+                Some(s) => s,
+                None => {
+                    let t = self.verts[k].t;
+                    let mut s = self.exact_side(t, e).1;
+                    if s == 0 {
+                        // Unresolvable tie: keep the vertex (a consistent choice for this
+                        // cell); the builder refuses the cell afterwards.
+                        self.unresolved = true;
+                        s = -1;
+                    }
+                    s
+                }
+            };
+            if s > 0 {
+                self.outs.push(k as u16);
+            }
+        }
+        self.undec.clear();
+        self.outs.sort_unstable();
+    }
+
+    /// Replaces the removed vertices (`outs`) by the new vertices on plane `e`.
     fn cut(&mut self, e: u16, nv: usize) -> Result<bool> {
         if self.nxt.len() < self.planes.len() {
             self.nxt.resize(self.planes.len(), NONE16);
             self.kept.resize(self.planes.len(), (0, 0));
         }
-        self.outs.clear();
-        for k in 0..nv {
-            if self.side[k] > 0 {
-                self.outs.push(k as u16);
-            }
+        if self.mark.len() < nv {
+            self.mark.resize(nv, 0);
+        }
+        self.stamp = self.stamp.wrapping_add(1);
+        if self.stamp == 0 {
+            self.mark.fill(0);
+            self.stamp = 1;
+        }
+        let stamp = self.stamp;
+        for &k in &self.outs {
+            self.mark[k as usize] = stamp;
         }
         // Boundary dual edges: from a removed vertex to a kept neighbour.
         let mut boundary = 0usize;
@@ -595,20 +649,29 @@ impl ClipCell {
             let v = self.verts[k];
             for r in 0..3 {
                 let j = v.adj[r] as usize;
-                if self.side[j] > 0 {
+                if self.mark[j] == stamp {
                     continue;
                 }
                 let (a, b) = (v.t[r], v.t[(r + 1) % 3]);
-                let rj = self.verts[j].adj.iter().position(|&x| x as usize == k);
-                let (Some(rj), NONE16) = (rj, self.nxt[a as usize]) else {
+                let aj = self.verts[j].adj;
+                let rj = if aj[0] as usize == k {
+                    0u8
+                } else if aj[1] as usize == k {
+                    1
+                } else if aj[2] as usize == k {
+                    2
+                } else {
+                    3
+                };
+                if rj == 3 || self.nxt[a as usize] != NONE16 {
                     self.reset_nxt_all();
                     return Err(Error::Internal(format!(
                         "removed region of cell {} is not a disk",
                         self.own
                     )));
-                };
+                }
                 self.nxt[a as usize] = b;
-                self.kept[a as usize] = (j as u16, rj as u8);
+                self.kept[a as usize] = (j as u16, rj);
                 boundary += 1;
                 first = a;
             }
@@ -619,65 +682,70 @@ impl ClipCell {
                 self.own
             )));
         }
-        // New vertices along the cycle take the slots of removed ones, then are appended.
-        self.ring.clear();
+        // New vertices along the cycle take the slots of removed ones, then are appended; each
+        // is linked to the kept vertex across its first edge and to its predecessor.
+        let nouts = self.outs.len();
         let mut x = first;
+        let mut count = 0usize;
+        let mut first_slot = NONE16;
+        let mut prev = NONE16;
         loop {
             let y = self.nxt[x as usize];
-            if y == NONE16 || self.ring.len() >= boundary {
+            if y == NONE16 || count >= boundary {
                 self.reset_nxt_all();
                 return Err(Error::Internal(format!(
                     "boundary of removed region of cell {} is not a cycle",
                     self.own
                 )));
             }
-            let mut v = self.make_vertex([x, y, e]);
+            self.nxt[x as usize] = NONE16;
+            let (mut v, r2, err) = self.make_vertex([x, y, e]);
             let (j, rj) = self.kept[x as usize];
             v.adj[0] = j;
-            let i = self.ring.len();
-            let slot = if i < self.outs.len() {
-                let s = self.outs[i] as usize;
+            v.adj[2] = prev;
+            let slot = if count < nouts {
+                let s = self.outs[count] as usize;
                 self.verts[s] = v;
                 self.px[s] = v.pos[0];
                 self.py[s] = v.pos[1];
                 self.pz[s] = v.pos[2];
+                self.vr2[s] = r2;
+                self.verr[s] = err;
                 s
             } else {
                 self.verts.push(v);
                 self.px.push(v.pos[0]);
                 self.py.push(v.pos[1]);
                 self.pz.push(v.pos[2]);
+                self.vr2.push(r2);
+                self.verr.push(err);
                 self.verts.len() - 1
-            };
-            self.verts[j as usize].adj[rj as usize] = slot as u16;
-            self.ring.push(slot as u16);
+            } as u16;
+            self.verts[j as usize].adj[rj as usize] = slot;
+            if prev == NONE16 {
+                first_slot = slot;
+            } else {
+                self.verts[prev as usize].adj[1] = slot;
+            }
+            prev = slot;
+            count += 1;
             x = y;
             if x == first {
                 break;
             }
         }
-        for i in 0..self.ring.len() {
-            let x = self.verts[self.ring[i] as usize].t[0];
-            self.nxt[x as usize] = NONE16;
-        }
-        if self.ring.len() != boundary {
+        if count != boundary {
             self.reset_nxt_all();
             return Err(Error::Internal(format!(
                 "removed region of cell {} has {} boundary edges but a cycle of {}",
-                self.own,
-                boundary,
-                self.ring.len()
+                self.own, boundary, count
             )));
         }
-        let m = self.ring.len();
-        for i in 0..m {
-            let s = self.ring[i] as usize;
-            self.verts[s].adj[1] = self.ring[(i + 1) % m];
-            self.verts[s].adj[2] = self.ring[(i + m - 1) % m];
-        }
+        self.verts[prev as usize].adj[1] = first_slot;
+        self.verts[first_slot as usize].adj[2] = prev;
         // Removed vertices left over (fewer new than removed): move the last vertices into the
         // holes, re-pointing their neighbours.
-        let (mut lo, mut hi) = (m, self.outs.len());
+        let (mut lo, mut hi) = (count, nouts);
         while lo < hi {
             let last = self.verts.len() - 1;
             if self.outs[hi - 1] as usize == last {
@@ -691,6 +759,8 @@ impl ClipCell {
             self.px[h] = v.pos[0];
             self.py[h] = v.pos[1];
             self.pz[h] = v.pos[2];
+            self.vr2[h] = self.vr2[last];
+            self.verr[h] = self.verr[last];
             for &nb in &v.adj {
                 let a = &mut self.verts[nb as usize].adj;
                 for s in a.iter_mut() {
@@ -706,6 +776,8 @@ impl ClipCell {
         self.px.truncate(n);
         self.py.truncate(n);
         self.pz.truncate(n);
+        self.vr2.truncate(n);
+        self.verr.truncate(n);
         self.update_maxima();
         Ok(true)
     }
