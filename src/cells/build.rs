@@ -595,7 +595,7 @@ impl Tessellation {
                     ));
                 }
             }
-            s.cand.clear();
+            let mut nc = 0usize;
             let w = (2 * shell + 1) as usize;
             for ix in 0..w {
                 let (bx, sx, gx) = axis[0][ix];
@@ -608,31 +608,37 @@ impl Tessellation {
                         continue;
                     }
                     let edge_xy = ix == 0 || ix == w - 1 || iy == 0 || iy == w - 1;
-                    for (iz, &(bz, sz, gz)) in axis[2].iter().enumerate() {
-                        // Only the shell's surface: interior blocks were done before.
-                        if !edge_xy && iz != 0 && iz != w - 1 {
-                            continue;
-                        }
+                    // Only the shell's surface: interior blocks were done before.
+                    let step = if edge_xy || w == 1 { 1 } else { w - 1 };
+                    for iz in (0..w).step_by(step) {
+                        let (bz, sz, gz) = axis[2][iz];
                         if bz == usize::MAX || (gx + gy + gz) * (1.0 - 1e-12) > reach2 {
                             continue;
                         }
                         let shift = [sx, sy, sz];
                         let sl: Vec3 = std::array::from_fn(|a| shift[a] as f64 * self.period[a]);
                         let self_axis = shift.iter().filter(|&&x| x != 0).count() <= 1;
-                        let lin = g.block_index(&[bx, by, bz]);
-                        for k in g.block_range(lin) {
-                            let q = g.pts[k];
+                        let range = g.block_range(g.block_index(&[bx, by, bz]));
+                        let k0 = range.start;
+                        if s.cand.len() < nc + range.len() {
+                            s.cand.resize(2 * (nc + range.len()) + 64, (0.0, 0, [0; 3]));
+                        }
+                        let pts = &g.pts[range.clone()];
+                        let ids = &g.ids[range];
+                        let out = &mut s.cand[nc..nc + pts.len()];
+                        let mut m = 0usize;
+                        for (i, (q, &id)) in pts.iter().zip(ids).enumerate() {
                             // Self images: the six axis images are already the initial box.
-                            if self_axis && g.ids[k] == own {
+                            if self_axis && id == own {
                                 continue;
                             }
                             let r: Vec3 = std::array::from_fn(|a| (q[a] + sl[a]) - p[a]);
                             let d2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-                            if d2 > reach2 {
-                                continue;
-                            }
-                            s.cand.push((d2, k as u32, shift));
+                            // Branch-free append (the test is data-dependent).
+                            out[m] = (d2, (k0 + i) as u32, shift);
+                            m += (d2 <= reach2) as usize;
                         }
+                        nc += m;
                     }
                 }
             }
@@ -640,19 +646,18 @@ impl Tessellation {
             // bits (relative precision 2^-32) above the candidate index: the order is by
             // distance up to that precision, and the loop below stops only once the truncated
             // distance exceeds the truncated reach, so no candidate within reach is skipped.
-            let nc = s.cand.len();
             let keyed = nc < (1 << KEY_BITS);
             if keyed {
                 s.keys.clear();
                 s.keys.extend(
-                    s.cand
+                    s.cand[..nc]
                         .iter()
                         .enumerate()
                         .map(|(i, c)| ((c.0.to_bits() >> KEY_BITS) << KEY_BITS) | i as u64),
                 );
                 s.keys.sort_unstable();
             } else {
-                s.cand.sort_unstable_by_key(|c| (c.0.to_bits(), c.1));
+                s.cand[..nc].sort_unstable_by_key(|c| (c.0.to_bits(), c.1));
             }
             for ci in 0..nc {
                 let (d2, k, shift) = if keyed {

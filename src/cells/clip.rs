@@ -489,17 +489,23 @@ impl ClipCell {
                 vals[k] = nx * px[k] + ny * py[k] + nz * pz[k];
             }
         }
-        self.outs.clear();
-        self.undec.clear();
-        for (k, &v) in self.vals[..n].iter().enumerate() {
-            if v >= lo {
-                if v > hi {
-                    self.outs.push(k as u16);
-                } else {
-                    self.undec.push(k as u16);
-                }
+        // Branch-free compaction (the sides are data-dependent and mispredict as branches).
+        self.outs.resize(n, 0);
+        self.undec.resize(n, 0);
+        let (mut no, mut nu) = (0usize, 0usize);
+        {
+            let (outs, undec) = (&mut self.outs[..n], &mut self.undec[..n]);
+            for (k, &v) in self.vals[..n].iter().enumerate() {
+                let out = v > hi;
+                let und = (v >= lo) & !out;
+                outs[no.min(n - 1)] = k as u16;
+                undec[nu.min(n - 1)] = k as u16;
+                no += out as usize;
+                nu += und as usize;
             }
         }
+        self.outs.truncate(no);
+        self.undec.truncate(nu);
     }
 
     /// Certified upper bound on the distance from the seed to the farthest vertex.
