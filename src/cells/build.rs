@@ -511,7 +511,9 @@ impl Tessellation {
         // Per-axis data of the current shell: for each offset d in -shell..=shell, the block
         // index, the image shift and the squared gap from p to that block slab.
         let mut axis = std::mem::take(&mut s.axis);
-        let r = self.shells(&mut axis, s, pb, nb, periodic, max_shell, gap, bw_min, slack, scale);
+        let r = self.shells(
+            &mut axis, s, pb, nb, periodic, max_shell, gap, bw_min, slack, scale,
+        );
         s.axis = axis;
         r?;
         if s.cc.unresolved {

@@ -161,9 +161,9 @@ fn adjacency_of(tris: &[[u16; 3]]) -> Option<Vec<[u16; 3]>> {
     for (k, t) in tris.iter().enumerate() {
         for r in 0..3 {
             let (a, b) = (t[r], t[(r + 1) % 3]);
-            let j = tris.iter().position(|u| {
-                (0..3).any(|s| u[s] == b && u[(s + 1) % 3] == a)
-            })?;
+            let j = tris
+                .iter()
+                .position(|u| (0..3).any(|s| u[s] == b && u[(s + 1) % 3] == a))?;
             adj[k][r] = j as u16;
         }
     }
@@ -539,10 +539,8 @@ impl ClipCell {
         let rb = self.rmax + self.e_max;
         // |n_e·v_e − r·pos| ≤ √3·tol·(rb) + |r|(e + 4u·rb·…) and ||n_e|²/2 − d2/2| ≤
         // √3·tol·|r| + tol² + 2u·d2; doubled for the roundings of this bound itself.
-        let slack = 2.0
-            * (1.75 * tol * (rb + l1 + tol)
-                + l1 * (self.e_max + 8.0 * U * rb)
-                + 4.0 * U * d2);
+        let slack =
+            2.0 * (1.75 * tol * (rb + l1 + tol) + l1 * (self.e_max + 8.0 * U * rb) + 4.0 * U * d2);
         let lo = 0.5 * d2 - slack;
         let [nx, ny, nz] = *r;
         let n = self.px.len();
@@ -577,7 +575,9 @@ impl ClipCell {
             return Ok(false);
         }
         if self.planes.len() >= NONE16 as usize - 1 || nv >= NONE16 as usize - 64 {
-            return Err(Error::Internal("cell has too many planes or vertices".into()));
+            return Err(Error::Internal(
+                "cell has too many planes or vertices".into(),
+            ));
         }
         let e = self.planes.len() as u16;
         self.planes.push(LPlane { gen, src, f });

@@ -398,7 +398,9 @@ pub fn homogeneous(a: &FPlane, b: &FPlane, c: &FPlane) -> ([f64; 4], f64, f64) {
 pub fn vertex_position(a: &FPlane, b: &FPlane, c: &FPlane) -> Option<([f64; 3], f64, f64)> {
     let (h, e_hxyz, e_hw) = homogeneous(a, b, c);
     let w = h[3];
-    if !(w.abs() > 2.0 * e_hw) {
+    // (Written so that a NaN `w` also takes the exact route.)
+    let decided = w.abs() > 2.0 * e_hw;
+    if !decided {
         return None;
     }
     let inv = 1.0 / w;
