@@ -78,6 +78,14 @@ pub struct Scratch {
     axis: [Vec<(usize, i32, f64)>; 3],
 }
 
+/// Offset of the image `q + sl` (`sl = shift∘period`) from the seed `p`, as the gatherer and the
+/// rejection pass both compute it: [`ClipCell::clip_bisector`]'s slack assumes `d2` is the
+/// rounded squared norm of exactly this vector.
+#[inline(always)]
+fn offset(q: &Vec3, sl: &Vec3, p: &Vec3) -> Vec3 {
+    std::array::from_fn(|a| (q[a] + sl[a]) - p[a])
+}
+
 /// Low bits of a sort key holding the candidate index (shells with more candidates are sorted
 /// by the full key instead).
 const KEY_BITS: u32 = 20;
@@ -634,7 +642,7 @@ impl Tessellation {
                             if self_axis && id == own {
                                 continue;
                             }
-                            let r: Vec3 = std::array::from_fn(|a| (q[a] + sl[a]) - p[a]);
+                            let r = offset(q, &sl, &p);
                             let d2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
                             // Branch-free append (the test is data-dependent).
                             out[m] = (d2, (k0 + i) as u32, shift);
@@ -689,7 +697,7 @@ impl Tessellation {
                     });
                 }
                 let sl: Vec3 = std::array::from_fn(|a| shift[a] as f64 * self.period[a]);
-                let r: Vec3 = std::array::from_fn(|a| (q[a] + sl[a]) - p[a]);
+                let r = offset(&q, &sl, &p);
                 let sl_max = sl[0].abs().max(sl[1].abs()).max(sl[2].abs());
                 // Error of each component of r: two roundings of sums and one of the product.
                 let tol = 4.0 * U * (2.0 * scale + 2.0 * sl_max) * (1.0 + 1e-6);

@@ -537,8 +537,11 @@ impl ClipCell {
     ) -> Result<bool> {
         let l1 = r[0].abs() + r[1].abs() + r[2].abs();
         let rb = self.rmax + self.e_max;
-        // |n_e·v_e − r·pos| ≤ √3·tol·(rb) + |r|(e + 4u·rb·…) and ||n_e|²/2 − d2/2| ≤
-        // √3·tol·|r| + tol² + 2u·d2; doubled for the roundings of this bound itself.
+        // With n_e = r + δ (|δ|∞ ≤ tol) and exact vertices v_e (|v_e| ≤ rmax, |pos| ≤ rb):
+        // |n_e·v_e − fl(r·pos)| ≤ √3·tol·rb + |r|₁·e_max + γ₃|r|₁·rb, and
+        // ||n_e|²/2 − d2/2| ≤ |r|₁·tol + 1.5·tol² + 1.01u·d2. The slack below exceeds the sum
+        // term by term (√3 ≤ 1.75) and is doubled to cover the rounding of its own evaluation
+        // and of `lo`.
         let slack =
             2.0 * (1.75 * tol * (rb + l1 + tol) + l1 * (self.e_max + 8.0 * U * rb) + 4.0 * U * d2);
         let lo = 0.5 * d2 - slack;
@@ -574,10 +577,8 @@ impl ClipCell {
         if self.outs.is_empty() && self.undec.is_empty() {
             return Ok(false);
         }
-        if self.planes.len() >= NONE16 as usize - 1 || nv >= NONE16 as usize - 64 {
-            return Err(Error::Internal(
-                "cell has too many planes or vertices".into(),
-            ));
+        if self.planes.len() >= NONE16 as usize - 1 {
+            return Err(Error::Internal("cell has too many planes".into()));
         }
         let e = self.planes.len() as u16;
         self.planes.push(LPlane { gen, src, f });
@@ -686,6 +687,15 @@ impl ClipCell {
             return Err(Error::Internal(format!(
                 "removed region of cell {} has no boundary",
                 self.own
+            )));
+        }
+        // Vertex indices are u16: refuse a cut that would overflow them.
+        if nv - self.outs.len() + boundary >= NONE16 as usize {
+            self.reset_nxt_all();
+            return Err(Error::Internal(format!(
+                "cell {} would have more than {} vertices",
+                self.own,
+                NONE16 - 1
             )));
         }
         // New vertices along the cycle take the slots of removed ones, then are appended; each

@@ -406,9 +406,11 @@ pub fn vertex_position(a: &FPlane, b: &FPlane, c: &FPlane) -> Option<([f64; 3], 
     let inv = 1.0 / w;
     let v = [h[0] * inv, h[1] * inv, h[2] * inv];
     let vn1 = v[0].abs() + v[1].abs() + v[2].abs();
-    // |H/w − H'/w'| ≤ (|ΔH| + |v'||Δw|)/(|w| − |Δw|) ≤ 2(|ΔH| + |v'||Δw|)/|w| as |w| > 2|Δw|;
-    // |v'| ≤ |v| + err is absorbed by the slack factor; the rounding of 1/w and of the three
-    // products is ≤ (2u + u²)|v| per component.
+    // With v = H/w (computed H, w) and v' = H'/w' (exact): v − v' = ΔH/w + v'·Δw/w, so
+    // |v − v'| ≤ (|ΔH| + (|v| + |v − v'|)|Δw|)/|w|, i.e. (as |Δw|/|w| < 1/2)
+    // |v − v'| ≤ 2(|ΔH| + |v||Δw|)/|w|, with |ΔH|₂ ≤ √3·e_hxyz ≤ 1.75·e_hxyz and |v| ≤ vn1 (up
+    // to the rounding covered by the factors). Rounding 1/w and the three products adds
+    // ≤ (2u + u²)|v| per component, covered by 4u·vn1.
     let err = (2.0 * (1.75 * e_hxyz + vn1 * e_hw) * inv.abs() * (1.0 + 8.0 * U) + 4.0 * U * vn1)
         * (1.0 + 1e-9)
         * BOUND_INFLATION;
