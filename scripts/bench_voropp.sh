@@ -52,7 +52,9 @@ for i in $(seq "$R"); do
   o=$("$BIN" cells --seeds "$WORK/seeds.csv" --box "0,0,0,$L,$L,$L" $FLAG --threads "$T" --summary | json seconds)
   bv=$(python3 -c "print(min($bv, $v))"); bo=$(python3 -c "print(min($bo, $o))")
 done
-python3 - "$N" "$MODE" "$KIND" "$T" "$bv" "$bo" <<'PY'
+# The cell count actually computed (the clustered generator drops exact duplicates).
+NC=$("$WORK/voropp_bench" "$WORK/seeds.bin" "$L" "$PER" | json cells)
+python3 - "$NC" "$MODE" "$KIND" "$T" "$bv" "$bo" <<'PY'
 import json, sys
 n, mode, kind, t, v, o = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4], float(sys.argv[5]), float(sys.argv[6])
 n = int(n)
