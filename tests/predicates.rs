@@ -169,3 +169,89 @@ fn naive_determinant_errs_where_we_do_not() {
         "naive wrong on {naive_wrong} of {n}"
     );
 }
+
+/// Checks `vertex_position`'s certificates exactly: with `v' = H'/w'` the exact vertex,
+/// `|pos − v'|² ≤ err²` and `|v'|² ≤ r2`, both decided in expansion arithmetic as
+/// `Σ (pos_k w' − H'_k)² ≤ (err w')²` and `Σ H'_k² ≤ r2 w'²`. Returns false when the function
+/// declined (`None`: the caller then uses the exact form).
+fn position_certified(p: [f64; 3], srcs: [PlaneSrc; 3]) -> bool {
+    use vorocosm::geom::predicates::{exact_vertex, vertex_position};
+    use vorocosm::geom::Expansion;
+    let per = [1.0; 3];
+    let f: Vec<FPlane> = srcs.iter().map(|s| FPlane::new(s, &p, &per)).collect();
+    let x: Vec<XPlane> = srcs.iter().map(|s| XPlane::new(s, &p, &per)).collect();
+    let Some((pos, err, r2)) = vertex_position(&f[0], &f[1], &f[2]) else {
+        return false;
+    };
+    let h = exact_vertex(&x[0], &x[1], &x[2]);
+    let w = &h[3];
+    let mut dev = Expansion::zero();
+    let mut norm = Expansion::zero();
+    for k in 0..3 {
+        let a = w.scale(pos[k]).sub(&h[k]);
+        dev = dev.add(&a.mul(&a));
+        norm = norm.add(&h[k].mul(&h[k]));
+    }
+    let ew = w.scale(err);
+    let w2 = w.mul(w);
+    assert!(
+        ew.mul(&ew).sub(&dev).sign() >= 0,
+        "position error bound violated: p {p:?} planes {srcs:?} pos {pos:?} err {err:e}"
+    );
+    assert!(
+        w2.scale(r2).sub(&norm).sign() >= 0,
+        "squared-radius bound violated: p {p:?} planes {srcs:?} r2 {r2:e}"
+    );
+    true
+}
+
+#[test]
+fn vertex_position_bounds_are_certified() {
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(41);
+    let mut certified = 0;
+    let mut declined = 0;
+    for i in 0..20_000 {
+        let scale = [1e-3, 1.0, 1e3][i % 3];
+        let off = [0.0, 1e2, -7e4][i % 3];
+        let pt = |rng: &mut rand_pcg::Pcg64| -> [f64; 3] {
+            std::array::from_fn(|_| off + scale * rng.random_range(-1.0..1.0))
+        };
+        let p = pt(&mut rng);
+        let a = pt(&mut rng);
+        let b = pt(&mut rng);
+        let c = if i % 4 == 0 {
+            // Nearly coplanar with p, a, b: an ill-conditioned vertex.
+            let t: f64 = rng.random_range(-2.0..2.0);
+            let e = scale * 1e-9 * rng.random_range(-1.0..1.0);
+            std::array::from_fn(|k| p[k] + t * (a[k] - p[k]) + (1.0 - t) * (b[k] - p[k]) + e)
+        } else {
+            pt(&mut rng)
+        };
+        let srcs = if i % 5 == 0 {
+            // One wall among the planes, at an inexact position.
+            let w = p[2] + scale * 0.3;
+            [
+                bis(a),
+                bis(b),
+                PlaneSrc::Wall {
+                    axis: 2,
+                    upper: true,
+                    w,
+                },
+            ]
+        } else {
+            [bis(a), bis(b), bis(c)]
+        };
+        if position_certified(p, srcs) {
+            certified += 1;
+        } else {
+            declined += 1;
+        }
+    }
+    // The ill-conditioned quarter must still mostly be certified (declining is for |H_w| at
+    // the level of its own error bound only).
+    assert!(
+        certified > 19_000,
+        "certified {certified}, declined {declined}"
+    );
+}
