@@ -394,7 +394,7 @@ pub fn homogeneous(a: &FPlane, b: &FPlane, c: &FPlane) -> ([f64; 4], f64, f64) {
 ///
 /// Cheaper than [`FVertex::new`] + [`FVertex::position_error`]: one division, no square root
 /// (`|v|` is bounded by its 1-norm, and `(|v| + e)² ≤ (1+10⁻⁶)|v|² + (1+10⁶)e²`).
-#[inline]
+#[inline(always)]
 pub fn vertex_position(a: &FPlane, b: &FPlane, c: &FPlane) -> Option<([f64; 3], f64, f64)> {
     let (h, e_hxyz, e_hw) = homogeneous(a, b, c);
     let w = h[3];
