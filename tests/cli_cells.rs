@@ -1,16 +1,7 @@
 //! The `vorocosm cells` command: interface, determinism across thread counts, bad input.
 
-use std::process::Command;
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_vorocosm"))
-}
-
-fn tmp(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("vorocosm-cli-cells-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d.join(name)
-}
+mod cli_common;
+use cli_common::{bin, tmp};
 
 #[test]
 fn tables_have_the_documented_headers_and_rows() {

@@ -1,31 +1,13 @@
 //! The `vorocosm lf` command line: exact interface, outputs and error handling.
 
+mod cli_common;
+use cli_common::{bin, run_json, tmp};
+
 use std::path::PathBuf;
-use std::process::Command;
 use vorocosm::cosmo::lf::LuminosityFunction;
 use vorocosm::cosmo::nz;
 use vorocosm::cosmo::photometry::flux_from_apparent;
 use vorocosm::cosmo::Cosmology;
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_vorocosm"))
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("vorocosm-cli-lf-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d.join(name)
-}
-
-fn run_json(args: &[&str]) -> serde_json::Value {
-    let out = bin().args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
 
 fn reference() -> serde_json::Value {
     serde_json::from_str(include_str!("../fixtures/cosmo/reference.json")).unwrap()

@@ -1,37 +1,10 @@
 //! The `vorocosm mesh` command line: exact interface, files read back, clear errors (exit 2).
 
+mod cli_common;
+use cli_common::{fails, run_json, tmp};
+
 mod mesh_readers;
 use mesh_readers::{read_obj, read_ply, read_vtk, read_vtu};
-use std::path::PathBuf;
-use std::process::Command;
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_vorocosm"))
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("vorocosm-cli-mesh-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d.join(name)
-}
-
-fn run_json(args: &[&str]) -> serde_json::Value {
-    let out = bin().args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
-
-fn fails(args: &[&str], needle: &str) {
-    let out = bin().args(args).output().unwrap();
-    assert_eq!(out.status.code(), Some(2), "{args:?} should exit 2");
-    let e = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(e.trim_end().lines().count(), 1, "one line: {e}");
-    assert!(e.contains(needle), "{args:?}: '{e}' lacks '{needle}'");
-}
 
 #[test]
 fn every_format_from_the_command_line() {

@@ -1,16 +1,7 @@
 //! `vorocosm section`: tables, summary keys, errors.
 
-use std::process::Command;
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_vorocosm"))
-}
-
-fn tmp(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("vorocosm-cli-section-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d.join(name)
-}
+mod cli_common;
+use cli_common::{bin, tmp};
 
 #[test]
 fn plane_tables_and_summary() {

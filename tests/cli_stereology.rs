@@ -1,10 +1,7 @@
 //! `vorocosm stereology` on exact sections: interface and bad input.
 
-use std::process::Command;
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_vorocosm"))
-}
+mod cli_common;
+use cli_common::bin;
 
 #[test]
 fn small_run_reports_the_documented_keys_and_files() {
