@@ -71,7 +71,10 @@ pub struct Tessellation {
 #[derive(Debug, Default)]
 pub struct Scratch {
     cc: ClipCell,
-    cand: Vec<(f64, u32, [i32; 3])>,
+    /// Candidates of the current shell: squared distance, position in the grid, run.
+    cand: Vec<(f64, u32, u32)>,
+    /// Runs of blocks of the current shell with their image shift.
+    segs: Vec<Seg>,
     /// Sort keys of `cand`: truncated distance bits above, candidate index below.
     keys: Vec<u64>,
     /// Per-axis data of the current shell (see `clip_at`).
@@ -84,6 +87,22 @@ pub struct Scratch {
 #[inline(always)]
 fn offset(q: &Vec3, sl: &Vec3, p: &Vec3) -> Vec3 {
     std::array::from_fn(|a| (q[a] + sl[a]) - p[a])
+}
+
+/// Squared norm, as the gatherer computes it (the rejection pass's slack assumes these bits).
+#[inline(always)]
+fn norm2(r: &Vec3) -> f64 {
+    r[0] * r[0] + r[1] * r[1] + r[2] * r[2]
+}
+
+/// A run of blocks of one grid row gathered with one image shift.
+#[derive(Clone, Copy, Debug, Default)]
+struct Seg {
+    shift: [i32; 3],
+    /// `shift∘period`.
+    sl: Vec3,
+    /// Bound on the error of each component of an offset computed with `sl`.
+    tol: f64,
 }
 
 /// Low bits of a sort key holding the candidate index (shells with more candidates are sorted
@@ -418,6 +437,11 @@ impl Tessellation {
             ));
         }
         let pos = self.grid.pos_of[id as usize] as usize;
+        self.numbers_at(pos, s)
+    }
+
+    /// [`Tessellation::numbers_with`] for the seed at position `pos` of the grid.
+    fn numbers_at(&self, pos: usize, s: &mut Scratch) -> Result<CellNumbers> {
         self.clip_at(pos, s)?;
         if s.cc.degenerate {
             let c = s.cc.finish()?;
@@ -443,12 +467,24 @@ impl Tessellation {
     where
         S: FnMut(CellNumbers) -> Result<()>,
     {
-        let ids = self.selection_ids(sel, order)?;
-        let bar = self.progress_bar(ids.len());
-        for chunk in ids.chunks(STREAM_CHUNK) {
+        // Grid positions of the selected seeds (in spatial order of all cells these are
+        // increasing: no lookup of a seed's position per cell).
+        let pos: Vec<u32> = if matches!((sel, order), (Selection::All, Order::Spatial)) {
+            (0..self.n as u32)
+                .filter(|&k| match &self.inner {
+                    None => true,
+                    Some(b) => b.contains(&self.grid.pts[k as usize]),
+                })
+                .collect()
+        } else {
+            let ids = self.selection_ids(sel, order)?;
+            ids.iter().map(|&i| self.grid.pos_of[i as usize]).collect()
+        };
+        let bar = self.progress_bar(pos.len());
+        for chunk in pos.chunks(STREAM_CHUNK) {
             let out: Vec<Result<CellNumbers>> = chunk
                 .par_iter()
-                .map_init(Scratch::default, |s, &id| self.numbers_with(id, s))
+                .map_init(Scratch::default, |s, &k| self.numbers_at(k as usize, s))
                 .collect();
             for r in out {
                 sink(r?)?;
@@ -520,7 +556,7 @@ impl Tessellation {
         // index, the image shift and the squared gap from p to that block slab.
         let mut axis = std::mem::take(&mut s.axis);
         let r = self.shells(
-            &mut axis, s, pb, nb, periodic, max_shell, gap, bw_min, slack, scale,
+            &mut axis, s, pos, pb, nb, periodic, max_shell, gap, bw_min, slack, scale,
         );
         s.axis = axis;
         r?;
@@ -537,6 +573,7 @@ impl Tessellation {
         &self,
         axis: &mut [Vec<(usize, i32, f64)>; 3],
         s: &mut Scratch,
+        pos: usize,
         pb: [usize; 3],
         nb: [i64; 3],
         periodic: bool,
@@ -556,12 +593,14 @@ impl Tessellation {
             r * r
         };
         let mut reach2 = reach_of(&s.cc);
-        let mut shell: i64 = 0;
+        // The first shell is the seed's block with its 26 neighbours (one sort for all of
+        // them); shell s > 1 is the surface of the (2s+1)³ cube.
+        let mut shell: i64 = 1;
         loop {
-            if shell > max_shell {
+            if shell > max_shell.max(1) {
                 break;
             }
-            let lb_shell = if shell == 0 {
+            let lb_shell = if shell == 1 {
                 0.0
             } else {
                 (shell - 1) as f64 * bw_min + gap
@@ -606,7 +645,9 @@ impl Tessellation {
                 }
             }
             let mut nc = 0usize;
+            s.segs.clear();
             let w = (2 * shell + 1) as usize;
+            let (nb1, nb2) = (g.nb[1], g.nb[2]);
             for ix in 0..w {
                 let (bx, sx, gx) = axis[0][ix];
                 if bx == usize::MAX || gx * (1.0 - 1e-12) > reach2 {
@@ -614,41 +655,83 @@ impl Tessellation {
                 }
                 for iy in 0..w {
                     let (by, sy, gy) = axis[1][iy];
-                    if by == usize::MAX || (gx + gy) * (1.0 - 1e-12) > reach2 {
+                    let gxy = gx + gy;
+                    if by == usize::MAX || gxy * (1.0 - 1e-12) > reach2 {
                         continue;
                     }
-                    let edge_xy = ix == 0 || ix == w - 1 || iy == 0 || iy == w - 1;
-                    // Only the shell's surface: interior blocks were done before.
-                    let step = if edge_xy || w == 1 { 1 } else { w - 1 };
-                    for iz in (0..w).step_by(step) {
-                        let (bz, sz, gz) = axis[2][iz];
-                        if bz == usize::MAX || (gx + gy + gz) * (1.0 - 1e-12) > reach2 {
-                            continue;
-                        }
-                        let shift = [sx, sy, sz];
-                        let sl: Vec3 = std::array::from_fn(|a| shift[a] as f64 * self.period[a]);
-                        let self_axis = shift.iter().filter(|&&x| x != 0).count() <= 1;
-                        let range = g.block_range(g.block_index(&[bx, by, bz]));
-                        let k0 = range.start;
-                        if s.cand.len() < nc + range.len() {
-                            s.cand.resize(2 * (nc + range.len()) + 64, (0.0, 0, [0; 3]));
-                        }
-                        let pts = &g.pts[range.clone()];
-                        let ids = &g.ids[range];
-                        let out = &mut s.cand[nc..nc + pts.len()];
-                        let mut m = 0usize;
-                        for (i, (q, &id)) in pts.iter().zip(ids).enumerate() {
-                            // Self images: the six axis images are already the initial box.
-                            if self_axis && id == own {
+                    // Only the shell's surface: interior blocks were done before. A row of
+                    // blocks along z is contiguous in `pts`: runs of blocks with one image shift
+                    // are gathered as one range.
+                    let row = (bx * nb1 + by) * nb2;
+                    let edge_xy = w <= 3 || ix == 0 || ix == w - 1 || iy == 0 || iy == w - 1;
+                    let ends: [(usize, usize); 2] = if edge_xy {
+                        [(0, w - 1), (1, 0)]
+                    } else {
+                        [(0, 0), (w - 1, w - 1)]
+                    };
+                    for &(z0, z1) in &ends {
+                        let mut iz = z0;
+                        while iz <= z1 {
+                            let (bz, sz, gz) = axis[2][iz];
+                            if bz == usize::MAX || (gxy + gz) * (1.0 - 1e-12) > reach2 {
+                                iz += 1;
                                 continue;
                             }
-                            let r = offset(q, &sl, &p);
-                            let d2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-                            // Branch-free append (the test is data-dependent).
-                            out[m] = (d2, (k0 + i) as u32, shift);
-                            m += (d2 <= reach2) as usize;
+                            let mut jz = iz;
+                            while jz < z1 {
+                                let (b2, s2, g2) = axis[2][jz + 1];
+                                if b2 != usize::MAX
+                                    && b2 == bz + (jz + 1 - iz)
+                                    && s2 == sz
+                                    && (gxy + g2) * (1.0 - 1e-12) <= reach2
+                                {
+                                    jz += 1;
+                                } else {
+                                    break;
+                                }
+                            }
+                            let bz_last = bz + (jz - iz);
+                            let a = g.start[row + bz] as usize;
+                            let b = g.start[row + bz_last + 1] as usize;
+                            iz = jz + 1;
+                            if a == b {
+                                continue;
+                            }
+                            let shift = [sx, sy, sz];
+                            let sl: Vec3 =
+                                std::array::from_fn(|k| shift[k] as f64 * self.period[k]);
+                            let sl_max = sl[0].abs().max(sl[1].abs()).max(sl[2].abs());
+                            let seg = s.segs.len() as u32;
+                            s.segs.push(Seg {
+                                shift,
+                                sl,
+                                // Error of each component of the offset: two roundings of sums
+                                // and one of the product.
+                                tol: 4.0 * U * (2.0 * scale + 2.0 * sl_max) * (1.0 + 1e-6),
+                            });
+                            // Self images: the six axis images are already the initial box.
+                            let self_axis = shift.iter().filter(|&&x| x != 0).count() <= 1;
+                            let parts = if self_axis && (a..b).contains(&pos) {
+                                [(a, pos), (pos + 1, b)]
+                            } else {
+                                [(a, b), (b, b)]
+                            };
+                            for (a, b) in parts {
+                                let len = b - a;
+                                if s.cand.len() < nc + len {
+                                    s.cand.resize(2 * (nc + len) + 64, (0.0, 0, 0));
+                                }
+                                let out = &mut s.cand[nc..nc + len];
+                                let mut m = 0usize;
+                                for (i, q) in g.pts[a..b].iter().enumerate() {
+                                    let d2 = norm2(&offset(q, &sl, &p));
+                                    // Branch-free append (the test is data-dependent).
+                                    out[m] = (d2, (a + i) as u32, seg);
+                                    m += (d2 <= reach2) as usize;
+                                }
+                                nc += m;
+                            }
                         }
-                        nc += m;
                     }
                 }
             }
@@ -670,7 +753,7 @@ impl Tessellation {
                 s.cand[..nc].sort_unstable_by_key(|c| (c.0.to_bits(), c.1));
             }
             for ci in 0..nc {
-                let (d2, k, shift) = if keyed {
+                let (d2, k, seg) = if keyed {
                     let key = s.keys[ci];
                     if (key >> KEY_BITS) > (reach2.to_bits() >> KEY_BITS) {
                         break;
@@ -685,9 +768,10 @@ impl Tessellation {
                     }
                     break;
                 }
+                let sg = s.segs[seg as usize];
                 let q = g.pts[k as usize];
                 let id = g.ids[k as usize];
-                if d2 == 0.0 && shift == [0; 3] {
+                if d2 == 0.0 && sg.shift == [0; 3] {
                     return Err(Error::DuplicateSeed {
                         first: own.min(id) as usize,
                         second: own.max(id) as usize,
@@ -696,12 +780,8 @@ impl Tessellation {
                         z: p[2],
                     });
                 }
-                let sl: Vec3 = std::array::from_fn(|a| shift[a] as f64 * self.period[a]);
-                let r = offset(&q, &sl, &p);
-                let sl_max = sl[0].abs().max(sl[1].abs()).max(sl[2].abs());
-                // Error of each component of r: two roundings of sums and one of the product.
-                let tol = 4.0 * U * (2.0 * scale + 2.0 * sl_max) * (1.0 + 1e-6);
-                if s.cc.clip_bisector(id, q, shift, &r, d2, tol)? {
+                let r = offset(&q, &sg.sl, &p);
+                if s.cc.clip_bisector(id, q, sg.shift, &r, d2, sg.tol)? {
                     reach2 = reach_of(&s.cc);
                 }
             }

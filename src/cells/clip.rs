@@ -85,10 +85,12 @@ pub(crate) struct ClipCell {
     /// Per vertex: equal to `stamp` when removed by the current cut.
     mark: Vec<u32>,
     stamp: u32,
-    /// Removed vertices of the current cut, increasing.
+    /// Removed vertices of the current cut, increasing (the first `nout`).
     outs: Vec<u16>,
-    /// Vertices the position pass could not classify.
+    nout: usize,
+    /// Vertices the position pass could not classify (the first `nund`).
     undec: Vec<u16>,
+    nund: usize,
     /// Per plane `x` on the cut's boundary: the next plane `y` (dual edge `x → y`).
     nxt: Vec<u16>,
     /// Per plane `x` on the cut's boundary: the kept vertex across `x → y` and the index of
@@ -124,7 +126,9 @@ impl Default for ClipCell {
             mark: Vec::new(),
             stamp: 0,
             outs: Vec::new(),
+            nout: 0,
             undec: Vec::new(),
+            nund: 0,
             nxt: Vec::new(),
             kept: Vec::new(),
             pdone: Vec::new(),
@@ -467,31 +471,37 @@ impl ClipCell {
     /// per-vertex filter and the exact test decide those); the others are certainly inside.
     /// The slack bounds |n_exact·v_exact − n·pos| + |d_exact − d| + the rounding of `n·pos`,
     /// using the global bounds on vertex distances and position errors (|n|₂ ≤ |n|₁).
-    /// `vals_ready`: `vals` already holds `n·pos` for this `n`.
+    /// `ready`: `vals` already holds the values of another certified form of the same plane,
+    /// with its own bounds `(lo, hi)`: below `lo` certainly inside, above `hi` certainly beyond.
     #[inline]
-    fn classify_by_position(&mut self, f: &FPlane, vals_ready: bool) {
-        let [nx, ny, nz] = f.n;
-        let l1 = nx.abs() + ny.abs() + nz.abs();
-        let r = self.rmax;
-        let e = self.e_max;
-        let slack = (l1 * (1.0 + 4.0 * U) * e
-            + 1.75 * f.en * (r + e)
-            + f.ed
-            + 4.0 * U * (1.0 + 1e-6) * (l1 * (r + e) + f.md))
-            * (1.0 + 64.0 * U);
-        let (lo, hi) = (f.d - slack, f.d + slack);
+    fn classify_by_position(&mut self, f: &FPlane, ready: Option<(f64, f64)>) {
         let n = self.px.len();
-        if !vals_ready {
+        let (lo, hi) = if let Some(b) = ready {
+            b
+        } else {
+            let [nx, ny, nz] = f.n;
+            let l1 = nx.abs() + ny.abs() + nz.abs();
+            let r = self.rmax;
+            let e = self.e_max;
+            let slack = (l1 * (1.0 + 4.0 * U) * e
+                + 1.75 * f.en * (r + e)
+                + f.ed
+                + 4.0 * U * (1.0 + 1e-6) * (l1 * (r + e) + f.md))
+                * (1.0 + 64.0 * U);
             self.vals.resize(n, 0.0);
             let (px, py, pz) = (&self.px[..n], &self.py[..n], &self.pz[..n]);
             let vals = &mut self.vals[..n];
             for k in 0..n {
                 vals[k] = nx * px[k] + ny * py[k] + nz * pz[k];
             }
-        }
+            (f.d - slack, f.d + slack)
+        };
         // Branch-free compaction (the sides are data-dependent and mispredict as branches).
-        self.outs.resize(n, 0);
-        self.undec.resize(n, 0);
+        // The buffers only grow (no fill per cut); `nout`/`nund` give their used lengths.
+        if self.outs.len() < n {
+            self.outs.resize(n, 0);
+            self.undec.resize(n, 0);
+        }
         let (mut no, mut nu) = (0usize, 0usize);
         {
             let (outs, undec) = (&mut self.outs[..n], &mut self.undec[..n]);
@@ -504,8 +514,8 @@ impl ClipCell {
                 nu += und as usize;
             }
         }
-        self.outs.truncate(no);
-        self.undec.truncate(nu);
+        self.nout = no;
+        self.nund = nu;
     }
 
     /// Certified upper bound on the distance from the seed to the farthest vertex.
@@ -520,11 +530,13 @@ impl ClipCell {
     ///
     /// A cheap pass rejects the plane when every vertex is certainly inside it (the common
     /// case): `r·pos < d2/2 − slack` for every vertex, the slack covering the errors of `r`,
-    /// `d2`, the vertex positions and the rounding of the dot products. Otherwise the plane
-    /// is built with its certified bounds and [`ClipCell::clip`] decides.
+    /// `d2`, the vertex positions and the rounding of the dot products. Otherwise the same
+    /// values classify the vertices (certainly beyond above `d2/2 + slack`), the plane is built
+    /// with its certified bounds for the new vertices and the undecided ones, and the cell is
+    /// cut.
     ///
     /// # Errors
-    /// As [`ClipCell::clip`].
+    /// As [`ClipCell::clip_plane`].
     #[inline]
     pub fn clip_bisector(
         &mut self,
@@ -559,22 +571,28 @@ impl ClipCell {
         if hit == 0 {
             return Ok(false);
         }
+        // The bound is symmetric: above `d2/2 + slack` a vertex is certainly beyond the plane,
+        // so these values also classify the cut (no second pass with the plane's own bounds).
+        let hi = 0.5 * d2 + slack;
         let src = PlaneSrc::Bisector { q, shift };
         let f = FPlane::new(&src, &self.p, &self.period);
-        // `vals` were computed with `r`; reuse them when the plane's normal is the same f64
-        // vector (always for unshifted neighbours).
-        let ready = f.n == *r;
-        self.clip_plane(Gen::Seed { id, shift }, src, f, ready)
+        self.clip_plane(Gen::Seed { id, shift }, src, f, Some((lo, hi)))
     }
 
     /// Clips by the plane `f` of `gen`/`src`. Returns whether the cell changed.
     ///
     /// # Errors
     /// [`Error::Internal`] if the removed region is not a disk (a broken invariant).
-    fn clip_plane(&mut self, gen: Gen, src: PlaneSrc, f: FPlane, vals_ready: bool) -> Result<bool> {
+    fn clip_plane(
+        &mut self,
+        gen: Gen,
+        src: PlaneSrc,
+        f: FPlane,
+        ready: Option<(f64, f64)>,
+    ) -> Result<bool> {
         let nv = self.verts.len();
-        self.classify_by_position(&f, vals_ready);
-        if self.outs.is_empty() && self.undec.is_empty() {
+        self.classify_by_position(&f, ready);
+        if self.nout == 0 && self.nund == 0 {
             return Ok(false);
         }
         if self.planes.len() >= NONE16 as usize - 1 {
@@ -583,15 +601,15 @@ impl ClipCell {
         let e = self.planes.len() as u16;
         self.planes.push(LPlane { gen, src, f });
         self.exact.push(None);
-        if !self.undec.is_empty() {
+        if self.nund != 0 {
             self.resolve_undecided(e);
-            if self.outs.is_empty() {
+            if self.nout == 0 {
                 self.planes.pop();
                 self.exact.pop();
                 return Ok(false);
             }
         }
-        if self.outs.len() == nv {
+        if self.nout == nv {
             return Err(Error::Internal(format!(
                 "plane {:?} removes every vertex of cell {}",
                 gen, self.own
@@ -606,7 +624,7 @@ impl ClipCell {
     #[inline(never)]
     fn resolve_undecided(&mut self, e: u16) {
         let f = self.planes[e as usize].f;
-        for i in 0..self.undec.len() {
+        for i in 0..self.nund {
             let k = self.undec[i] as usize;
             let s = match side_filtered(&self.fvertex(k), &f) {
                 Some(s) => s,
@@ -623,11 +641,13 @@ impl ClipCell {
                 }
             };
             if s > 0 {
-                self.outs.push(k as u16);
+                // `outs` and `undec` hold disjoint vertices: room for every vertex.
+                self.outs[self.nout] = k as u16;
+                self.nout += 1;
             }
         }
-        self.undec.clear();
-        self.outs.sort_unstable();
+        self.nund = 0;
+        self.outs[..self.nout].sort_unstable();
     }
 
     /// Replaces the removed vertices (`outs`) by the new vertices on plane `e`.
@@ -645,13 +665,20 @@ impl ClipCell {
             self.stamp = 1;
         }
         let stamp = self.stamp;
-        for &k in &self.outs {
-            self.mark[k as usize] = stamp;
+        // Whether a removed vertex attains a maximum (then the maxima are recomputed; otherwise
+        // the new vertices can only raise them).
+        let mut stale = false;
+        for &k in &self.outs[..self.nout] {
+            let k = k as usize;
+            self.mark[k] = stamp;
+            stale |=
+                (self.vr2[k] >= self.r2max) | ((self.verr[k] >= self.e_max) & (self.e_max > 0.0));
         }
+        let (mut r2n, mut en) = (0.0f64, 0.0f64);
         // Boundary dual edges: from a removed vertex to a kept neighbour.
         let mut boundary = 0usize;
         let mut first = NONE16;
-        for oi in 0..self.outs.len() {
+        for oi in 0..self.nout {
             let k = self.outs[oi] as usize;
             let v = self.verts[k];
             for r in 0..3 {
@@ -690,7 +717,7 @@ impl ClipCell {
             )));
         }
         // Vertex indices are u16: refuse a cut that would overflow them.
-        if nv - self.outs.len() + boundary >= NONE16 as usize {
+        if nv - self.nout + boundary >= NONE16 as usize {
             self.reset_nxt_all();
             return Err(Error::Internal(format!(
                 "cell {} would have more than {} vertices",
@@ -700,7 +727,7 @@ impl ClipCell {
         }
         // New vertices along the cycle take the slots of removed ones, then are appended; each
         // is linked to the kept vertex across its first edge and to its predecessor.
-        let nouts = self.outs.len();
+        let nouts = self.nout;
         let mut x = first;
         let mut count = 0usize;
         let mut first_slot = NONE16;
@@ -716,6 +743,8 @@ impl ClipCell {
             }
             self.nxt[x as usize] = NONE16;
             let (mut v, r2, err) = self.make_vertex([x, y, e]);
+            r2n = r2n.max(r2);
+            en = en.max(err);
             let (j, rj) = self.kept[x as usize];
             v.adj[0] = j;
             v.adj[2] = prev;
@@ -794,7 +823,15 @@ impl ClipCell {
         self.pz.truncate(n);
         self.vr2.truncate(n);
         self.verr.truncate(n);
-        self.update_maxima();
+        if stale {
+            self.update_maxima();
+        } else {
+            if r2n > self.r2max {
+                self.r2max = r2n;
+                self.rmax = r2n.sqrt() * (1.0 + 4.0 * U);
+            }
+            self.e_max = self.e_max.max(en);
+        }
         Ok(true)
     }
 
