@@ -75,8 +75,10 @@ pub struct Scratch {
     cand: Vec<(f64, u32, u32)>,
     /// Runs of blocks of the current shell with their image shift.
     segs: Vec<Seg>,
-    /// Sort keys of `cand`: truncated distance bits above, candidate index below.
+    /// Distance class of each candidate of `cand`.
     keys: Vec<u64>,
+    /// Candidates of `cand` by distance class.
+    order: Vec<u32>,
     /// Per-axis data of the current shell (see `clip_at`).
     axis: [Vec<(usize, i32, f64)>; 3],
 }
@@ -105,9 +107,8 @@ struct Seg {
     tol: f64,
 }
 
-/// Low bits of a sort key holding the candidate index (shells with more candidates are sorted
-/// by the full key instead).
-const KEY_BITS: u32 = 20;
+/// Distance classes of a shell's candidates (see `shells`).
+const BUCKETS: usize = 32;
 
 impl Tessellation {
     /// Validates `seeds` in `domain` and builds the neighbour grid.
@@ -566,6 +567,154 @@ impl Tessellation {
         Ok(())
     }
 
+    /// Gathers the candidates of shell `shell` (the surface of the (2·shell+1)³ cube of blocks
+    /// around the seed's block; for shell 1 the whole cube) within `reach2` into `s.cand`, with
+    /// their runs in `s.segs`. Returns their number.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(never)]
+    fn gather_shell(
+        &self,
+        axis: &mut [Vec<(usize, i32, f64)>; 3],
+        s: &mut Scratch,
+        pos: usize,
+        pb: [usize; 3],
+        nb: [i64; 3],
+        periodic: bool,
+        shell: i64,
+        reach2: f64,
+        scale: f64,
+    ) -> usize {
+        let g = &self.grid;
+        let p = s.cc.p;
+        for k in 0..3 {
+            axis[k].clear();
+            for d in -shell..=shell {
+                let c = pb[k] as i64 + d;
+                let (q, r) = if periodic {
+                    let (mut q, mut r) = (0i64, c);
+                    while r < 0 {
+                        r += nb[k];
+                        q -= 1;
+                    }
+                    while r >= nb[k] {
+                        r -= nb[k];
+                        q += 1;
+                    }
+                    (q, r)
+                } else if c < 0 || c >= nb[k] {
+                    (0, -1)
+                } else {
+                    (0, c)
+                };
+                let lo = g.block_lo(k, c);
+                let hi = g.block_lo(k, c + 1);
+                let gk = if p[k] < lo {
+                    lo - p[k]
+                } else if p[k] > hi {
+                    p[k] - hi
+                } else {
+                    0.0
+                };
+                axis[k].push((
+                    if r < 0 { usize::MAX } else { r as usize },
+                    q as i32,
+                    gk * gk,
+                ));
+            }
+        }
+        let mut nc = 0usize;
+        s.segs.clear();
+        let w = (2 * shell + 1) as usize;
+        let (nb1, nb2) = (g.nb[1], g.nb[2]);
+        for ix in 0..w {
+            let (bx, sx, gx) = axis[0][ix];
+            if bx == usize::MAX || gx * (1.0 - 1e-12) > reach2 {
+                continue;
+            }
+            for iy in 0..w {
+                let (by, sy, gy) = axis[1][iy];
+                let gxy = gx + gy;
+                if by == usize::MAX || gxy * (1.0 - 1e-12) > reach2 {
+                    continue;
+                }
+                // Only the shell's surface: interior blocks were done before. A row of
+                // blocks along z is contiguous in `pts`: runs of blocks with one image shift
+                // are gathered as one range.
+                let row = (bx * nb1 + by) * nb2;
+                let edge_xy = w <= 3 || ix == 0 || ix == w - 1 || iy == 0 || iy == w - 1;
+                let ends: [(usize, usize); 2] = if edge_xy {
+                    [(0, w - 1), (1, 0)]
+                } else {
+                    [(0, 0), (w - 1, w - 1)]
+                };
+                for &(z0, z1) in &ends {
+                    let mut iz = z0;
+                    while iz <= z1 {
+                        let (bz, sz, gz) = axis[2][iz];
+                        if bz == usize::MAX || (gxy + gz) * (1.0 - 1e-12) > reach2 {
+                            iz += 1;
+                            continue;
+                        }
+                        let mut jz = iz;
+                        while jz < z1 {
+                            let (b2, s2, g2) = axis[2][jz + 1];
+                            if b2 != usize::MAX
+                                && b2 == bz + (jz + 1 - iz)
+                                && s2 == sz
+                                && (gxy + g2) * (1.0 - 1e-12) <= reach2
+                            {
+                                jz += 1;
+                            } else {
+                                break;
+                            }
+                        }
+                        let bz_last = bz + (jz - iz);
+                        let a = g.start[row + bz] as usize;
+                        let b = g.start[row + bz_last + 1] as usize;
+                        iz = jz + 1;
+                        if a == b {
+                            continue;
+                        }
+                        let shift = [sx, sy, sz];
+                        let sl: Vec3 = std::array::from_fn(|k| shift[k] as f64 * self.period[k]);
+                        let sl_max = sl[0].abs().max(sl[1].abs()).max(sl[2].abs());
+                        let seg = s.segs.len() as u32;
+                        s.segs.push(Seg {
+                            shift,
+                            sl,
+                            // Error of each component of the offset: two roundings of sums
+                            // and one of the product.
+                            tol: 4.0 * U * (2.0 * scale + 2.0 * sl_max) * (1.0 + 1e-6),
+                        });
+                        // Self images: the six axis images are already the initial box.
+                        let self_axis = shift.iter().filter(|&&x| x != 0).count() <= 1;
+                        let parts = if self_axis && (a..b).contains(&pos) {
+                            [(a, pos), (pos + 1, b)]
+                        } else {
+                            [(a, b), (b, b)]
+                        };
+                        for (a, b) in parts {
+                            let len = b - a;
+                            if s.cand.len() < nc + len {
+                                s.cand.resize(2 * (nc + len) + 64, (0.0, 0, 0));
+                            }
+                            let out = &mut s.cand[nc..nc + len];
+                            let mut m = 0usize;
+                            for (i, q) in g.pts[a..b].iter().enumerate() {
+                                let d2 = norm2(&offset(q, &sl, &p));
+                                // Branch-free append (the test is data-dependent).
+                                out[m] = (d2, (a + i) as u32, seg);
+                                m += (d2 <= reach2) as usize;
+                            }
+                            nc += m;
+                        }
+                    }
+                }
+            }
+        }
+        nc
+    }
+
     /// The shell loop of [`Tessellation::clip_at`]: gathers the candidates of each shell of
     /// blocks, nearest first, and clips until the security radius closes the cell.
     #[allow(clippy::too_many_arguments)]
@@ -608,181 +757,63 @@ impl Tessellation {
             if lb_shell * lb_shell * (1.0 - 1e-12) > reach2 {
                 break;
             }
-            for k in 0..3 {
-                axis[k].clear();
-                for d in -shell..=shell {
-                    let c = pb[k] as i64 + d;
-                    let (q, r) = if periodic {
-                        let (mut q, mut r) = (0i64, c);
-                        while r < 0 {
-                            r += nb[k];
-                            q -= 1;
-                        }
-                        while r >= nb[k] {
-                            r -= nb[k];
-                            q += 1;
-                        }
-                        (q, r)
-                    } else if c < 0 || c >= nb[k] {
-                        (0, -1)
-                    } else {
-                        (0, c)
-                    };
-                    let lo = g.block_lo(k, c);
-                    let hi = g.block_lo(k, c + 1);
-                    let gk = if p[k] < lo {
-                        lo - p[k]
-                    } else if p[k] > hi {
-                        p[k] - hi
-                    } else {
-                        0.0
-                    };
-                    axis[k].push((
-                        if r < 0 { usize::MAX } else { r as usize },
-                        q as i32,
-                        gk * gk,
-                    ));
-                }
+            let nc = self.gather_shell(axis, s, pos, pb, nb, periodic, shell, reach2, scale);
+            // Nearest first, up to buckets: the candidates are distributed into BUCKETS
+            // equal-width classes of d2 (a counting sort, no comparisons) and visited class by
+            // class, in gather order inside a class. The visit stops at the first class whose
+            // lower bound exceeds the reach (with a margin for the rounding of the class
+            // index); candidates beyond the reach inside a class are skipped.
+            let mut dmax = 0.0f64;
+            for c in &s.cand[..nc] {
+                dmax = if c.0 > dmax { c.0 } else { dmax };
             }
-            let mut nc = 0usize;
-            s.segs.clear();
-            let w = (2 * shell + 1) as usize;
-            let (nb1, nb2) = (g.nb[1], g.nb[2]);
-            for ix in 0..w {
-                let (bx, sx, gx) = axis[0][ix];
-                if bx == usize::MAX || gx * (1.0 - 1e-12) > reach2 {
-                    continue;
-                }
-                for iy in 0..w {
-                    let (by, sy, gy) = axis[1][iy];
-                    let gxy = gx + gy;
-                    if by == usize::MAX || gxy * (1.0 - 1e-12) > reach2 {
-                        continue;
-                    }
-                    // Only the shell's surface: interior blocks were done before. A row of
-                    // blocks along z is contiguous in `pts`: runs of blocks with one image shift
-                    // are gathered as one range.
-                    let row = (bx * nb1 + by) * nb2;
-                    let edge_xy = w <= 3 || ix == 0 || ix == w - 1 || iy == 0 || iy == w - 1;
-                    let ends: [(usize, usize); 2] = if edge_xy {
-                        [(0, w - 1), (1, 0)]
-                    } else {
-                        [(0, 0), (w - 1, w - 1)]
-                    };
-                    for &(z0, z1) in &ends {
-                        let mut iz = z0;
-                        while iz <= z1 {
-                            let (bz, sz, gz) = axis[2][iz];
-                            if bz == usize::MAX || (gxy + gz) * (1.0 - 1e-12) > reach2 {
-                                iz += 1;
-                                continue;
-                            }
-                            let mut jz = iz;
-                            while jz < z1 {
-                                let (b2, s2, g2) = axis[2][jz + 1];
-                                if b2 != usize::MAX
-                                    && b2 == bz + (jz + 1 - iz)
-                                    && s2 == sz
-                                    && (gxy + g2) * (1.0 - 1e-12) <= reach2
-                                {
-                                    jz += 1;
-                                } else {
-                                    break;
-                                }
-                            }
-                            let bz_last = bz + (jz - iz);
-                            let a = g.start[row + bz] as usize;
-                            let b = g.start[row + bz_last + 1] as usize;
-                            iz = jz + 1;
-                            if a == b {
-                                continue;
-                            }
-                            let shift = [sx, sy, sz];
-                            let sl: Vec3 =
-                                std::array::from_fn(|k| shift[k] as f64 * self.period[k]);
-                            let sl_max = sl[0].abs().max(sl[1].abs()).max(sl[2].abs());
-                            let seg = s.segs.len() as u32;
-                            s.segs.push(Seg {
-                                shift,
-                                sl,
-                                // Error of each component of the offset: two roundings of sums
-                                // and one of the product.
-                                tol: 4.0 * U * (2.0 * scale + 2.0 * sl_max) * (1.0 + 1e-6),
-                            });
-                            // Self images: the six axis images are already the initial box.
-                            let self_axis = shift.iter().filter(|&&x| x != 0).count() <= 1;
-                            let parts = if self_axis && (a..b).contains(&pos) {
-                                [(a, pos), (pos + 1, b)]
-                            } else {
-                                [(a, b), (b, b)]
-                            };
-                            for (a, b) in parts {
-                                let len = b - a;
-                                if s.cand.len() < nc + len {
-                                    s.cand.resize(2 * (nc + len) + 64, (0.0, 0, 0));
-                                }
-                                let out = &mut s.cand[nc..nc + len];
-                                let mut m = 0usize;
-                                for (i, q) in g.pts[a..b].iter().enumerate() {
-                                    let d2 = norm2(&offset(q, &sl, &p));
-                                    // Branch-free append (the test is data-dependent).
-                                    out[m] = (d2, (a + i) as u32, seg);
-                                    m += (d2 <= reach2) as usize;
-                                }
-                                nc += m;
-                            }
-                        }
-                    }
-                }
-            }
-            // d2 >= 0, so its bit pattern orders like the value. Keys keep the distance's top
-            // bits (relative precision 2^-32) above the candidate index: the order is by
-            // distance up to that precision, and the loop below stops only once the truncated
-            // distance exceeds the truncated reach, so no candidate within reach is skipped.
-            let keyed = nc < (1 << KEY_BITS);
-            if keyed {
-                s.keys.clear();
-                s.keys.extend(
-                    s.cand[..nc]
-                        .iter()
-                        .enumerate()
-                        .map(|(i, c)| ((c.0.to_bits() >> KEY_BITS) << KEY_BITS) | i as u64),
-                );
-                s.keys.sort_unstable();
+            let scale_b = if dmax > 0.0 {
+                BUCKETS as f64 / dmax
             } else {
-                s.cand[..nc].sort_unstable_by_key(|c| (c.0.to_bits(), c.1));
+                0.0
+            };
+            let mut count = [0u32; BUCKETS + 1];
+            s.keys.clear();
+            s.keys.extend(s.cand[..nc].iter().map(|c| {
+                let b = ((c.0 * scale_b) as usize).min(BUCKETS - 1);
+                count[b + 1] += 1;
+                b as u64
+            }));
+            for b in 0..BUCKETS {
+                count[b + 1] += count[b];
             }
-            for ci in 0..nc {
-                let (d2, k, seg) = if keyed {
-                    let key = s.keys[ci];
-                    if (key >> KEY_BITS) > (reach2.to_bits() >> KEY_BITS) {
-                        break;
-                    }
-                    s.cand[(key & ((1 << KEY_BITS) - 1)) as usize]
-                } else {
-                    s.cand[ci]
-                };
-                if d2 > reach2 {
-                    if keyed {
-                        continue;
-                    }
+            let starts = count;
+            s.order.resize(nc, 0);
+            for (i, &b) in s.keys.iter().enumerate() {
+                let b = b as usize;
+                s.order[count[b] as usize] = i as u32;
+                count[b] += 1;
+            }
+            for b in 0..BUCKETS {
+                if (b as f64) * (1.0 - 1e-9) > reach2 * scale_b {
                     break;
                 }
-                let sg = s.segs[seg as usize];
-                let q = g.pts[k as usize];
-                let id = g.ids[k as usize];
-                if d2 == 0.0 && sg.shift == [0; 3] {
-                    return Err(Error::DuplicateSeed {
-                        first: own.min(id) as usize,
-                        second: own.max(id) as usize,
-                        x: p[0],
-                        y: p[1],
-                        z: p[2],
-                    });
-                }
-                let r = offset(&q, &sg.sl, &p);
-                if s.cc.clip_bisector(id, q, sg.shift, &r, d2, sg.tol)? {
-                    reach2 = reach_of(&s.cc);
+                for oi in starts[b]..starts[b + 1] {
+                    let (d2, k, seg) = s.cand[s.order[oi as usize] as usize];
+                    if d2 > reach2 {
+                        continue;
+                    }
+                    let sg = s.segs[seg as usize];
+                    let q = g.pts[k as usize];
+                    let id = g.ids[k as usize];
+                    if d2 == 0.0 && sg.shift == [0; 3] {
+                        return Err(Error::DuplicateSeed {
+                            first: own.min(id) as usize,
+                            second: own.max(id) as usize,
+                            x: p[0],
+                            y: p[1],
+                            z: p[2],
+                        });
+                    }
+                    let r = offset(&q, &sg.sl, &p);
+                    if s.cc.clip_bisector(id, q, sg.shift, &r, d2, sg.tol)? {
+                        reach2 = reach_of(&s.cc);
+                    }
                 }
             }
             shell += 1;

@@ -96,8 +96,10 @@ pub(crate) struct ClipCell {
     /// Per plane `x` on the cut's boundary: the kept vertex across `x → y` and the index of
     /// that edge in the kept vertex's `adj`.
     kept: Vec<(u16, u8)>,
-    /// Per plane: face already measured (scratch of `fast_numbers`).
+    /// Per plane: a face of the cell (scratch of `fast_numbers`).
     pdone: Vec<bool>,
+    /// Per plane: unit normal, distance from the seed, doubled area (scratch of `fast_numbers`).
+    pacc: Vec<[f64; 5]>,
     box_adj: Option<[[u16; 3]; 8]>,
     pbox: Option<Box<PeriodicBox>>,
 }
@@ -132,6 +134,7 @@ impl Default for ClipCell {
             nxt: Vec::new(),
             kept: Vec::new(),
             pdone: Vec::new(),
+            pacc: Vec::new(),
             box_adj: None,
             pbox: None,
         }
@@ -364,71 +367,65 @@ impl ClipCell {
     /// The cell's numbers without building a [`crate::cells::Cell`]: valid only when
     /// `!self.degenerate` (then the perturbed polytope is the true one: no merging needed).
     /// Returns (volume, area, faces, vertices, edges, touches_wall), using cell-frame positions.
-    /// Each face is walked once through the vertex adjacency.
+    ///
+    /// No face is walked: each vertex `k` with planes `(a, b, c)` owns the three half-edges
+    /// `k → adj[r]`, and the half-edge across the dual edge `t[r] → t[r+1]` is an edge of face
+    /// `t[r]`, traversed in that face's (consistent) orientation. So `Σ (pos_k × pos_j)·n̂_f`
+    /// over the half-edges of face `f` is twice its signed area, and the volume is
+    /// `Σ_f h_f A_f / 3` with `h_f` the distance of the seed (the origin) from plane `f`.
     pub fn fast_numbers(&mut self) -> Result<(f64, f64, u32, u32, u32, bool)> {
         let nv = self.verts.len();
         let np = self.planes.len();
         self.pdone.clear();
         self.pdone.resize(np, false);
-        let (mut vol, mut area) = (0.0, 0.0);
-        let mut faces = 0u32;
-        let mut wall = false;
-        let broken = |own: u32, what: &str| Error::Internal(format!("cell {own}: {what}"));
-        for k0 in 0..nv {
-            for r0 in 0..3 {
-                let x = self.verts[k0].t[r0];
-                if self.pdone[x as usize] {
-                    continue;
-                }
+        for v in &self.verts {
+            for &x in &v.t {
                 self.pdone[x as usize] = true;
-                faces += 1;
-                if matches!(self.planes[x as usize].gen, Gen::Wall(_)) {
-                    wall = true;
-                }
-                let o = self.verts[k0].pos;
-                let (mut k, mut r) = (k0, r0);
-                let mut prev = [0.0f64; 3];
-                let mut a = [0.0f64; 3];
-                let mut corners = 1usize;
-                loop {
-                    let j = self.verts[k].adj[(r + 2) % 3] as usize;
-                    if j == k0 {
-                        break;
-                    }
-                    if j >= nv || corners > nv {
-                        return Err(broken(self.own, "broken face cycle"));
-                    }
-                    let tj = self.verts[j].t;
-                    r = if tj[0] == x {
-                        0
-                    } else if tj[1] == x {
-                        1
-                    } else if tj[2] == x {
-                        2
-                    } else {
-                        return Err(broken(self.own, "face cycle leaves its plane"));
-                    };
-                    let p = self.verts[j].pos;
-                    let rel = [p[0] - o[0], p[1] - o[1], p[2] - o[2]];
-                    if corners > 1 {
-                        let c = crate::geom::cross(&prev, &rel);
-                        a = [a[0] + c[0], a[1] + c[1], a[2] + c[2]];
-                        vol += crate::geom::dot(&o, &c);
-                    }
-                    corners += 1;
-                    prev = rel;
-                    k = j;
-                }
-                if corners < 3 {
-                    return Err(Error::Internal(format!(
-                        "cell {}: face with {} corners",
-                        self.own, corners
-                    )));
-                }
-                area += 0.5 * crate::geom::norm(&a);
             }
         }
-        Ok((vol / 6.0, area, faces, nv as u32, (3 * nv / 2) as u32, wall))
+        // Per face: unit normal, distance of the origin, doubled signed area.
+        self.pacc.clear();
+        self.pacc.resize(np, [0.0; 5]);
+        let (mut faces, mut wall) = (0u32, false);
+        for (i, pl) in self.planes.iter().enumerate() {
+            if !self.pdone[i] {
+                continue;
+            }
+            faces += 1;
+            wall |= matches!(pl.gen, Gen::Wall(_));
+            let n = pl.f.n;
+            let inv = 1.0 / (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+            self.pacc[i] = [n[0] * inv, n[1] * inv, n[2] * inv, pl.f.d * inv, 0.0];
+        }
+        for k in 0..nv {
+            let v = self.verts[k];
+            let o = v.pos;
+            for r in 0..3 {
+                let j = v.adj[r] as usize;
+                if j >= nv {
+                    return Err(Error::Internal(format!(
+                        "cell {}: dangling vertex adjacency",
+                        self.own
+                    )));
+                }
+                let c = crate::geom::cross(&o, &self.verts[j].pos);
+                let f = &mut self.pacc[v.t[r] as usize];
+                f[4] += c[0] * f[0] + c[1] * f[1] + c[2] * f[2];
+            }
+        }
+        let (mut vol, mut area) = (0.0, 0.0);
+        for f in &self.pacc {
+            let a = 0.5 * f[4].abs();
+            area += a;
+            vol += f[3] * a;
+        }
+        if faces < 4 {
+            return Err(Error::Internal(format!(
+                "cell {}: {} faces",
+                self.own, faces
+            )));
+        }
+        Ok((vol / 3.0, area, faces, nv as u32, (3 * nv / 2) as u32, wall))
     }
 
     /// Unperturbed exact sign of vertex `k` against plane `e` (0 when it lies on the plane).
@@ -496,7 +493,8 @@ impl ClipCell {
             }
             (f.d - slack, f.d + slack)
         };
-        // Branch-free compaction (the sides are data-dependent and mispredict as branches).
+        // Candidates (value ≥ lo) are few: a bit mask per 64 vertices (branch-free), then only
+        // its set bits are visited (in increasing order, as `outs` must be).
         // The buffers only grow (no fill per cut); `nout`/`nund` give their used lengths.
         if self.outs.len() < n {
             self.outs.resize(n, 0);
@@ -505,13 +503,23 @@ impl ClipCell {
         let (mut no, mut nu) = (0usize, 0usize);
         {
             let (outs, undec) = (&mut self.outs[..n], &mut self.undec[..n]);
-            for (k, &v) in self.vals[..n].iter().enumerate() {
-                let out = v > hi;
-                let und = (v >= lo) & !out;
-                outs[no.min(n - 1)] = k as u16;
-                undec[nu.min(n - 1)] = k as u16;
-                no += out as usize;
-                nu += und as usize;
+            let vals = &self.vals[..n];
+            for (c, chunk) in vals.chunks(64).enumerate() {
+                let mut m = 0u64;
+                for (i, &v) in chunk.iter().enumerate() {
+                    m |= ((v >= lo) as u64) << i;
+                }
+                while m != 0 {
+                    let k = c * 64 + m.trailing_zeros() as usize;
+                    m &= m - 1;
+                    if vals[k] > hi {
+                        outs[no] = k as u16;
+                        no += 1;
+                    } else {
+                        undec[nu] = k as u16;
+                        nu += 1;
+                    }
+                }
             }
         }
         self.nout = no;
@@ -678,37 +686,38 @@ impl ClipCell {
         // Boundary dual edges: from a removed vertex to a kept neighbour.
         let mut boundary = 0usize;
         let mut first = NONE16;
+        // Branch-free (which neighbours are kept is data-dependent): entries of removed
+        // neighbours rewrite their old values; inconsistencies are collected in `bad`.
+        let mut bad = false;
         for oi in 0..self.nout {
             let k = self.outs[oi] as usize;
             let v = self.verts[k];
             for r in 0..3 {
                 let j = v.adj[r] as usize;
-                if self.mark[j] == stamp {
-                    continue;
-                }
-                let (a, b) = (v.t[r], v.t[(r + 1) % 3]);
+                let keep = self.mark[j] != stamp;
+                let (a, b) = (v.t[r] as usize, v.t[(r + 1) % 3]);
                 let aj = self.verts[j].adj;
-                let rj = if aj[0] as usize == k {
-                    0u8
-                } else if aj[1] as usize == k {
-                    1
-                } else if aj[2] as usize == k {
-                    2
-                } else {
-                    3
-                };
-                if rj == 3 || self.nxt[a as usize] != NONE16 {
-                    self.reset_nxt_all();
-                    return Err(Error::Internal(format!(
-                        "removed region of cell {} is not a disk",
-                        self.own
-                    )));
-                }
-                self.nxt[a as usize] = b;
-                self.kept[a as usize] = (j as u16, rj);
-                boundary += 1;
-                first = a;
+                let (m0, m1, m2) = (
+                    aj[0] as usize == k,
+                    aj[1] as usize == k,
+                    aj[2] as usize == k,
+                );
+                let rj = m1 as u8 + 2 * m2 as u8;
+                let old = self.nxt[a];
+                bad |= keep & (!(m0 | m1 | m2) | (old != NONE16));
+                self.nxt[a] = if keep { b } else { old };
+                let kp = self.kept[a];
+                self.kept[a] = if keep { (j as u16, rj) } else { kp };
+                boundary += keep as usize;
+                first = if keep { a as u16 } else { first };
             }
+        }
+        if bad {
+            self.reset_nxt_all();
+            return Err(Error::Internal(format!(
+                "removed region of cell {} is not a disk",
+                self.own
+            )));
         }
         if first == NONE16 {
             return Err(Error::Internal(format!(
@@ -743,8 +752,9 @@ impl ClipCell {
             }
             self.nxt[x as usize] = NONE16;
             let (mut v, r2, err) = self.make_vertex([x, y, e]);
-            r2n = r2n.max(r2);
-            en = en.max(err);
+            // Select form (never NaN).
+            r2n = if r2 > r2n { r2 } else { r2n };
+            en = if err > en { err } else { en };
             let (j, rj) = self.kept[x as usize];
             v.adj[0] = j;
             v.adj[2] = prev;
