@@ -782,38 +782,38 @@ impl Tessellation {
             for b in 0..BUCKETS {
                 count[b + 1] += count[b];
             }
-            let starts = count;
             s.order.resize(nc, 0);
             for (i, &b) in s.keys.iter().enumerate() {
                 let b = b as usize;
                 s.order[count[b] as usize] = i as u32;
                 count[b] += 1;
             }
-            for b in 0..BUCKETS {
-                if (b as f64) * (1.0 - 1e-9) > reach2 * scale_b {
+            // One loop over the classes in order (no loop per class: their lengths are
+            // data-dependent and every loop exit would be mispredicted).
+            for oi in 0..nc {
+                let ci = s.order[oi] as usize;
+                if (s.keys[ci] as f64) * (1.0 - 1e-9) > reach2 * scale_b {
                     break;
                 }
-                for oi in starts[b]..starts[b + 1] {
-                    let (d2, k, seg) = s.cand[s.order[oi as usize] as usize];
-                    if d2 > reach2 {
-                        continue;
-                    }
-                    let sg = s.segs[seg as usize];
-                    let q = g.pts[k as usize];
-                    let id = g.ids[k as usize];
-                    if d2 == 0.0 && sg.shift == [0; 3] {
-                        return Err(Error::DuplicateSeed {
-                            first: own.min(id) as usize,
-                            second: own.max(id) as usize,
-                            x: p[0],
-                            y: p[1],
-                            z: p[2],
-                        });
-                    }
-                    let r = offset(&q, &sg.sl, &p);
-                    if s.cc.clip_bisector(id, q, sg.shift, &r, d2, sg.tol)? {
-                        reach2 = reach_of(&s.cc);
-                    }
+                let (d2, k, seg) = s.cand[ci];
+                if d2 > reach2 {
+                    continue;
+                }
+                let sg = s.segs[seg as usize];
+                let q = g.pts[k as usize];
+                let id = g.ids[k as usize];
+                if d2 == 0.0 && sg.shift == [0; 3] {
+                    return Err(Error::DuplicateSeed {
+                        first: own.min(id) as usize,
+                        second: own.max(id) as usize,
+                        x: p[0],
+                        y: p[1],
+                        z: p[2],
+                    });
+                }
+                let r = offset(&q, &sg.sl, &p);
+                if s.cc.clip_bisector(id, q, sg.shift, &r, d2, sg.tol)? {
+                    reach2 = reach_of(&s.cc);
                 }
             }
             shell += 1;

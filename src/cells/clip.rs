@@ -20,6 +20,7 @@ use crate::geom::predicates::{
     XPlane, U,
 };
 use crate::geom::Vec3;
+use std::hint::select_unpredictable;
 
 /// A plane of a cell under construction.
 #[derive(Clone, Copy, Debug)]
@@ -93,9 +94,9 @@ pub(crate) struct ClipCell {
     nund: usize,
     /// Per plane `x` on the cut's boundary: the next plane `y` (dual edge `x → y`).
     nxt: Vec<u16>,
-    /// Per plane `x` on the cut's boundary: the kept vertex across `x → y` and the index of
-    /// that edge in the kept vertex's `adj`.
-    kept: Vec<(u16, u8)>,
+    /// Per plane `x` on the cut's boundary: the kept vertex across `x → y` (bits 8..24) and
+    /// the index of that edge in the kept vertex's `adj` (bits 0..8).
+    kept: Vec<u32>,
     /// Per plane: a face of the cell (scratch of `fast_numbers`).
     pdone: Vec<bool>,
     /// Per plane: unit normal, distance from the seed, doubled area (scratch of `fast_numbers`).
@@ -662,7 +663,7 @@ impl ClipCell {
     fn cut(&mut self, e: u16, nv: usize) -> Result<bool> {
         if self.nxt.len() < self.planes.len() {
             self.nxt.resize(self.planes.len(), NONE16);
-            self.kept.resize(self.planes.len(), (0, 0));
+            self.kept.resize(self.planes.len(), 0);
         }
         if self.mark.len() < nv {
             self.mark.resize(nv, 0);
@@ -705,11 +706,12 @@ impl ClipCell {
                 let rj = m1 as u8 + 2 * m2 as u8;
                 let old = self.nxt[a];
                 bad |= keep & (!(m0 | m1 | m2) | (old != NONE16));
-                self.nxt[a] = if keep { b } else { old };
+                // (A plain `if`, even masks, is compiled to a branch here.)
+                self.nxt[a] = select_unpredictable(keep, b, old);
                 let kp = self.kept[a];
-                self.kept[a] = if keep { (j as u16, rj) } else { kp };
+                self.kept[a] = select_unpredictable(keep, ((j as u32) << 8) | rj as u32, kp);
                 boundary += keep as usize;
-                first = if keep { a as u16 } else { first };
+                first = select_unpredictable(keep, a as u16, first);
             }
         }
         if bad {
@@ -755,7 +757,8 @@ impl ClipCell {
             // Select form (never NaN).
             r2n = if r2 > r2n { r2 } else { r2n };
             en = if err > en { err } else { en };
-            let (j, rj) = self.kept[x as usize];
+            let kx = self.kept[x as usize];
+            let (j, rj) = ((kx >> 8) as u16, kx & 0xff);
             v.adj[0] = j;
             v.adj[2] = prev;
             let slot = if count < nouts {
