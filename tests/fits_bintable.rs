@@ -14,7 +14,7 @@ fn card(s: &str) -> String {
 fn header_block(cards: &[String]) -> Vec<u8> {
     let mut h: String = cards.concat();
     h.push_str(&card("END"));
-    while h.len() % 2880 != 0 {
+    while !h.len().is_multiple_of(2880) {
         h.push(' ');
     }
     h.into_bytes()

@@ -711,7 +711,11 @@ fn slater(m: usize, n: usize, a: &[f64], b: &[f64], z: f64) -> Result<f64> {
     if z == 0.0 {
         return Err(Error::Numerical("Slater series at z = 0".into()));
     }
-    let sign_x = if (p + m + n) % 2 == 0 { 1.0 } else { -1.0 }; // (−1)^{p−m−n}
+    let sign_x = if (p + m + n).is_multiple_of(2) {
+        1.0
+    } else {
+        -1.0
+    }; // (−1)^{p−m−n}
     let x = sign_x * z;
     let mut total = 0.0;
     let mut scale = 0.0f64;
