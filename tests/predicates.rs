@@ -255,3 +255,28 @@ fn vertex_position_bounds_are_certified() {
         "certified {certified}, declined {declined}"
     );
 }
+
+#[test]
+fn unshifted_bisector_shortcut_matches_the_general_plane() {
+    // `FPlane::bisector_unshifted` (from the gatherer's offset and squared norm) must give the
+    // same plane as `FPlane::new`, and a `rho` that bounds the general one.
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(43);
+    for i in 0..20_000 {
+        let scale = [1e-3, 1.0, 1e3, 1e-9][i % 4];
+        let off = [0.0, 1e2, -7e4, 3.0][i % 4];
+        let pt = |rng: &mut rand_pcg::Pcg64| -> [f64; 3] {
+            std::array::from_fn(|_| off + scale * rng.random_range(-1.0..1.0))
+        };
+        let (p, q) = (pt(&mut rng), pt(&mut rng));
+        let r: [f64; 3] = std::array::from_fn(|k| q[k] - p[k]);
+        let s = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+        let fast = FPlane::bisector_unshifted(&r, s);
+        let full = FPlane::new(&bis(q), &p, &[0.0; 3]);
+        assert_eq!(
+            (fast.n, fast.d, fast.mn, fast.en, fast.md, fast.ed),
+            (full.n, full.d, full.mn, full.en, full.md, full.ed)
+        );
+        assert!(fast.rho >= full.rho, "{} < {}", fast.rho, full.rho);
+        assert!(fast.rho <= 4.0 * full.rho.max(f64::EPSILON), "{}", fast.rho);
+    }
+}

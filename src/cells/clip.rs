@@ -584,7 +584,12 @@ impl ClipCell {
         // so these values also classify the cut (no second pass with the plane's own bounds).
         let hi = 0.5 * d2 + slack;
         let src = PlaneSrc::Bisector { q, shift };
-        let f = FPlane::new(&src, &self.p, &self.period);
+        let f = if shift == [0; 3] {
+            // The gatherer's `r` and `d2` are `fl(q − p)` and its rounded squared norm.
+            FPlane::bisector_unshifted(r, d2)
+        } else {
+            FPlane::new(&src, &self.p, &self.period)
+        };
         self.clip_plane(Gen::Seed { id, shift }, src, f, Some((lo, hi)))
     }
 

@@ -56,6 +56,11 @@ pub const U: f64 = f64::EPSILON / 2.0;
 /// evaluation (a sum of at most ~16 non-negative products).
 const BOUND_INFLATION: f64 = 1.0 + 64.0 * U;
 
+/// Bound on `rho` of every unshifted bisector (see [`FPlane::bisector_unshifted`]):
+/// `max(c, (c(6 + 3c)/(1 − 3u) + γ₃)·inflation)·(1 + 2u)` with `c = u(1+4u)`, rounded up
+/// generously (the second term is about `9u`; this is `10u`).
+pub const BISECTOR_RHO: f64 = 10.0 * U;
+
 /// `γ_k = k u / (1 − k u)`, the classic bound on k chained roundings; slightly enlarged.
 #[inline]
 const fn gamma(k: f64) -> f64 {
@@ -213,6 +218,32 @@ impl FPlane {
                     rho: ratio(ed, d.abs()),
                 }
             }
+        }
+    }
+
+    /// [`FPlane::new`] of an unshifted bisector, given `r = fl(q − p)` (componentwise) and
+    /// `s = fl(r₀² + r₁² + r₂²)` as the caller already computed them: the same `n`, `d`, `mn`,
+    /// `en`, `md` and `ed`, and instead of the two divisions of `rho` a constant bound on it.
+    ///
+    /// With `c = u(1+4u)`: `en = c·mn`, so `en/mn = c`; and `ed/|d| ≤ c(6 + 3c)/(1 − 3u) + γ₃`
+    /// (inflated) because `|n|₁ ≤ 3 mn` and `d ≥ mn²(1 − 3u)/2`. [`BISECTOR_RHO`] exceeds both
+    /// with the rounding of `ratio` and of its own evaluation.
+    #[inline]
+    pub fn bisector_unshifted(r: &[f64; 3], s: f64) -> FPlane {
+        let n = *r;
+        let mn = n[0].abs().max(n[1].abs()).max(n[2].abs());
+        let en = U * (1.0 + 4.0 * U) * mn;
+        let d = 0.5 * s;
+        let l1 = n[0].abs() + n[1].abs() + n[2].abs();
+        let ed = (0.5 * en * (2.0 * l1 + 3.0 * en) + gamma(3.0) * d) * BOUND_INFLATION;
+        FPlane {
+            n,
+            d,
+            mn,
+            en,
+            md: d.abs(),
+            ed,
+            rho: BISECTOR_RHO,
         }
     }
 
