@@ -663,7 +663,7 @@ impl ClipCell {
             let normal = if a > 0.0 {
                 scale(&av, if own_is_frame { 1.0 / a } else { -1.0 / a })
             } else {
-                let n = self.planes[*x as usize].f.n;
+                let n = self.pf[*x as usize].n;
                 scale(&n, 1.0 / norm(&n))
             };
             area += a;

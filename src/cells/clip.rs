@@ -22,12 +22,12 @@ use crate::geom::predicates::{
 use crate::geom::Vec3;
 use std::hint::select_unpredictable;
 
-/// A plane of a cell under construction.
+/// A plane of a cell under construction: what generates it (its `f64` form is in
+/// [`ClipCell::pf`], apart: the hot loops read only that).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct LPlane {
     pub gen: Gen,
     pub src: PlaneSrc,
-    pub f: FPlane,
 }
 
 /// A vertex of a cell under construction.
@@ -58,6 +58,8 @@ pub(crate) struct ClipCell {
     pub own: u32,
     pub period: Vec3,
     pub planes: Vec<LPlane>,
+    /// The `f64` planes with their error bounds (synchronised with `planes`).
+    pub pf: Vec<FPlane>,
     exact: Vec<Option<XPlane>>,
     pub verts: Vec<Vert>,
     /// Certified upper bound on max |v|² over vertices.
@@ -71,7 +73,8 @@ pub(crate) struct ClipCell {
     /// Set when any exact tie (zero unperturbed sign) occurred: only then can the perturbed
     /// polytope have zero-length edges or zero-area faces to merge.
     pub degenerate: bool,
-    /// Largest vertex position error bound.
+    /// Bound on every current vertex's position error (the largest over all vertices made
+    /// for this cell so far).
     pub e_max: f64,
     /// Vertex positions, structure of arrays (synchronised with `verts`).
     px: Vec<f64>,
@@ -112,6 +115,7 @@ impl Default for ClipCell {
             own: 0,
             period: [0.0; 3],
             planes: Vec::new(),
+            pf: Vec::new(),
             exact: Vec::new(),
             verts: Vec::new(),
             r2max: 0.0,
@@ -187,6 +191,7 @@ impl ClipCell {
         self.own = own;
         self.period = period;
         self.planes.clear();
+        self.pf.clear();
         self.exact.clear();
         self.verts.clear();
         self.unresolved = false;
@@ -201,11 +206,8 @@ impl ClipCell {
             }
             let pb = self.pbox.as_ref().expect("just built");
             for (i, (gen, src)) in box_planes.into_iter().enumerate() {
-                self.planes.push(LPlane {
-                    gen,
-                    src,
-                    f: pb.f[i],
-                });
+                self.planes.push(LPlane { gen, src });
+                self.pf.push(pb.f[i]);
                 self.exact.push(None);
             }
             self.verts.extend_from_slice(&pb.verts);
@@ -215,8 +217,8 @@ impl ClipCell {
             self.verr.extend_from_slice(&pb.err);
         } else {
             for (gen, src) in box_planes {
-                let f = FPlane::new(&src, &p, &period);
-                self.planes.push(LPlane { gen, src, f });
+                self.pf.push(FPlane::new(&src, &p, &period));
+                self.planes.push(LPlane { gen, src });
                 self.exact.push(None);
             }
             self.push_box_vertices();
@@ -256,8 +258,8 @@ impl ClipCell {
             self.planes.push(LPlane {
                 gen: *gen,
                 src: *src,
-                f: f[i],
             });
+            self.pf.push(f[i]);
             self.exact.push(None);
         }
         self.push_box_vertices();
@@ -265,6 +267,7 @@ impl ClipCell {
         let r2: [f64; 8] = std::array::from_fn(|k| self.vr2[k]);
         let err: [f64; 8] = std::array::from_fn(|k| self.verr[k]);
         self.planes.clear();
+        self.pf.clear();
         self.exact.clear();
         self.verts.clear();
         PeriodicBox {
@@ -280,9 +283,9 @@ impl ClipCell {
     #[inline(always)]
     fn make_vertex(&mut self, t: [u16; 3]) -> (Vert, f64, f64) {
         let (a, b, c) = (
-            &self.planes[t[0] as usize].f,
-            &self.planes[t[1] as usize].f,
-            &self.planes[t[2] as usize].f,
+            &self.pf[t[0] as usize],
+            &self.pf[t[1] as usize],
+            &self.pf[t[2] as usize],
         );
         let (pos, err, r2) = match vertex_position(a, b, c) {
             Some(x) => x,
@@ -317,9 +320,9 @@ impl ClipCell {
     fn fvertex(&self, k: usize) -> FVertex {
         let t = self.verts[k].t;
         FVertex::new(
-            &self.planes[t[0] as usize].f,
-            &self.planes[t[1] as usize].f,
-            &self.planes[t[2] as usize].f,
+            &self.pf[t[0] as usize],
+            &self.pf[t[1] as usize],
+            &self.pf[t[2] as usize],
         )
     }
 
@@ -394,9 +397,9 @@ impl ClipCell {
             }
             faces += 1;
             wall |= matches!(pl.gen, Gen::Wall(_));
-            let n = pl.f.n;
+            let n = self.pf[i].n;
             let inv = 1.0 / (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
-            self.pacc[i] = [n[0] * inv, n[1] * inv, n[2] * inv, pl.f.d * inv, 0.0];
+            self.pacc[i] = [n[0] * inv, n[1] * inv, n[2] * inv, self.pf[i].d * inv, 0.0];
         }
         for k in 0..nv {
             let v = self.verts[k];
@@ -432,7 +435,7 @@ impl ClipCell {
     /// Unperturbed exact sign of vertex `k` against plane `e` (0 when it lies on the plane).
     pub fn unperturbed_side(&mut self, k: usize, e: u16) -> i8 {
         let fv = self.fvertex(k);
-        if let Some(s) = side_filtered(&fv, &self.planes[e as usize].f) {
+        if let Some(s) = side_filtered(&fv, &self.pf[e as usize]) {
             return s;
         }
         let t = self.verts[k].t;
@@ -450,6 +453,19 @@ impl ClipCell {
         self.r2max = r2;
         self.rmax = r2.sqrt() * (1.0 + 4.0 * U);
         self.e_max = e;
+    }
+
+    /// Recomputes the radius bound only. `e_max` is kept as the largest error bound of any
+    /// vertex of this cell so far (still a bound for the current vertices; the error bounds
+    /// are ~10⁻¹⁵ relative, so keeping the largest costs the filters nothing).
+    fn update_radius(&mut self) {
+        let n = self.verts.len();
+        let mut r2 = 0.0f64;
+        for &a in &self.vr2[..n] {
+            r2 = if a > r2 { a } else { r2 };
+        }
+        self.r2max = r2;
+        self.rmax = r2.sqrt() * (1.0 + 4.0 * U);
     }
 
     fn rebuild_soa(&mut self) {
@@ -613,12 +629,14 @@ impl ClipCell {
             return Err(Error::Internal("cell has too many planes".into()));
         }
         let e = self.planes.len() as u16;
-        self.planes.push(LPlane { gen, src, f });
+        self.planes.push(LPlane { gen, src });
+        self.pf.push(f);
         self.exact.push(None);
         if self.nund != 0 {
             self.resolve_undecided(e);
             if self.nout == 0 {
                 self.planes.pop();
+                self.pf.pop();
                 self.exact.pop();
                 return Ok(false);
             }
@@ -637,7 +655,7 @@ impl ClipCell {
     #[cold]
     #[inline(never)]
     fn resolve_undecided(&mut self, e: u16) {
-        let f = self.planes[e as usize].f;
+        let f = self.pf[e as usize];
         for i in 0..self.nund {
             let k = self.undec[i] as usize;
             let s = match side_filtered(&self.fvertex(k), &f) {
@@ -679,14 +697,13 @@ impl ClipCell {
             self.stamp = 1;
         }
         let stamp = self.stamp;
-        // Whether a removed vertex attains a maximum (then the maxima are recomputed; otherwise
-        // the new vertices can only raise them).
+        // Whether a removed vertex attains the radius bound (then it is recomputed; otherwise
+        // the new vertices can only raise it).
         let mut stale = false;
         for &k in &self.outs[..self.nout] {
             let k = k as usize;
             self.mark[k] = stamp;
-            stale |=
-                (self.vr2[k] >= self.r2max) | ((self.verr[k] >= self.e_max) & (self.e_max > 0.0));
+            stale |= self.vr2[k] >= self.r2max;
         }
         let (mut r2n, mut en) = (0.0f64, 0.0f64);
         // Boundary dual edges: from a removed vertex to a kept neighbour.
@@ -841,14 +858,12 @@ impl ClipCell {
         self.pz.truncate(n);
         self.vr2.truncate(n);
         self.verr.truncate(n);
+        self.e_max = if en > self.e_max { en } else { self.e_max };
         if stale {
-            self.update_maxima();
-        } else {
-            if r2n > self.r2max {
-                self.r2max = r2n;
-                self.rmax = r2n.sqrt() * (1.0 + 4.0 * U);
-            }
-            self.e_max = self.e_max.max(en);
+            self.update_radius();
+        } else if r2n > self.r2max {
+            self.r2max = r2n;
+            self.rmax = r2n.sqrt() * (1.0 + 4.0 * U);
         }
         Ok(true)
     }
