@@ -83,6 +83,19 @@ pub struct Scratch {
     axis: [Vec<(usize, i32, f64)>; 3],
 }
 
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
+}
+
+/// Runs `f` with this thread's reusable [`Scratch`] (its tables are allocated once per thread,
+/// not once per parallel job).
+fn with_scratch<R>(f: impl FnOnce(&mut Scratch) -> R) -> R {
+    SCRATCH.with(|s| match s.try_borrow_mut() {
+        Ok(mut g) => f(&mut g),
+        Err(_) => f(&mut Scratch::default()),
+    })
+}
+
 /// Offset of the image `q + sl` (`sl = shift∘period`) from the seed `p`, as the gatherer and the
 /// rejection pass both compute it: [`ClipCell::clip_bisector`]'s slack assumes `d2` is the
 /// rounded squared norm of exactly this vector.
@@ -199,8 +212,7 @@ impl Tessellation {
     /// # Errors
     /// `id` out of range, or an internal failure.
     pub fn cell(&self, id: u32) -> Result<Cell> {
-        let mut s = Scratch::default();
-        self.cell_with(id, &mut s)
+        with_scratch(|s| self.cell_with(id, s))
     }
 
     /// The cell of seed `id`, reusing scratch buffers.
@@ -280,9 +292,7 @@ impl Tessellation {
         for chunk in ids.chunks(STREAM_CHUNK) {
             let out: Vec<Result<T>> = chunk
                 .par_iter()
-                .map_init(Scratch::default, |s, &id| {
-                    self.cell_with(id, s).map(|c| map(&c))
-                })
+                .map(|&id| with_scratch(|s| self.cell_with(id, s).map(|c| map(&c))))
                 .collect();
             for r in out {
                 sink(r?)?;
@@ -485,7 +495,7 @@ impl Tessellation {
         for chunk in pos.chunks(STREAM_CHUNK) {
             let out: Vec<Result<CellNumbers>> = chunk
                 .par_iter()
-                .map_init(Scratch::default, |s, &k| self.numbers_at(k as usize, s))
+                .map(|&k| with_scratch(|s| self.numbers_at(k as usize, s)))
                 .collect();
             for r in out {
                 sink(r?)?;

@@ -87,7 +87,7 @@ pub(crate) struct ClipCell {
     /// `n·pos` of the plane being tested.
     vals: Vec<f64>,
     /// Per vertex: equal to `stamp` when removed by the current cut.
-    mark: Vec<u32>,
+    mark: Box<[u32; IDX]>,
     stamp: u32,
     /// Removed vertices of the current cut, increasing (the first `nout`).
     outs: Vec<u16>,
@@ -96,10 +96,10 @@ pub(crate) struct ClipCell {
     undec: Vec<u16>,
     nund: usize,
     /// Per plane `x` on the cut's boundary: the next plane `y` (dual edge `x → y`).
-    nxt: Vec<u16>,
+    nxt: Box<[u16; IDX]>,
     /// Per plane `x` on the cut's boundary: the kept vertex across `x → y` (bits 8..24) and
     /// the index of that edge in the kept vertex's `adj` (bits 0..8).
-    kept: Vec<u32>,
+    kept: Box<[u32; IDX]>,
     /// Per plane: a face of the cell (scratch of `fast_numbers`).
     pdone: Vec<bool>,
     /// Per plane: unit normal, distance from the seed, doubled area (scratch of `fast_numbers`).
@@ -130,14 +130,14 @@ impl Default for ClipCell {
             vr2: Vec::new(),
             verr: Vec::new(),
             vals: Vec::new(),
-            mark: Vec::new(),
+            mark: boxed(0),
             stamp: 0,
             outs: Vec::new(),
             nout: 0,
             undec: Vec::new(),
             nund: 0,
-            nxt: Vec::new(),
-            kept: Vec::new(),
+            nxt: boxed(NONE16),
+            kept: boxed(0),
             pdone: Vec::new(),
             pacc: Vec::new(),
             box_adj: None,
@@ -147,6 +147,18 @@ impl Default for ClipCell {
 }
 
 const NONE16: u16 = u16::MAX;
+
+/// Length of the per-plane and per-vertex scratch tables: every `u16` index fits, so indexing
+/// them needs no bounds check.
+const IDX: usize = 1 << 16;
+
+/// A boxed table of `IDX` copies of `v` (built on the heap).
+fn boxed<T: Copy>(v: T) -> Box<[T; IDX]> {
+    vec![v; IDX]
+        .into_boxed_slice()
+        .try_into()
+        .unwrap_or_else(|_| unreachable!("length is IDX"))
+}
 
 /// The eight box corners as plane triples `(x-plane, y-plane, z-plane)` with x-lo/x-hi = 0/1,
 /// y = 2/3, z = 4/5, ordered so that `det(n_a, n_b, n_c) > 0`.
@@ -684,13 +696,6 @@ impl ClipCell {
 
     /// Replaces the removed vertices (`outs`) by the new vertices on plane `e`.
     fn cut(&mut self, e: u16, nv: usize) -> Result<bool> {
-        if self.nxt.len() < self.planes.len() {
-            self.nxt.resize(self.planes.len(), NONE16);
-            self.kept.resize(self.planes.len(), 0);
-        }
-        if self.mark.len() < nv {
-            self.mark.resize(nv, 0);
-        }
         self.stamp = self.stamp.wrapping_add(1);
         if self.stamp == 0 {
             self.mark.fill(0);
