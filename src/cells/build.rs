@@ -110,6 +110,24 @@ fn norm2(r: &Vec3) -> f64 {
     r[0] * r[0] + r[1] * r[1] + r[2] * r[2]
 }
 
+/// The fixed data of one cell's neighbour search (see `Tessellation::clip_at`).
+struct Search {
+    /// Grid position of the seed.
+    pos: usize,
+    /// Its block, and the blocks per axis.
+    pb: [usize; 3],
+    nb: [i64; 3],
+    periodic: bool,
+    /// Last shell that exists (walls) or `i64::MAX` (periodic).
+    max_shell: i64,
+    /// Distance from the seed to its block's boundary; smallest block width.
+    gap: f64,
+    bw_min: f64,
+    /// Absolute slack of the distance pruning; coordinate scale of the offsets' errors.
+    slack: f64,
+    scale: f64,
+}
+
 /// A run of blocks of one grid row gathered with one image shift.
 #[derive(Clone, Copy, Debug, Default)]
 struct Seg {
@@ -566,9 +584,18 @@ impl Tessellation {
         // Per-axis data of the current shell: for each offset d in -shell..=shell, the block
         // index, the image shift and the squared gap from p to that block slab.
         let mut axis = std::mem::take(&mut s.axis);
-        let r = self.shells(
-            &mut axis, s, pos, pb, nb, periodic, max_shell, gap, bw_min, slack, scale,
-        );
+        let search = Search {
+            pos,
+            pb,
+            nb,
+            periodic,
+            max_shell,
+            gap,
+            bw_min,
+            slack,
+            scale,
+        };
+        let r = self.shells(&mut axis, s, &search);
         s.axis = axis;
         r?;
         if s.cc.unresolved {
@@ -580,22 +607,18 @@ impl Tessellation {
     /// Gathers the candidates of shell `shell` (the surface of the (2·shell+1)³ cube of blocks
     /// around the seed's block; for shell 1 the whole cube) within `reach2` into `s.cand`, with
     /// their runs in `s.segs`. Returns their number.
-    #[allow(clippy::too_many_arguments)]
     #[inline(never)]
     fn gather_shell(
         &self,
         axis: &mut [Vec<(usize, i32, f64)>; 3],
         s: &mut Scratch,
-        pos: usize,
-        pb: [usize; 3],
-        nb: [i64; 3],
-        periodic: bool,
+        sr: &Search,
         shell: i64,
         reach2: f64,
-        scale: f64,
     ) -> usize {
         let g = &self.grid;
         let p = s.cc.p;
+        let (pos, pb, nb, periodic, scale) = (sr.pos, sr.pb, sr.nb, sr.periodic, sr.scale);
         for k in 0..3 {
             axis[k].clear();
             for d in -shell..=shell {
@@ -727,22 +750,14 @@ impl Tessellation {
 
     /// The shell loop of [`Tessellation::clip_at`]: gathers the candidates of each shell of
     /// blocks, nearest first, and clips until the security radius closes the cell.
-    #[allow(clippy::too_many_arguments)]
     fn shells(
         &self,
         axis: &mut [Vec<(usize, i32, f64)>; 3],
         s: &mut Scratch,
-        pos: usize,
-        pb: [usize; 3],
-        nb: [i64; 3],
-        periodic: bool,
-        max_shell: i64,
-        gap: f64,
-        bw_min: f64,
-        slack: f64,
-        scale: f64,
+        sr: &Search,
     ) -> Result<()> {
         let g = &self.grid;
+        let (max_shell, gap, bw_min, slack) = (sr.max_shell, sr.gap, sr.bw_min, sr.slack);
         let p = s.cc.p;
         let own = s.cc.own;
         // Reach: candidates farther than 2R (+ slack for the rounding of distances) can never
@@ -767,7 +782,7 @@ impl Tessellation {
             if lb_shell * lb_shell * (1.0 - 1e-12) > reach2 {
                 break;
             }
-            let nc = self.gather_shell(axis, s, pos, pb, nb, periodic, shell, reach2, scale);
+            let nc = self.gather_shell(axis, s, sr, shell, reach2);
             // Nearest first, up to buckets: the candidates are distributed into BUCKETS
             // equal-width classes of d2 (a counting sort, no comparisons) and visited class by
             // class, in gather order inside a class. The visit stops at the first class whose

@@ -152,6 +152,26 @@ pub struct FPlane {
     pub rho: f64,
 }
 
+/// A bisector plane `n·x = |n|²/2` from its normal `n`, the bound `en` on the error of each
+/// component and `s = fl(|n|²)`: `d = s/2` with its error bound, and `rho` (given, or computed
+/// from the bounds).
+#[inline(always)]
+fn bisector_plane(n: [f64; 3], en: f64, s: f64, rho: Option<f64>) -> FPlane {
+    let mn = n[0].abs().max(n[1].abs()).max(n[2].abs());
+    let d = 0.5 * s;
+    let l1 = n[0].abs() + n[1].abs() + n[2].abs();
+    let ed = (0.5 * en * (2.0 * l1 + 3.0 * en) + gamma(3.0) * d) * BOUND_INFLATION;
+    FPlane {
+        n,
+        d,
+        mn,
+        en,
+        md: d.abs(),
+        ed,
+        rho: rho.unwrap_or_else(|| ratio(en, mn).max(ratio(ed, d.abs()))),
+    }
+}
+
 /// `max(e/m)` with `0/0 = 0`.
 #[inline]
 fn ratio(e: f64, m: f64) -> f64 {
@@ -187,20 +207,8 @@ impl FPlane {
                         en = en.max(U * (1.0 + 4.0 * U) * x.abs() + second * (1.0 + 4.0 * U));
                     }
                 }
-                let mn = n[0].abs().max(n[1].abs()).max(n[2].abs());
                 let s = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
-                let d = 0.5 * s;
-                let l1 = n[0].abs() + n[1].abs() + n[2].abs();
-                let ed = (0.5 * en * (2.0 * l1 + 3.0 * en) + gamma(3.0) * d) * BOUND_INFLATION;
-                FPlane {
-                    n,
-                    d,
-                    mn,
-                    en,
-                    md: d.abs(),
-                    ed,
-                    rho: ratio(en, mn).max(ratio(ed, d.abs())),
-                }
+                bisector_plane(n, en, s, None)
             }
             PlaneSrc::Wall { axis, upper, w } => {
                 let mut n = [0.0; 3];
@@ -230,21 +238,8 @@ impl FPlane {
     /// with the rounding of `ratio` and of its own evaluation.
     #[inline]
     pub fn bisector_unshifted(r: &[f64; 3], s: f64) -> FPlane {
-        let n = *r;
-        let mn = n[0].abs().max(n[1].abs()).max(n[2].abs());
-        let en = U * (1.0 + 4.0 * U) * mn;
-        let d = 0.5 * s;
-        let l1 = n[0].abs() + n[1].abs() + n[2].abs();
-        let ed = (0.5 * en * (2.0 * l1 + 3.0 * en) + gamma(3.0) * d) * BOUND_INFLATION;
-        FPlane {
-            n,
-            d,
-            mn,
-            en,
-            md: d.abs(),
-            ed,
-            rho: BISECTOR_RHO,
-        }
+        let mn = r[0].abs().max(r[1].abs()).max(r[2].abs());
+        bisector_plane(*r, U * (1.0 + 4.0 * U) * mn, s, Some(BISECTOR_RHO))
     }
 
     /// The bisector of the cell's seed and its own periodic image `shift∘period`, independent
