@@ -63,6 +63,8 @@ pub struct Tessellation {
     period: Vec3,
     /// Under an amplify guard: the inner box whose seeds are reported.
     inner: Option<Aabb>,
+    /// Largest absolute coordinate of the domain's bounds (part of every cell's error scale).
+    bound_scale: f64,
     n: usize,
     progress: bool,
 }
@@ -76,7 +78,7 @@ pub struct Scratch {
     /// Runs of blocks of the current shell with their image shift.
     segs: Vec<Seg>,
     /// Distance class of each candidate of `cand`.
-    keys: Vec<u64>,
+    class: Vec<u8>,
     /// Candidates of `cand` by distance class.
     order: Vec<u32>,
     /// Per-axis data of the current shell (see `clip_at`).
@@ -152,8 +154,14 @@ impl Tessellation {
         let n = seeds.len();
         let grid = Grid::new(&seeds.xyz, domain.bounds);
         drop(seeds);
+        let b = &domain.bounds;
+        let bound_scale =
+            b.lo.iter()
+                .chain(b.hi.iter())
+                .fold(0.0f64, |m, x| m.max(x.abs()));
         Ok(Tessellation {
             period: domain.period(),
+            bound_scale,
             domain,
             grid,
             inner: None,
@@ -219,9 +227,14 @@ impl Tessellation {
 
     /// Whether seed `id` is reported (inside the inner box, if any).
     pub fn is_reported(&self, id: u32) -> bool {
+        self.reported_at(self.grid.pos_of[id as usize] as usize)
+    }
+
+    /// Whether the seed at grid position `pos` is reported.
+    fn reported_at(&self, pos: usize) -> bool {
         match &self.inner {
             None => true,
-            Some(b) => b.contains(&self.seed(id)),
+            Some(b) => b.contains(&self.grid.pts[pos]),
         }
     }
 
@@ -404,10 +417,11 @@ impl Tessellation {
     }
 
     /// [`Tessellation::vertex_plane_side`] for the vertex translated by `shift` periods (the
-    /// periodic image of the cell that a section meets).
+    /// periodic image of the cell that a section meets; the test of `v + shift∘L` is exact: the
+    /// period multiple enters the exact origin of the vertex's frame).
     ///
     /// # Errors
-    /// `k` out of range.
+    /// `k` out of range or a malformed vertex key.
     pub fn vertex_plane_side_shifted(
         &self,
         cell: &Cell,
@@ -500,10 +514,7 @@ impl Tessellation {
         // increasing: no lookup of a seed's position per cell).
         let pos: Vec<u32> = if matches!((sel, order), (Selection::All, Order::Spatial)) {
             (0..self.n as u32)
-                .filter(|&k| match &self.inner {
-                    None => true,
-                    Some(b) => b.contains(&self.grid.pts[k as usize]),
-                })
+                .filter(|&k| self.reported_at(k as usize))
                 .collect()
         } else {
             let ids = self.selection_ids(sel, order)?;
@@ -563,14 +574,7 @@ impl Tessellation {
                 (p[k] - lo).min(hi - p[k]).max(0.0)
             })
             .fold(f64::INFINITY, f64::min);
-        let scale = p[0].abs().max(p[1].abs()).max(p[2].abs())
-            + self
-                .domain
-                .bounds
-                .lo
-                .iter()
-                .chain(self.domain.bounds.hi.iter())
-                .fold(0.0f64, |m, x| m.max(x.abs()));
+        let scale = p[0].abs().max(p[1].abs()).max(p[2].abs()) + self.bound_scale;
         // Absolute slack covering the rounding of distances computed in f64 (pruning only).
         let slack = 64.0 * U * scale;
         let max_shell = if periodic {
@@ -767,8 +771,8 @@ impl Tessellation {
             r * r
         };
         let mut reach2 = reach_of(&s.cc);
-        // The first shell is the seed's block with its 26 neighbours (one sort for all of
-        // them); shell s > 1 is the surface of the (2s+1)³ cube.
+        // The first shell is the seed's block with its 26 neighbours (ordered together); shell
+        // s > 1 is the surface of the (2s+1)³ cube.
         let mut shell: i64 = 1;
         loop {
             if shell > max_shell.max(1) {
@@ -798,17 +802,17 @@ impl Tessellation {
                 0.0
             };
             let mut count = [0u32; BUCKETS + 1];
-            s.keys.clear();
-            s.keys.extend(s.cand[..nc].iter().map(|c| {
+            s.class.clear();
+            s.class.extend(s.cand[..nc].iter().map(|c| {
                 let b = ((c.0 * scale_b) as usize).min(BUCKETS - 1);
                 count[b + 1] += 1;
-                b as u64
+                b as u8
             }));
             for b in 0..BUCKETS {
                 count[b + 1] += count[b];
             }
             s.order.resize(nc, 0);
-            for (i, &b) in s.keys.iter().enumerate() {
+            for (i, &b) in s.class.iter().enumerate() {
                 let b = b as usize;
                 s.order[count[b] as usize] = i as u32;
                 count[b] += 1;
@@ -817,7 +821,7 @@ impl Tessellation {
             // data-dependent and every loop exit would be mispredicted).
             for oi in 0..nc {
                 let ci = s.order[oi] as usize;
-                if (s.keys[ci] as f64) * (1.0 - 1e-9) > reach2 * scale_b {
+                if (s.class[ci] as f64) * (1.0 - 1e-9) > reach2 * scale_b {
                     break;
                 }
                 let (d2, k, seg) = s.cand[ci];

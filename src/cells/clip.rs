@@ -492,43 +492,20 @@ impl ClipCell {
         }
     }
 
-    /// Certified classification from the vertex positions alone: fills `outs` with the
-    /// vertices certainly beyond the plane and `undec` with those it cannot decide (the
-    /// per-vertex filter and the exact test decide those); the others are certainly inside.
-    /// The slack bounds |n_exact·v_exact − n·pos| + |d_exact − d| + the rounding of `n·pos`,
-    /// using the global bounds on vertex distances and position errors (|n|₂ ≤ |n|₁).
-    /// `ready`: `vals` already holds the values of another certified form of the same plane,
-    /// with its own bounds `(lo, hi)`: below `lo` certainly inside, above `hi` certainly beyond.
+    /// Certified classification from the values in `vals` (a certified form of the plane's
+    /// `n·pos − d`, see [`ClipCell::clip_bisector`]): below `lo` a vertex is certainly inside,
+    /// above `hi` certainly beyond. Fills `outs` with the vertices certainly beyond (increasing)
+    /// and `undec` with those in between (the per-vertex filter and the exact test decide them).
     #[inline]
-    fn classify_by_position(&mut self, f: &FPlane, ready: Option<(f64, f64)>) {
+    fn classify(&mut self, lo: f64, hi: f64) {
         let n = self.px.len();
-        let (lo, hi) = if let Some(b) = ready {
-            b
-        } else {
-            let [nx, ny, nz] = f.n;
-            let l1 = nx.abs() + ny.abs() + nz.abs();
-            let r = self.rmax;
-            let e = self.e_max;
-            let slack = (l1 * (1.0 + 4.0 * U) * e
-                + 1.75 * f.en * (r + e)
-                + f.ed
-                + 4.0 * U * (1.0 + 1e-6) * (l1 * (r + e) + f.md))
-                * (1.0 + 64.0 * U);
-            self.vals.resize(n, 0.0);
-            let (px, py, pz) = (&self.px[..n], &self.py[..n], &self.pz[..n]);
-            let vals = &mut self.vals[..n];
-            for k in 0..n {
-                vals[k] = nx * px[k] + ny * py[k] + nz * pz[k];
-            }
-            (f.d - slack, f.d + slack)
-        };
-        // Candidates (value ≥ lo) are few: a bit mask per 64 vertices (branch-free), then only
-        // its set bits are visited (in increasing order, as `outs` must be).
         // The buffers only grow (no fill per cut); `nout`/`nund` give their used lengths.
         if self.outs.len() < n {
             self.outs.resize(n, 0);
             self.undec.resize(n, 0);
         }
+        // Candidates (value ≥ lo) are few: a bit mask per 64 vertices (branch-free), then only
+        // its set bits are visited (in increasing order, as `outs` must be).
         let (mut no, mut nu) = (0usize, 0usize);
         {
             let (outs, undec) = (&mut self.outs[..n], &mut self.undec[..n]);
@@ -618,10 +595,11 @@ impl ClipCell {
         } else {
             FPlane::new(&src, &self.p, &self.period)
         };
-        self.clip_plane(Gen::Seed { id, shift }, src, f, Some((lo, hi)))
+        self.clip_plane(Gen::Seed { id, shift }, src, f, (lo, hi))
     }
 
-    /// Clips by the plane `f` of `gen`/`src`. Returns whether the cell changed.
+    /// Clips by the plane `f` of `gen`/`src`, its vertices classified by `vals` and the bounds
+    /// `(lo, hi)` of [`ClipCell::classify`]. Returns whether the cell changed.
     ///
     /// # Errors
     /// [`Error::Internal`] if the removed region is not a disk (a broken invariant).
@@ -630,10 +608,10 @@ impl ClipCell {
         gen: Gen,
         src: PlaneSrc,
         f: FPlane,
-        ready: Option<(f64, f64)>,
+        (lo, hi): (f64, f64),
     ) -> Result<bool> {
         let nv = self.verts.len();
-        self.classify_by_position(&f, ready);
+        self.classify(lo, hi);
         if self.nout == 0 && self.nund == 0 {
             return Ok(false);
         }

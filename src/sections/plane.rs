@@ -3,7 +3,7 @@
 //! A plane `n·x = d` cuts a convex cell in a convex polygon. Its combinatorics — which cell
 //! vertices lie above the plane, hence which cell edges are crossed and in which order — are
 //! decided exactly, with the plane symbolically shifted by `+ε` (a vertex exactly on the plane is
-//! below it, in every cell that has it): see [`vertex_side`]. Only then are the crossing points
+//! below it, in every cell that has it): see [`Tessellation::vertex_plane_side_shifted`]. Only then are the crossing points
 //! computed in `f64`, each from the two endpoints of its edge taken in a canonical order (by
 //! vertex key), so that the polygons of two adjacent cells share their common edge
 //! bit-for-bit in non-periodic domains.
@@ -248,26 +248,6 @@ pub struct SectionPolygon {
     pub boundary: bool,
 }
 
-/// Exact side of vertex `k` of `cell`, translated by `shift` periods, against the plane
-/// `n·x = d` shifted by `+ε`: +1 above (`n·v > d`), −1 below or on.
-///
-/// For `shift = [0; 3]` this is [`Tessellation::vertex_plane_side`]; the translated form is what
-/// periodic sections need (the test of `v + shift∘L` is exact: the period multiple enters the
-/// exact origin of the vertex's frame).
-///
-/// # Errors
-/// `k` out of range or a malformed vertex key.
-pub fn vertex_side(
-    t: &Tessellation,
-    cell: &Cell,
-    k: usize,
-    n: &Vec3,
-    d: f64,
-    shift: [i32; 3],
-) -> Result<i8> {
-    t.vertex_plane_side_shifted(cell, k, n, d, shift)
-}
-
 /// The exact position of vertex `k` of `cell` (translated by `shift` periods) in homogeneous
 /// form: `x = N / W` with `N` and `W` exact expansions of the input numbers.
 ///
@@ -289,7 +269,8 @@ pub fn exact_vertex_abs(
 }
 
 /// Side of a vertex with an exact "on the plane" flag: `(side, on)` where `side` is as in
-/// [`vertex_side`] and `on` is true when the vertex lies exactly on the plane.
+/// [`Tessellation::vertex_plane_side_shifted`] and `on` is true when the vertex lies exactly on
+/// the plane.
 ///
 /// A certified `f64` filter decides clear cases from the stored vertex position: the engine's
 /// canonical positions are within `1024·u·|v − p_m|` of the exact vertex (`p_m` the frame seed;
@@ -327,12 +308,12 @@ pub(crate) fn classify(
     if val < -bound {
         return Ok((-1, false));
     }
-    let s = vertex_side(t, cell, k, &pl.n, pl.d, shift)?;
+    let s = t.vertex_plane_side_shifted(cell, k, &pl.n, pl.d, shift)?;
     if s > 0 {
         return Ok((1, false));
     }
     let neg = [-pl.n[0], -pl.n[1], -pl.n[2]];
-    let s2 = vertex_side(t, cell, k, &neg, -pl.d, shift)?;
+    let s2 = t.vertex_plane_side_shifted(cell, k, &neg, -pl.d, shift)?;
     // n·v ≤ d and −n·v ≤ −d: exactly on.
     Ok((-1, s2 < 0))
 }
@@ -1007,7 +988,9 @@ mod tests {
                 }
                 // Axis plane z = 0.5 vs the image translated by one period: z + 1 > 1.5.
                 for k in 0..c.n_vertices() {
-                    let a = vertex_side(&t, &c, k, &[0.0, 0.0, 1.0], 1.5, [0, 0, 1]).unwrap();
+                    let a = t
+                        .vertex_plane_side_shifted(&c, k, &[0.0, 0.0, 1.0], 1.5, [0, 0, 1])
+                        .unwrap();
                     let b = t.vertex_plane_side(&c, k, &[0.0, 0.0, 1.0], 0.5).unwrap();
                     assert_eq!(a, b);
                 }
