@@ -4,6 +4,7 @@
 use super::cell::Cell;
 use super::clip::ClipCell;
 use super::domain::Domain;
+use super::finish::FinishScratch;
 use super::stats::CellNumbers;
 use crate::config::{PROGRESS_MIN_CELLS, STREAM_CHUNK};
 use crate::error::{Error, Result};
@@ -73,6 +74,9 @@ pub struct Tessellation {
 #[derive(Debug, Default)]
 pub struct Scratch {
     cc: ClipCell,
+    /// Buffers of the finishing phases, and the output cell (refilled in place).
+    fin: FinishScratch,
+    cell: Cell,
     /// Candidates of the current shell: squared distance, position in the grid, run.
     cand: Vec<(f64, u32, u32)>,
     /// Runs of blocks of the current shell with their image shift.
@@ -323,7 +327,13 @@ impl Tessellation {
         for chunk in ids.chunks(STREAM_CHUNK) {
             let out: Vec<Result<T>> = chunk
                 .par_iter()
-                .map(|&id| with_scratch(|s| self.cell_with(id, s).map(|c| map(&c))))
+                .map(|&id| {
+                    with_scratch(|s| {
+                        let pos = self.grid.pos_of[id as usize] as usize;
+                        self.compute_into(pos, s)?;
+                        Ok(map(&s.cell))
+                    })
+                })
                 .collect();
             for r in out {
                 sink(r?)?;
@@ -461,8 +471,14 @@ impl Tessellation {
     }
 
     fn compute(&self, pos: usize, s: &mut Scratch) -> Result<Cell> {
+        self.compute_into(pos, s)?;
+        Ok(std::mem::take(&mut s.cell))
+    }
+
+    /// Computes the cell of the seed at grid position `pos` into `s.cell`.
+    fn compute_into(&self, pos: usize, s: &mut Scratch) -> Result<()> {
         self.clip_at(pos, s)?;
-        s.cc.finish()
+        s.cc.finish_into(&mut s.fin, &mut s.cell)
     }
 
     /// The numbers of the cell of seed `id` (volume, area, faces, vertices, edges), without
@@ -487,8 +503,8 @@ impl Tessellation {
     fn numbers_at(&self, pos: usize, s: &mut Scratch) -> Result<CellNumbers> {
         self.clip_at(pos, s)?;
         if s.cc.degenerate {
-            let c = s.cc.finish()?;
-            return Ok(CellNumbers::from(&c));
+            s.cc.finish_into(&mut s.fin, &mut s.cell)?;
+            return Ok(CellNumbers::from(&s.cell));
         }
         let (volume, area, faces, vertices, edges, touches_wall) = s.cc.fast_numbers()?;
         Ok(CellNumbers {

@@ -66,8 +66,6 @@ pub(crate) struct ClipCell {
     pub r2max: f64,
     /// Certified upper bound on max |v| (from `r2max`).
     rmax: f64,
-    /// Seed id → coordinates of the planes' generators (built by `finish`).
-    pub(crate) coord_cache: Vec<(i64, Vec3)>,
     /// Set when a tie could not be resolved by the symbolic perturbation.
     pub unresolved: bool,
     /// Set when any exact tie (zero unperturbed sign) occurred: only then can the perturbed
@@ -122,7 +120,6 @@ impl Default for ClipCell {
             rmax: 0.0,
             unresolved: false,
             degenerate: false,
-            coord_cache: Vec::new(),
             e_max: 0.0,
             px: Vec::new(),
             py: Vec::new(),

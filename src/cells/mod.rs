@@ -12,6 +12,7 @@ mod build;
 mod cell;
 mod clip;
 mod domain;
+mod finish;
 pub mod stats;
 pub mod validate;
 

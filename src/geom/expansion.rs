@@ -70,6 +70,80 @@ pub(crate) fn two_product(a: f64, b: f64) -> (f64, f64) {
     (x, alo * blo - err3)
 }
 
+/// A double-double number `hi + lo` (`|lo| ≤ u|hi|`), for constructions that need about
+/// 106 bits (the canonical positions of ill-conditioned vertices): the sum and product below
+/// are the accurate double-word algorithms, with relative errors at most `3u²` and `7u²`
+/// (Joldes, Muller and Popescu 2017, "Tight and rigorous error bounds for basic building blocks
+/// of double-word arithmetic"; the product is their DWTimesDW1, exact products by Dekker's
+/// splitting). Never used to decide a sign.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Dd {
+    pub hi: f64,
+    pub lo: f64,
+}
+
+impl Dd {
+    /// The exact pair `x + y` from an error-free transformation (`|y| ≤ u|x|`).
+    #[inline]
+    pub fn pair((x, y): (f64, f64)) -> Dd {
+        let (hi, lo) = fast_two_sum(x, y);
+        Dd { hi, lo }
+    }
+
+    /// Exactly `a`.
+    #[inline]
+    pub fn from_f64(a: f64) -> Dd {
+        Dd { hi: a, lo: 0.0 }
+    }
+
+    /// `self + o` (AccurateDWPlusDW).
+    #[inline]
+    pub fn add(self, o: Dd) -> Dd {
+        let (s, e) = two_sum(self.hi, o.hi);
+        let (t, f) = two_sum(self.lo, o.lo);
+        let (s, e) = fast_two_sum(s, e + t);
+        Dd::pair((s, e + f))
+    }
+
+    /// `−self` (exact).
+    #[inline]
+    pub fn neg(self) -> Dd {
+        Dd {
+            hi: -self.hi,
+            lo: -self.lo,
+        }
+    }
+
+    /// `self − o`.
+    #[inline]
+    pub fn sub(self, o: Dd) -> Dd {
+        self.add(o.neg())
+    }
+
+    /// `self · o` (DWTimesDW1).
+    #[inline]
+    pub fn mul(self, o: Dd) -> Dd {
+        let (p, e) = two_product(self.hi, o.hi);
+        let t = self.hi * o.lo + self.lo * o.hi;
+        Dd::pair((p, e + t))
+    }
+
+    /// `self / 2` (exact).
+    #[inline]
+    pub fn half(self) -> Dd {
+        Dd {
+            hi: 0.5 * self.hi,
+            lo: 0.5 * self.lo,
+        }
+    }
+
+    /// The nearest `f64` up to one rounding.
+    #[inline]
+    pub fn to_f64(self) -> f64 {
+        self.hi + self.lo
+    }
+}
+
 /// An exact real number as a non-overlapping sum of `f64` components (least significant first,
 /// zeros eliminated; the empty expansion is zero).
 #[derive(Clone, Debug, Default, PartialEq)]

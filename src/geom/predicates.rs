@@ -46,7 +46,7 @@
 //! assert_eq!(orient3d_sign([0.,0.,0.], [1.,0.,0.], [0.,1.,0.], [0.2,0.2,1.0]), -1);
 //! ```
 
-use super::expansion::{det3, two_diff, two_product, two_sum, Expansion};
+use super::expansion::{det3, two_diff, two_product, two_sum, Dd, Expansion};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Unit roundoff of binary64, 2^-53.
@@ -60,6 +60,12 @@ const BOUND_INFLATION: f64 = 1.0 + 64.0 * U;
 /// `max(c, (c(6 + 3c)/(1 − 3u) + γ₃)·inflation)·(1 + 2u)` with `c = u(1+4u)`, rounded up
 /// generously (the second term is about `9u`; this is `10u`).
 pub const BISECTOR_RHO: f64 = 10.0 * U;
+
+/// Relative accuracy of canonical vertex positions: every position the engine outputs
+/// ([`canonical_vertex_position`]) is within `CANONICAL_POSITION_BOUND·|v|` of the exact vertex
+/// `v` (in its frame). Certified filters on output positions (e.g. the plane sections' extent
+/// tests) rely on this bound.
+pub const CANONICAL_POSITION_BOUND: f64 = 1024.0 * U;
 
 /// `γ_k = k u / (1 − k u)`, the classic bound on k chained roundings; slightly enlarged.
 #[inline]
@@ -450,6 +456,103 @@ pub fn vertex_position(a: &FPlane, b: &FPlane, c: &FPlane) -> Option<([f64; 3], 
         r * r * (1.0 + 8.0 * U)
     };
     Some((v, err, r2))
+}
+
+/// The canonical position of the vertex of planes `srcs` (in this order) in the frame of the
+/// seed at `origin`, within [`CANONICAL_POSITION_BOUND`]`·|v|` of the exact vertex `v`: the `f64`
+/// construction when its certified error is within that bound; otherwise the double-double
+/// evaluation of the same formula from the planes' exact coefficients, when its error bound
+/// (below) is; otherwise the exact homogeneous coordinates. A function of its arguments only, so
+/// every cell that computes a vertex from the same key (same planes, same order, same frame)
+/// gets the same bits.
+///
+/// Double-double bound: the planes' coefficients are within `32u²` (relative) of the exact ones
+/// and each of the at most five chained operations of a cofactor term adds at most `7u²`, so the
+/// `g` of [`homogeneous`] becomes at most `256u²`; since the `f64` bounds use `g ≥ γ₆ ≥ 6u`, the
+/// double-double bounds are at most `43u` times the `f64` ones (`64u` is used), and the final
+/// roundings (of `hi + lo` and the division) add `4u|v|`.
+pub fn canonical_vertex_position(
+    srcs: &[PlaneSrc; 3],
+    origin: &[f64; 3],
+    period: &[f64; 3],
+) -> [f64; 3] {
+    let f: [FPlane; 3] = std::array::from_fn(|i| FPlane::new(&srcs[i], origin, period));
+    let fv = FVertex::new(&f[0], &f[1], &f[2]);
+    if let Some(err) = fv.position_error() {
+        let v = fv.position();
+        let vn = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        if err <= CANONICAL_POSITION_BOUND * vn {
+            return v;
+        }
+        // Ill-conditioned (condition ≳ 10³): double-double, so volumes stay accurate for
+        // clustered seeds. With `err ≤ |v|/2` the exact `|v_e| ≥ |v|/2`, and the bound
+        // `64u·err + 4u|v_dd|` is below `70u|v_e|`.
+        if err <= 0.5 * vn {
+            let x: [DdPlane; 3] = std::array::from_fn(|i| DdPlane::new(&srcs[i], origin, period));
+            let h = dd_homogeneous(&x[0], &x[1], &x[2]);
+            let w = h[3].to_f64();
+            return [h[0].to_f64() / w, h[1].to_f64() / w, h[2].to_f64() / w];
+        }
+    }
+    let x: [XPlane; 3] = std::array::from_fn(|i| XPlane::new(&srcs[i], origin, period));
+    let h = exact_vertex(&x[0], &x[1], &x[2]);
+    let w = h[3].estimate();
+    [
+        h[0].estimate() / w,
+        h[1].estimate() / w,
+        h[2].estimate() / w,
+    ]
+}
+
+/// A plane in double-double: coefficients within `32u²` (relative) of the exact ones.
+struct DdPlane {
+    n: [Dd; 3],
+    d: Dd,
+}
+
+impl DdPlane {
+    fn new(src: &PlaneSrc, p: &[f64; 3], period: &[f64; 3]) -> DdPlane {
+        match *src {
+            PlaneSrc::Bisector { q, shift } => {
+                let n: [Dd; 3] = std::array::from_fn(|k| {
+                    let base = Dd::pair(two_diff(q[k], p[k]));
+                    if shift[k] == 0 {
+                        base
+                    } else {
+                        base.add(Dd::pair(two_product(shift[k] as f64, period[k])))
+                    }
+                });
+                let s = n[0].mul(n[0]).add(n[1].mul(n[1])).add(n[2].mul(n[2]));
+                DdPlane { n, d: s.half() }
+            }
+            PlaneSrc::Wall { axis, upper, w } => {
+                let x = Dd::pair(two_diff(w, p[axis]));
+                let (nk, d) = if upper { (1.0, x) } else { (-1.0, x.neg()) };
+                let n = std::array::from_fn(|k| Dd::from_f64(if k == axis { nk } else { 0.0 }));
+                DdPlane { n, d }
+            }
+        }
+    }
+}
+
+/// [`homogeneous`] in double-double (same formula, same order of operations).
+fn dd_homogeneous(a: &DdPlane, b: &DdPlane, c: &DdPlane) -> [Dd; 4] {
+    let (na, nb, nc) = (&a.n, &b.n, &c.n);
+    let cr = |x: &[Dd; 3], y: &[Dd; 3]| -> [Dd; 3] {
+        [
+            x[1].mul(y[2]).sub(x[2].mul(y[1])),
+            x[2].mul(y[0]).sub(x[0].mul(y[2])),
+            x[0].mul(y[1]).sub(x[1].mul(y[0])),
+        ]
+    };
+    let (cbc, cca, cab) = (cr(nb, nc), cr(nc, na), cr(na, nb));
+    let hw = na[0]
+        .mul(cbc[0])
+        .add(na[1].mul(cbc[1]))
+        .add(na[2].mul(cbc[2]));
+    let h: [Dd; 3] =
+        std::array::from_fn(|k| a.d.mul(cbc[k]).add(b.d.mul(cca[k])).add(c.d.mul(cab[k])));
+    [h[0], h[1], h[2], hw]
 }
 
 /// Result of a side test: the sign of `n_e·v − d_e` (+1: clipped, −1: kept).

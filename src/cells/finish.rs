@@ -1,0 +1,651 @@
+//! Finishing a clipped cell: the phases that turn the dual form of a [`ClipCell`] into a
+//! [`Cell`], each a function of its own (and unit-tested below).
+//!
+//! 1. [`face_loops`]: the face loops over the perturbed vertices, walked on the dual adjacency.
+//! 2. [`zero_edge_merges`]: the edges of zero length (exactly: a vertex lies on the next plane
+//!    of its face with a zero *unperturbed* sign), contracted by union–find. Only a cell whose
+//!    clipping met an exact tie (`ClipCell::degenerate`) can have any; the others skip this.
+//! 3. [`merge_classes`]: the merged vertices (classes), the faces over them (faces left with
+//!    fewer than three vertices have zero area and are dropped) and the final numbering.
+//! 4. [`key_groups`]: every final vertex's perturbed keys ([`VertexKey`]), sorted.
+//! 5. [`canonical_positions`]: each final vertex from its smallest key, in the frame of that
+//!    key's smallest seed, with its planes in key order — the same bits in every cell.
+//! 6. [`measures`]: the output [`Cell`]: positions, faces with areas computed in a frame and a
+//!    vertex order both cells of the face agree on (bit-identical twins), volume, centroid.
+//!
+//! All buffers live in a reusable [`FinishScratch`] and the output [`Cell`] is refilled in place,
+//! so finishing a cell allocates nothing once the buffers have grown.
+
+use super::cell::{Cell, Face, GenKey, VertexKey};
+use super::clip::ClipCell;
+use crate::error::{Error, Result};
+use crate::geom::predicates::{canonical_vertex_position, Gen, PlaneSrc};
+use crate::geom::{add, cross, dot, norm, polygon_area_vector, scale, Vec3};
+
+const NONE: u32 = u32::MAX;
+
+/// A perturbed vertex of the finished cell: its final vertex, its key, the shift (relative to
+/// the cell's seed) of the key's frame seed, and for each of the key's four generators (in key
+/// order) the local plane it comes from (`u16::MAX` for the cell's own seed).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub(crate) struct PVert {
+    pub fin: u32,
+    pub key: VertexKey,
+    pub base: [i32; 3],
+    pub loc: [u16; 4],
+}
+
+/// A final vertex's canonical position: `v` in the frame of seed image `frame` (id, shift
+/// relative to the cell's seed) whose input coordinates are `q`.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Canon {
+    pub v: Vec3,
+    pub frame: GenKey,
+    pub q: Vec3,
+}
+
+/// Reusable buffers of the finishing phases.
+#[derive(Debug, Default)]
+pub struct FinishScratch {
+    /// Face loops over perturbed vertices (CSR): plane of each loop, starts, vertices.
+    pub(crate) loop_plane: Vec<u16>,
+    pub(crate) loop_start: Vec<u32>,
+    pub(crate) loop_verts: Vec<u32>,
+    /// Per plane: number of vertices on it, and the first (smallest) one.
+    pcount: Vec<u32>,
+    pfirst: Vec<u32>,
+    /// Union–find parents over perturbed vertices (smaller index = representative).
+    pub(crate) dsu: Vec<u32>,
+    /// Whether any merge happened.
+    pub(crate) merged: bool,
+    /// Per perturbed vertex: its final vertex, or `NONE` when it is on no face any more.
+    pub(crate) final_of: Vec<u32>,
+    /// Final faces (CSR over final vertices) and their planes.
+    pub(crate) face_plane: Vec<u16>,
+    pub(crate) face_start: Vec<u32>,
+    pub(crate) face_verts: Vec<u32>,
+    /// Number of final vertices.
+    pub(crate) nfinal: usize,
+    /// Perturbed vertices sorted by final vertex then key; group `i` is
+    /// `pverts[gstart[i]..gstart[i+1]]`.
+    pub(crate) pverts: Vec<PVert>,
+    pub(crate) gstart: Vec<u32>,
+    /// Canonical position of each final vertex (from its group's first key).
+    pub(crate) canon: Vec<Canon>,
+    rel: Vec<Vec3>,
+    fpts: Vec<Vec3>,
+    order: Vec<u32>,
+    cls: Vec<u32>,
+    used: Vec<bool>,
+}
+
+fn gen_key(g: Gen) -> GenKey {
+    match g {
+        Gen::Seed { id, shift } => (id as i64, shift),
+        Gen::Wall(k) => (-(k as i64) - 1, [0; 3]),
+    }
+}
+
+/// The canonical key of the perturbed vertex `own ∪ planes t` (generators translated so that the
+/// smallest seed has shift zero, then sorted), that smallest seed's shift relative to the cell's
+/// seed, and the local plane of each key entry (`u16::MAX` for the cell's own seed).
+fn vertex_key(cc: &ClipCell, t: [u16; 3]) -> (VertexKey, [i32; 3], [u16; 4]) {
+    let mut k: [(GenKey, u16); 4] = [
+        ((cc.own as i64, [0i32; 3]), u16::MAX),
+        (gen_key(cc.planes[t[0] as usize].gen), t[0]),
+        (gen_key(cc.planes[t[1] as usize].gen), t[1]),
+        (gen_key(cc.planes[t[2] as usize].gen), t[2]),
+    ];
+    // Translate so that the smallest seed (id, then shift) has shift zero.
+    let mut base = [0i32; 3];
+    let mut best: Option<GenKey> = None;
+    for (g, _) in &k {
+        if g.0 >= 0 && best.is_none_or(|b| *g < b) {
+            best = Some(*g);
+        }
+    }
+    if let Some(b) = best {
+        base = b.1;
+    }
+    for (g, _) in k.iter_mut() {
+        if g.0 >= 0 {
+            g.1 = [g.1[0] - base[0], g.1[1] - base[1], g.1[2] - base[2]];
+        }
+    }
+    // Insertion sort of four (the entries are distinct generators).
+    for i in 1..4 {
+        let mut j = i;
+        while j > 0 && k[j - 1].0 > k[j].0 {
+            k.swap(j - 1, j);
+            j -= 1;
+        }
+    }
+    (
+        VertexKey([k[0].0, k[1].0, k[2].0, k[3].0]),
+        base,
+        [k[0].1, k[1].1, k[2].1, k[3].1],
+    )
+}
+
+/// Whether perturbed vertex `key` (frame shift `base` relative to the cell's seed) lies on the
+/// face between the cell's seed and generator `(neighbor, shift)`.
+fn key_on_face(key: &VertexKey, base: [i32; 3], own: u32, neighbor: i64, shift: [i32; 3]) -> bool {
+    let own_k: [i32; 3] = std::array::from_fn(|k| -base[k]);
+    let has = |id: i64, sh: [i32; 3]| key.0.iter().any(|g| g.0 == id && (id < 0 || g.1 == sh));
+    if !has(own as i64, own_k) {
+        return false;
+    }
+    if neighbor < 0 {
+        has(neighbor, [0; 3])
+    } else {
+        has(neighbor, std::array::from_fn(|k| own_k[k] + shift[k]))
+    }
+}
+
+/// The perturbed vertex of a group to use on the given face: the one with the smallest key
+/// among those on the face (both cells of the face see the same set), or the group's first.
+fn face_pvert(group: &[PVert], own: u32, neighbor: i64, shift: [i32; 3]) -> PVert {
+    group
+        .iter()
+        .copied()
+        .filter(|p| key_on_face(&p.key, p.base, own, neighbor, shift))
+        .min_by_key(|p| (p.key, p.base))
+        .unwrap_or(group[0])
+}
+
+fn dsu_find(d: &mut [u32], x: u32) -> u32 {
+    let mut r = x;
+    while d[r as usize] != r {
+        r = d[r as usize];
+    }
+    let mut y = x;
+    while d[y as usize] != r {
+        let n = d[y as usize];
+        d[y as usize] = r;
+        y = n;
+    }
+    r
+}
+
+fn dsu_union(d: &mut [u32], a: u32, b: u32) {
+    let (ra, rb) = (dsu_find(d, a), dsu_find(d, b));
+    if ra != rb {
+        // Smaller index is the representative, for determinism.
+        let (lo, hi) = if ra < rb { (ra, rb) } else { (rb, ra) };
+        d[hi as usize] = lo;
+    }
+}
+
+fn internal(cc: &ClipCell, what: &str) -> Error {
+    Error::Internal(format!("cell {}: {what}", cc.own))
+}
+
+/// Phase 1: the loop of every face over the perturbed vertices, counter-clockwise seen from
+/// outside, starting at the face's smallest vertex; faces in plane order.
+///
+/// From vertex `k` with `t[r] = x`, the next vertex of face `x` is the one across the dual edge
+/// `t[r+2] → t[r]` (it shares planes `x` and `t[r+2]`), i.e. `adj[r+2]`.
+///
+/// # Errors
+/// [`Error::Internal`] when the dual adjacency is broken (a face fan is not one cycle).
+pub(crate) fn face_loops(cc: &ClipCell, fs: &mut FinishScratch) -> Result<()> {
+    let nv = cc.verts.len();
+    let np = cc.planes.len();
+    fs.pcount.clear();
+    fs.pcount.resize(np, 0);
+    fs.pfirst.clear();
+    fs.pfirst.resize(np, NONE);
+    for (k, v) in cc.verts.iter().enumerate() {
+        for &x in &v.t {
+            let x = x as usize;
+            if x >= np {
+                return Err(internal(cc, "vertex on a missing plane"));
+            }
+            fs.pcount[x] += 1;
+            if fs.pfirst[x] == NONE {
+                fs.pfirst[x] = k as u32;
+            }
+        }
+    }
+    fs.loop_plane.clear();
+    fs.loop_start.clear();
+    fs.loop_verts.clear();
+    fs.loop_start.push(0);
+    for x in 0..np {
+        let count = fs.pcount[x] as usize;
+        if count == 0 {
+            continue;
+        }
+        let start = fs.pfirst[x];
+        let mut k = start;
+        let mut len = 0usize;
+        loop {
+            fs.loop_verts.push(k);
+            len += 1;
+            let v = &cc.verts[k as usize];
+            let r = match v.t.iter().position(|&p| p as usize == x) {
+                Some(r) => r,
+                None => return Err(internal(cc, "broken face fan")),
+            };
+            let j = v.adj[(r + 2) % 3] as usize;
+            if j >= nv {
+                return Err(internal(cc, "dangling vertex adjacency"));
+            }
+            k = j as u32;
+            if k == start || len > count {
+                break;
+            }
+        }
+        if len != count || k != start {
+            return Err(internal(cc, "face fan is not one cycle"));
+        }
+        fs.loop_plane.push(x as u16);
+        fs.loop_start.push(fs.loop_verts.len() as u32);
+    }
+    Ok(())
+}
+
+/// Phase 2: contracts the zero-length edges. Consecutive vertices `k1 = (x, y, z)`,
+/// `k2 = (x, z, w)` of face `x` coincide iff `k1` lies exactly on plane `w` (zero unperturbed
+/// sign). Each edge is seen from both of its faces and tested once. A cell without exact ties
+/// has none: then this only resets the union–find.
+///
+/// # Errors
+/// [`Error::Internal`] on a malformed loop (consecutive vertices not sharing two planes).
+pub(crate) fn zero_edge_merges(cc: &mut ClipCell, fs: &mut FinishScratch) -> Result<()> {
+    let nv = cc.verts.len();
+    fs.dsu.clear();
+    fs.dsu.extend(0..nv as u32);
+    fs.merged = false;
+    if !cc.degenerate {
+        return Ok(());
+    }
+    for li in 0..fs.loop_plane.len() {
+        let x = fs.loop_plane[li];
+        let (a, b) = (fs.loop_start[li] as usize, fs.loop_start[li + 1] as usize);
+        let n = b - a;
+        for i in 0..n {
+            let k1 = fs.loop_verts[a + i] as usize;
+            let k2 = fs.loop_verts[a + (i + 1) % n] as usize;
+            let t1 = cc.verts[k1].t;
+            let t2 = cc.verts[k2].t;
+            // The shared planes are x and z; w is the plane of t2 not in t1.
+            let w = match t2.iter().find(|p| !t1.contains(p)) {
+                Some(&w) => w,
+                None => return Err(internal(cc, "duplicate vertex")),
+            };
+            let z = match t1.iter().find(|&&p| p != x && t2.contains(&p)) {
+                Some(&z) => z,
+                None => return Err(internal(cc, "broken edge")),
+            };
+            if x < z && cc.unperturbed_side(k1, w) == 0 {
+                dsu_union(&mut fs.dsu, k1 as u32, k2 as u32);
+                fs.merged = true;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Phase 3: the merged vertex classes, the faces over them (consecutive repeats removed; faces
+/// left with fewer than three vertices dropped: zero area) and the final numbering: classes in
+/// order of their smallest perturbed vertex, keeping those still on a face.
+///
+/// # Errors
+/// [`Error::Internal`] when a merged face loop revisits a vertex (a broken invariant).
+pub(crate) fn merge_classes(cc: &ClipCell, fs: &mut FinishScratch) -> Result<()> {
+    let nv = cc.verts.len();
+    fs.face_plane.clear();
+    fs.face_start.clear();
+    fs.face_verts.clear();
+    fs.face_start.push(0);
+    fs.final_of.clear();
+    if !fs.merged {
+        // Identity: every perturbed vertex is a final vertex, every loop a face.
+        fs.final_of.extend(0..nv as u32);
+        fs.face_plane.extend_from_slice(&fs.loop_plane);
+        fs.face_start.extend_from_slice(&fs.loop_start[1..]);
+        fs.face_verts.extend_from_slice(&fs.loop_verts);
+        fs.nfinal = nv;
+        return Ok(());
+    }
+    // Classes numbered by their representative (the smallest member).
+    fs.cls.clear();
+    fs.cls.resize(nv, NONE);
+    let mut ncls = 0u32;
+    for k in 0..nv as u32 {
+        let r = dsu_find(&mut fs.dsu, k) as usize;
+        if fs.cls[r] == NONE {
+            fs.cls[r] = ncls;
+            ncls += 1;
+        }
+    }
+    let class = |fs: &mut FinishScratch, k: u32| fs.cls[dsu_find(&mut fs.dsu, k) as usize];
+    fs.used.clear();
+    fs.used.resize(ncls as usize, false);
+    for li in 0..fs.loop_plane.len() {
+        let (a, b) = (fs.loop_start[li] as usize, fs.loop_start[li + 1] as usize);
+        let f0 = fs.face_verts.len();
+        for i in a..b {
+            let c = class(fs, fs.loop_verts[i]);
+            if fs.face_verts.len() == f0 || fs.face_verts.last() != Some(&c) {
+                fs.face_verts.push(c);
+            }
+        }
+        while fs.face_verts.len() > f0 + 1 && fs.face_verts.last() == Some(&fs.face_verts[f0]) {
+            fs.face_verts.pop();
+        }
+        let len = fs.face_verts.len() - f0;
+        if len < 3 {
+            fs.face_verts.truncate(f0);
+            continue; // zero-area face
+        }
+        let f = &fs.face_verts[f0..];
+        for i in 0..len {
+            if f[i + 1..].contains(&f[i]) {
+                return Err(internal(cc, "merged face loop revisits a vertex"));
+            }
+        }
+        for i in f0..fs.face_verts.len() {
+            let c = fs.face_verts[i] as usize;
+            fs.used[c] = true;
+        }
+        fs.face_plane.push(fs.loop_plane[li]);
+        fs.face_start.push(fs.face_verts.len() as u32);
+    }
+    // Final numbering of the classes still on a face (reusing `order` as class → final id).
+    fs.order.clear();
+    let mut nfinal = 0u32;
+    for c in 0..ncls as usize {
+        if fs.used[c] {
+            fs.order.push(nfinal);
+            nfinal += 1;
+        } else {
+            fs.order.push(NONE);
+        }
+    }
+    for v in fs.face_verts.iter_mut() {
+        *v = fs.order[*v as usize];
+    }
+    for k in 0..nv as u32 {
+        let c = class(fs, k);
+        let f = fs.order[c as usize];
+        fs.final_of.push(f);
+    }
+    fs.nfinal = nfinal as usize;
+    Ok(())
+}
+
+/// Phase 4: the perturbed keys of every final vertex, sorted (CSR in `pverts`/`gstart`).
+pub(crate) fn key_groups(cc: &ClipCell, fs: &mut FinishScratch) {
+    fs.pverts.clear();
+    for (k, v) in cc.verts.iter().enumerate() {
+        let fin = fs.final_of[k];
+        if fin == NONE {
+            continue;
+        }
+        let (key, base, loc) = vertex_key(cc, v.t);
+        fs.pverts.push(PVert {
+            fin,
+            key,
+            base,
+            loc,
+        });
+    }
+    if fs.merged {
+        fs.pverts.sort_unstable();
+        fs.pverts
+            .dedup_by(|a, b| (a.fin, a.key, a.base) == (b.fin, b.key, b.base));
+    }
+    fs.gstart.clear();
+    for (i, p) in fs.pverts.iter().enumerate() {
+        while fs.gstart.len() <= p.fin as usize {
+            fs.gstart.push(i as u32);
+        }
+    }
+    fs.gstart.push(fs.pverts.len() as u32);
+}
+
+/// Input coordinates of the generator behind local plane `loc` (`u16::MAX`: the cell's seed).
+fn seed_coords(cc: &ClipCell, loc: u16) -> Result<Vec3> {
+    if loc == u16::MAX {
+        return Ok(cc.p);
+    }
+    match cc.planes.get(loc as usize).map(|pl| pl.src) {
+        Some(PlaneSrc::Bisector { q, .. }) => Ok(q),
+        _ => Err(internal(
+            cc,
+            "vertex key names a seed that is not a plane's generator",
+        )),
+    }
+}
+
+/// The canonical position of perturbed vertex `pv`: computed from its key alone, in the frame of
+/// the key's smallest seed, with its three other generators' planes in key order.
+///
+/// # Errors
+/// [`Error::Internal`] for a malformed key (no seed, or generators that are not the cell's).
+pub(crate) fn canonical_of(cc: &ClipCell, pv: &PVert) -> Result<Canon> {
+    let key = &pv.key.0;
+    let mi = match key.iter().position(|g| g.0 >= 0) {
+        Some(i) => i,
+        None => return Err(internal(cc, "vertex key without a seed")),
+    };
+    let pm = seed_coords(cc, pv.loc[mi])?;
+    let mut srcs = [PlaneSrc::Wall {
+        axis: 0,
+        upper: false,
+        w: 0.0,
+    }; 3];
+    let mut ns = 0;
+    for (i, g) in key.iter().enumerate() {
+        if i == mi {
+            continue;
+        }
+        srcs[ns] = if g.0 >= 0 {
+            PlaneSrc::Bisector {
+                q: seed_coords(cc, pv.loc[i])?,
+                shift: std::array::from_fn(|k| g.1[k] - key[mi].1[k]),
+            }
+        } else {
+            match cc.planes.get(pv.loc[i] as usize).map(|pl| pl.src) {
+                Some(src @ PlaneSrc::Wall { .. }) => src,
+                _ => {
+                    return Err(internal(
+                        cc,
+                        "vertex key names a wall the cell does not have",
+                    ))
+                }
+            }
+        };
+        ns += 1;
+    }
+    Ok(Canon {
+        v: canonical_vertex_position(&srcs, &pm, &cc.period),
+        frame: (key[mi].0, pv.base),
+        q: pm,
+    })
+}
+
+/// Phase 5: the canonical position of every final vertex (from its group's first key).
+///
+/// # Errors
+/// As [`canonical_of`].
+pub(crate) fn canonical_positions(cc: &ClipCell, fs: &mut FinishScratch) -> Result<()> {
+    fs.canon.clear();
+    for i in 0..fs.nfinal {
+        let pv = fs.pverts[fs.gstart[i] as usize];
+        let c = canonical_of(cc, &pv)?;
+        fs.canon.push(c);
+    }
+    Ok(())
+}
+
+/// Offset from the image `from` (coordinates `qa`) to the image `to` (coordinates `qb`), both
+/// relative to the cell's seed: `(q_from − q_to) + (s_from − s_to)∘L`, evaluated identically in
+/// every cell.
+#[inline]
+fn frame_offset(period: &Vec3, from: &GenKey, qa: &Vec3, to: &GenKey, qb: &Vec3) -> Vec3 {
+    std::array::from_fn(|k| (qa[k] - qb[k]) + (from.1[k] - to.1[k]) as f64 * period[k])
+}
+
+/// Phase 6: fills `cell` (its buffers reused): absolute positions, keys, faces with their areas
+/// and normals, volume, centroid, edge count.
+///
+/// # Errors
+/// As [`canonical_of`] (positions of merged vertices on a face).
+pub(crate) fn measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -> Result<()> {
+    cell.id = cc.own;
+    cell.seed = cc.p;
+    cell.vertices.clear();
+    cell.vkey_start.clear();
+    cell.vkeys.clear();
+    cell.vframe.clear();
+    cell.faces.clear();
+    cell.face_start.clear();
+    cell.face_verts.clear();
+    cell.touches_wall = false;
+    let own_key: GenKey = (cc.own as i64, [0; 3]);
+    cell.vkey_start.push(0);
+    for i in 0..fs.nfinal {
+        let g = &fs.pverts[fs.gstart[i] as usize..fs.gstart[i + 1] as usize];
+        cell.vframe.push(g[0].base);
+        cell.vkeys.extend(g.iter().map(|x| x.key));
+        cell.vkey_start.push(cell.vkeys.len() as u32);
+    }
+    // Cell-relative positions (for the volume and centroid).
+    fs.rel.clear();
+    for c in &fs.canon {
+        fs.rel.push(add(
+            &c.v,
+            &frame_offset(&cc.period, &c.frame, &c.q, &own_key, &cc.p),
+        ));
+    }
+    let (mut vol, mut cen, mut area) = (0.0, [0.0; 3], 0.0);
+    let mut halfedges = 0usize;
+    cell.face_start.push(0);
+    for fi in 0..fs.face_plane.len() {
+        let x = fs.face_plane[fi] as usize;
+        let (a, b) = (fs.face_start[fi] as usize, fs.face_start[fi + 1] as usize);
+        let ids = &fs.face_verts[a..b];
+        // Tetrahedra (seed, v0, vk, vk+1).
+        let p0 = fs.rel[ids[0] as usize];
+        for k in 1..ids.len() - 1 {
+            let (pk, pk1) = (fs.rel[ids[k] as usize], fs.rel[ids[k + 1] as usize]);
+            let t6 = dot(&p0, &cross(&pk, &pk1));
+            vol += t6;
+            let s = add(&add(&p0, &pk), &pk1);
+            cen = add(&cen, &scale(&s, t6));
+        }
+        let pl = &cc.planes[x];
+        let (neighbor, shift) = gen_key(pl.gen);
+        // Face area in a frame and vertex order both cells of the face agree on, so that twin
+        // faces get bit-identical areas: the frame of the smaller of the two seeds (images),
+        // the loop in that seed's orientation, starting at the smallest key on the face.
+        let (frame, qf) = match pl.src {
+            PlaneSrc::Bisector { q, .. } if (neighbor, shift) < own_key => ((neighbor, shift), q),
+            _ => (own_key, cc.p),
+        };
+        let own_is_frame = frame == own_key;
+        fs.order.clear();
+        fs.order.extend_from_slice(ids);
+        if !own_is_frame {
+            fs.order.reverse();
+        }
+        let on_face = |fs: &FinishScratch, i: u32| -> PVert {
+            let g = &fs.pverts[fs.gstart[i as usize] as usize..fs.gstart[i as usize + 1] as usize];
+            if g.len() == 1 {
+                g[0]
+            } else {
+                face_pvert(g, cc.own, neighbor, shift)
+            }
+        };
+        let mut start = 0usize;
+        let mut best: Option<VertexKey> = None;
+        for (j, &i) in fs.order.iter().enumerate() {
+            let k = on_face(fs, i).key;
+            if best.is_none_or(|b| k < b) {
+                best = Some(k);
+                start = j;
+            }
+        }
+        fs.order.rotate_left(start);
+        fs.fpts.clear();
+        for j in 0..fs.order.len() {
+            let i = fs.order[j];
+            let g0 = fs.pverts[fs.gstart[i as usize] as usize];
+            let pv = on_face(fs, i);
+            let c = if pv.key == g0.key {
+                fs.canon[i as usize]
+            } else {
+                canonical_of(cc, &pv)?
+            };
+            fs.fpts.push(add(
+                &c.v,
+                &frame_offset(&cc.period, &c.frame, &c.q, &frame, &qf),
+            ));
+        }
+        let av = polygon_area_vector(&fs.fpts);
+        let a = norm(&av);
+        let normal = if a > 0.0 {
+            scale(&av, if own_is_frame { 1.0 / a } else { -1.0 / a })
+        } else {
+            let n = cc.pf[x].n;
+            scale(&n, 1.0 / norm(&n))
+        };
+        area += a;
+        halfedges += ids.len();
+        if neighbor < 0 {
+            cell.touches_wall = true;
+        }
+        cell.faces.push(Face {
+            neighbor,
+            shift,
+            area: a,
+            normal,
+        });
+        cell.face_verts.extend_from_slice(ids);
+        cell.face_start.push(cell.face_verts.len() as u32);
+    }
+    cell.volume = vol / 6.0;
+    // Centroid of the tetrahedra: Σ (v0+vk+vk+1)/4 · 6V_t / (6V) (the seed is the origin).
+    cell.centroid = if vol != 0.0 {
+        add(&cc.p, &scale(&cen, 1.0 / (4.0 * vol)))
+    } else {
+        cc.p
+    };
+    cell.area = area;
+    cell.n_edges = halfedges / 2;
+    for c in &fs.canon {
+        let o: Vec3 = std::array::from_fn(|k| c.q[k] + c.frame.1[k] as f64 * cc.period[k]);
+        cell.vertices.push(add(&o, &c.v));
+    }
+    Ok(())
+}
+
+impl ClipCell {
+    /// Builds the output cell into `cell` (its buffers reused), running the phases of this
+    /// module in order.
+    ///
+    /// # Errors
+    /// [`Error::Internal`] on a broken invariant of the dual form or a malformed vertex key.
+    pub(crate) fn finish_into(&mut self, fs: &mut FinishScratch, cell: &mut Cell) -> Result<()> {
+        face_loops(self, fs)?;
+        zero_edge_merges(self, fs)?;
+        merge_classes(self, fs)?;
+        key_groups(self, fs);
+        canonical_positions(self, fs)?;
+        measures(self, fs, cell)
+    }
+
+    /// [`ClipCell::finish_into`] with fresh buffers (tests).
+    ///
+    /// # Errors
+    /// As [`ClipCell::finish_into`].
+    #[cfg(test)]
+    pub(crate) fn finish(&mut self) -> Result<Cell> {
+        let mut cell = Cell::default();
+        self.finish_into(&mut FinishScratch::default(), &mut cell)?;
+        Ok(cell)
+    }
+}
