@@ -279,4 +279,24 @@ fn unshifted_bisector_shortcut_matches_the_general_plane() {
         assert!(fast.rho >= full.rho, "{} < {}", fast.rho, full.rho);
         assert!(fast.rho <= 4.0 * full.rho.max(f64::EPSILON), "{}", fast.rho);
     }
+    // The worst directions of the bound: n ∝ (1, a, a) near a = (√3 − 1)/2, every sign and
+    // axis order, at several scales.
+    for i in 0..4000 {
+        let a = 0.366_025_403_784_438_6 + (i as f64 - 2000.0) * 1e-5;
+        let scale = [1e-7, 1.0, 3.7e5][i % 3];
+        let mut n = [scale, a * scale, a * scale * (1.0 + 1e-3 * ((i % 7) as f64 - 3.0))];
+        n.rotate_left(i % 3);
+        for (k, x) in n.iter_mut().enumerate() {
+            if (i >> k) & 1 == 1 {
+                *x = -*x;
+            }
+        }
+        let p = [0.25, -1.5, 2.0];
+        let q: [f64; 3] = std::array::from_fn(|k| p[k] + n[k]);
+        let r: [f64; 3] = std::array::from_fn(|k| q[k] - p[k]);
+        let s = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+        let fast = FPlane::bisector_unshifted(&r, s);
+        let full = FPlane::new(&bis(q), &p, &[0.0; 3]);
+        assert!(fast.rho >= full.rho, "{} < {} at {n:?}", fast.rho, full.rho);
+    }
 }

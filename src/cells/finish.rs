@@ -77,6 +77,8 @@ pub struct FinishScratch {
     order: Vec<u32>,
     cls: Vec<u32>,
     used: Vec<bool>,
+    /// Generator key of each local plane.
+    pkey: Vec<GenKey>,
 }
 
 fn gen_key(g: Gen) -> GenKey {
@@ -88,36 +90,32 @@ fn gen_key(g: Gen) -> GenKey {
 
 /// The canonical key of the perturbed vertex `own ∪ planes t` (generators translated so that the
 /// smallest seed has shift zero, then sorted), that smallest seed's shift relative to the cell's
-/// seed, and the local plane of each key entry (`u16::MAX` for the cell's own seed).
-fn vertex_key(cc: &ClipCell, t: [u16; 3]) -> (VertexKey, [i32; 3], [u16; 4]) {
+/// seed, and the local plane of each key entry (`u16::MAX` for the cell's own seed). `pkey[i]` is
+/// the generator key of local plane `i`.
+///
+/// Translating every seed by one shift keeps their lexicographic order, and walls (negative ids)
+/// come first either way: so the entries are sorted before the translation.
+fn vertex_key(own: u32, pkey: &[GenKey], t: [u16; 3]) -> (VertexKey, [i32; 3], [u16; 4]) {
     let mut k: [(GenKey, u16); 4] = [
-        ((cc.own as i64, [0i32; 3]), u16::MAX),
-        (gen_key(cc.planes[t[0] as usize].gen), t[0]),
-        (gen_key(cc.planes[t[1] as usize].gen), t[1]),
-        (gen_key(cc.planes[t[2] as usize].gen), t[2]),
+        ((own as i64, [0i32; 3]), u16::MAX),
+        (pkey[t[0] as usize], t[0]),
+        (pkey[t[1] as usize], t[1]),
+        (pkey[t[2] as usize], t[2]),
     ];
-    // Translate so that the smallest seed (id, then shift) has shift zero.
-    let mut base = [0i32; 3];
-    let mut best: Option<GenKey> = None;
-    for (g, _) in &k {
-        if g.0 >= 0 && best.is_none_or(|b| *g < b) {
-            best = Some(*g);
+    // Sorting network for four (the entries are distinct generators).
+    for (i, j) in [(0, 1), (2, 3), (0, 2), (1, 3), (1, 2)] {
+        if k[j].0 < k[i].0 {
+            k.swap(i, j);
         }
     }
-    if let Some(b) = best {
-        base = b.1;
-    }
-    for (g, _) in k.iter_mut() {
-        if g.0 >= 0 {
-            g.1 = [g.1[0] - base[0], g.1[1] - base[1], g.1[2] - base[2]];
-        }
-    }
-    // Insertion sort of four (the entries are distinct generators).
-    for i in 1..4 {
-        let mut j = i;
-        while j > 0 && k[j - 1].0 > k[j].0 {
-            k.swap(j - 1, j);
-            j -= 1;
+    // The smallest seed is the first entry with a non-negative id (there is one: the own seed).
+    let m = k.iter().position(|e| e.0 .0 >= 0).unwrap_or(0);
+    let base = k[m].0 .1;
+    if base != [0; 3] {
+        for (g, _) in k.iter_mut() {
+            if g.0 >= 0 {
+                g.1 = [g.1[0] - base[0], g.1[1] - base[1], g.1[2] - base[2]];
+            }
         }
     }
     (
@@ -379,12 +377,14 @@ pub(crate) fn merge_classes(cc: &ClipCell, fs: &mut FinishScratch) -> Result<()>
 /// Phase 4: the perturbed keys of every final vertex, sorted (CSR in `pverts`/`gstart`).
 pub(crate) fn key_groups(cc: &ClipCell, fs: &mut FinishScratch) {
     fs.pverts.clear();
+    fs.pkey.clear();
+    fs.pkey.extend(cc.planes.iter().map(|pl| gen_key(pl.gen)));
     for (k, v) in cc.verts.iter().enumerate() {
         let fin = fs.final_of[k];
         if fin == NONE {
             continue;
         }
-        let (key, base, loc) = vertex_key(cc, v.t);
+        let (key, base, loc) = vertex_key(cc.own, &fs.pkey, v.t);
         fs.pverts.push(PVert {
             fin,
             key,
@@ -552,38 +552,53 @@ pub(crate) fn measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -
         if !own_is_frame {
             fs.order.reverse();
         }
-        let on_face = |fs: &FinishScratch, i: u32| -> PVert {
-            let g = &fs.pverts[fs.gstart[i as usize] as usize..fs.gstart[i as usize + 1] as usize];
-            if g.len() == 1 {
-                g[0]
-            } else {
-                face_pvert(g, cc.own, neighbor, shift)
-            }
-        };
-        let mut start = 0usize;
-        let mut best: Option<VertexKey> = None;
-        for (j, &i) in fs.order.iter().enumerate() {
-            let k = on_face(fs, i).key;
-            if best.is_none_or(|b| k < b) {
-                best = Some(k);
-                start = j;
-            }
-        }
-        fs.order.rotate_left(start);
         fs.fpts.clear();
-        for j in 0..fs.order.len() {
-            let i = fs.order[j];
-            let g0 = fs.pverts[fs.gstart[i as usize] as usize];
-            let pv = on_face(fs, i);
-            let c = if pv.key == g0.key {
-                fs.canon[i as usize]
-            } else {
-                canonical_of(cc, &pv)?
+        if !fs.merged {
+            // One key per vertex (`pverts[i]` is vertex `i`).
+            let mut start = 0usize;
+            for j in 1..fs.order.len() {
+                if fs.pverts[fs.order[j] as usize].key < fs.pverts[fs.order[start] as usize].key {
+                    start = j;
+                }
+            }
+            fs.order.rotate_left(start);
+            for &i in &fs.order {
+                let c = &fs.canon[i as usize];
+                fs.fpts
+                    .push(add(&c.v, &frame_offset(&cc.period, &c.frame, &c.q, &frame, &qf)));
+            }
+        } else {
+            let on_face = |fs: &FinishScratch, i: u32| -> PVert {
+                let g =
+                    &fs.pverts[fs.gstart[i as usize] as usize..fs.gstart[i as usize + 1] as usize];
+                if g.len() == 1 {
+                    g[0]
+                } else {
+                    face_pvert(g, cc.own, neighbor, shift)
+                }
             };
-            fs.fpts.push(add(
-                &c.v,
-                &frame_offset(&cc.period, &c.frame, &c.q, &frame, &qf),
-            ));
+            let mut start = 0usize;
+            let mut best: Option<VertexKey> = None;
+            for (j, &i) in fs.order.iter().enumerate() {
+                let k = on_face(fs, i).key;
+                if best.is_none_or(|b| k < b) {
+                    best = Some(k);
+                    start = j;
+                }
+            }
+            fs.order.rotate_left(start);
+            for j in 0..fs.order.len() {
+                let i = fs.order[j];
+                let g0 = fs.pverts[fs.gstart[i as usize] as usize];
+                let pv = on_face(fs, i);
+                let c = if pv.key == g0.key {
+                    fs.canon[i as usize]
+                } else {
+                    canonical_of(cc, &pv)?
+                };
+                fs.fpts
+                    .push(add(&c.v, &frame_offset(&cc.period, &c.frame, &c.q, &frame, &qf)));
+            }
         }
         let av = polygon_area_vector(&fs.fpts);
         let a = norm(&av);

@@ -57,9 +57,9 @@ pub const U: f64 = f64::EPSILON / 2.0;
 const BOUND_INFLATION: f64 = 1.0 + 64.0 * U;
 
 /// Bound on `rho` of every unshifted bisector (see [`FPlane::bisector_unshifted`]):
-/// `max(c, (c(6 + 3c)/(1 − 3u) + γ₃)·inflation)·(1 + 2u)` with `c = u(1+4u)`, rounded up
-/// generously (the second term is about `9u`; this is `10u`).
-pub const BISECTOR_RHO: f64 = 10.0 * U;
+/// `max(c, ((1+√3)c + 3c²)/(1 − 3u) + γ₃)·inflation·(1 + 2u)` with `c = u(1+4u)`, about
+/// `5.74u`, rounded up to `6u`.
+pub const BISECTOR_RHO: f64 = 6.0 * U;
 
 /// Relative accuracy of canonical vertex positions: every position the engine outputs
 /// ([`canonical_vertex_position`]) is within `CANONICAL_POSITION_BOUND·|v|` of the exact vertex
@@ -239,9 +239,11 @@ impl FPlane {
     /// `s = fl(r₀² + r₁² + r₂²)` as the caller already computed them: the same `n`, `d`, `mn`,
     /// `en`, `md` and `ed`, and instead of the two divisions of `rho` a constant bound on it.
     ///
-    /// With `c = u(1+4u)`: `en = c·mn`, so `en/mn = c`; and `ed/|d| ≤ c(6 + 3c)/(1 − 3u) + γ₃`
-    /// (inflated) because `|n|₁ ≤ 3 mn` and `d ≥ mn²(1 − 3u)/2`. [`BISECTOR_RHO`] exceeds both
-    /// with the rounding of `ratio` and of its own evaluation.
+    /// With `c = u(1+4u)`: `en = c·mn`, so `en/mn = c`; and, as
+    /// `ed = (c·mn·|n|₁ + 1.5c²mn² + γ₃d)·inflation` and `d ≥ |n|²(1 − 3u)/2`,
+    /// `ed/|d| ≤ (2c·mn|n|₁/|n|² + 3c²)/(1 − 3u) + γ₃` (inflated), where `mn|n|₁/|n|² ≤ (1+√3)/2`
+    /// (the maximum of `(1+a+b)/(1+a²+b²)` over `a, b ∈ [0, 1]`, at `a = b = (√3−1)/2`).
+    /// [`BISECTOR_RHO`] exceeds both with the rounding of `ratio` and of its own evaluation.
     #[inline]
     pub fn bisector_unshifted(r: &[f64; 3], s: f64) -> FPlane {
         let mn = r[0].abs().max(r[1].abs()).max(r[2].abs());
@@ -466,21 +468,36 @@ pub fn vertex_position(a: &FPlane, b: &FPlane, c: &FPlane) -> Option<([f64; 3], 
 /// every cell that computes a vertex from the same key (same planes, same order, same frame)
 /// gets the same bits.
 ///
+/// The `f64` construction is [`homogeneous`] times `1/H_w`; unshifted bisectors are built as
+/// [`FPlane::bisector_unshifted`] (the bits of [`FPlane::new`]).
+///
 /// Double-double bound: the planes' coefficients are within `32u²` (relative) of the exact ones
 /// and each of the at most five chained operations of a cofactor term adds at most `7u²`, so the
 /// `g` of [`homogeneous`] becomes at most `256u²`; since the `f64` bounds use `g ≥ γ₆ ≥ 6u`, the
-/// double-double bounds are at most `43u` times the `f64` ones (`64u` is used), and the final
-/// roundings (of `hi + lo` and the division) add `4u|v|`.
-pub fn canonical_vertex_position(
-    srcs: &[PlaneSrc; 3],
-    origin: &[f64; 3],
-    period: &[f64; 3],
-) -> [f64; 3] {
-    let f: [FPlane; 3] = std::array::from_fn(|i| FPlane::new(&srcs[i], origin, period));
-    let fv = FVertex::new(&f[0], &f[1], &f[2]);
-    if let Some(err) = fv.position_error() {
-        let v = fv.position();
+/// double-double bounds are at most `43u` times the `f64` ones (`64u` is used), and the final roundings
+/// (of `hi + lo` and the division) add `4u|v|`.
+pub fn canonical_vertex_position(srcs: &[PlaneSrc; 3], origin: &[f64; 3], period: &[f64; 3]) -> [f64; 3] {
+    let f: [FPlane; 3] = std::array::from_fn(|i| match srcs[i] {
+        // The same plane as `FPlane::new` (same bits of `n` and `d`), without its divisions.
+        PlaneSrc::Bisector { q, shift: [0, 0, 0] } => {
+            let r: [f64; 3] = std::array::from_fn(|k| q[k] - origin[k]);
+            FPlane::bisector_unshifted(&r, r[0] * r[0] + r[1] * r[1] + r[2] * r[2])
+        }
+        src => FPlane::new(&src, origin, period),
+    });
+    let (h, e_hxyz, e_hw) = homogeneous(&f[0], &f[1], &f[2]);
+    let w = h[3];
+    // (Written so that a NaN `w` also takes the exact route.)
+    if w.abs() > 2.0 * e_hw {
+        let inv = 1.0 / w;
+        let v = [h[0] * inv, h[1] * inv, h[2] * inv];
         let vn = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        // As `FVertex::position_error`, with 1/(|w| − e_hw) ≤ (1 + 2e_hw/|w|)/|w| (e_hw ≤ |w|/2)
+        // and the roundings of 1/w, the products and the square root in the last two factors.
+        let ia = inv.abs();
+        let err = ((1.7321 * e_hxyz + vn * e_hw) * ia * (1.0 + 2.0 * e_hw * ia) * (1.0 + 8.0 * U)
+            + 6.0 * U * vn)
+            * BOUND_INFLATION;
         if err <= CANONICAL_POSITION_BOUND * vn {
             return v;
         }
@@ -497,11 +514,7 @@ pub fn canonical_vertex_position(
     let x: [XPlane; 3] = std::array::from_fn(|i| XPlane::new(&srcs[i], origin, period));
     let h = exact_vertex(&x[0], &x[1], &x[2]);
     let w = h[3].estimate();
-    [
-        h[0].estimate() / w,
-        h[1].estimate() / w,
-        h[2].estimate() / w,
-    ]
+    [h[0].estimate() / w, h[1].estimate() / w, h[2].estimate() / w]
 }
 
 /// A plane in double-double: coefficients within `32u²` (relative) of the exact ones.
