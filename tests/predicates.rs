@@ -284,7 +284,11 @@ fn unshifted_bisector_shortcut_matches_the_general_plane() {
     for i in 0..4000 {
         let a = 0.366_025_403_784_438_6 + (i as f64 - 2000.0) * 1e-5;
         let scale = [1e-7, 1.0, 3.7e5][i % 3];
-        let mut n = [scale, a * scale, a * scale * (1.0 + 1e-3 * ((i % 7) as f64 - 3.0))];
+        let mut n = [
+            scale,
+            a * scale,
+            a * scale * (1.0 + 1e-3 * ((i % 7) as f64 - 3.0)),
+        ];
         n.rotate_left(i % 3);
         for (k, x) in n.iter_mut().enumerate() {
             if (i >> k) & 1 == 1 {

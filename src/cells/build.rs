@@ -147,6 +147,59 @@ struct Seg {
 /// Distance classes of a shell's candidates (see `shells`).
 const BUCKETS: usize = 32;
 
+/// What the cell loop ([`Tessellation::run`]) produces per cell: the one place where `visit`
+/// and `visit_numbers` differ.
+trait Produce: Sync {
+    /// The value handed to the sink.
+    type Out: Send;
+    /// Computes the value for the seed at grid position `pos`.
+    fn produce(&self, t: &Tessellation, pos: usize, s: &mut Scratch) -> Result<Self::Out>;
+}
+
+/// The full [`Cell`], mapped by the visitor's function.
+struct FullCells<M>(M);
+
+impl<T: Send, M: Fn(&Cell) -> T + Sync> Produce for FullCells<M> {
+    type Out = T;
+    fn produce(&self, t: &Tessellation, pos: usize, s: &mut Scratch) -> Result<T> {
+        t.compute_into(pos, s)?;
+        Ok((self.0)(&s.cell))
+    }
+}
+
+/// The full [`Cell`] of the cells a filter keeps (see [`Tessellation::visit_where`]).
+struct KeptCells<K, M> {
+    keep: K,
+    map: M,
+}
+
+impl<T, K, M> Produce for KeptCells<K, M>
+where
+    T: Send,
+    K: Fn(&Vec3, f64) -> bool + Sync,
+    M: Fn(&Cell) -> T + Sync,
+{
+    type Out = Option<T>;
+    fn produce(&self, t: &Tessellation, pos: usize, s: &mut Scratch) -> Result<Option<T>> {
+        t.clip_at(pos, s)?;
+        if !(self.keep)(&s.cc.p, t.extent_bound(&s.cc)) {
+            return Ok(None);
+        }
+        s.cc.finish_into(&mut s.fin, &mut s.cell)?;
+        Ok(Some((self.map)(&s.cell)))
+    }
+}
+
+/// The summary numbers of the fast path.
+struct Numbers;
+
+impl Produce for Numbers {
+    type Out = CellNumbers;
+    fn produce(&self, t: &Tessellation, pos: usize, s: &mut Scratch) -> Result<CellNumbers> {
+        t.numbers_at(pos, s)
+    }
+}
+
 impl Tessellation {
     /// Validates `seeds` in `domain` and builds the neighbour grid.
     ///
@@ -316,25 +369,104 @@ impl Tessellation {
     ///
     /// # Errors
     /// The first error of a cell or of the sink.
-    pub fn visit<T, M, S>(&self, sel: &Selection, order: Order, map: M, mut sink: S) -> Result<()>
+    pub fn visit<T, M, S>(&self, sel: &Selection, order: Order, map: M, sink: S) -> Result<()>
     where
         T: Send,
         M: Fn(&Cell) -> T + Sync,
         S: FnMut(T) -> Result<()>,
     {
-        let ids = self.selection_ids(sel, order)?;
-        let bar = self.progress_bar(ids.len());
-        for chunk in ids.chunks(STREAM_CHUNK) {
-            let out: Vec<Result<T>> = chunk
-                .par_iter()
-                .map(|&id| {
-                    with_scratch(|s| {
-                        let pos = self.grid.pos_of[id as usize] as usize;
-                        self.compute_into(pos, s)?;
-                        Ok(map(&s.cell))
-                    })
-                })
-                .collect();
+        self.run(sel, order, &FullCells(map), sink)
+    }
+
+    /// Like [`Tessellation::visit`], but a cell is finished (and mapped) only when
+    /// `keep(seed, r)` is true, where `r` is a certified bound, known right after clipping, on
+    /// the distance from the seed to every point of the cell (exact or as output: it covers the
+    /// rounding of the output vertex positions). `sink` receives `None` for the other cells.
+    /// A visitor that needs only the cells meeting some region (a plane, a sphere, a slice)
+    /// skips the cost of finishing the others; when `keep` is false only for cells whose ball
+    /// misses the region, the results are the same as visiting every cell.
+    ///
+    /// # Errors
+    /// The first error of a cell or of the sink.
+    pub fn visit_where<T, K, M, S>(
+        &self,
+        sel: &Selection,
+        order: Order,
+        keep: K,
+        map: M,
+        sink: S,
+    ) -> Result<()>
+    where
+        T: Send,
+        K: Fn(&Vec3, f64) -> bool + Sync,
+        M: Fn(&Cell) -> T + Sync,
+        S: FnMut(Option<T>) -> Result<()>,
+    {
+        self.run(sel, order, &KeptCells { keep, map }, sink)
+    }
+
+    /// The certified extent bound handed to a `visit_where` filter: the clipping's radius bound
+    /// (exact vertices), enlarged to cover the output positions' rounding.
+    fn extent_bound(&self, cc: &ClipCell) -> f64 {
+        let p = cc.p;
+        let pm = p[0].abs().max(p[1].abs()).max(p[2].abs());
+        let per = self.period;
+        let lm = per[0].abs().max(per[1].abs()).max(per[2].abs());
+        cc.radius_bound() * (1.0 + 1e-9) + 1e-9 * (pm + self.bound_scale + lm)
+    }
+
+    /// Grid positions of the selected seeds, in the visit order (in spatial order of all cells
+    /// these are increasing: no lookup of a seed's position per cell).
+    fn selection_positions(&self, sel: &Selection, order: Order) -> Result<Vec<u32>> {
+        Ok(
+            if matches!((sel, order), (Selection::All, Order::Spatial)) {
+                (0..self.n as u32)
+                    .filter(|&k| self.reported_at(k as usize))
+                    .collect()
+            } else {
+                let ids = self.selection_ids(sel, order)?;
+                ids.iter().map(|&i| self.grid.pos_of[i as usize]).collect()
+            },
+        )
+    }
+
+    /// The one cell loop of every visit: chunks of [`STREAM_CHUNK`] cells computed in parallel
+    /// (rayon, one scratch per thread) by `prod`, handed to `sink` in the visit order. Inside a
+    /// chunk the cells are computed in grid order (neighbouring cells share memory) and put back
+    /// in the visit order.
+    fn run<P, S>(&self, sel: &Selection, order: Order, prod: &P, mut sink: S) -> Result<()>
+    where
+        P: Produce,
+        S: FnMut(P::Out) -> Result<()>,
+    {
+        let pos = self.selection_positions(sel, order)?;
+        let sorted = pos.windows(2).all(|w| w[0] <= w[1]);
+        let bar = self.progress_bar(pos.len());
+        let mut perm: Vec<(u32, u32)> = Vec::new();
+        for chunk in pos.chunks(STREAM_CHUNK) {
+            let out: Vec<Result<P::Out>> = if sorted {
+                chunk
+                    .par_iter()
+                    .map(|&k| with_scratch(|s| prod.produce(self, k as usize, s)))
+                    .collect()
+            } else {
+                perm.clear();
+                perm.extend(chunk.iter().enumerate().map(|(i, &k)| (k, i as u32)));
+                perm.sort_unstable();
+                let done: Vec<(u32, Result<P::Out>)> = perm
+                    .par_iter()
+                    .map(|&(k, i)| (i, with_scratch(|s| prod.produce(self, k as usize, s))))
+                    .collect();
+                let mut slots: Vec<Option<Result<P::Out>>> =
+                    (0..chunk.len()).map(|_| None).collect();
+                for (i, r) in done {
+                    slots[i as usize] = Some(r);
+                }
+                slots
+                    .into_iter()
+                    .map(|r| r.unwrap_or_else(|| Err(Error::Internal("visit lost a cell".into()))))
+                    .collect()
+            };
             for r in out {
                 sink(r?)?;
             }
@@ -522,37 +654,11 @@ impl Tessellation {
     ///
     /// # Errors
     /// The first error of a cell or of the sink.
-    pub fn visit_numbers<S>(&self, sel: &Selection, order: Order, mut sink: S) -> Result<()>
+    pub fn visit_numbers<S>(&self, sel: &Selection, order: Order, sink: S) -> Result<()>
     where
         S: FnMut(CellNumbers) -> Result<()>,
     {
-        // Grid positions of the selected seeds (in spatial order of all cells these are
-        // increasing: no lookup of a seed's position per cell).
-        let pos: Vec<u32> = if matches!((sel, order), (Selection::All, Order::Spatial)) {
-            (0..self.n as u32)
-                .filter(|&k| self.reported_at(k as usize))
-                .collect()
-        } else {
-            let ids = self.selection_ids(sel, order)?;
-            ids.iter().map(|&i| self.grid.pos_of[i as usize]).collect()
-        };
-        let bar = self.progress_bar(pos.len());
-        for chunk in pos.chunks(STREAM_CHUNK) {
-            let out: Vec<Result<CellNumbers>> = chunk
-                .par_iter()
-                .map(|&k| with_scratch(|s| self.numbers_at(k as usize, s)))
-                .collect();
-            for r in out {
-                sink(r?)?;
-            }
-            if let Some(b) = &bar {
-                b.inc(chunk.len() as u64);
-            }
-        }
-        if let Some(b) = bar {
-            b.finish_and_clear();
-        }
-        Ok(())
+        self.run(sel, order, &Numbers, sink)
     }
 
     fn progress_bar(&self, len: usize) -> Option<indicatif::ProgressBar> {

@@ -564,8 +564,10 @@ pub(crate) fn measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -
             fs.order.rotate_left(start);
             for &i in &fs.order {
                 let c = &fs.canon[i as usize];
-                fs.fpts
-                    .push(add(&c.v, &frame_offset(&cc.period, &c.frame, &c.q, &frame, &qf)));
+                fs.fpts.push(add(
+                    &c.v,
+                    &frame_offset(&cc.period, &c.frame, &c.q, &frame, &qf),
+                ));
             }
         } else {
             let on_face = |fs: &FinishScratch, i: u32| -> PVert {
@@ -596,8 +598,10 @@ pub(crate) fn measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -
                 } else {
                     canonical_of(cc, &pv)?
                 };
-                fs.fpts
-                    .push(add(&c.v, &frame_offset(&cc.period, &c.frame, &c.q, &frame, &qf)));
+                fs.fpts.push(add(
+                    &c.v,
+                    &frame_offset(&cc.period, &c.frame, &c.q, &frame, &qf),
+                ));
             }
         }
         let av = polygon_area_vector(&fs.fpts);

@@ -476,10 +476,17 @@ pub fn vertex_position(a: &FPlane, b: &FPlane, c: &FPlane) -> Option<([f64; 3], 
 /// `g` of [`homogeneous`] becomes at most `256u²`; since the `f64` bounds use `g ≥ γ₆ ≥ 6u`, the
 /// double-double bounds are at most `43u` times the `f64` ones (`64u` is used), and the final roundings
 /// (of `hi + lo` and the division) add `4u|v|`.
-pub fn canonical_vertex_position(srcs: &[PlaneSrc; 3], origin: &[f64; 3], period: &[f64; 3]) -> [f64; 3] {
+pub fn canonical_vertex_position(
+    srcs: &[PlaneSrc; 3],
+    origin: &[f64; 3],
+    period: &[f64; 3],
+) -> [f64; 3] {
     let f: [FPlane; 3] = std::array::from_fn(|i| match srcs[i] {
         // The same plane as `FPlane::new` (same bits of `n` and `d`), without its divisions.
-        PlaneSrc::Bisector { q, shift: [0, 0, 0] } => {
+        PlaneSrc::Bisector {
+            q,
+            shift: [0, 0, 0],
+        } => {
             let r: [f64; 3] = std::array::from_fn(|k| q[k] - origin[k]);
             FPlane::bisector_unshifted(&r, r[0] * r[0] + r[1] * r[1] + r[2] * r[2])
         }
@@ -514,7 +521,11 @@ pub fn canonical_vertex_position(srcs: &[PlaneSrc; 3], origin: &[f64; 3], period
     let x: [XPlane; 3] = std::array::from_fn(|i| XPlane::new(&srcs[i], origin, period));
     let h = exact_vertex(&x[0], &x[1], &x[2]);
     let w = h[3].estimate();
-    [h[0].estimate() / w, h[1].estimate() / w, h[2].estimate() / w]
+    [
+        h[0].estimate() / w,
+        h[1].estimate() / w,
+        h[2].estimate() / w,
+    ]
 }
 
 /// A plane in double-double: coefficients within `32u²` (relative) of the exact ones.

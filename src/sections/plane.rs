@@ -842,17 +842,64 @@ where
     S: FnMut(CellSections) -> Result<()>,
 {
     check_planes(t, planes)?;
-    t.visit(
+    // Cells whose certified ball misses every plane (image) are not finished: they would give
+    // no polygon (see `planes_may_cut`).
+    t.visit_where(
         &Selection::All,
         order,
+        |seed, r| planes_may_cut(t, seed, r, planes),
         |c| {
             with_scratch(|s| {
                 let mut out = CellSections::default();
                 section_cell_into(t, c, planes, s, &mut out).map(|_| out)
             })
         },
-        |r| sink(r?),
+        |r| match r {
+            Some(r) => sink(r?),
+            None => sink(CellSections::default()),
+        },
     )
+}
+
+/// Whether a cell with seed `seed`, all of whose points lie within `r` of it, may be cut by one
+/// of `planes`: the image tests of [`section_cell_into`] with `r` in place of the radius of the
+/// cell's vertices. When `r` bounds that radius, a `false` here means [`section_cell_into`]
+/// tests no image, so the cell has no polygon.
+pub fn planes_may_cut(t: &Tessellation, seed: &Vec3, r: f64, planes: &[Plane]) -> bool {
+    let periodic = t.domain().periodic;
+    let per = t.domain().period();
+    let b = t.domain().bounds;
+    let slack = 1e-9 * (r + per[0].max(per[1]).max(per[2]) + norm(seed));
+    for pl in planes {
+        let un = norm(&pl.n);
+        let axis = pl.aligned_axis();
+        let n_sh = if periodic { 27 } else { 1 };
+        for si in 0..n_sh {
+            let sh: [i32; 3] = if periodic {
+                [si / 9 - 1, (si / 3) % 3 - 1, si % 3 - 1]
+            } else {
+                [0; 3]
+            };
+            if let Some(a) = axis {
+                if periodic && (0..3).any(|k| k != a && sh[k] != 0) {
+                    continue;
+                }
+            }
+            let c: Vec3 = std::array::from_fn(|k| seed[k] + sh[k] as f64 * per[k]);
+            let dist = (dot(&pl.n, &c) - pl.d) / un;
+            if dist.abs() > r + slack {
+                continue;
+            }
+            if periodic
+                && axis.is_none()
+                && (0..3).any(|k| c[k] + r + slack < b.lo[k] || c[k] - r - slack > b.hi[k])
+            {
+                continue;
+            }
+            return true;
+        }
+    }
+    false
 }
 
 /// All section polygons of all planes, in cell-id order (within a cell: plane order).

@@ -329,14 +329,55 @@ pub fn visit_slice<S>(
 where
     S: FnMut(Vec<SlicePiece>) -> Result<()>,
 {
-    t.visit(
+    // Cells whose certified ball misses the slice are not finished: they give no piece.
+    t.visit_where(
         &Selection::SeedsIn(t.domain().bounds),
         order,
+        |seed, r| slice_may_meet(s, seed, r),
         |c| {
             let mut v = slice_face_pieces(t, c, s, tol, coarse)?;
             v.retain(|p| owns_face(c, p.face));
             Ok(v)
         },
-        |r| sink(r?),
+        |r| match r {
+            Some(r) => sink(r?),
+            None => sink(Vec::new()),
+        },
     )
+}
+
+/// Whether the ball of radius `r` about `seed` may meet the slice: `false` only when the ball
+/// lies certainly outside its distance range, its declination band or its RA range, with
+/// margins (10⁻⁹ relative in distance, 10⁻⁶ rad in angle) far above the rounding of these
+/// tests and of the slice's own boundary (whose ends are rounded through `sin`/`cos`).
+pub fn slice_may_meet(s: &Slice, seed: &Vec3, r: f64) -> bool {
+    let d = sub(seed, &s.observer);
+    let rho = norm(&d);
+    let m = 1e-9 * (rho + r + norm(&s.observer) + norm(seed));
+    if rho - r > s.r_max + m || rho + r < s.r_min - m {
+        return false;
+    }
+    let ang = 1e-6;
+    if rho > r + m {
+        let delta = (r / rho).min(1.0).asin() + ang;
+        let dec = (d[2] / rho).clamp(-1.0, 1.0).asin();
+        if dec - delta > s.dec_max || dec + delta < s.dec_min {
+            return false;
+        }
+    }
+    let rc = d[0].hypot(d[1]);
+    if rc > r + m {
+        let delta = (r / rc).min(1.0).asin() + ang;
+        let ra = d[1].atan2(d[0]);
+        let (mid, half) = (0.5 * (s.ra_min + s.ra_max), 0.5 * (s.ra_max - s.ra_min));
+        let tau = std::f64::consts::TAU;
+        let mut diff = (ra - mid).rem_euclid(tau);
+        if diff > 0.5 * tau {
+            diff -= tau;
+        }
+        if diff.abs() - half > delta {
+            return false;
+        }
+    }
+    true
 }

@@ -601,12 +601,49 @@ where
     S: FnMut(Vec<SphereRegion>) -> Result<()>,
 {
     check_spheres(t, spheres)?;
-    t.visit(
+    // Cells whose certified ball meets no sphere (image) are not finished: they give no region.
+    t.visit_where(
         &Selection::SeedsIn(t.domain().bounds),
         order,
+        |seed, r| spheres_may_meet(t, seed, r, spheres),
         |c| sphere_cell_all(t, c, spheres),
-        |r| sink(r?),
+        |r| match r {
+            Some(r) => sink(r?),
+            None => sink(Vec::new()),
+        },
     )
+}
+
+/// Whether a cell with seed `seed`, all of whose points lie within `r` of it, may meet one of
+/// `spheres`: the image tests of [`sphere_cell_all`] with `r` in place of the radius of the
+/// cell's vertices (a `false` when `r` bounds that radius means no region).
+pub fn spheres_may_meet(t: &Tessellation, seed: &Vec3, r: f64, spheres: &[Sphere]) -> bool {
+    let per = t.domain().period();
+    let periodic = t.domain().periodic;
+    let b = &t.domain().bounds;
+    for s in spheres {
+        let mut c = s.c;
+        if periodic {
+            for k in 0..3 {
+                c[k] = b.lo[k] + (c[k] - b.lo[k]).rem_euclid(per[k]);
+            }
+        }
+        let range = if periodic { -1..=1 } else { 0..=0 };
+        for sx in range.clone() {
+            for sy in range.clone() {
+                for sz in range.clone() {
+                    let sh = [sx, sy, sz];
+                    let o: Vec3 = std::array::from_fn(|k| seed[k] + sh[k] as f64 * per[k]);
+                    let dcen = norm(&sub(&o, &c));
+                    let slack = 1e-9 * (r + s.r + dcen);
+                    if !(dcen > r + s.r + slack || dcen + r < s.r - slack) {
+                        return true;
+                    }
+                }
+            }
+        }
+    }
+    false
 }
 
 /// All sphere regions, in cell-id order.

@@ -1,0 +1,202 @@
+//! Sections build only the cells they cut: the streaming visitors skip finishing the cells whose
+//! certified ball misses every plane / sphere / slice. Their results must be identical, bit for
+//! bit, to sectioning every cell.
+
+use vorocosm::cells::{Order, Selection};
+use vorocosm::prelude::*;
+use vorocosm::sections::plane::{
+    random_triples, section_cell_into, visit_sections_flat, with_scratch, CellSections,
+};
+use vorocosm::sections::slice::{owns_face, slice_face_pieces, visit_slice, Slice};
+use vorocosm::sections::sphere::{sphere_cell_all, visit_sphere_sections, Sphere};
+use vorocosm::sections::Plane;
+
+fn tessellations() -> Vec<Tessellation> {
+    let walls = Domain::walls([0.0; 3], [4.0; 3]);
+    let per = Domain::periodic([0.0; 3], [4.0; 3]);
+    let mut v = Vec::new();
+    for d in [walls, per] {
+        let s = SeedSet::poisson(600, &d.bounds, 21).unwrap();
+        v.push(Tessellation::new(s, d).unwrap());
+    }
+    let d = Domain::walls([0.0; 3], [4.0; 3]);
+    let a = d.amplified(1.2).unwrap();
+    let s = SeedSet::poisson(800, &a.bounds, 22).unwrap();
+    v.push(
+        Tessellation::new(s, a)
+            .unwrap()
+            .with_inner(d.bounds)
+            .unwrap(),
+    );
+    // A lattice: planes through vertices and faces exactly.
+    let d = Domain::periodic([0.0; 3], [4.0; 3]);
+    let s = SeedSet::lattice(Lattice::Bcc, 4, &d.bounds).unwrap();
+    v.push(Tessellation::new(s, d).unwrap());
+    v
+}
+
+fn bits(x: f64) -> u64 {
+    x.to_bits()
+}
+
+fn record_bits(c: &CellSections) -> Vec<u64> {
+    let mut out = Vec::new();
+    for (m, vs, _) in c.iter() {
+        out.extend([
+            m.plane as u64,
+            m.cell as u64,
+            m.n_sides as u64,
+            m.boundary as u64,
+            bits(m.area),
+            bits(m.perimeter),
+        ]);
+        out.extend(m.shift.iter().map(|&s| s as u64));
+        out.extend(vs.iter().flat_map(|v| v.iter().map(|&x| bits(x))));
+    }
+    out
+}
+
+#[test]
+fn plane_sections_skip_is_bitwise_identical() {
+    for t in tessellations() {
+        let mut planes = vec![
+            Plane::axis(2, 1.3).unwrap(),
+            Plane::axis(0, 2.0).unwrap(),
+            Plane::new([0.3, -0.5, 0.8], 0.7).unwrap(),
+        ];
+        planes.extend(random_triples(2, &vorocosm::sections::plane::analysis_box(&t), 5).unwrap());
+        let mut fast: Vec<Vec<u64>> = Vec::new();
+        let mut nonempty = 0usize;
+        visit_sections_flat(&t, &planes, Order::Id, |c| {
+            nonempty += !c.meta.is_empty() as usize;
+            fast.push(record_bits(&c));
+            Ok(())
+        })
+        .unwrap();
+        let mut full: Vec<Vec<u64>> = Vec::new();
+        t.visit(
+            &Selection::All,
+            Order::Id,
+            |c| {
+                with_scratch(|s| {
+                    let mut out = CellSections::default();
+                    section_cell_into(&t, c, &planes, s, &mut out).unwrap();
+                    record_bits(&out)
+                })
+            },
+            |r| {
+                full.push(r);
+                Ok(())
+            },
+        )
+        .unwrap();
+        assert_eq!(fast.len(), full.len());
+        assert!(nonempty > 0);
+        assert_eq!(fast, full);
+    }
+}
+
+fn sphere_bits(v: &[vorocosm::sections::sphere::SphereRegion]) -> Vec<u64> {
+    let mut out = Vec::new();
+    for r in v {
+        out.extend([
+            r.sphere as u64,
+            r.cell as u64,
+            bits(r.solid_angle),
+            bits(r.area),
+        ]);
+        out.extend(r.shift.iter().map(|&s| s as u64));
+        for l in &r.loops {
+            out.push(l.len() as u64);
+            for a in l {
+                out.extend(a.center.iter().map(|&x| bits(x)));
+                out.push(bits(a.radius));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn sphere_sections_skip_is_bitwise_identical() {
+    // Poisson seeds only (the lattice case is the degenerate sphere sections of another branch).
+    for t in tessellations().into_iter().take(3) {
+        let b = vorocosm::sections::plane::analysis_box(&t);
+        let c: [f64; 3] = std::array::from_fn(|k| 0.5 * (b.lo[k] + b.hi[k]));
+        let spheres = vec![
+            Sphere::new(c, 1.1).unwrap(),
+            Sphere::new([c[0] + 0.4, c[1] - 0.3, c[2]], 0.5).unwrap(),
+        ];
+        let mut fast = Vec::new();
+        visit_sphere_sections(&t, &spheres, Order::Id, |v| {
+            fast.push(sphere_bits(&v));
+            Ok(())
+        })
+        .unwrap();
+        let mut full = Vec::new();
+        t.visit(
+            &Selection::SeedsIn(t.domain().bounds),
+            Order::Id,
+            |c| sphere_bits(&sphere_cell_all(&t, c, &spheres).unwrap()),
+            |r| {
+                full.push(r);
+                Ok(())
+            },
+        )
+        .unwrap();
+        assert!(fast.iter().any(|v| !v.is_empty()));
+        assert_eq!(fast, full);
+    }
+}
+
+#[test]
+fn slice_skip_is_bitwise_identical() {
+    let d = Domain::walls([0.0; 3], [4.0; 3]);
+    let s = SeedSet::poisson(1500, &d.bounds, 31).unwrap();
+    let t = Tessellation::new(s, d).unwrap();
+    let slices = [
+        Slice::equatorial([2.0, 2.0, 2.0], 10.0, 75.0, 3.0, (0.2, 1.9)).unwrap(),
+        Slice::equatorial([0.1, 0.2, 1.9], 40.0, 60.0, 6.0, (0.0, 3.5)).unwrap(),
+        Slice::new([2.0, 2.1, 0.5], (-0.4, 1.2), (0.3, 1.1), (0.5, 2.5)).unwrap(),
+    ];
+    for sl in &slices {
+        let key = |v: &[vorocosm::sections::slice::SlicePiece]| -> Vec<u64> {
+            v.iter()
+                .flat_map(|p| {
+                    let mut o = vec![p.cell as u64, p.face as u64, p.neighbor as u64];
+                    o.extend([bits(p.area), bits(p.area_error)]);
+                    o.extend(
+                        p.wedge_piece
+                            .iter()
+                            .flat_map(|v| v.iter().map(|&x| bits(x))),
+                    );
+                    o
+                })
+                .collect()
+        };
+        let mut fast = Vec::new();
+        visit_slice(&t, sl, 0.05, 0.4, Order::Id, |v| {
+            fast.push(key(&v));
+            Ok(())
+        })
+        .unwrap();
+        let mut full = Vec::new();
+        t.visit(
+            &Selection::SeedsIn(t.domain().bounds),
+            Order::Id,
+            |c| {
+                let mut v = slice_face_pieces(&t, c, sl, 0.05, 0.4).unwrap();
+                v.retain(|p| owns_face(c, p.face));
+                key(&v)
+            },
+            |r| {
+                full.push(r);
+                Ok(())
+            },
+        )
+        .unwrap();
+        let hits = fast.iter().filter(|v| !v.is_empty()).count();
+        assert!(hits > 0 && hits < fast.len());
+        assert_eq!(fast, full);
+    }
+}
