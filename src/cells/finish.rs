@@ -547,29 +547,39 @@ pub(crate) fn measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -
             _ => (own_key, cc.p),
         };
         let own_is_frame = frame == own_key;
-        fs.order.clear();
-        fs.order.extend_from_slice(ids);
-        if !own_is_frame {
-            fs.order.reverse();
-        }
         fs.fpts.clear();
         if !fs.merged {
-            // One key per vertex (`pverts[i]` is vertex `i`).
-            let mut start = 0usize;
-            for j in 1..fs.order.len() {
-                if fs.pverts[fs.order[j] as usize].key < fs.pverts[fs.order[start] as usize].key {
-                    start = j;
+            // One key per vertex (`pverts[i]` is vertex `i`): the loop in the frame's
+            // orientation from its smallest key, read off `ids` cyclically (forwards when the
+            // cell's seed is the frame, else backwards).
+            let n = ids.len();
+            let mut s0 = 0usize;
+            for j in 1..n {
+                if fs.pverts[ids[j] as usize].key < fs.pverts[ids[s0] as usize].key {
+                    s0 = j;
                 }
             }
-            fs.order.rotate_left(start);
-            for &i in &fs.order {
-                let c = &fs.canon[i as usize];
-                fs.fpts.push(add(
-                    &c.v,
-                    &frame_offset(&cc.period, &c.frame, &c.q, &frame, &qf),
-                ));
+            let n = ids.len();
+            if own_is_frame {
+                // In the cell's own frame the positions are `rel` (the same expression).
+                for j in 0..n {
+                    let at = if s0 + j < n { s0 + j } else { s0 + j - n };
+                    fs.fpts.push(fs.rel[ids[at] as usize]);
+                }
+            } else {
+                for j in 0..n {
+                    let at = if j <= s0 { s0 - j } else { s0 + n - j };
+                    let c = &fs.canon[ids[at] as usize];
+                    let o = frame_offset(&cc.period, &c.frame, &c.q, &frame, &qf);
+                    fs.fpts.push(add(&c.v, &o));
+                }
             }
         } else {
+            fs.order.clear();
+            fs.order.extend_from_slice(ids);
+            if !own_is_frame {
+                fs.order.reverse();
+            }
             let on_face = |fs: &FinishScratch, i: u32| -> PVert {
                 let g =
                     &fs.pverts[fs.gstart[i as usize] as usize..fs.gstart[i as usize + 1] as usize];

@@ -244,7 +244,7 @@ impl FPlane {
     /// `ed/|d| ≤ (2c·mn|n|₁/|n|² + 3c²)/(1 − 3u) + γ₃` (inflated), where `mn|n|₁/|n|² ≤ (1+√3)/2`
     /// (the maximum of `(1+a+b)/(1+a²+b²)` over `a, b ∈ [0, 1]`, at `a = b = (√3−1)/2`).
     /// [`BISECTOR_RHO`] exceeds both with the rounding of `ratio` and of its own evaluation.
-    #[inline]
+    #[inline(always)]
     pub fn bisector_unshifted(r: &[f64; 3], s: f64) -> FPlane {
         let mn = r[0].abs().max(r[1].abs()).max(r[2].abs());
         bisector_plane(*r, U * (1.0 + 4.0 * U) * mn, s, Some(BISECTOR_RHO))
@@ -422,6 +422,48 @@ pub fn homogeneous(a: &FPlane, b: &FPlane, c: &FPlane) -> ([f64; 4], f64, f64) {
     (h, e_hxyz, e_hw)
 }
 
+/// [`homogeneous`] with error bounds from the actual magnitudes of the cofactor terms instead of
+/// `6·mn³` and `2Σ md·mn·mn`: the same `H`, bounds that are usually several times smaller
+/// (used where a bound decides between a cheap and an expensive construction, not in the
+/// clipping's hot loop).
+///
+/// Every cofactor is a signed sum of products of one entry per row (the permanent of the
+/// absolute values sums their magnitudes). With `|n_k| ≤ A_k = |n_k| + en` and
+/// `|d| ≤ D = md + ed` for the exact coefficients too, the data error of a sum is at most
+/// `perm(A, D) − perm(|n|, |d|)` (each term's `Π(x + e) − Πx`, summed), and the rounding error of
+/// its evaluation (five roundings per term) at most `γ₆·perm(|n|, |d|)`; the permanents
+/// themselves are evaluated with at most five roundings each, covered by the factors `1 ± 8u`.
+#[inline]
+pub fn homogeneous_tight(a: &FPlane, b: &FPlane, c: &FPlane) -> ([f64; 4], f64, f64) {
+    let (h, _, _) = homogeneous(a, b, c);
+    let abs3 = |n: &[f64; 3], e: f64| [n[0].abs() + e, n[1].abs() + e, n[2].abs() + e];
+    let acr = |x: &[f64; 3], y: &[f64; 3]| {
+        [
+            x[1] * y[2] + x[2] * y[1],
+            x[2] * y[0] + x[0] * y[2],
+            x[0] * y[1] + x[1] * y[0],
+        ]
+    };
+    // (perm of the w column, max over k of perm of the k column) for entries |n| + e, |d| + e'.
+    let perms = |ea: f64, eb: f64, ec: f64, da: f64, db: f64, dc: f64| {
+        let (na, nb, nc) = (abs3(&a.n, ea), abs3(&b.n, eb), abs3(&c.n, ec));
+        let (abc, aca, aab) = (acr(&nb, &nc), acr(&nc, &na), acr(&na, &nb));
+        let pw = na[0] * abc[0] + na[1] * abc[1] + na[2] * abc[2];
+        let px: [f64; 3] = std::array::from_fn(|k| da * abc[k] + db * aca[k] + dc * aab[k]);
+        (pw, px)
+    };
+    let (pw0, px0) = perms(0.0, 0.0, 0.0, a.md, b.md, c.md);
+    let (pw1, px1) = perms(a.en, b.en, c.en, a.md + a.ed, b.md + b.ed, c.md + c.ed);
+    let (lo, hi) = (1.0 - 8.0 * U, 1.0 + 8.0 * U);
+    let g6 = gamma(6.0) * hi;
+    let e_hw = (pw1 * hi - pw0 * lo + g6 * pw0) * BOUND_INFLATION;
+    let mut e_hxyz = 0.0f64;
+    for k in 0..3 {
+        e_hxyz = e_hxyz.max((px1[k] * hi - px0[k] * lo + g6 * px0[k]) * BOUND_INFLATION);
+    }
+    (h, e_hxyz, e_hw)
+}
+
 /// The position of the vertex of planes `a, b, c` with a certified bound on its error and a
 /// certified upper bound on its exact squared distance from the origin: `Some((pos, err, r2))`,
 /// or `None` when `H_w` is too uncertain (a nearly degenerate vertex: use the exact form).
@@ -481,43 +523,70 @@ pub fn canonical_vertex_position(
     origin: &[f64; 3],
     period: &[f64; 3],
 ) -> [f64; 3] {
-    let f: [FPlane; 3] = std::array::from_fn(|i| match srcs[i] {
-        // The same plane as `FPlane::new` (same bits of `n` and `d`), without its divisions.
-        PlaneSrc::Bisector {
-            q,
-            shift: [0, 0, 0],
-        } => {
-            let r: [f64; 3] = std::array::from_fn(|k| q[k] - origin[k]);
-            FPlane::bisector_unshifted(&r, r[0] * r[0] + r[1] * r[1] + r[2] * r[2])
-        }
-        src => FPlane::new(&src, origin, period),
-    });
+    let f = [
+        canonical_plane(&srcs[0], origin, period),
+        canonical_plane(&srcs[1], origin, period),
+        canonical_plane(&srcs[2], origin, period),
+    ];
+    // The quick bounds first, the tight ones only when those do not suffice (about one vertex
+    // in six of a Poisson tessellation), then double-double, then exact.
     let (h, e_hxyz, e_hw) = homogeneous(&f[0], &f[1], &f[2]);
     let w = h[3];
     // (Written so that a NaN `w` also takes the exact route.)
-    if w.abs() > 2.0 * e_hw {
-        let inv = 1.0 / w;
-        let v = [h[0] * inv, h[1] * inv, h[2] * inv];
-        let vn = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-        // As `FVertex::position_error`, with 1/(|w| − e_hw) ≤ (1 + 2e_hw/|w|)/|w| (e_hw ≤ |w|/2)
-        // and the roundings of 1/w, the products and the square root in the last two factors.
-        let ia = inv.abs();
-        let err = ((1.7321 * e_hxyz + vn * e_hw) * ia * (1.0 + 2.0 * e_hw * ia) * (1.0 + 8.0 * U)
-            + 6.0 * U * vn)
-            * BOUND_INFLATION;
-        if err <= CANONICAL_POSITION_BOUND * vn {
-            return v;
-        }
-        // Ill-conditioned (condition ≳ 10³): double-double, so volumes stay accurate for
-        // clustered seeds. With `err ≤ |v|/2` the exact `|v_e| ≥ |v|/2`, and the bound
-        // `64u·err + 4u|v_dd|` is below `70u|v_e|`.
-        if err <= 0.5 * vn {
-            let x: [DdPlane; 3] = std::array::from_fn(|i| DdPlane::new(&srcs[i], origin, period));
-            let h = dd_homogeneous(&x[0], &x[1], &x[2]);
-            let w = h[3].to_f64();
-            return [h[0].to_f64() / w, h[1].to_f64() / w, h[2].to_f64() / w];
-        }
+    if !(w.abs() > 2.0 * e_hw) {
+        return exact_position(srcs, origin, period);
     }
+    let inv = 1.0 / w;
+    let v = [h[0] * inv, h[1] * inv, h[2] * inv];
+    let vn = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    // As `FVertex::position_error`, with 1/(|w| − e_hw) ≤ (1 + 2e_hw/|w|)/|w| (e_hw ≤ |w|/2) and
+    // the roundings of 1/w, the products and the square root in the last two factors.
+    let ia = inv.abs();
+    let err_of = |e_hxyz: f64, e_hw: f64| {
+        ((1.7321 * e_hxyz + vn * e_hw) * ia * (1.0 + 2.0 * e_hw * ia) * (1.0 + 8.0 * U)
+            + 6.0 * U * vn)
+            * BOUND_INFLATION
+    };
+    if err_of(e_hxyz, e_hw) <= CANONICAL_POSITION_BOUND * vn {
+        return v;
+    }
+    let (_, e_hxyz, e_hw) = homogeneous_tight(&f[0], &f[1], &f[2]);
+    let err = err_of(e_hxyz, e_hw);
+    if err <= CANONICAL_POSITION_BOUND * vn {
+        return v;
+    }
+    // Ill-conditioned (condition ≳ 10³): double-double, so volumes stay accurate for clustered
+    // seeds. With `err ≤ |v|/2` the exact `|v_e| ≥ |v|/2`, and the bound `64u·err + 4u|v_dd|` is
+    // below `70u|v_e|`.
+    if err <= 0.5 * vn {
+        let x: [DdPlane; 3] = std::array::from_fn(|i| DdPlane::new(&srcs[i], origin, period));
+        let h = dd_homogeneous(&x[0], &x[1], &x[2]);
+        let w = h[3].to_f64();
+        return [h[0].to_f64() / w, h[1].to_f64() / w, h[2].to_f64() / w];
+    }
+    exact_position(srcs, origin, period)
+}
+
+/// [`FPlane::new`] of `src`; unshifted bisectors through [`FPlane::bisector_unshifted`] (the
+/// same bits of `n` and `d`, without the divisions).
+#[inline(always)]
+fn canonical_plane(src: &PlaneSrc, origin: &[f64; 3], period: &[f64; 3]) -> FPlane {
+    if let PlaneSrc::Bisector {
+        q,
+        shift: [0, 0, 0],
+    } = *src
+    {
+        let r = [q[0] - origin[0], q[1] - origin[1], q[2] - origin[2]];
+        FPlane::bisector_unshifted(&r, r[0] * r[0] + r[1] * r[1] + r[2] * r[2])
+    } else {
+        FPlane::new(src, origin, period)
+    }
+}
+
+/// The position from the exact homogeneous coordinates (nearly degenerate vertices).
+#[cold]
+#[inline(never)]
+fn exact_position(srcs: &[PlaneSrc; 3], origin: &[f64; 3], period: &[f64; 3]) -> [f64; 3] {
     let x: [XPlane; 3] = std::array::from_fn(|i| XPlane::new(&srcs[i], origin, period));
     let h = exact_vertex(&x[0], &x[1], &x[2]);
     let w = h[3].estimate();
