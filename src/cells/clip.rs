@@ -16,7 +16,7 @@
 
 use crate::error::{Error, Result};
 use crate::geom::predicates::{
-    exact_vertex, side_exact_sos, side_filtered, vertex_position, FPlane, FVertex, Gen, PlaneSrc,
+    exact_vertex, side_dd, side_exact_sos, side_filtered, vertex_position, FPlane, FVertex, Gen, PlaneSrc,
     XPlane, U,
 };
 use crate::geom::Vec3;
@@ -441,10 +441,18 @@ impl ClipCell {
         Ok((vol / 3.0, area, faces, nv as u32, (3 * nv / 2) as u32, wall))
     }
 
+    /// The double-double stage of the side test of vertex `k` against plane `e`
+    /// ([`side_dd`]): `None` when it cannot certify the sign.
+    fn side_dd(&self, k: usize, e: u16) -> Option<i8> {
+        let t = self.verts[k].t;
+        let src = |i: u16| &self.planes[i as usize].src;
+        side_dd([src(t[0]), src(t[1]), src(t[2]), src(e)], &self.p, &self.period)
+    }
+
     /// Unperturbed exact sign of vertex `k` against plane `e` (0 when it lies on the plane).
     pub fn unperturbed_side(&mut self, k: usize, e: u16) -> i8 {
         let fv = self.fvertex(k);
-        if let Some(s) = side_filtered(&fv, &self.pf[e as usize]) {
+        if let Some(s) = side_filtered(&fv, &self.pf[e as usize]).or_else(|| self.side_dd(k, e)) {
             return s;
         }
         let t = self.verts[k].t;
@@ -645,7 +653,7 @@ impl ClipCell {
         let f = self.pf[e as usize];
         for i in 0..self.nund {
             let k = self.undec[i] as usize;
-            let s = match side_filtered(&self.fvertex(k), &f) {
+            let s = match side_filtered(&self.fvertex(k), &f).or_else(|| self.side_dd(k, e)) {
                 Some(s) => s,
                 None => {
                     let t = self.verts[k].t;

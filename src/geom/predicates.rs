@@ -665,6 +665,55 @@ pub fn side_filtered(v: &FVertex, e: &FPlane) -> Option<SideSign> {
     }
 }
 
+/// The second stage of the side test, between the `f64` filter and the exact evaluation: the
+/// sign of `(n_e·H_xyz − d_e H_w)·sign(H_w)` for the vertex of planes `a, b, c` against plane
+/// `e` (`srcs = [a, b, c, e]`, cell seed `p`), evaluated in double-double from the planes' exact
+/// coefficients, when certified; `None` otherwise (then the exact evaluation decides; an exact
+/// zero can never be certified here).
+///
+/// Bound: each term of the polynomial is a product of one coefficient of each of the four
+/// planes; the double-double coefficients are within `32u²` (relative) of the exact ones, so a
+/// term's data error is below `129u²` of its magnitude, and its evaluation passes through at most
+/// eight double-word operations of relative error `≤ 7u²` (Joldes–Muller–Popescu), together
+/// below `256u²·P` with `P` the sum of the terms' magnitudes (computed in `f64` from the leading
+/// parts, inflated for their rounding). The same for `H_w`, whose sign is needed too. Used for
+/// nearly degenerate inputs (near-cospherical seeds, tight clusters), where it replaces most exact
+/// evaluations at a few percent of their cost.
+pub fn side_dd(srcs: [&PlaneSrc; 4], p: &[f64; 3], period: &[f64; 3]) -> Option<SideSign> {
+    let x: [DdPlane; 4] = std::array::from_fn(|i| DdPlane::new(srcs[i], p, period));
+    let h = dd_homogeneous(&x[0], &x[1], &x[2]);
+    let e = &x[3];
+    let val = e.n[0]
+        .mul(h[0])
+        .add(e.n[1].mul(h[1]))
+        .add(e.n[2].mul(h[2]))
+        .sub(e.d.mul(h[3]));
+    // Magnitudes (leading parts).
+    let ab = |n: &[Dd; 3]| [n[0].hi.abs(), n[1].hi.abs(), n[2].hi.abs()];
+    let (na, nb, nc, ne) = (ab(&x[0].n), ab(&x[1].n), ab(&x[2].n), ab(&e.n));
+    let (da, db, dc, de) = (x[0].d.hi.abs(), x[1].d.hi.abs(), x[2].d.hi.abs(), e.d.hi.abs());
+    let acr = |x: &[f64; 3], y: &[f64; 3]| {
+        [
+            x[1] * y[2] + x[2] * y[1],
+            x[2] * y[0] + x[0] * y[2],
+            x[0] * y[1] + x[1] * y[0],
+        ]
+    };
+    let (abc, aca, aab) = (acr(&nb, &nc), acr(&nc, &na), acr(&na, &nb));
+    let pw = na[0] * abc[0] + na[1] * abc[1] + na[2] * abc[2];
+    let pxyz: [f64; 3] = std::array::from_fn(|k| da * abc[k] + db * aca[k] + dc * aab[k]);
+    let pv = ne[0] * pxyz[0] + ne[1] * pxyz[1] + ne[2] * pxyz[2] + de * pw;
+    let k = 256.0 * U * U * (1.0 + 64.0 * U);
+    let (bw, bv) = (k * pw, k * pv);
+    let (w, v) = (h[3].to_f64(), val.to_f64());
+    // (Written so that NaN or an underflowing bound is never certified.)
+    if !(w.abs() > 2.0 * bw && v.abs() > 2.0 * bv && bv > 1e-290) {
+        return None;
+    }
+    let sg = |x: f64| if x > 0.0 { 1 } else { -1 };
+    Some(sg(v) * sg(w))
+}
+
 /// Exact homogeneous vertex of three exact planes (cofactors; see module docs).
 pub fn exact_vertex(a: &XPlane, b: &XPlane, c: &XPlane) -> [Expansion; 4] {
     let (na, nb, nc) = (&a.n, &b.n, &c.n);
@@ -969,6 +1018,51 @@ mod tests {
             }
         }
         assert!(zeros >= 1 && pos > 0 && neg > 0, "{zeros} {pos} {neg}");
+    }
+
+    /// The double-double stage never certifies a wrong sign, and decides nearly degenerate
+    /// configurations that the `f64` filter cannot (offsets of a few ulps from cospherical).
+    #[test]
+    fn dd_stage_agrees_with_exact() {
+        let per = [1.0; 3];
+        let p = [0.5, 0.5, 0.5];
+        let (a, b, c) = ([1.5, 0.5, 0.5], [0.5, 1.5, 0.5], [0.5, 0.5, 1.5]);
+        let src = [bis(a), bis(b), bis(c)];
+        let x: Vec<XPlane> = src.iter().map(|s| XPlane::new(s, &p, &per)).collect();
+        let f: Vec<FPlane> = src.iter().map(|s| FPlane::new(s, &p, &per)).collect();
+        let v = FVertex::new(&f[0], &f[1], &f[2]);
+        let (mut dd_only, mut zeros) = (0, 0);
+        for i in -30i32..=30 {
+            for j in -30i32..=30 {
+                let e = [1.5 + i as f64 * f64::EPSILON, 1.5 + j as f64 * f64::EPSILON, 1.5];
+                let es = bis(e);
+                let exact = side_exact(&x[0], &x[1], &x[2], &XPlane::new(&es, &p, &per));
+                let dd = side_dd([&src[0], &src[1], &src[2], &es], &p, &per);
+                if exact == 0 {
+                    zeros += 1;
+                    assert_eq!(dd, None, "dd certified a sign on an exact zero");
+                } else if let Some(s) = dd {
+                    assert_eq!(s, exact);
+                    if side_filtered(&v, &FPlane::new(&es, &p, &per)).is_none() {
+                        dd_only += 1;
+                    }
+                }
+            }
+        }
+        assert!(zeros > 0 && dd_only > 100, "{zeros} {dd_only}");
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(8);
+        for _ in 0..5000 {
+            let pt = |rng: &mut rand_pcg::Pcg64| -> [f64; 3] {
+                std::array::from_fn(|_| rng.random::<f64>())
+            };
+            let p = pt(&mut rng);
+            let s: Vec<PlaneSrc> = (0..4).map(|_| bis(pt(&mut rng))).collect();
+            let x: Vec<XPlane> = s.iter().map(|q| XPlane::new(q, &p, &per)).collect();
+            let exact = side_exact(&x[0], &x[1], &x[2], &x[3]);
+            if let Some(d) = side_dd([&s[0], &s[1], &s[2], &s[3]], &p, &per) {
+                assert_eq!(d, exact);
+            }
+        }
     }
 
     #[test]
