@@ -10,7 +10,7 @@ use crate::config::{PROGRESS_MIN_CELLS, STREAM_CHUNK};
 use crate::error::{Error, Result};
 use crate::geom::predicates::{Gen, PlaneSrc, U};
 use crate::geom::{Aabb, Vec3};
-use crate::seeds::grid::Grid;
+use crate::seeds::grid::{Grid, KdNode, KdTree};
 use crate::seeds::SeedSet;
 use rayon::prelude::*;
 
@@ -87,6 +87,10 @@ pub struct Scratch {
     order: Vec<u32>,
     /// Per-axis data of the current shell (see `clip_at`).
     axis: [Vec<(usize, i32, f64)>; 3],
+    /// Nodes and images to visit of a k-d tree search (see `tree_search`).
+    heap: std::collections::BinaryHeap<std::cmp::Reverse<(u64, u32, [i16; 3])>>,
+    /// Candidate seeds of a k-d tree search, nearest first.
+    pheap: std::collections::BinaryHeap<std::cmp::Reverse<(u64, u32, [i16; 3])>>,
 }
 
 thread_local! {
@@ -211,12 +215,16 @@ impl Tessellation {
         let n = seeds.len();
         let grid = Grid::new(&seeds.xyz, domain.bounds);
         drop(seeds);
+        Ok(Self::from_grid(grid, n, domain))
+    }
+
+    fn from_grid(grid: Grid, n: usize, domain: Domain) -> Tessellation {
         let b = &domain.bounds;
         let bound_scale =
             b.lo.iter()
                 .chain(b.hi.iter())
                 .fold(0.0f64, |m, x| m.max(x.abs()));
-        Ok(Tessellation {
+        Tessellation {
             period: domain.period(),
             bound_scale,
             domain,
@@ -224,7 +232,26 @@ impl Tessellation {
             inner: None,
             n,
             progress: false,
-        })
+        }
+    }
+
+    /// As [`Tessellation::new`], with the neighbour search of clustered seeds (a k-d tree)
+    /// whatever the seeds' distribution (the automatic choice is made by the grid; this is for
+    /// tests and benchmarks comparing the two searches: the cells are the same).
+    ///
+    /// # Errors
+    /// As [`Tessellation::new`].
+    pub fn new_kd(seeds: SeedSet, domain: Domain) -> Result<Tessellation> {
+        domain.validate()?;
+        seeds.validate(&domain.bounds, domain.periodic)?;
+        let n = seeds.len();
+        let grid = Grid::clustered(&seeds.xyz, domain.bounds);
+        Ok(Self::from_grid(grid, n, domain))
+    }
+
+    /// Whether the neighbour search is the k-d tree of clustered seeds (else the uniform grid).
+    pub fn uses_kd_tree(&self) -> bool {
+        self.grid.tree.is_some()
     }
 
     /// Reports only the cells whose seeds lie in `inner` (the paper's amplify guard: seeds were
@@ -684,6 +711,13 @@ impl Tessellation {
         let own = g.ids[pos];
         let planes = self.box_planes(&p, own);
         s.cc.reset_box(p, own, self.period, planes);
+        if let Some(tree) = &g.tree {
+            self.tree_search(tree, pos, s)?;
+            if s.cc.unresolved {
+                return Err(Error::UnresolvedDegeneracy { seed: own as usize });
+            }
+            return Ok(());
+        }
         let periodic = self.domain.periodic;
         let pb = g.block_of(&p);
         let nb = [g.nb[0] as i64, g.nb[1] as i64, g.nb[2] as i64];
@@ -726,6 +760,165 @@ impl Tessellation {
         r?;
         if s.cc.unresolved {
             return Err(Error::UnresolvedDegeneracy { seed: own as usize });
+        }
+        Ok(())
+    }
+
+    /// The neighbour search of clustered seeds: nearest-first over the k-d tree (a binary heap
+    /// of nodes and periodic images keyed by their squared distance lower bound), each leaf's
+    /// candidates clipped in increasing distance, until the next node is beyond the reach. In a
+    /// periodic domain the images of the tree are added ring by ring (ring `s + 1` is at least
+    /// `s` periods away).
+    fn tree_search(&self, tree: &KdTree, pos: usize, s: &mut Scratch) -> Result<()> {
+        use std::cmp::Reverse;
+        let g = &self.grid;
+        let p = s.cc.p;
+        let own = s.cc.own;
+        let scale = p[0].abs().max(p[1].abs()).max(p[2].abs()) + self.bound_scale;
+        let slack = 64.0 * U * scale;
+        let reach_of = |cc: &ClipCell| {
+            let r = (2.0 * cc.radius_bound() + slack) * (1.0 + 1e-9);
+            r * r
+        };
+        let mut reach2 = reach_of(&s.cc);
+        let periodic = self.domain.periodic;
+        let per = self.period;
+        let lmin = per[0].min(per[1]).min(per[2]);
+        let lb2 = |n: &KdNode, sl: &Vec3| -> f64 {
+            let mut d2 = 0.0;
+            for k in 0..3 {
+                let (lo, hi) = (n.lo[k] + sl[k], n.hi[k] + sl[k]);
+                let gk = if p[k] < lo {
+                    lo - p[k]
+                } else if p[k] > hi {
+                    p[k] - hi
+                } else {
+                    0.0
+                };
+                d2 += gk * gk;
+            }
+            // Pruning only: shrink for the rounding of the shifted box and of the sum.
+            (d2 * (1.0 - 1e-12) - 4.0 * slack * slack).max(0.0)
+        };
+        let key = |d2: f64| d2.to_bits();
+        let heap = &mut s.heap;
+        heap.clear();
+        let mut ring: i64 = 0;
+        let push_ring = |heap: &mut std::collections::BinaryHeap<Reverse<(u64, u32, [i16; 3])>>,
+                         r: i64| {
+            for sx in -r..=r {
+                for sy in -r..=r {
+                    for sz in -r..=r {
+                        if sx.abs().max(sy.abs()).max(sz.abs()) != r {
+                            continue;
+                        }
+                        let sh = [sx as i16, sy as i16, sz as i16];
+                        let sl: Vec3 = std::array::from_fn(|k| sh[k] as f64 * per[k]);
+                        heap.push(Reverse((key(lb2(&tree.nodes[0], &sl)), 0, sh)));
+                    }
+                }
+            }
+        };
+        push_ring(heap, 0);
+        // Candidates are clipped in exact nearest-first order: a second heap holds the points of
+        // the leaves reached so far, and a point is taken only when no node (or image ring) left
+        // could hold a nearer one.
+        let pheap = &mut s.pheap;
+        pheap.clear();
+        loop {
+            let nt = heap
+                .peek()
+                .map_or(f64::INFINITY, |Reverse((k, _, _))| f64::from_bits(*k));
+            let ring_lb2 = if periodic {
+                // Ring r + 1 is at least r·L_min away.
+                let rl = ring as f64 * lmin;
+                (rl * rl * (1.0 - 1e-12) - 4.0 * slack * slack).max(0.0)
+            } else {
+                f64::INFINITY
+            };
+            let pt = pheap
+                .peek()
+                .map_or(f64::INFINITY, |Reverse((k, _, _))| f64::from_bits(*k));
+            if pt <= nt && pt <= ring_lb2 {
+                if pt > reach2 {
+                    break;
+                }
+                let Some(Reverse((_, k, sh))) = pheap.pop() else {
+                    break;
+                };
+                let shift = [sh[0] as i32, sh[1] as i32, sh[2] as i32];
+                let sl: Vec3 = std::array::from_fn(|a| shift[a] as f64 * per[a]);
+                let sl_max = sl[0].abs().max(sl[1].abs()).max(sl[2].abs());
+                let tol = 4.0 * U * (2.0 * scale + 2.0 * sl_max) * (1.0 + 1e-6);
+                let q = g.pts[k as usize];
+                let id = g.ids[k as usize];
+                let r = offset(&q, &sl, &p);
+                let d2 = norm2(&r);
+                if d2 == 0.0 && shift == [0; 3] {
+                    return Err(Error::DuplicateSeed {
+                        first: own.min(id) as usize,
+                        second: own.max(id) as usize,
+                        x: p[0],
+                        y: p[1],
+                        z: p[2],
+                    });
+                }
+                if s.cc.clip_bisector(id, q, shift, &r, d2, tol)? {
+                    reach2 = reach_of(&s.cc);
+                }
+                continue;
+            }
+            if ring_lb2 < nt {
+                if ring_lb2 > reach2 {
+                    break;
+                }
+                ring += 1;
+                if ring > 1 << 14 {
+                    return Err(Error::Internal(format!(
+                        "cell {own}: periodic search runs away"
+                    )));
+                }
+                push_ring(heap, ring);
+                continue;
+            }
+            let Some(Reverse((kb, ni, sh))) = heap.pop() else {
+                break;
+            };
+            if f64::from_bits(kb) > reach2 {
+                break;
+            }
+            let n = tree.nodes[ni as usize];
+            let shift = [sh[0] as i32, sh[1] as i32, sh[2] as i32];
+            let sl: Vec3 = std::array::from_fn(|k| shift[k] as f64 * per[k]);
+            if n.left != u32::MAX {
+                // A large group: first ask whether any of it can clip the cell at all (the reach
+                // 2R is weak beside a dense cluster, whose seeds are nearly all within it).
+                if (n.end - n.start) as usize >= 4 * crate::seeds::grid::KD_LEAF {
+                    let lo: Vec3 = std::array::from_fn(|k| (n.lo[k] + sl[k]) - p[k]);
+                    let hi: Vec3 = std::array::from_fn(|k| (n.hi[k] + sl[k]) - p[k]);
+                    if !s.cc.box_may_clip(&lo, &hi, slack) {
+                        continue;
+                    }
+                }
+                for c in [n.left, n.right] {
+                    let d = lb2(&tree.nodes[c as usize], &sl);
+                    if d <= reach2 {
+                        heap.push(Reverse((key(d), c, sh)));
+                    }
+                }
+                continue;
+            }
+            // A leaf: its points within the reach go to the point heap.
+            let self_axis = shift.iter().filter(|&&x| x != 0).count() <= 1;
+            for k in n.start as usize..n.end as usize {
+                if k == pos && self_axis {
+                    continue;
+                }
+                let d2 = norm2(&offset(&g.pts[k], &sl, &p));
+                if d2 <= reach2 {
+                    pheap.push(Reverse((key(d2), k as u32, sh)));
+                }
+            }
         }
         Ok(())
     }

@@ -537,6 +537,40 @@ impl ClipCell {
         self.nund = nu;
     }
 
+    /// Whether a seed in the box `[lo, hi]` (cell-relative, each coordinate within `slack` of
+    /// the exact box) may clip the cell. A seed `q` clips the cell exactly when it lies in the
+    /// ball `B(v, |v|)` of some vertex `v` (the bisector's open half-space meets a polytope
+    /// exactly when it contains one of its vertices), so `false` — certified from the vertices'
+    /// error bound and squared-distance bounds — means no seed in the box can ever clip it (the
+    /// cell only shrinks). Costs one pass over the vertices: for whole groups of far candidates.
+    pub fn box_may_clip(&self, lo: &Vec3, hi: &Vec3, slack: f64) -> bool {
+        let n = self.px.len();
+        let gap = |x: f64, l: f64, h: f64| {
+            if x < l {
+                l - x
+            } else if x > h {
+                x - h
+            } else {
+                0.0
+            }
+        };
+        for k in 0..n {
+            let (gx, gy, gz) = (
+                gap(self.px[k], lo[0], hi[0]),
+                gap(self.py[k], lo[1], hi[1]),
+                gap(self.pz[k], lo[2], hi[2]),
+            );
+            // dist(v_exact, box) ≥ |gap| − e_max − √3·slack (rounding of the norm covered).
+            let d = (gx * gx + gy * gy + gz * gz).sqrt() * (1.0 - 4.0 * U)
+                - self.e_max
+                - 1.75 * slack;
+            if d <= 0.0 || d * d * (1.0 - 4.0 * U) <= self.vr2[k] {
+                return true;
+            }
+        }
+        false
+    }
+
     /// Certified upper bound on the distance from the seed to the farthest vertex.
     #[inline]
     pub fn radius_bound(&self) -> f64 {

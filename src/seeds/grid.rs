@@ -4,9 +4,99 @@
 //! coordinates are copied in block order, so a shell search reads contiguous memory (the layout
 //! that made the grid 6–8× faster than a scattered one in the ECOSYSTEM measurements).
 //! Memory: 24 B (coordinates) + 8 B (ids, inverse) + ~2 B (block starts) per seed.
+//!
+//! Strongly clustered seeds overfill the blocks (which are sized by the *mean* density), and a
+//! cell's candidates become every seed of its crowded block: quadratic. When the blocks are
+//! unbalanced ([`CLUSTER_THRESHOLD`]), the grid is one block and the seeds are ordered by a k-d
+//! tree instead ([`KdTree`], leaves of at most [`KD_LEAF`] seeds, tight bounding boxes), which the
+//! builder searches nearest-first: time per cell then follows the local density.
 
 use crate::config::{GRID_MAX_BLOCKS_PER_AXIS, GRID_SEEDS_PER_BLOCK};
 use crate::geom::{Aabb, Vec3};
+
+/// Largest number of seeds in a k-d tree leaf.
+pub const KD_LEAF: usize = 8;
+
+/// The blocks are "unbalanced" (and a k-d tree is used) when the mean number of seeds sharing a
+/// seed's block, `Σ c_b² / n`, exceeds this many times the target per block (uniform seeds give
+/// about `1 + 1/target` times).
+pub const CLUSTER_THRESHOLD: f64 = 8.0;
+
+/// A node of the k-d tree: the tight bounding box of its seeds `start..end` (positions in the
+/// grid's arrays) and its children (`left == u32::MAX` for a leaf).
+#[derive(Clone, Copy, Debug)]
+pub struct KdNode {
+    /// Lower corner of the seeds' bounding box.
+    pub lo: Vec3,
+    /// Upper corner.
+    pub hi: Vec3,
+    /// First seed (position in `pts`).
+    pub start: u32,
+    /// One past the last seed.
+    pub end: u32,
+    /// Children (node indices), or `u32::MAX` for a leaf.
+    pub left: u32,
+    /// Second child.
+    pub right: u32,
+}
+
+/// A k-d tree over the grid's seeds (which it orders); node 0 is the root.
+#[derive(Clone, Debug, Default)]
+pub struct KdTree {
+    /// Nodes.
+    pub nodes: Vec<KdNode>,
+}
+
+impl KdTree {
+    /// Builds the tree, reordering `order` (indices into `xyz`) in leaf order.
+    fn build(xyz: &[Vec3], order: &mut [u32]) -> KdTree {
+        let mut t = KdTree {
+            nodes: Vec::with_capacity(2 * order.len() / KD_LEAF + 2),
+        };
+        t.node(xyz, order, 0);
+        t
+    }
+
+    fn node(&mut self, xyz: &[Vec3], order: &mut [u32], start: usize) -> u32 {
+        let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+        for &i in order.iter() {
+            let p = xyz[i as usize];
+            for k in 0..3 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        let id = self.nodes.len() as u32;
+        self.nodes.push(KdNode {
+            lo,
+            hi,
+            start: start as u32,
+            end: (start + order.len()) as u32,
+            left: u32::MAX,
+            right: u32::MAX,
+        });
+        if order.len() > KD_LEAF {
+            let axis = (0..3)
+                .max_by(|&a, &b| (hi[a] - lo[a]).total_cmp(&(hi[b] - lo[b])))
+                .unwrap_or(0);
+            let mid = order.len() / 2;
+            order.select_nth_unstable_by(mid, |&a, &b| {
+                xyz[a as usize][axis].total_cmp(&xyz[b as usize][axis])
+            });
+            let (l, r) = order.split_at_mut(mid);
+            let left = self.node(xyz, l, start);
+            let right = self.node(xyz, r, start + mid);
+            self.nodes[id as usize].left = left;
+            self.nodes[id as usize].right = right;
+        }
+        id
+    }
+
+    /// Bytes of heap memory held.
+    pub fn heap_bytes(&self) -> usize {
+        self.nodes.capacity() * std::mem::size_of::<KdNode>()
+    }
+}
 
 /// Uniform grid over a box, seeds sorted by block.
 #[derive(Clone, Debug)]
@@ -26,6 +116,9 @@ pub struct Grid {
     pub ids: Vec<u32>,
     /// Position in `pts` of seed id `i`.
     pub pos_of: Vec<u32>,
+    /// The k-d tree of strongly clustered seeds (then the grid is a single block and `pts` is
+    /// in the tree's leaf order).
+    pub tree: Option<KdTree>,
 }
 
 impl Grid {
@@ -54,6 +147,7 @@ impl Grid {
             pts: Vec::new(),
             ids: Vec::new(),
             pos_of: Vec::new(),
+            tree: None,
         };
         let nblocks = nb[0] * nb[1] * nb[2];
         let blk: Vec<u32> = xyz
@@ -63,6 +157,10 @@ impl Grid {
         let mut count = vec![0u32; nblocks + 1];
         for &b in &blk {
             count[b as usize + 1] += 1;
+        }
+        let crowd: f64 = count.iter().map(|&c| c as f64 * c as f64).sum::<f64>() / n;
+        if xyz.len() > 4 * KD_LEAF && crowd > CLUSTER_THRESHOLD * per_block.max(1.0) {
+            return Self::clustered(xyz, bounds);
         }
         for i in 0..nblocks {
             count[i + 1] += count[i];
@@ -83,6 +181,30 @@ impl Grid {
         g.ids = ids;
         g.pos_of = pos_of;
         g
+    }
+
+    /// The single-block grid of clustered seeds, ordered by a k-d tree (chosen by
+    /// [`Grid::with_density`] when the blocks are unbalanced; public for tests and benchmarks
+    /// that compare the two searches).
+    pub fn clustered(xyz: &[Vec3], bounds: Aabb) -> Grid {
+        let size = bounds.size();
+        let mut order: Vec<u32> = (0..xyz.len() as u32).collect();
+        let tree = KdTree::build(xyz, &mut order);
+        let mut pos_of = vec![0u32; xyz.len()];
+        for (k, &i) in order.iter().enumerate() {
+            pos_of[i as usize] = k as u32;
+        }
+        Grid {
+            bounds,
+            nb: [1; 3],
+            bw: size,
+            inv_bw: std::array::from_fn(|k| 1.0 / size[k]),
+            start: vec![0, xyz.len() as u32],
+            pts: order.iter().map(|&i| xyz[i as usize]).collect(),
+            ids: order,
+            pos_of,
+            tree: Some(tree),
+        }
     }
 
     /// Block coordinates of a point (clamped into the grid).
@@ -122,6 +244,7 @@ impl Grid {
             + self.pts.capacity() * 24
             + self.ids.capacity() * 4
             + self.pos_of.capacity() * 4
+            + self.tree.as_ref().map_or(0, KdTree::heap_bytes)
     }
 }
 
