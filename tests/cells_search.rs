@@ -35,7 +35,11 @@ fn compare(seeds: &SeedSet, d: Domain) {
     assert_eq!(sa.len(), sb.len());
     for (x, y) in sa.iter().zip(sb.iter()) {
         assert_eq!((x.0, &x.1, x.2), (y.0, &y.1, y.2), "cell {}", x.0);
-        assert!((x.3 - y.3).abs() <= 1e-12 * x.3.abs(), "cell {} volume", x.0);
+        assert!(
+            (x.3 - y.3).abs() <= 1e-12 * x.3.abs(),
+            "cell {} volume",
+            x.0
+        );
     }
 }
 
@@ -63,8 +67,12 @@ fn kd_tree_search_gives_the_grid_cells() {
 fn tight_clusters_use_the_tree_and_stay_exact() {
     let d = Domain::walls([0.0; 3], [1.0; 3]);
     let wide = SeedSet::poisson(30, &d.bounds, 1).unwrap();
-    let tight = SeedSet::poisson(2970, &vorocosm::geom::Aabb::new([0.5; 3], [0.5 + 1e-6; 3]), 2)
-        .unwrap();
+    let tight = SeedSet::poisson(
+        2970,
+        &vorocosm::geom::Aabb::new([0.5; 3], [0.5 + 1e-6; 3]),
+        2,
+    )
+    .unwrap();
     let mut xyz = wide.xyz.clone();
     xyz.extend_from_slice(&tight.xyz);
     let s = SeedSet::new(xyz);

@@ -16,8 +16,8 @@
 
 use crate::error::{Error, Result};
 use crate::geom::predicates::{
-    exact_vertex, side_dd, side_exact_sos, side_filtered, vertex_position, FPlane, FVertex, Gen, PlaneSrc,
-    XPlane, U,
+    exact_vertex, side_dd_vertex, side_exact_sos, side_filtered, vertex_position, DdPlane,
+    DdVertex, FPlane, FVertex, Gen, PlaneSrc, XPlane, U,
 };
 use crate::geom::Vec3;
 use std::hint::select_unpredictable;
@@ -61,6 +61,10 @@ pub(crate) struct ClipCell {
     /// The `f64` planes with their error bounds (synchronised with `planes`).
     pub pf: Vec<FPlane>,
     exact: Vec<Option<XPlane>>,
+    /// Double-double planes (cached; index = local plane, cleared with the planes).
+    ddp: Vec<Option<DdPlane>>,
+    /// Double-double vertices (cached by slot, valid while the slot holds the same triple).
+    ddv: Vec<Option<([u16; 3], DdVertex)>>,
     pub verts: Vec<Vert>,
     /// Certified upper bound on max |v|² over vertices.
     pub r2max: f64,
@@ -115,6 +119,8 @@ impl Default for ClipCell {
             planes: Vec::new(),
             pf: Vec::new(),
             exact: Vec::new(),
+            ddp: Vec::new(),
+            ddv: Vec::new(),
             verts: Vec::new(),
             r2max: 0.0,
             rmax: 0.0,
@@ -202,6 +208,8 @@ impl ClipCell {
         self.planes.clear();
         self.pf.clear();
         self.exact.clear();
+        self.ddp.clear();
+        self.ddv.clear();
         self.verts.clear();
         self.unresolved = false;
         self.degenerate = false;
@@ -441,12 +449,43 @@ impl ClipCell {
         Ok((vol / 3.0, area, faces, nv as u32, (3 * nv / 2) as u32, wall))
     }
 
+    /// The double-double plane `i` (cached).
+    fn dd_plane(&mut self, i: u16) -> DdPlane {
+        let i = i as usize;
+        if self.ddp.len() <= i {
+            self.ddp.resize(i + 1, None);
+        }
+        if let Some(d) = self.ddp[i] {
+            return d;
+        }
+        let d = DdPlane::new(&self.planes[i].src, &self.p, &self.period);
+        self.ddp[i] = Some(d);
+        d
+    }
+
     /// The double-double stage of the side test of vertex `k` against plane `e`
-    /// ([`side_dd`]): `None` when it cannot certify the sign.
-    fn side_dd(&self, k: usize, e: u16) -> Option<i8> {
+    /// ([`side_dd_vertex`]; planes and the vertex cached, since a nearly degenerate vertex is
+    /// usually tested against many planes): `None` when it cannot certify the sign.
+    fn side_dd(&mut self, k: usize, e: u16) -> Option<i8> {
         let t = self.verts[k].t;
-        let src = |i: u16| &self.planes[i as usize].src;
-        side_dd([src(t[0]), src(t[1]), src(t[2]), src(e)], &self.p, &self.period)
+        if self.ddv.len() <= k {
+            self.ddv.resize(k + 1, None);
+        }
+        let v = match self.ddv[k] {
+            Some((tag, v)) if tag == t => v,
+            _ => {
+                let (a, b, c) = (
+                    self.dd_plane(t[0]),
+                    self.dd_plane(t[1]),
+                    self.dd_plane(t[2]),
+                );
+                let v = DdVertex::new(&a, &b, &c);
+                self.ddv[k] = Some((t, v));
+                v
+            }
+        };
+        let pe = self.dd_plane(e);
+        side_dd_vertex(&v, &pe)
     }
 
     /// Unperturbed exact sign of vertex `k` against plane `e` (0 when it lies on the plane).
@@ -561,9 +600,8 @@ impl ClipCell {
                 gap(self.pz[k], lo[2], hi[2]),
             );
             // dist(v_exact, box) ≥ |gap| − e_max − √3·slack (rounding of the norm covered).
-            let d = (gx * gx + gy * gy + gz * gz).sqrt() * (1.0 - 4.0 * U)
-                - self.e_max
-                - 1.75 * slack;
+            let d =
+                (gx * gx + gy * gy + gz * gz).sqrt() * (1.0 - 4.0 * U) - self.e_max - 1.75 * slack;
             if d <= 0.0 || d * d * (1.0 - 4.0 * U) <= self.vr2[k] {
                 return true;
             }
@@ -667,6 +705,9 @@ impl ClipCell {
                 self.planes.pop();
                 self.pf.pop();
                 self.exact.pop();
+                if let Some(d) = self.ddp.get_mut(e as usize) {
+                    *d = None;
+                }
                 return Ok(false);
             }
         }

@@ -598,13 +598,15 @@ fn exact_position(srcs: &[PlaneSrc; 3], origin: &[f64; 3], period: &[f64; 3]) ->
 }
 
 /// A plane in double-double: coefficients within `32u²` (relative) of the exact ones.
-struct DdPlane {
+#[derive(Clone, Copy, Debug)]
+pub struct DdPlane {
     n: [Dd; 3],
     d: Dd,
 }
 
 impl DdPlane {
-    fn new(src: &PlaneSrc, p: &[f64; 3], period: &[f64; 3]) -> DdPlane {
+    /// The plane of `src` for a cell with seed `p`.
+    pub fn new(src: &PlaneSrc, p: &[f64; 3], period: &[f64; 3]) -> DdPlane {
         match *src {
             PlaneSrc::Bisector { q, shift } => {
                 let n: [Dd; 3] = std::array::from_fn(|k| {
@@ -681,37 +683,58 @@ pub fn side_filtered(v: &FVertex, e: &FPlane) -> Option<SideSign> {
 /// evaluations at a few percent of their cost.
 pub fn side_dd(srcs: [&PlaneSrc; 4], p: &[f64; 3], period: &[f64; 3]) -> Option<SideSign> {
     let x: [DdPlane; 4] = std::array::from_fn(|i| DdPlane::new(srcs[i], p, period));
-    let h = dd_homogeneous(&x[0], &x[1], &x[2]);
-    let e = &x[3];
+    side_dd_vertex(&DdVertex::new(&x[0], &x[1], &x[2]), &x[3])
+}
+
+/// A vertex in double-double for [`side_dd_vertex`]: its homogeneous coordinates and the
+/// magnitude sums of their terms (cached by the clipping code per vertex).
+#[derive(Clone, Copy, Debug)]
+pub struct DdVertex {
+    h: [Dd; 4],
+    pw: f64,
+    pxyz: [f64; 3],
+}
+
+impl DdVertex {
+    /// The vertex of planes `a, b, c`.
+    pub fn new(a: &DdPlane, b: &DdPlane, c: &DdPlane) -> DdVertex {
+        let h = dd_homogeneous(a, b, c);
+        let ab = |n: &[Dd; 3]| [n[0].hi.abs(), n[1].hi.abs(), n[2].hi.abs()];
+        let (na, nb, nc) = (ab(&a.n), ab(&b.n), ab(&c.n));
+        let (da, db, dc) = (a.d.hi.abs(), b.d.hi.abs(), c.d.hi.abs());
+        let acr = |x: &[f64; 3], y: &[f64; 3]| {
+            [
+                x[1] * y[2] + x[2] * y[1],
+                x[2] * y[0] + x[0] * y[2],
+                x[0] * y[1] + x[1] * y[0],
+            ]
+        };
+        let (abc, aca, aab) = (acr(&nb, &nc), acr(&nc, &na), acr(&na, &nb));
+        let pw = na[0] * abc[0] + na[1] * abc[1] + na[2] * abc[2];
+        let pxyz: [f64; 3] = std::array::from_fn(|k| da * abc[k] + db * aca[k] + dc * aab[k]);
+        DdVertex { h, pw, pxyz }
+    }
+}
+
+/// [`side_dd`] for a cached vertex and plane.
+pub fn side_dd_vertex(v: &DdVertex, e: &DdPlane) -> Option<SideSign> {
+    let h = &v.h;
     let val = e.n[0]
         .mul(h[0])
         .add(e.n[1].mul(h[1]))
         .add(e.n[2].mul(h[2]))
         .sub(e.d.mul(h[3]));
-    // Magnitudes (leading parts).
-    let ab = |n: &[Dd; 3]| [n[0].hi.abs(), n[1].hi.abs(), n[2].hi.abs()];
-    let (na, nb, nc, ne) = (ab(&x[0].n), ab(&x[1].n), ab(&x[2].n), ab(&e.n));
-    let (da, db, dc, de) = (x[0].d.hi.abs(), x[1].d.hi.abs(), x[2].d.hi.abs(), e.d.hi.abs());
-    let acr = |x: &[f64; 3], y: &[f64; 3]| {
-        [
-            x[1] * y[2] + x[2] * y[1],
-            x[2] * y[0] + x[0] * y[2],
-            x[0] * y[1] + x[1] * y[0],
-        ]
-    };
-    let (abc, aca, aab) = (acr(&nb, &nc), acr(&nc, &na), acr(&na, &nb));
-    let pw = na[0] * abc[0] + na[1] * abc[1] + na[2] * abc[2];
-    let pxyz: [f64; 3] = std::array::from_fn(|k| da * abc[k] + db * aca[k] + dc * aab[k]);
-    let pv = ne[0] * pxyz[0] + ne[1] * pxyz[1] + ne[2] * pxyz[2] + de * pw;
+    let ne = [e.n[0].hi.abs(), e.n[1].hi.abs(), e.n[2].hi.abs()];
+    let pv = ne[0] * v.pxyz[0] + ne[1] * v.pxyz[1] + ne[2] * v.pxyz[2] + e.d.hi.abs() * v.pw;
     let k = 256.0 * U * U * (1.0 + 64.0 * U);
-    let (bw, bv) = (k * pw, k * pv);
-    let (w, v) = (h[3].to_f64(), val.to_f64());
+    let (bw, bv) = (k * v.pw, k * pv);
+    let (w, x) = (h[3].to_f64(), val.to_f64());
     // (Written so that NaN or an underflowing bound is never certified.)
-    if !(w.abs() > 2.0 * bw && v.abs() > 2.0 * bv && bv > 1e-290) {
+    if !(w.abs() > 2.0 * bw && x.abs() > 2.0 * bv && bv > 1e-290) {
         return None;
     }
     let sg = |x: f64| if x > 0.0 { 1 } else { -1 };
-    Some(sg(v) * sg(w))
+    Some(sg(x) * sg(w))
 }
 
 /// Exact homogeneous vertex of three exact planes (cofactors; see module docs).
@@ -1034,7 +1057,11 @@ mod tests {
         let (mut dd_only, mut zeros) = (0, 0);
         for i in -30i32..=30 {
             for j in -30i32..=30 {
-                let e = [1.5 + i as f64 * f64::EPSILON, 1.5 + j as f64 * f64::EPSILON, 1.5];
+                let e = [
+                    1.5 + i as f64 * f64::EPSILON,
+                    1.5 + j as f64 * f64::EPSILON,
+                    1.5,
+                ];
                 let es = bis(e);
                 let exact = side_exact(&x[0], &x[1], &x[2], &XPlane::new(&es, &p, &per));
                 let dd = side_dd([&src[0], &src[1], &src[2], &es], &p, &per);
