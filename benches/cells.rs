@@ -3,14 +3,21 @@
 //! in the same run as the baseline.
 //!
 //! `cargo bench --bench cells` runs 10^5 seeds; `VOROCOSM_BENCH_LARGE=1` adds 10^6.
-//! Groups: `cells/build_cells/<seeds>_<domain>_<threads>t`, baseline `cells/meshless_voronoi/...`.
+//! Groups: `cells/build_cells/<seeds>_<domain>_<threads>t` (the summary fast path),
+//! `cells/full_cells/...` (the full `Cell`, what per-cell tables, faces, sections and meshes
+//! use), baseline `cells/meshless_voronoi/...`; seeds `poisson`, `clustered` (Thomas process),
+//! `tight` (99 % of the seeds in a box 10⁻⁶ of the side: the neighbour search must follow the
+//! local density) and `sdss` (the SDSS DR7 sample, 120,606 galaxies; skipped with a message when
+//! `../shared/data/sdss-dr7-vollim.fits` is absent).
 //! Throughput is reported in cells (elements) per second; divide by the thread count for cells
 //! per CPU-second.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::hint::black_box;
-use vorocosm::cells::stats::CellStats;
+use vorocosm::cells::stats::{CellNumbers, CellStats};
 use vorocosm::prelude::*;
+
+mod common;
 
 fn seeds(kind: &str, n: usize, side: f64) -> SeedSet {
     let b = Aabb::new([0.0; 3], [side; 3]);
@@ -36,6 +43,44 @@ fn run_vorocosm(s: &SeedSet, periodic: bool, side: f64) -> f64 {
     })
     .unwrap();
     st.summary().volume_sum
+}
+
+fn summary_of(t: &Tessellation) -> f64 {
+    let mut st = CellStats::default();
+    t.visit_numbers(&Selection::All, Order::Spatial, |c| {
+        st.add(&c);
+        Ok(())
+    })
+    .unwrap();
+    st.summary().volume_sum
+}
+
+fn full_of(t: &Tessellation) -> f64 {
+    let mut st = CellStats::default();
+    t.visit(&Selection::All, Order::Spatial, CellNumbers::from, |c| {
+        st.add(&c);
+        Ok(())
+    })
+    .unwrap();
+    st.summary().volume_sum
+}
+
+/// Summary and full-cell rows of a fixed seed set (tessellation built once, outside the timing).
+fn bench_fixed(
+    g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    label: &str,
+    s: SeedSet,
+    d: Domain,
+) {
+    let n = s.len();
+    let t = Tessellation::new(s, d).unwrap();
+    g.throughput(Throughput::Elements(n as u64));
+    g.bench_function(BenchmarkId::new("build_cells", label), |b| {
+        b.iter(|| black_box(summary_of(&t)))
+    });
+    g.bench_function(BenchmarkId::new("full_cells", label), |b| {
+        b.iter(|| black_box(full_of(&t)))
+    });
 }
 
 fn run_meshless(s: &SeedSet, periodic: bool, side: f64) -> f64 {
@@ -80,6 +125,21 @@ fn bench(c: &mut Criterion) {
                         b.iter(|| pool.install(|| black_box(run_vorocosm(s, periodic, side))))
                     });
                     if kind == "poisson" {
+                        // The full cell, same treatment as `build_cells` (grid built inside).
+                        let d = if periodic {
+                            Domain::periodic([0.0; 3], [side; 3])
+                        } else {
+                            Domain::walls([0.0; 3], [side; 3])
+                        };
+                        g.bench_with_input(BenchmarkId::new("full_cells", &label), &s, |b, s| {
+                            b.iter(|| {
+                                pool.install(|| {
+                                    black_box(full_of(&Tessellation::new(s.clone(), d).unwrap()))
+                                })
+                            })
+                        });
+                    }
+                    if kind == "poisson" {
                         g.bench_with_input(
                             BenchmarkId::new("meshless_voronoi", &label),
                             &s,
@@ -94,6 +154,21 @@ fn bench(c: &mut Criterion) {
             }
         }
     }
+    // Clustered extremes, one thread: time per cell against the uniform rows above.
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        let (s, d) = common::tight_cluster(20_000, 3);
+        bench_fixed(&mut g, "tight_20000_walls_1t", s, d);
+        for periodic in [false, true] {
+            if let Some((s, d)) = common::sdss(periodic) {
+                let label = format!("sdss_{}_1t", if periodic { "periodic" } else { "walls" });
+                bench_fixed(&mut g, &label, s, d);
+            }
+        }
+    });
     g.finish();
 }
 

@@ -1,19 +1,20 @@
 //! Criterion bench of plane sections: the paper's stereology run — 300,000 Poisson seeds with
-//! the amplify guard 1.2 and 41 random triples of perpendicular planes (123 planes) — measured
-//! as the ratio of (cells + sections) to cells alone, both in the same run on the same seeds.
+//! the amplify guard 1.2 and 41 random triples of perpendicular planes (123 planes) — and one
+//! plane, each against the fast path (`visit_numbers`, what `cells --summary` runs) on the same
+//! seeds in the same run, and against the full per-cell path (`visit`, what `cells --out` runs).
 //!
 //! `cargo bench --bench sections` runs the paper's size (heavy: do it on an idle machine);
-//! `VOROCOSM_BENCH_SEEDS=N` sets another seed count. Groups: `sections/cells_only/<N>` and
-//! `sections/cells_plus_sections/<N>`; the ratio of their times is the figure of merit
-//! (target ≤ 1.3). A one-shot ratio is also printed on stderr before the criterion runs.
+//! `VOROCOSM_BENCH_SEEDS=N` sets another seed count. Groups: `sections/summary/<N>`,
+//! `sections/full_cells/<N>`, `sections/triples_41/<N>`, `sections/one_plane/<N>`. Figures of
+//! merit: triples_41 / summary ≤ 1.3 and one_plane / full_cells ≤ 0.1. One-shot ratios are also
+//! printed on stderr before the criterion runs.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;
 use std::time::Instant;
+use vorocosm::cells::stats::CellNumbers;
 use vorocosm::prelude::*;
-use vorocosm::sections::plane::{
-    random_triples, section_cell_into, with_scratch, CellSections, Plane,
-};
+use vorocosm::sections::plane::{random_triples, visit_sections_flat, Plane};
 
 fn setup(n: usize) -> (Tessellation, Vec<Plane>) {
     let inner = Domain::cube(1.0);
@@ -27,40 +28,40 @@ fn setup(n: usize) -> (Tessellation, Vec<Plane>) {
     (t, planes)
 }
 
-fn cells_only(t: &Tessellation) -> f64 {
+fn summary(t: &Tessellation) -> f64 {
     let mut v = 0.0;
-    t.visit(
-        &Selection::All,
-        Order::Spatial,
-        |c| c.volume,
-        |x| {
-            v += x;
-            Ok(())
-        },
-    )
+    t.visit_numbers(&Selection::All, Order::Spatial, |c| {
+        v += c.volume;
+        Ok(())
+    })
     .unwrap();
     v
 }
 
-fn cells_plus_sections(t: &Tessellation, planes: &[Plane]) -> (f64, f64) {
+fn full_cells(t: &Tessellation) -> f64 {
     let mut v = 0.0;
-    let mut a = 0.0;
-    t.visit(
-        &Selection::All,
-        Order::Spatial,
-        |c| {
-            let mut out = CellSections::default();
-            with_scratch(|s| section_cell_into(t, c, planes, s, &mut out)).unwrap();
-            (c.volume, out.meta.iter().map(|p| p.area).sum::<f64>())
-        },
-        |(x, y)| {
-            v += x;
-            a += y;
-            Ok(())
-        },
-    )
+    t.visit(&Selection::All, Order::Spatial, CellNumbers::from, |c| {
+        v += c.volume;
+        Ok(())
+    })
     .unwrap();
-    (v, a)
+    v
+}
+
+fn sections(t: &Tessellation, planes: &[Plane]) -> f64 {
+    let mut a = 0.0;
+    visit_sections_flat(t, planes, Order::Spatial, |c| {
+        a += c.meta.iter().map(|p| p.area).sum::<f64>();
+        Ok(())
+    })
+    .unwrap();
+    a
+}
+
+fn time(f: impl FnOnce()) -> f64 {
+    let t0 = Instant::now();
+    f();
+    t0.elapsed().as_secs_f64()
 }
 
 fn bench(c: &mut Criterion) {
@@ -69,20 +70,38 @@ fn bench(c: &mut Criterion) {
         .and_then(|s| s.parse().ok())
         .unwrap_or(300_000);
     let (t, planes) = setup(n);
-    let t0 = Instant::now();
-    black_box(cells_only(&t));
-    let a = t0.elapsed().as_secs_f64();
-    let t1 = Instant::now();
-    black_box(cells_plus_sections(&t, &planes));
-    let b = t1.elapsed().as_secs_f64();
-    eprintln!("sections bench, one shot: {n} seeds, {} planes: cells {a:.3} s, cells+sections {b:.3} s, ratio {:.3}", planes.len(), b / a);
+    let one = [Plane::axis(2, 0.5).unwrap()];
+    let a = time(|| {
+        black_box(summary(&t));
+    });
+    let f = time(|| {
+        black_box(full_cells(&t));
+    });
+    let b = time(|| {
+        black_box(sections(&t, &planes));
+    });
+    let o = time(|| {
+        black_box(sections(&t, &one));
+    });
+    eprintln!(
+        "sections bench, one shot: {n} seeds: summary {a:.3} s, full cells {f:.3} s, {} planes {b:.3} s (/summary {:.3}), one plane {o:.3} s (/full cells {:.3})",
+        planes.len(),
+        b / a,
+        o / f
+    );
     let mut g = c.benchmark_group("sections");
     g.sample_size(10);
-    g.bench_with_input(BenchmarkId::new("cells_only", n), &n, |bch, _| {
-        bch.iter(|| black_box(cells_only(&t)))
+    g.bench_with_input(BenchmarkId::new("summary", n), &n, |bch, _| {
+        bch.iter(|| black_box(summary(&t)))
     });
-    g.bench_with_input(BenchmarkId::new("cells_plus_sections", n), &n, |bch, _| {
-        bch.iter(|| black_box(cells_plus_sections(&t, &planes)))
+    g.bench_with_input(BenchmarkId::new("full_cells", n), &n, |bch, _| {
+        bch.iter(|| black_box(full_cells(&t)))
+    });
+    g.bench_with_input(BenchmarkId::new("triples_41", n), &n, |bch, _| {
+        bch.iter(|| black_box(sections(&t, &planes)))
+    });
+    g.bench_with_input(BenchmarkId::new("one_plane", n), &n, |bch, _| {
+        bch.iter(|| black_box(sections(&t, &one)))
     });
     g.finish();
 }

@@ -1,24 +1,40 @@
-//! Cells per second on Poisson seeds:
-//! `cargo run --release --example throughput -- N [periodic|walls] [summary|cells|cells-id]`.
+//! Cells per second:
+//! `cargo run --release --example throughput -- N [periodic|walls] [summary|cells|cells-id] [poisson|tight|sdss]`.
 //!
 //! `summary` runs the fast path (`visit_numbers`), `cells` the full [`Cell`] path (`visit`) in
-//! spatial order, `cells-id` the full path in id order (what `cells --out` runs).
+//! spatial order, `cells-id` the full path in id order (what `cells --out` runs). Seeds: Poisson
+//! in a box of side `N^(1/3)`, `tight` (99 % of `N` in a box 10⁻⁶ of the unit box's side, walls),
+//! or `sdss` (the SDSS DR7 sample, `N` ignored; see `benches/common/mod.rs`).
 use std::time::Instant;
 use vorocosm::cells::stats::{CellNumbers, CellStats};
 use vorocosm::prelude::*;
+
+#[path = "../benches/common/mod.rs"]
+mod common;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let n: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(100_000);
     let periodic = args.get(2).map(|s| s == "periodic").unwrap_or(false);
     let mode = args.get(3).map(String::as_str).unwrap_or("summary");
-    let side = (n as f64).cbrt();
-    let d = if periodic {
-        Domain::periodic([0.0; 3], [side; 3])
-    } else {
-        Domain::walls([0.0; 3], [side; 3])
+    let kind = args.get(4).map(String::as_str).unwrap_or("poisson");
+    let (s, d) = match kind {
+        "tight" => common::tight_cluster(n, 1),
+        "sdss" => match common::sdss(periodic) {
+            Some(x) => x,
+            None => return,
+        },
+        _ => {
+            let side = (n as f64).cbrt();
+            let d = if periodic {
+                Domain::periodic([0.0; 3], [side; 3])
+            } else {
+                Domain::walls([0.0; 3], [side; 3])
+            };
+            (SeedSet::poisson(n, &d.bounds, 1).unwrap(), d)
+        }
     };
-    let s = SeedSet::poisson(n, &d.bounds, 1).unwrap();
+    let n = s.len();
     let t0 = Instant::now();
     let t = Tessellation::new(s, d).unwrap();
     let tb = t0.elapsed().as_secs_f64();
@@ -37,15 +53,10 @@ fn main() {
             } else {
                 Order::Id
             };
-            t.visit(
-                &Selection::All,
-                order,
-                |c| CellNumbers::from(c),
-                |c| {
-                    st.add(&c);
-                    Ok(())
-                },
-            )
+            t.visit(&Selection::All, order, CellNumbers::from, |c| {
+                st.add(&c);
+                Ok(())
+            })
             .unwrap()
         }
         m => panic!("unknown mode {m}"),
@@ -53,7 +64,8 @@ fn main() {
     let dt = t1.elapsed().as_secs_f64();
     let s = st.summary();
     println!(
-        "n={n} periodic={periodic} mode={mode} threads={} setup={tb:.3}s cells={:.3}s rate={:.0} cells/s volsum={} faces={:.4} counters={:?}",
+        "n={n} seeds={kind} periodic={periodic} mode={mode} kd_tree={} threads={} setup={tb:.3}s cells={:.3}s rate={:.0} cells/s volsum={} faces={:.4} counters={:?}",
+        t.uses_kd_tree(),
         rayon::current_num_threads(),
         dt,
         n as f64 / dt,

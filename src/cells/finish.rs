@@ -678,3 +678,143 @@ impl ClipCell {
         Ok(cell)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::predicates::U;
+
+    /// The cell of seed `p` in the walls `[0, 1]³`, before any cut.
+    fn unit_box(p: Vec3) -> ClipCell {
+        unit_box_of(p, 0)
+    }
+
+    fn unit_box_of(p: Vec3, own: u32) -> ClipCell {
+        let mut cc = ClipCell::default();
+        let planes: [(Gen, PlaneSrc); 6] = std::array::from_fn(|i| {
+            let (axis, upper) = (i / 2, i % 2 == 1);
+            (
+                Gen::Wall(i as u8),
+                PlaneSrc::Wall {
+                    axis,
+                    upper,
+                    w: if upper { 1.0 } else { 0.0 },
+                },
+            )
+        });
+        cc.reset_box(p, own, [1.0; 3], planes);
+        cc
+    }
+
+    fn clip(cc: &mut ClipCell, id: u32, q: Vec3) -> bool {
+        let p = cc.p;
+        let r: Vec3 = std::array::from_fn(|k| q[k] - p[k]);
+        let d2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+        cc.clip_bisector(id, q, [0; 3], &r, d2, 16.0 * U).unwrap()
+    }
+
+    #[test]
+    fn box_cell_has_six_square_faces() {
+        let mut cc = unit_box([0.25, 0.5, 0.75]);
+        let mut fs = FinishScratch::default();
+        face_loops(&cc, &mut fs).unwrap();
+        assert_eq!(fs.loop_plane, vec![0, 1, 2, 3, 4, 5]);
+        assert!(fs.loop_start.windows(2).all(|w| w[1] - w[0] == 4));
+        zero_edge_merges(&mut cc, &mut fs).unwrap();
+        assert!(!fs.merged);
+        let c = cc.finish().unwrap();
+        assert_eq!((c.n_faces(), c.n_vertices(), c.n_edges), (6, 8, 12));
+        assert_eq!(c.volume, 1.0);
+        assert_eq!(c.area, 6.0);
+        assert_eq!(c.centroid, [0.5; 3]);
+        assert!(c.touches_wall);
+        c.validate().unwrap();
+        // Every vertex is a box corner, with a key of the seed and three walls.
+        for k in 0..8 {
+            let key = c.vertex_keys(k)[0];
+            assert_eq!(key.0.iter().filter(|g| g.0 < 0).count(), 3);
+            assert!(c.vertices[k].iter().all(|&x| x == 0.0 || x == 1.0));
+        }
+    }
+
+    #[test]
+    fn one_cut_gives_the_slab() {
+        let mut cc = unit_box([0.5; 3]);
+        // Neighbour at x = 0.9: the bisector is x = 0.7.
+        assert!(clip(&mut cc, 1, [0.9, 0.5, 0.5]));
+        // A far neighbour does not cut.
+        assert!(!clip(&mut cc, 2, [0.5, 0.5, 3.0]));
+        assert!(cc.radius_bound() >= (0.2f64 * 0.2 + 0.5).sqrt());
+        let c = cc.finish().unwrap();
+        assert_eq!((c.n_faces(), c.n_vertices()), (6, 8));
+        assert!((c.volume - 0.7).abs() < 1e-15);
+        assert_eq!(c.faces.iter().filter(|f| f.neighbor == 1).count(), 1);
+        let f = c.faces.iter().find(|f| f.neighbor == 1).unwrap();
+        assert_eq!(f.normal, [1.0, 0.0, 0.0]);
+        c.validate().unwrap();
+    }
+
+    #[test]
+    fn exact_ties_are_merged() {
+        // The bisector with (1.5, 1.5, 0.5) is x + y = 2: it touches the box only along the
+        // edge x = y = 1, exactly. The perturbation splits that edge; the merge restores the cube.
+        // Which side the perturbation takes depends on the ids: with one order the edge's
+        // vertices are cut (zero-length edges, a zero-area face, merged), with the other they
+        // stay (nothing to merge). Both must give the cube.
+        let mut merged = 0;
+        for (own, nb) in [(0u32, 1u32), (1, 0)] {
+            let mut cc = unit_box_of([0.5; 3], own);
+            clip(&mut cc, nb, [1.5, 1.5, 0.5]);
+            assert!(cc.degenerate);
+            let mut fs = FinishScratch::default();
+            let mut c = Cell::default();
+            cc.finish_into(&mut fs, &mut c).unwrap();
+            assert_eq!((c.n_faces(), c.n_vertices(), c.n_edges), (6, 8, 12));
+            assert_eq!(c.volume, 1.0);
+            assert!(c.faces.iter().all(|f| f.neighbor < 0));
+            c.validate().unwrap();
+            if fs.merged {
+                merged += 1;
+                // Merged vertices keep every key.
+                assert!(c.vkeys.len() > 8);
+            }
+        }
+        assert_eq!(merged, 1);
+    }
+
+    #[test]
+    fn malformed_keys_are_errors() {
+        let cc = unit_box([0.5; 3]);
+        let wall = (-1i64, [0; 3]);
+        let pv = PVert {
+            fin: 0,
+            key: VertexKey([wall, (-2, [0; 3]), (-3, [0; 3]), (-4, [0; 3])]),
+            base: [0; 3],
+            loc: [0, 1, 2, 3],
+        };
+        assert!(canonical_of(&cc, &pv).is_err(), "a key without a seed");
+        let pv = PVert {
+            fin: 0,
+            key: VertexKey([wall, (-3, [0; 3]), (0, [0; 3]), (5, [0; 3])]),
+            base: [0; 3],
+            loc: [0, 2, u16::MAX, 4],
+        };
+        assert!(
+            canonical_of(&cc, &pv).is_err(),
+            "a seed whose plane is a wall"
+        );
+    }
+
+    #[test]
+    fn box_test_never_prunes_a_clipping_seed() {
+        let mut cc = unit_box([0.5; 3]);
+        clip(&mut cc, 1, [0.9, 0.5, 0.5]);
+        let slack = 64.0 * U;
+        // A box holding a seed that clips (x = 0.6 cuts the slab [0, 0.7]).
+        let lo = [0.05, -0.05, -0.05];
+        let hi = [0.15, 0.05, 0.05];
+        assert!(cc.box_may_clip(&lo, &hi, slack));
+        // A box far away: no seed in it can clip.
+        assert!(!cc.box_may_clip(&[5.0; 3], &[6.0; 3], slack));
+    }
+}

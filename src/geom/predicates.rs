@@ -533,7 +533,8 @@ pub fn canonical_vertex_position(
     let (h, e_hxyz, e_hw) = homogeneous(&f[0], &f[1], &f[2]);
     let w = h[3];
     // (Written so that a NaN `w` also takes the exact route.)
-    if !(w.abs() > 2.0 * e_hw) {
+    let decided = w.abs() > 2.0 * e_hw;
+    if !decided {
         return exact_position(srcs, origin, period);
     }
     let inv = 1.0 / w;
