@@ -57,10 +57,15 @@ fn summary_of(t: &Tessellation) -> f64 {
 
 fn full_of(t: &Tessellation) -> f64 {
     let mut st = CellStats::default();
-    t.visit(&Selection::All, Order::Spatial, CellNumbers::from, |c| {
-        st.add(&c);
-        Ok(())
-    })
+    t.visit(
+        &Selection::All,
+        Order::Spatial,
+        |c: &Cell| CellNumbers::from(c),
+        |c| {
+            st.add(&c);
+            Ok(())
+        },
+    )
     .unwrap();
     st.summary().volume_sum
 }
@@ -68,6 +73,7 @@ fn full_of(t: &Tessellation) -> f64 {
 /// Summary and full-cell rows of a fixed seed set (tessellation built once, outside the timing).
 fn bench_fixed(
     g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    pool: &rayon::ThreadPool,
     label: &str,
     s: SeedSet,
     d: Domain,
@@ -76,10 +82,10 @@ fn bench_fixed(
     let t = Tessellation::new(s, d).unwrap();
     g.throughput(Throughput::Elements(n as u64));
     g.bench_function(BenchmarkId::new("build_cells", label), |b| {
-        b.iter(|| black_box(summary_of(&t)))
+        b.iter(|| pool.install(|| black_box(summary_of(&t))))
     });
     g.bench_function(BenchmarkId::new("full_cells", label), |b| {
-        b.iter(|| black_box(full_of(&t)))
+        b.iter(|| pool.install(|| black_box(full_of(&t))))
     });
 }
 
@@ -159,16 +165,14 @@ fn bench(c: &mut Criterion) {
         .num_threads(1)
         .build()
         .unwrap();
-    pool.install(|| {
-        let (s, d) = common::tight_cluster(20_000, 3);
-        bench_fixed(&mut g, "tight_20000_walls_1t", s, d);
-        for periodic in [false, true] {
-            if let Some((s, d)) = common::sdss(periodic) {
-                let label = format!("sdss_{}_1t", if periodic { "periodic" } else { "walls" });
-                bench_fixed(&mut g, &label, s, d);
-            }
+    let (s, d) = common::tight_cluster(20_000, 3);
+    bench_fixed(&mut g, &pool, "tight_20000_walls_1t", s, d);
+    for periodic in [false, true] {
+        if let Some((s, d)) = common::sdss(periodic) {
+            let label = format!("sdss_{}_1t", if periodic { "periodic" } else { "walls" });
+            bench_fixed(&mut g, &pool, &label, s, d);
         }
-    });
+    }
     g.finish();
 }
 

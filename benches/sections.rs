@@ -40,10 +40,15 @@ fn summary(t: &Tessellation) -> f64 {
 
 fn full_cells(t: &Tessellation) -> f64 {
     let mut v = 0.0;
-    t.visit(&Selection::All, Order::Spatial, CellNumbers::from, |c| {
-        v += c.volume;
-        Ok(())
-    })
+    t.visit(
+        &Selection::All,
+        Order::Spatial,
+        |c: &Cell| CellNumbers::from(c),
+        |c| {
+            v += c.volume;
+            Ok(())
+        },
+    )
     .unwrap();
     v
 }

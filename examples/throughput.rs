@@ -53,10 +53,15 @@ fn main() {
             } else {
                 Order::Id
             };
-            t.visit(&Selection::All, order, CellNumbers::from, |c| {
-                st.add(&c);
-                Ok(())
-            })
+            t.visit(
+                &Selection::All,
+                order,
+                |c: &Cell| CellNumbers::from(c),
+                |c| {
+                    st.add(&c);
+                    Ok(())
+                },
+            )
             .unwrap()
         }
         m => panic!("unknown mode {m}"),

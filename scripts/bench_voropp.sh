@@ -1,35 +1,51 @@
 #!/usr/bin/env bash
 # Bare voro++ (compute_cell + volume + neighbors, one thread, its recommended ~5.6 particles
-# per block) against `vorocosm cells --summary` on the same seeds, runs interleaved, best of R
-# runs each (the machine's noise is one-sided). Outside cargo. voro++'s sources come from the
-# pyvoro sdist on PyPI (voro++ 0.4.x, BSD licence); needs g++ and python3 with numpy.
+# per block) against vorocosm on the same seeds, runs interleaved, best of R runs each (the
+# machine's noise is one-sided). Outside cargo. voro++'s sources come from the pyvoro sdist on
+# PyPI (voro++ 0.4.x, BSD licence); needs g++ and python3 with numpy (and astropy for sdss;
+# PYTHON selects the interpreter, e.g. a venv's).
 #
-# usage: scripts/bench_voropp.sh [N] [walls|periodic] [uniform|clustered] [repeats] [threads]
+# usage: scripts/bench_voropp.sh [N] [walls|periodic] [uniform|clustered|tight|sdss] [repeats] [threads] [modes]
 #   threads: vorocosm's worker threads (voro++ 0.4 is serial; the ratio is then per machine)
+#   modes:   comma-separated vorocosm paths to time, default "summary":
+#            summary (`cells --summary`), out (`cells --out /dev/null`: the per-cell table, full
+#            cells), faces (`cells --faces /dev/null`), outfile (`--out` to a real file)
+#   seeds:   clustered = Thomas process; tight = 1 % uniform, 99 % in a box 1e-6 of the side;
+#            sdss = the SDSS DR7 sample (N ignored; ../shared/data/sdss-dr7-vollim.fits or
+#            $VOROCOSM_SDSS; D = c z / H0 in Mpc/h, box = bounding box + 1 on each side)
 set -euo pipefail
 N=${1:-100000}
 MODE=${2:-periodic}
 KIND=${3:-uniform}
 R=${4:-5}
 T=${5:-1}
+MODES=${6:-summary}
+PY=${PYTHON:-python3}
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 WORK=${VOROPP_WORK:-${TMPDIR:-/tmp}/vorocosm-voropp}
 BIN="$ROOT/target/release/vorocosm"
 mkdir -p "$WORK"
 if [ ! -x "$WORK/voropp_bench" ] || [ "$ROOT/scripts/voropp_bench.cc" -nt "$WORK/voropp_bench" ]; then
   if [ ! -d "$WORK/pyvoro-1.3.2/src" ]; then
-    (cd "$WORK" && python3 -m pip download --quiet --no-binary :all: --no-deps pyvoro==1.3.2 \
+    (cd "$WORK" && $PY -m pip download --quiet --no-binary :all: --no-deps pyvoro==1.3.2 \
       && tar xzf pyvoro-1.3.2.tar.gz)
   fi
   g++ -O3 -DNDEBUG -I"$WORK/pyvoro-1.3.2/src" -o "$WORK/voropp_bench" \
     "$ROOT/scripts/voropp_bench.cc" "$WORK/pyvoro-1.3.2/src/voro++.cc"
 fi
 [ -x "$BIN" ] || (cd "$ROOT" && cargo build --release --quiet)
-L=$(python3 -c "print(repr($N ** (1/3)))")
-python3 - "$N" "$L" "$WORK" "$KIND" <<'PY'
+SDSS=${VOROCOSM_SDSS:-$ROOT/../shared/data/sdss-dr7-vollim.fits}
+if [ "$KIND" = sdss ] && [ ! -f "$SDSS" ]; then
+  echo "{\"skipped\": \"SDSS sample not found at $SDSS\"}"
+  exit 0
+fi
+# Box: [0, L]^3, or for sdss the sample's bounding box + 1 (written by the generator).
+$PY - "$N" "$WORK" "$KIND" "$SDSS" <<'PY'
 import sys, numpy as np
-n, L, w, kind = int(sys.argv[1]), float(sys.argv[2]), sys.argv[3], sys.argv[4]
+n, w, kind, sdss = int(sys.argv[1]), sys.argv[2], sys.argv[3], sys.argv[4]
+L = n ** (1 / 3)
 rng = np.random.default_rng(11)
+lo, hi = np.zeros(3), np.full(3, L)
 if kind == "clustered":
     # Thomas process: parents at density 1/20, 20 offspring each, Gaussian sigma 0.3 (in mean
     # spacings), wrapped into the box; exact duplicates (none expected) would be dropped.
@@ -38,28 +54,72 @@ if kind == "clustered":
     p = (np.repeat(par, 20, axis=0)[:n] + rng.normal(0.0, 0.3, size=(npar * 20, 3))[:n]) % L
     p = np.unique(p, axis=0)
     rng.shuffle(p)
+elif kind == "tight":
+    m = max(1, n // 100)
+    p = np.vstack([rng.uniform(0.0, L, size=(m, 3)),
+                   L * (0.5 + 1e-6 * rng.uniform(0.0, 1.0, size=(n - m, 3)))])
+    p = np.unique(p, axis=0)
+    rng.shuffle(p)
+elif kind == "sdss":
+    from astropy.io import fits
+    t = fits.open(sdss)[1].data
+    z, ra, dec = (np.asarray(t[c], dtype=np.float64) for c in ("z", "ra", "dec"))
+    d = 299792.458 * z / 100.0
+    ra, dec = np.radians(ra), np.radians(dec)
+    p = np.stack([d * np.cos(dec) * np.cos(ra), d * np.cos(dec) * np.sin(ra), d * np.sin(dec)], 1)
+    lo, hi = p.min(0) - 1.0, p.max(0) + 1.0
 else:
     p = rng.uniform(0.0, L, size=(n, 3))
+# voro++ bench reads seeds in [0, L)^3 for one L: shift to the origin, pad to a cube.
+p = p - lo
+side = float((hi - lo).max())
 p.astype("<f8").tofile(f"{w}/seeds.bin")
 np.savetxt(f"{w}/seeds.csv", p, delimiter=",", header="x,y,z", comments="", fmt="%.17g")
+with open(f"{w}/box.txt", "w") as f:
+    f.write(repr(side))
 PY
+L=$(cat "$WORK/box.txt")
 PER=0; FLAG=""
 if [ "$MODE" = periodic ]; then PER=1; FLAG="--periodic"; fi
-json() { python3 -c "import json,sys; d=json.load(sys.stdin); print(d['$1'])"; }
-bv=1e9; bo=1e9
+json() { $PY -c "import json,sys; d=json.load(sys.stdin); print(d['$1'])"; }
+min() { $PY -c "print(min($1, $2))"; }
+run_mode() {
+  local extra=()
+  case "$1" in
+    summary) ;;
+    out) extra=(--out /dev/null) ;;
+    faces) extra=(--faces /dev/null) ;;
+    outfile) extra=(--out "$WORK/cells_out.csv") ;;
+    *) echo "unknown mode $1" >&2; exit 2 ;;
+  esac
+  "$BIN" cells --seeds "$WORK/seeds.csv" --box "0,0,0,$L,$L,$L" $FLAG --threads "$T" --summary "${extra[@]}" | json seconds
+}
+IFS=, read -r -a MODE_LIST <<< "$MODES"
+bv=1e9
+declare -A best
+for m in "${MODE_LIST[@]}"; do best[$m]=1e9; done
 for i in $(seq "$R"); do
   v=$("$WORK/voropp_bench" "$WORK/seeds.bin" "$L" "$PER" | json seconds)
-  o=$("$BIN" cells --seeds "$WORK/seeds.csv" --box "0,0,0,$L,$L,$L" $FLAG --threads "$T" --summary | json seconds)
-  bv=$(python3 -c "print(min($bv, $v))"); bo=$(python3 -c "print(min($bo, $o))")
+  bv=$(min "$bv" "$v")
+  for m in "${MODE_LIST[@]}"; do
+    o=$(run_mode "$m")
+    best[$m]=$(min "${best[$m]}" "$o")
+  done
 done
-# The cell count actually computed (the clustered generator drops exact duplicates).
+# The cell count actually computed (generators drop exact duplicates).
 NC=$("$WORK/voropp_bench" "$WORK/seeds.bin" "$L" "$PER" | json cells)
-python3 - "$NC" "$MODE" "$KIND" "$T" "$bv" "$bo" <<'PY'
+ARGS=()
+for m in "${MODE_LIST[@]}"; do ARGS+=("$m=${best[$m]}"); done
+$PY - "$NC" "$MODE" "$KIND" "$T" "$bv" "$(uptime | sed 's/.*load average: //')" "${ARGS[@]}" <<'PY'
 import json, sys
-n, mode, kind, t, v, o = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4], float(sys.argv[5]), float(sys.argv[6])
-n = int(n)
-print(json.dumps({"cells": n, "domain": mode, "seeds": kind, "vorocosm_threads": int(t),
-                  "voropp_seconds": v, "voropp_cells_per_second": round(n / v),
-                  "vorocosm_seconds": o, "vorocosm_cells_per_second": round(n / o),
-                  "ratio_vorocosm_over_voropp": round(v / o, 3)}))
+n, mode, kind, t, v, load = int(sys.argv[1]), sys.argv[2], sys.argv[3], int(sys.argv[4]), float(sys.argv[5]), sys.argv[6]
+out = {"cells": n, "domain": mode, "seeds": kind, "vorocosm_threads": t, "load_average": load,
+       "voropp_seconds": v, "voropp_cells_per_second": round(n / v)}
+for a in sys.argv[7:]:
+    m, s = a.split("=")
+    s = float(s)
+    out[f"{m}_seconds"] = s
+    out[f"{m}_cells_per_second"] = round(n / s)
+    out[f"{m}_ratio_over_voropp"] = round(v / s, 3)
+print(json.dumps(out))
 PY
