@@ -110,6 +110,18 @@ pub enum Error {
     /// A numerical procedure failed to reach its stated accuracy.
     #[error("numerical failure: {0}")]
     Numerical(String),
+    /// Two options name the same file (two outputs, or an output and an input).
+    #[error("{first} and {second} {msg}: {}", path.display())]
+    PathConflict {
+        /// The first option (as the user spells it, e.g. `--out`).
+        first: String,
+        /// The second option.
+        second: String,
+        /// The path.
+        path: PathBuf,
+        /// What is wrong ("name the same output file", ...).
+        msg: String,
+    },
     /// An internal invariant was violated (a bug: please report it with the input).
     #[error("internal error: {0}")]
     Internal(String),
@@ -122,6 +134,14 @@ impl Error {
             name: name.into(),
             msg: msg.into(),
         }
+    }
+}
+
+impl Error {
+    /// Whether this is a write to a closed pipe (e.g. `vorocosm ... | head`): a command line
+    /// should end quietly on it rather than report an error.
+    pub fn is_broken_pipe(&self) -> bool {
+        matches!(self, Error::Io { source, .. } if source.kind() == std::io::ErrorKind::BrokenPipe)
     }
 }
 

@@ -13,7 +13,9 @@
 //! handling. This reader is ~200 lines, reads the whole file at once (catalogs of a few 10⁵
 //! rows) and reports malformed input as [`Error::Format`].
 
+use super::table::{Column, ColumnData, Dtype, MetaValue, Metadata, ReadOptions, Table, TableColumn, TableFormat};
 use crate::error::{Error, Result};
+use std::io::{Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
 /// Size of a FITS block (bytes).
@@ -41,6 +43,14 @@ pub struct FitsTable {
     /// Number of rows (NAXIS2).
     pub nrows: usize,
     values: Vec<Option<Vec<f64>>>,
+    /// Exact integers of integer columns without scaling (TSCAL 1, integral TZERO) or nulls.
+    ints: Vec<Option<Vec<i64>>>,
+    /// Strings of `A` columns (one per row; trailing blanks and NULs removed).
+    strs: Vec<Option<Vec<String>>>,
+    /// Header keywords that are not structural (key, value as text).
+    meta: Vec<(String, String)>,
+    /// Descriptions (`TCOMMn`, else the comment of `TTYPEn`).
+    descriptions: Vec<Option<String>>,
 }
 
 impl FitsTable {
@@ -109,13 +119,25 @@ enum CardValue {
     Str(String),
     Logical(bool),
     Int(i64),
+    /// An integer beyond i64 (e.g. TZERO = 9223372036854775808 of unsigned 64-bit columns).
+    BigInt(i128),
     Real(f64),
 }
 
 impl CardValue {
+    fn text(&self) -> String {
+        match self {
+            CardValue::Str(s) => s.clone(),
+            CardValue::Logical(b) => if *b { "T" } else { "F" }.to_string(),
+            CardValue::Int(i) => i.to_string(),
+            CardValue::BigInt(i) => i.to_string(),
+            CardValue::Real(x) => super::table::float_token(*x),
+        }
+    }
     fn as_f64(&self) -> Option<f64> {
         match self {
             CardValue::Int(i) => Some(*i as f64),
+            CardValue::BigInt(i) => Some(*i as f64),
             CardValue::Real(x) => Some(*x),
             _ => None,
         }
@@ -153,7 +175,7 @@ fn parse_value(field: &str) -> Option<CardValue> {
         "" => None,
         "T" => Some(CardValue::Logical(true)),
         "F" => Some(CardValue::Logical(false)),
-        _ => v.parse::<i64>().map(CardValue::Int).ok().or_else(|| {
+        _ => v.parse::<i64>().map(CardValue::Int).ok().or_else(|| v.parse::<i128>().ok().map(CardValue::BigInt)).or_else(|| {
             v.replace(['D', 'd'], "E")
                 .parse::<f64>()
                 .ok()
@@ -163,32 +185,75 @@ fn parse_value(field: &str) -> Option<CardValue> {
 }
 
 /// Parses one header starting at `pos`; returns the cards and the offset after the header.
+///
+/// Cards must be printable ASCII (FITS 4.0 §4.1.2.1). `HIERARCH` cards (ESO convention) give
+/// keys with blanks; `CONTINUE` cards extend a string value ending in `&` (long-string
+/// convention). Works on bytes: no slicing of text can split a character.
 fn parse_header(
     bytes: &[u8],
     pos: usize,
     path: &Path,
 ) -> Result<(Vec<(String, CardValue)>, usize)> {
-    let mut cards = Vec::new();
+    let mut cards: Vec<(String, CardValue)> = Vec::new();
     let mut p = pos;
+    // Index of the last string card whose value ended in '&'.
+    let mut continued: Option<usize> = None;
     loop {
-        let card = bytes
-            .get(p..p + FITS_CARD)
-            .ok_or_else(|| format_err(path, format!("header at byte {pos} has no END card")))?;
-        p += FITS_CARD;
-        let text = std::str::from_utf8(card).map_err(|_| {
-            format_err(
+        let Some(card) = bytes.get(p..p.saturating_add(FITS_CARD)) else {
+            return Err(format_err(
                 path,
-                format!("non-ASCII header card at byte {}", p - FITS_CARD),
-            )
-        })?;
+                format!(
+                    "header at byte {pos} has no END card (the file ends after {} bytes)",
+                    bytes.len()
+                ),
+            ));
+        };
+        if let Some(i) = card.iter().position(|&b| !(0x20..0x7f).contains(&b)) {
+            return Err(format_err(
+                path,
+                format!(
+                    "header card at byte {p} holds byte 0x{:02x} (FITS headers are printable ASCII)",
+                    card[i]
+                ),
+            ));
+        }
+        p += FITS_CARD;
+        // Printable ASCII: one byte per character, so byte slicing is character slicing.
+        let text = std::str::from_utf8(card).unwrap_or_default();
         let key = text[..8].trim_end();
         if key == "END" {
             break;
         }
-        if &text[8..10] == "= " {
-            if let Some(v) = parse_value(&text[10..]) {
-                cards.push((key.to_string(), v));
+        if key == "CONTINUE" {
+            if let Some(i) = continued.take() {
+                if let Some(CardValue::Str(more)) = parse_value(&text[8..]) {
+                    if let CardValue::Str(s) = &mut cards[i].1 {
+                        s.pop(); // the '&'
+                        s.push_str(&more);
+                        if s.ends_with('&') {
+                            continued = Some(i);
+                        }
+                    }
+                }
             }
+            continue;
+        }
+        continued = None;
+        let (key, value) = if key == "HIERARCH" {
+            match text[8..].split_once('=') {
+                Some((k, v)) => (k.trim().to_string(), v),
+                None => continue,
+            }
+        } else if &text[8..10] == "= " {
+            (key.to_string(), &text[10..])
+        } else {
+            continue;
+        };
+        if let Some(v) = parse_value(value) {
+            if matches!(&v, CardValue::Str(s) if s.ends_with('&')) {
+                continued = Some(cards.len());
+            }
+            cards.push((key, v));
         }
     }
     let end = p.div_ceil(FITS_BLOCK) * FITS_BLOCK;
@@ -344,6 +409,67 @@ fn decode_table(
         ));
     }
     let mut values = Vec::with_capacity(ncols);
+    let mut ints = Vec::with_capacity(ncols);
+    let mut strs = Vec::with_capacity(ncols);
+    for j in 0..ncols {
+        let k = j + 1;
+        let t = types[j];
+        let r = repeats[j];
+        if t == 'A' {
+            // One string of r characters per row.
+            let mut col = Vec::with_capacity(nrows);
+            for i in 0..nrows {
+                let base = start + i * row_len + offsets[j];
+                let b = &bytes[base..base + r];
+                let end = b.iter().position(|&c| c == 0).unwrap_or(b.len());
+                col.push(String::from_utf8_lossy(&b[..end]).trim_end().to_string());
+            }
+            strs.push(Some(col));
+        } else {
+            strs.push(None);
+        }
+        let num = |key: &str| get(cards, &format!("{key}{k}")).and_then(CardValue::as_f64);
+        let exact = matches!(t, 'B' | 'I' | 'J' | 'K')
+            && num("TSCAL").unwrap_or(1.0) == 1.0
+            && get(cards, &format!("TNULL{k}")).is_none();
+        let tzero_int = match get(cards, &format!("TZERO{k}")) {
+            None => Some(0i128),
+            Some(CardValue::Int(z)) => Some(i128::from(*z)),
+            Some(CardValue::Real(z)) if z.fract() == 0.0 && z.abs() <= 1.9e19 => Some(*z as i128),
+            Some(CardValue::BigInt(z)) => Some(*z),
+            _ => None,
+        };
+        if exact && tzero_int.is_some() {
+            let z = tzero_int.unwrap_or(0);
+            let w = field_width(t, 1).unwrap_or(1);
+            let mut col = Vec::with_capacity(nrows * r);
+            let mut ok = true;
+            'rows: for i in 0..nrows {
+                let base = start + i * row_len + offsets[j];
+                for e in 0..r {
+                    let b = &bytes[base + e * w..base + (e + 1) * w];
+                    let raw: i128 = match t {
+                        'B' => i128::from(b[0]),
+                        'I' => i128::from(i16::from_be_bytes([b[0], b[1]])),
+                        'J' => i128::from(i32::from_be_bytes([b[0], b[1], b[2], b[3]])),
+                        _ => i128::from(i64::from_be_bytes([
+                            b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7],
+                        ])),
+                    };
+                    match i64::try_from(raw + z) {
+                        Ok(v) => col.push(v),
+                        Err(_) => {
+                            ok = false;
+                            break 'rows;
+                        }
+                    }
+                }
+            }
+            ints.push(ok.then_some(col));
+        } else {
+            ints.push(None);
+        }
+    }
     for j in 0..ncols {
         let k = j + 1;
         let num = |key: &str| get(cards, &format!("{key}{k}")).and_then(CardValue::as_f64);
@@ -361,6 +487,14 @@ fn decode_table(
                 continue;
             }
         };
+        // Unscaled columns are copied exactly (tzero + 1·x would turn −0.0 into +0.0).
+        let scale = |x: f64| {
+            if tscal == 1.0 && tzero == 0.0 {
+                x
+            } else {
+                tzero + tscal * x
+            }
+        };
         let mut col = Vec::with_capacity(nrows * r);
         for i in 0..nrows {
             let base = start + i * row_len + offsets[j];
@@ -370,7 +504,7 @@ fn decode_table(
                     if tnull == Some(raw) {
                         f64::NAN
                     } else {
-                        tzero + tscal * raw as f64
+                        scale(raw as f64)
                     }
                 };
                 let x = match t {
@@ -385,20 +519,42 @@ fn decode_table(
                     'K' => int(i64::from_be_bytes([
                         b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7],
                     ])),
-                    'E' => tzero + tscal * f64::from(f32::from_be_bytes([b[0], b[1], b[2], b[3]])),
-                    _ => {
-                        tzero
-                            + tscal
-                                * f64::from_be_bytes([
-                                    b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7],
-                                ])
-                    }
+                    'E' => scale(f64::from(f32::from_be_bytes([b[0], b[1], b[2], b[3]]))),
+                    _ => scale(f64::from_be_bytes([
+                        b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7],
+                    ])),
                 };
                 col.push(x);
             }
         }
         values.push(Some(col));
     }
+    let structural = |k: &str| {
+        const FIXED: [&str; 10] = [
+            "XTENSION", "BITPIX", "NAXIS", "NAXIS1", "NAXIS2", "PCOUNT", "GCOUNT", "TFIELDS",
+            "THEAP", "EXTEND",
+        ];
+        const INDEXED: [&str; 13] = [
+            "TTYPE", "TFORM", "TUNIT", "TSCAL", "TZERO", "TNULL", "TDISP", "TDIM", "TCOMM",
+            "TUCD", "TLMIN", "TLMAX", "TBCOL",
+        ];
+        FIXED.contains(&k)
+            || INDEXED.iter().any(|p| {
+                k.strip_prefix(p)
+                    .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
+            })
+    };
+    let meta = cards
+        .iter()
+        .filter(|(k, _)| !structural(k))
+        .map(|(k, v)| (k.clone(), v.text()))
+        .collect();
+    let descriptions = (1..=ncols)
+        .map(|i| match get(cards, &format!("TCOMM{i}")) {
+            Some(CardValue::Str(s)) => Some(s.clone()),
+            _ => None,
+        })
+        .collect();
     Ok(FitsTable {
         path: path.to_path_buf(),
         names,
@@ -407,7 +563,343 @@ fn decode_table(
         repeats,
         nrows,
         values,
+        ints,
+        strs,
+        meta,
+        descriptions,
     })
+}
+
+
+impl FitsTable {
+    /// Header keywords that are not part of the table structure (e.g. `CREATOR`, `RNGSEED`), with
+    /// their values as text.
+    pub fn meta(&self) -> &[(String, String)] {
+        &self.meta
+    }
+
+    /// Converts to the generic [`Table`]: integer columns exact (`I64`), `A` columns as strings,
+    /// logicals as booleans when none is undefined, the rest as floats.
+    pub fn into_table(self) -> Table {
+        let mut columns = Vec::with_capacity(self.names.len());
+        for (j, name) in self.names.iter().enumerate() {
+            let data = if let Some(s) = &self.strs[j] {
+                ColumnData::Str(s.clone())
+            } else if let Some(v) = &self.ints[j] {
+                ColumnData::I64(v.clone())
+            } else if let Some(v) = &self.values[j] {
+                if self.types[j] == 'L' && v.iter().all(|x| !x.is_nan()) {
+                    ColumnData::Bool(v.iter().map(|&x| x == 1.0).collect())
+                } else {
+                    ColumnData::F64(v.clone())
+                }
+            } else {
+                continue;
+            };
+            columns.push(TableColumn {
+                name: name.clone(),
+                unit: self.units[j].clone(),
+                description: self.descriptions[j].clone(),
+                repeat: if self.types[j] == 'A' { 1 } else { self.repeats[j] },
+                data,
+            });
+        }
+        Table {
+            path: self.path,
+            format: TableFormat::Fits,
+            columns,
+            nrows: self.nrows,
+            meta: self.meta,
+            delimiter: None,
+        }
+    }
+}
+
+/// Reads the first BINTABLE extension of a FITS file as a [`Table`] (see
+/// [`FitsTable::into_table`]); `opts.select` is checked (every selected column must exist).
+///
+/// # Errors
+/// As [`read_bintable`]; [`Error::MissingColumn`] for a selected column that is absent.
+pub fn read_table(path: &Path, opts: &ReadOptions) -> Result<Table> {
+    let t = read_bintable(path)?.into_table();
+    if let Some(sel) = &opts.select {
+        for s in sel {
+            t.column(s)?;
+        }
+    }
+    Ok(t)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Writing
+
+/// What a streaming BINTABLE writer must remember to finish the file.
+#[derive(Clone, Copy, Debug)]
+pub struct FitsStream {
+    /// File offset of the NAXIS2 card.
+    naxis2_card: u64,
+    /// File offset where the data begin.
+    data_start: u64,
+    /// Bytes per row.
+    row_bytes: u64,
+}
+
+/// Escapes what a FITS header (printable ASCII only) cannot hold as `\u{..}`.
+fn fits_ascii(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        if (' '..='~').contains(&c) {
+            out.push(c);
+        } else {
+            out.extend(c.escape_unicode());
+        }
+    }
+    out
+}
+
+/// An 80-byte card: `key` (≤ 8 characters, or a HIERARCH key), value field and comment.
+fn card(key: &str, value: &str, comment: &str) -> Vec<u8> {
+    let mut s = if key.len() <= 8 && !key.contains(' ') {
+        format!("{key:<8}= {value}")
+    } else {
+        format!("HIERARCH {key} = {value}")
+    };
+    if !comment.is_empty() && s.len() + 3 < FITS_CARD {
+        s.push_str(" / ");
+        s.push_str(&fits_ascii(comment));
+    }
+    let mut b = s.into_bytes();
+    b.truncate(FITS_CARD);
+    b.resize(FITS_CARD, b' ');
+    b
+}
+
+/// A fixed-format number or logical, right-justified in columns 11–30.
+fn num_card(key: &str, value: &str, comment: &str) -> Vec<u8> {
+    card(key, &format!("{value:>20}"), comment)
+}
+
+/// A string-valued keyword; values too long for one card continue on `CONTINUE` cards (the
+/// HEASARC long-string convention, read by astropy and cfitsio).
+fn string_cards(key: &str, value: &str, comment: &str) -> Vec<u8> {
+    let v = fits_ascii(value);
+    let prefix = if key.len() <= 8 && !key.contains(' ') {
+        10
+    } else {
+        key.len() + 12
+    };
+    // Room for the quoted text on the first card (quotes, and '&' when continued).
+    let room_first = FITS_CARD.saturating_sub(prefix + 3).max(8);
+    let esc_len = |s: &str| s.len() + s.matches('\'').count();
+    let quoted = |s: &str, width: usize| {
+        let e = s.replace('\'', "''");
+        format!("'{e:<width$}'")
+    };
+    if esc_len(&v) + 2 + prefix <= FITS_CARD {
+        return card(key, &quoted(&v, 8.min(FITS_CARD - prefix - 2)), comment);
+    }
+    // Split into chunks whose escaped length fits, never inside a doubled quote.
+    let mut chunks = Vec::new();
+    let mut cur = String::new();
+    let mut room = room_first;
+    for c in v.chars() {
+        let w = if c == '\'' { 2 } else { 1 };
+        if esc_len(&cur) + w > room {
+            chunks.push(std::mem::take(&mut cur));
+            room = FITS_CARD - 10 - 3;
+        }
+        cur.push(c);
+    }
+    chunks.push(cur);
+    let mut out = Vec::new();
+    let last = chunks.len() - 1;
+    for (i, ch) in chunks.iter().enumerate() {
+        let amp = if i < last { "&" } else { "" };
+        let text = format!("{}", quoted(&format!("{ch}{amp}"), 0));
+        let cm = if i == last { comment } else { "" };
+        if i == 0 {
+            out.extend(card(key, &text, cm));
+        } else {
+            let mut s = format!("CONTINUE  {text}");
+            if !cm.is_empty() && s.len() + 3 < FITS_CARD {
+                s.push_str(" / ");
+                s.push_str(&fits_ascii(cm));
+            }
+            let mut b = s.into_bytes();
+            b.truncate(FITS_CARD);
+            b.resize(FITS_CARD, b' ');
+            out.extend(b);
+        }
+    }
+    out
+}
+
+fn real(x: f64) -> String {
+    super::table::float_token(x).replace('e', "E")
+}
+
+/// Cards of one metadata entry. FITS keys: the documented ones, else the key upper-cased
+/// (`HIERARCH` when longer than 8 characters or not of `A-Z0-9_-`).
+fn meta_cards(key: &str, v: &MetaValue) -> Vec<u8> {
+    let (k, comment) = match key {
+        "version" => ("CREATOR".to_string(), "software that wrote the file"),
+        "command" => ("CMDLINE".to_string(), "command line"),
+        "rng_seed" => ("RNGSEED".to_string(), "random number generator seed"),
+        "domain_lo" => ("DOMLO".to_string(), "analysis box, lower corner"),
+        "domain_hi" => ("DOMHI".to_string(), "analysis box, upper corner"),
+        "periodic" => ("PERIODIC".to_string(), "fully periodic box"),
+        "amplify" => ("AMPLIFY".to_string(), "amplify guard factor (box sides)"),
+        "length_unit" => ("LENUNIT".to_string(), "unit of lengths"),
+        other => (fits_ascii(other).to_ascii_uppercase(), ""),
+    };
+    let short_ok = |k: &str| {
+        k.len() <= 8
+            && k
+                .bytes()
+                .all(|b| b.is_ascii_uppercase() || b.is_ascii_digit() || b == b'_' || b == b'-')
+    };
+    let key_for = |k: &str| {
+        if short_ok(k) {
+            k.to_string()
+        } else {
+            k.replace(' ', "_")
+        }
+    };
+    match v {
+        MetaValue::Bool(b) => num_card(&key_for(&k), if *b { "T" } else { "F" }, comment),
+        MetaValue::Int(i) => num_card(&key_for(&k), &i.to_string(), comment),
+        MetaValue::UInt(u) => num_card(&key_for(&k), &u.to_string(), comment),
+        MetaValue::Float(x) if x.is_finite() => num_card(&key_for(&k), &real(*x), comment),
+        MetaValue::Float(x) => string_cards(&key_for(&k), &x.to_string(), comment),
+        MetaValue::Str(s) => string_cards(&key_for(&k), s, comment),
+        MetaValue::Vec3(p) => {
+            let mut out = Vec::new();
+            for (a, x) in p.iter().enumerate() {
+                let kk = key_for(&format!("{k}{}", a + 1));
+                if x.is_finite() {
+                    out.extend(num_card(&kk, &real(*x), comment));
+                } else {
+                    out.extend(string_cards(&kk, &x.to_string(), comment));
+                }
+            }
+            out
+        }
+    }
+}
+
+fn pad_block(h: &mut Vec<u8>, fill: u8) {
+    let n = h.len().div_ceil(FITS_BLOCK) * FITS_BLOCK;
+    h.resize(n, fill);
+}
+
+fn invalid(msg: String) -> std::io::Error {
+    std::io::Error::new(std::io::ErrorKind::InvalidInput, msg)
+}
+
+/// Writes the primary HDU and the BINTABLE header (NAXIS2 = 0 until [`FitsStream::finish`]).
+///
+/// # Errors
+/// Write failures; `InvalidInput` for a column name or unit that is not printable ASCII, or
+/// more than 999 columns.
+pub fn write_table_header<W: Write + Seek>(
+    w: &mut W,
+    columns: &[Column],
+    meta: &Metadata,
+) -> std::io::Result<FitsStream> {
+    if columns.len() > 999 {
+        return Err(invalid(format!(
+            "FITS tables hold at most 999 columns, not {}",
+            columns.len()
+        )));
+    }
+    for c in columns {
+        let ascii = |s: &str| s.bytes().all(|b| (0x20..0x7f).contains(&b));
+        if !ascii(&c.name) || c.unit.as_deref().is_some_and(|u| !ascii(u)) {
+            return Err(invalid(format!(
+                "column '{}': FITS column names and units must be printable ASCII",
+                super::clip(&c.name)
+            )));
+        }
+    }
+    let start = w.stream_position()?;
+    let mut h = Vec::with_capacity(2 * FITS_BLOCK);
+    h.extend(num_card("SIMPLE", "T", "conforms to FITS standard"));
+    h.extend(num_card("BITPIX", "8", "array data type"));
+    h.extend(num_card("NAXIS", "0", "no primary data"));
+    h.extend(num_card("EXTEND", "T", "extensions follow"));
+    h.extend(card("END", "", ""));
+    h.truncate(h.len() - FITS_CARD);
+    h.extend(b"END".iter().copied().chain(std::iter::repeat_n(b' ', FITS_CARD - 3)));
+    pad_block(&mut h, b' ');
+    let row_bytes: usize = columns.iter().map(|c| c.dtype.fits_width()).sum();
+    h.extend(string_cards("XTENSION", "BINTABLE", "binary table extension"));
+    h.extend(num_card("BITPIX", "8", "8-bit bytes"));
+    h.extend(num_card("NAXIS", "2", "2-dimensional table"));
+    h.extend(num_card("NAXIS1", &row_bytes.to_string(), "width of a row in bytes"));
+    let naxis2_card = start + h.len() as u64;
+    h.extend(num_card("NAXIS2", "0", "number of rows"));
+    h.extend(num_card("PCOUNT", "0", "no heap"));
+    h.extend(num_card("GCOUNT", "1", "one group"));
+    h.extend(num_card("TFIELDS", &columns.len().to_string(), "number of columns"));
+    for (i, c) in columns.iter().enumerate() {
+        let n = i + 1;
+        h.extend(string_cards(
+            &format!("TTYPE{n}"),
+            &c.name,
+            c.description.as_deref().unwrap_or(""),
+        ));
+        h.extend(string_cards(&format!("TFORM{n}"), &c.dtype.fits_tform(), ""));
+        if let Some(u) = &c.unit {
+            h.extend(string_cards(&format!("TUNIT{n}"), u, ""));
+        }
+        if c.dtype == Dtype::U32 {
+            h.extend(num_card(&format!("TZERO{n}"), "2147483648", "unsigned 32-bit"));
+            h.extend(num_card(&format!("TSCAL{n}"), "1", ""));
+        }
+        if let Some(d) = &c.description {
+            h.extend(string_cards(&format!("TCOMM{n}"), d, ""));
+        }
+    }
+    if columns.iter().any(|c| c.description.is_some()) || meta.command.is_some() {
+        h.extend(string_cards("LONGSTRN", "OGIP 1.0", "long strings: CONTINUE convention"));
+    }
+    for (k, v) in meta.entries() {
+        h.extend(meta_cards(&k, &v));
+    }
+    h.extend(b"END".iter().copied().chain(std::iter::repeat_n(b' ', FITS_CARD - 3)));
+    pad_block(&mut h, b' ');
+    w.write_all(&h)?;
+    Ok(FitsStream {
+        naxis2_card,
+        data_start: start + h.len() as u64,
+        row_bytes: row_bytes as u64,
+    })
+}
+
+impl FitsStream {
+    /// Pads the data to a whole block and writes the row count into NAXIS2.
+    ///
+    /// # Errors
+    /// Write or seek failures; `InvalidData` if the bytes written are not `rows` whole rows.
+    pub fn finish<W: Write + Seek>(&self, w: &mut W, rows: u64) -> std::io::Result<()> {
+        let end = w.stream_position()?;
+        let data = end - self.data_start;
+        if data != rows * self.row_bytes {
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::InvalidData,
+                format!(
+                    "FITS table: {data} data bytes for {rows} rows of {} bytes",
+                    self.row_bytes
+                ),
+            ));
+        }
+        let pad = data.div_ceil(FITS_BLOCK as u64) * FITS_BLOCK as u64 - data;
+        w.write_all(&vec![0u8; pad as usize])?;
+        w.seek(SeekFrom::Start(self.naxis2_card))?;
+        w.write_all(&num_card("NAXIS2", &rows.to_string(), "number of rows"))?;
+        w.seek(SeekFrom::End(0))?;
+        Ok(())
+    }
 }
 
 #[cfg(test)]

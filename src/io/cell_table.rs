@@ -1,0 +1,137 @@
+//! The cells and faces tables of `vorocosm cells`: their columns (names, dtypes, units,
+//! descriptions) and row encoders, for any [`TableFormat`](super::table::TableFormat).
+//!
+//! | cells column | dtype | unit | meaning |
+//! |---|---|---|---|
+//! | `id` | int64 | | seed id (input row, or the input's id column) |
+//! | `x`, `y`, `z` | float64 | L | seed position |
+//! | `volume` | float64 | L³ | cell volume |
+//! | `area` | float64 | L² | cell surface area |
+//! | `faces`, `vertices`, `edges` | uint32 | | numbers of faces, vertices, edges (V − E + F = 2) |
+//!
+//! | faces column | dtype | unit | meaning |
+//! |---|---|---|---|
+//! | `cell` | int64 | | id of the cell the face belongs to |
+//! | `neighbor` | int64 | | id of the cell across the face, or a wall −1 … −6 (x0, x1, y0, y1, z0, z1) |
+//! | `area` | float64 | L² | face area |
+//! | `vertices` | uint32 | | vertices of the face polygon |
+//! | `nx`, `ny`, `nz` | float64 | | outward unit normal |
+//!
+//! L is [`Metadata::length_unit`]. In CSV the rows are byte-identical to the tables of earlier
+//! versions for values in [1e-5, 1e16) (see [`super::table`] on number formatting).
+//!
+//! ```
+//! use vorocosm::prelude::*;
+//! use vorocosm::io::cell_table::{cell_columns, encode_cell};
+//! use vorocosm::io::table::{Metadata, TableWriter};
+//! let d = Domain::cube(1.0);
+//! let t = Tessellation::new(SeedSet::poisson(20, &d.bounds, 1).unwrap(), d).unwrap();
+//! let meta = Metadata::new().domain(&d).rng_seed(1).length_unit("Mpc/h");
+//! let path = std::env::temp_dir().join(format!("vorocosm-doc-cells-{}.fits", std::process::id()));
+//! let mut w = TableWriter::create(&path, None, &cell_columns(&meta), &meta).unwrap();
+//! let mut enc = w.encoder();
+//! for c in t.cells() {
+//!     encode_cell(&mut enc, &c.unwrap(), None);
+//! }
+//! w.write_encoded(&mut enc).unwrap();
+//! assert_eq!(w.finish().unwrap(), 20);
+//! # std::fs::remove_file(&path).unwrap();
+//! ```
+
+use super::table::{Column, Dtype, Metadata, RowEncoder};
+use crate::cells::Cell;
+
+/// The columns of the cells table.
+pub fn cell_columns(meta: &Metadata) -> Vec<Column> {
+    let l = meta.unit_length();
+    vec![
+        Column::new("id", Dtype::I64).description("seed id (input row, or the input's id column)"),
+        Column::new("x", Dtype::F64).unit(l.clone()).description("seed x"),
+        Column::new("y", Dtype::F64).unit(l.clone()).description("seed y"),
+        Column::new("z", Dtype::F64).unit(l).description("seed z"),
+        Column::new("volume", Dtype::F64)
+            .unit(meta.unit_volume())
+            .description("cell volume"),
+        Column::new("area", Dtype::F64)
+            .unit(meta.unit_area())
+            .description("cell surface area"),
+        Column::new("faces", Dtype::U32).description("number of faces"),
+        Column::new("vertices", Dtype::U32).description("number of vertices"),
+        Column::new("edges", Dtype::U32).description("number of edges"),
+    ]
+}
+
+/// The columns of the faces table.
+pub fn face_columns(meta: &Metadata) -> Vec<Column> {
+    vec![
+        Column::new("cell", Dtype::I64).description("id of the cell the face belongs to"),
+        Column::new("neighbor", Dtype::I64).description(
+            "id of the cell across the face, or a wall: -1..-6 = x0, x1, y0, y1, z0, z1",
+        ),
+        Column::new("area", Dtype::F64)
+            .unit(meta.unit_area())
+            .description("face area"),
+        Column::new("vertices", Dtype::U32).description("number of vertices of the face"),
+        Column::new("nx", Dtype::F64).description("outward unit normal, x"),
+        Column::new("ny", Dtype::F64).description("outward unit normal, y"),
+        Column::new("nz", Dtype::F64).description("outward unit normal, z"),
+    ]
+}
+
+fn id_of(ids: Option<&[i64]>, seed: u32) -> i64 {
+    match ids {
+        Some(v) => v.get(seed as usize).copied().unwrap_or(i64::from(seed)),
+        None => i64::from(seed),
+    }
+}
+
+fn count(n: usize) -> u32 {
+    u32::try_from(n).unwrap_or(u32::MAX)
+}
+
+/// Encodes the row of `c` (ids: the input's id of each seed, `None` for row numbers).
+pub fn encode_cell(enc: &mut RowEncoder, c: &Cell, ids: Option<&[i64]>) {
+    enc.i64(id_of(ids, c.id))
+        .f64(c.seed[0])
+        .f64(c.seed[1])
+        .f64(c.seed[2])
+        .f64(c.volume)
+        .f64(c.area)
+        .u32(count(c.n_faces()))
+        .u32(count(c.n_vertices()))
+        .u32(count(c.n_edges))
+        .end_row();
+}
+
+/// Encodes the face rows of `c` (ids as in [`encode_cell`]; walls stay −1 … −6).
+pub fn encode_faces(enc: &mut RowEncoder, c: &Cell, ids: Option<&[i64]>) {
+    let me = id_of(ids, c.id);
+    for (i, f) in c.faces.iter().enumerate() {
+        let nb = if f.neighbor >= 0 {
+            match u32::try_from(f.neighbor) {
+                Ok(s) => id_of(ids, s),
+                Err(_) => f.neighbor,
+            }
+        } else {
+            f.neighbor
+        };
+        enc.i64(me)
+            .i64(nb)
+            .f64(f.area)
+            .u32(count(c.face_vertices(i).len()))
+            .f64(f.normal[0])
+            .f64(f.normal[1])
+            .f64(f.normal[2])
+            .end_row();
+    }
+}
+
+/// A CSV row encoder for `columns` outside a writer (for [`super::csv::write_cell_row`]).
+pub(crate) fn csv_encoder(columns: &[Column]) -> RowEncoder {
+    RowEncoder::standalone_csv(columns)
+}
+
+/// The bytes encoded so far.
+pub(crate) fn encoded_bytes(enc: &RowEncoder) -> &[u8] {
+    enc.bytes()
+}
