@@ -81,7 +81,7 @@ pub enum Error {
         source: std::io::Error,
     },
     /// A file is malformed.
-    #[error("{}:{line}: {msg}", path.display())]
+    #[error("{}{}: {msg}", path.display(), line_suffix(*line))]
     Format {
         /// File path.
         path: PathBuf,
@@ -142,6 +142,15 @@ impl Error {
     /// should end quietly on it rather than report an error.
     pub fn is_broken_pipe(&self) -> bool {
         matches!(self, Error::Io { source, .. } if source.kind() == std::io::ErrorKind::BrokenPipe)
+    }
+}
+
+/// `:line` for a known line, nothing for 0 (unknown).
+fn line_suffix(line: usize) -> String {
+    if line == 0 {
+        String::new()
+    } else {
+        format!(":{line}")
     }
 }
 

@@ -107,13 +107,18 @@ fn devices_are_written_in_place() {
     let mut f = AtomicFile::create("/dev/full").unwrap();
     let _ = f.write_all(&vec![0u8; 1 << 20]); // fails once the buffer spills
     let e = f.commit().unwrap_err().to_string();
-    assert!(e.starts_with("/dev/full: ") && e.contains("No space left"), "{e}");
+    assert!(
+        e.starts_with("/dev/full: ") && e.contains("No space left"),
+        "{e}"
+    );
 }
 
 #[test]
 fn missing_folder_and_directory_targets_name_the_path() {
     let d = dir("bad");
-    let e = AtomicFile::create(d.join("no/such/dir.csv")).unwrap_err().to_string();
+    let e = AtomicFile::create(d.join("no/such/dir.csv"))
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("no/such/dir.csv") && !e.contains(".tmp"), "{e}");
     let e = AtomicFile::create(&d).unwrap_err().to_string();
     assert!(e.contains("directory"), "{e}");
@@ -157,7 +162,10 @@ fn conflicting_paths_are_refused() {
     let e = check_paths(&[("--out", &x), ("--faces", &x2)], &[])
         .unwrap_err()
         .to_string();
-    assert!(e.contains("--out and --faces name the same output file"), "{e}");
+    assert!(
+        e.contains("--out and --faces name the same output file"),
+        "{e}"
+    );
     std::fs::write(&y, "seeds").unwrap();
     let hard = d.join("hard.csv");
     std::fs::hard_link(&y, &hard).unwrap();

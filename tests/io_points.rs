@@ -27,22 +27,38 @@ fn ids() -> Vec<i64> {
 fn text_files(s: &SeedSet) -> Vec<(String, String, bool)> {
     let ids = ids();
     let mut out = Vec::new();
-    let mut add = |name: &str, with_ids: bool, f: &dyn Fn(usize, [f64; 3], i64) -> String, head: &str| {
-        let mut t = head.to_string();
-        for (i, p) in s.xyz.iter().enumerate() {
-            t.push_str(&f(i, *p, ids[i]));
-        }
-        out.push((name.to_string(), t, with_ids));
-    };
-    add("plain.csv", false, &|_, p, _| format!("{},{},{}\n", p[0], p[1], p[2]), "x,y,z\n");
+    let mut add =
+        |name: &str, with_ids: bool, f: &dyn Fn(usize, [f64; 3], i64) -> String, head: &str| {
+            let mut t = head.to_string();
+            for (i, p) in s.xyz.iter().enumerate() {
+                t.push_str(&f(i, *p, ids[i]));
+            }
+            out.push((name.to_string(), t, with_ids));
+        };
+    add(
+        "plain.csv",
+        false,
+        &|_, p, _| format!("{},{},{}\n", p[0], p[1], p[2]),
+        "x,y,z\n",
+    );
     add(
         "r.csv",
         true,
         &|_, p, id| format!("\"{id}\",{},{},{},\"a, b\"\r\n", p[0], p[1], p[2]),
         "\u{feff}\"id\",\"x\",\"y\",\"z\",\"name\"\r\n",
     );
-    add("tabs.tsv", true, &|_, p, id| format!("{}\t{}\t{}\t{id}\n", p[0], p[1], p[2]), "X\tY\tZ\tID\n");
-    add("voro.txt", true, &|_, p, id| format!("{id} {} {} {}\n", p[0], p[1], p[2]), "");
+    add(
+        "tabs.tsv",
+        true,
+        &|_, p, id| format!("{}\t{}\t{}\t{id}\n", p[0], p[1], p[2]),
+        "X\tY\tZ\tID\n",
+    );
+    add(
+        "voro.txt",
+        true,
+        &|_, p, id| format!("{id} {} {} {}\n", p[0], p[1], p[2]),
+        "",
+    );
     add(
         "savetxt.txt",
         false,
@@ -63,7 +79,7 @@ fn text_files(s: &SeedSet) -> Vec<(String, String, bool)> {
             if i % 10 == 0 {
                 l.push_str("# a comment\n\n");
             }
-            write!(l, "  {}   {}\t{}  \n", p[0], p[1], p[2]).unwrap();
+            writeln!(l, "  {}   {}\t{}  ", p[0], p[1], p[2]).unwrap();
             l
         },
         "x y z\n",
@@ -102,7 +118,13 @@ fn every_input_format_gives_identical_cells() {
         let p = tmp(&format!("seeds.{ext}"));
         let mut w = TableWriter::create(&p, None, &cols, &m).unwrap();
         for (i, q) in s.xyz.iter().enumerate() {
-            w.row().unwrap().i64(ids()[i]).f64(q[0]).f64(q[1]).f64(q[2]).end_row();
+            w.row()
+                .unwrap()
+                .i64(ids()[i])
+                .f64(q[0])
+                .f64(q[1])
+                .f64(q[2])
+                .end_row();
         }
         w.finish().unwrap();
         files.push((p, true));
@@ -122,7 +144,10 @@ fn every_input_format_gives_identical_cells() {
     let pts = read_points(&e, &PointColumns::default()).unwrap();
     assert_eq!(pts.units[0].as_deref(), Some("Mpc/h"));
     // The legacy entry point reads every format too.
-    assert_eq!(vorocosm::io::csv::read_seeds(&tmp("seeds.fits")).unwrap(), s);
+    assert_eq!(
+        vorocosm::io::csv::read_seeds(&tmp("seeds.fits")).unwrap(),
+        s
+    );
 }
 
 #[test]
@@ -146,7 +171,10 @@ fn named_columns_and_explicit_ids() {
     )
     .unwrap_err()
     .to_string();
-    assert!(e.contains("missing column 'nope'") && e.contains("gal, RA, Dec, dist, w"), "{e}");
+    assert!(
+        e.contains("missing column 'nope'") && e.contains("gal, RA, Dec, dist, w"),
+        "{e}"
+    );
 }
 
 #[test]

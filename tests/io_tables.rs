@@ -197,7 +197,7 @@ fn faces_table_and_parallel_encoders_give_the_same_file() {
     assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
     let r = read_table(&a, &ReadOptions::default()).unwrap();
     let nb = r.i64_column("neighbor").unwrap();
-    assert!(nb.iter().any(|&x| x == -6) && nb.iter().all(|&x| x >= -6));
+    assert!(nb.contains(&-6) && nb.iter().all(|&x| x >= -6));
 }
 
 #[test]
@@ -272,7 +272,10 @@ fn every_dtype_round_trips() {
 
 #[test]
 fn bad_rows_and_formats_are_errors() {
-    let cols = [Column::new("s", Dtype::Str(3)), Column::new("x", Dtype::F64)];
+    let cols = [
+        Column::new("s", Dtype::Str(3)),
+        Column::new("x", Dtype::F64),
+    ];
     let m = Metadata::default();
     let p = tmp("bad.fits");
     let mut w = TableWriter::create(&p, None, &cols, &m).unwrap();
@@ -306,11 +309,18 @@ fn a_full_disk_is_an_error_naming_the_file() {
         })();
         let e = r.unwrap_err();
         let s = e.to_string();
-        assert!(s.starts_with("/dev/full: ") && s.contains("No space left"), "{fmt:?}: {s}");
+        assert!(
+            s.starts_with("/dev/full: ") && s.contains("No space left"),
+            "{fmt:?}: {s}"
+        );
         assert!(matches!(e, Error::Io { .. }));
     }
     // The error also shows for a tiny table that fits in the buffer (at commit).
     let mut f = vorocosm::io::output::AtomicFile::create("/dev/full").unwrap();
     f.write_all(b"x").unwrap();
-    assert!(f.commit().unwrap_err().to_string().contains("No space left"));
+    assert!(f
+        .commit()
+        .unwrap_err()
+        .to_string()
+        .contains("No space left"));
 }

@@ -46,8 +46,12 @@ pub fn cell_columns(meta: &Metadata) -> Vec<Column> {
     let l = meta.unit_length();
     vec![
         Column::new("id", Dtype::I64).description("seed id (input row, or the input's id column)"),
-        Column::new("x", Dtype::F64).unit(l.clone()).description("seed x"),
-        Column::new("y", Dtype::F64).unit(l.clone()).description("seed y"),
+        Column::new("x", Dtype::F64)
+            .unit(l.clone())
+            .description("seed x"),
+        Column::new("y", Dtype::F64)
+            .unit(l.clone())
+            .description("seed y"),
         Column::new("z", Dtype::F64).unit(l).description("seed z"),
         Column::new("volume", Dtype::F64)
             .unit(meta.unit_volume())

@@ -125,7 +125,10 @@ impl Delimiter {
         } else if seen[1] {
             // A tab-separated line has no other blanks between fields; "1 2\t3" is whitespace.
             let t = String::from_utf8_lossy(line);
-            if t.trim().split('\t').all(|f| !f.trim().contains(' ') || f.contains('"')) {
+            if t.trim()
+                .split('\t')
+                .all(|f| !f.trim().contains(' ') || f.contains('"'))
+            {
                 Delimiter::Tab
             } else {
                 Delimiter::Whitespace
@@ -161,7 +164,10 @@ fn fmt_err(path: &Path, line: u64, msg: impl Into<String>) -> Error {
 /// Refuses what is not text, with a message that says what it is.
 fn check_text(prefix: &[u8], complete: bool, path: &Path) -> Result<()> {
     let sig: [(&[u8], &str); 7] = [
-        (b"SIMPLE  =", "a FITS file: name it .fits (or give the format fits)"),
+        (
+            b"SIMPLE  =",
+            "a FITS file: name it .fits (or give the format fits)",
+        ),
         (b"\x1f\x8b", "gzip-compressed: decompress it first (gunzip)"),
         (b"PK\x03\x04", "a zip archive: extract it first"),
         (b"\x89HDF", "an HDF5 file, not a text table"),
@@ -316,13 +322,13 @@ impl Builder {
         }
     }
 
-    fn to_f64(&mut self) {
+    fn promote_f64(&mut self) {
         if let Some(ColumnData::I64(v)) = &self.data {
             self.data = Some(ColumnData::F64(v.iter().map(|&x| x as f64).collect()));
         }
     }
 
-    fn to_str(&mut self) {
+    fn promote_str(&mut self) {
         let s: Vec<String> = match self.data.take() {
             Some(ColumnData::I64(v)) => v.iter().map(|x| x.to_string()).collect(),
             Some(ColumnData::F64(v)) => v
@@ -380,7 +386,7 @@ impl Builder {
                     if self.decl == Declared::Int && !t.is_empty() {
                         return Err(format!("'{}' is not an integer", clip(t)));
                     }
-                    self.to_f64();
+                    self.promote_f64();
                 }
                 Some(ColumnData::F64(v)) => {
                     if t.is_empty() {
@@ -394,7 +400,7 @@ impl Builder {
                     if self.decl != Declared::Infer {
                         return Err(format!("'{}' is not a number", clip(t)));
                     }
-                    self.to_str();
+                    self.promote_str();
                 }
                 Some(ColumnData::Str(v)) => {
                     v.push(t.to_string());
@@ -586,7 +592,11 @@ pub fn read_text_from(
                     fmt_err(
                         path,
                         1,
-                        format!("ECSV column '{}': unknown datatype '{}'", clip(&c.name), clip(&c.datatype)),
+                        format!(
+                            "ECSV column '{}': unknown datatype '{}'",
+                            clip(&c.name),
+                            clip(&c.datatype)
+                        ),
                     )
                 })?
             });
@@ -608,7 +618,9 @@ pub fn read_text_from(
             let from_comment = last_comment
                 .as_deref()
                 .map(|c| split_line(c.trim_ascii(), d))
-                .filter(|c| c.len() == fields.len() && c.iter().all(|f| !is_number(f) && !f.is_empty()))
+                .filter(|c| {
+                    c.len() == fields.len() && c.iter().all(|f| !is_number(f) && !f.is_empty())
+                })
                 .filter(|_| opts.header.is_none());
             match from_comment {
                 Some(c) => c
@@ -665,7 +677,10 @@ pub fn read_text_from(
         .collect();
     let ncols = names.len();
     let mut rows = 0usize;
-    let mut push_row = |fields: &mut dyn Iterator<Item = &[u8]>, line: u64, raw: &dyn Fn() -> String| -> Result<()> {
+    let mut push_row = |fields: &mut dyn Iterator<Item = &[u8]>,
+                        line: u64,
+                        raw: &dyn Fn() -> String|
+     -> Result<()> {
         let mut k = 0;
         for f in fields {
             if k < ncols {
@@ -680,15 +695,12 @@ pub fn read_text_from(
         if k != ncols {
             let line_text = raw();
             let mut msg = format!(
-                "expected {ncols} fields separated by {}, found {k}: '{}'",
+                "expected {ncols} columns (fields separated by {}), found {k}: '{}'",
                 delim_desc(delim),
                 clip(&line_text)
             );
             for other in Delimiter::ALL {
-                if other != delim
-                    && other != Delimiter::Whitespace
-                    && other.occurs_in(&line_text)
-                {
+                if other != delim && other != Delimiter::Whitespace && other.occurs_in(&line_text) {
                     msg.push_str(&format!(" (the line contains {}s)", other.name()));
                     break;
                 }
@@ -736,7 +748,10 @@ pub fn read_text_from(
                 }
                 let r = &rec;
                 push_row(&mut rec.iter(), line, &|| {
-                    let parts: Vec<String> = r.iter().map(|f| String::from_utf8_lossy(f).into_owned()).collect();
+                    let parts: Vec<String> = r
+                        .iter()
+                        .map(|f| String::from_utf8_lossy(f).into_owned())
+                        .collect();
                     parts.join(&(d as char).to_string())
                 })?;
             }
@@ -906,7 +921,12 @@ mod tests {
     use super::*;
 
     fn rd(s: &[u8]) -> Result<Table> {
-        read_text_from(s, Path::new("t.csv"), TableFormat::Csv, &ReadOptions::default())
+        read_text_from(
+            s,
+            Path::new("t.csv"),
+            TableFormat::Csv,
+            &ReadOptions::default(),
+        )
     }
 
     #[test]
@@ -922,7 +942,12 @@ mod tests {
             b"# x y z\n1 2 3\n4 5 6\n",
         ] {
             let t = rd(s).unwrap_or_else(|e| panic!("{}: {e}", String::from_utf8_lossy(s)));
-            assert_eq!(t.f64_column("x").unwrap(), want, "{}", String::from_utf8_lossy(s));
+            assert_eq!(
+                t.f64_column("x").unwrap(),
+                want,
+                "{}",
+                String::from_utf8_lossy(s)
+            );
             assert_eq!(t.nrows, 2);
         }
         let t = rd(b"0 0.5 0.25 0.125\n7 1 2 3\n").unwrap();
@@ -933,7 +958,10 @@ mod tests {
     #[test]
     fn types_are_inferred() {
         let t = rd(b"a,b,c,d\n1,1.5,x,\n9007199254740993,2,y,3\n").unwrap();
-        assert_eq!(t.column("a").unwrap().data, ColumnData::I64(vec![1, 9007199254740993]));
+        assert_eq!(
+            t.column("a").unwrap().data,
+            ColumnData::I64(vec![1, 9007199254740993])
+        );
         assert_eq!(t.f64_column("b").unwrap(), [1.5, 2.0]);
         assert_eq!(t.str_column("c").unwrap(), ["x", "y"]);
         let d = t.f64_column("d").unwrap();
@@ -943,8 +971,13 @@ mod tests {
     #[test]
     fn errors_are_bounded_and_say_what_is_wrong() {
         let e = rd(b"x,y,z\n1,2,3\n1\t2\t3\n").unwrap_err().to_string();
-        assert!(e.contains(":3:") && e.contains("commas") && e.contains("tabs"), "{e}");
-        let e = rd(b"SIMPLE  =                    T").unwrap_err().to_string();
+        assert!(
+            e.contains(":3:") && e.contains("commas") && e.contains("tabs"),
+            "{e}"
+        );
+        let e = rd(b"SIMPLE  =                    T")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("FITS"), "{e}");
         let e = rd(b"x,y\n\x00\x01\x02").unwrap_err().to_string();
         assert!(e.contains("binary"), "{e}");

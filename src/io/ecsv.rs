@@ -91,7 +91,11 @@ pub fn yaml_value(v: &MetaValue) -> String {
 ///
 /// # Errors
 /// Write failures.
-pub fn write_header<W: Write>(w: &mut W, columns: &[Column], meta: &Metadata) -> std::io::Result<()> {
+pub fn write_header<W: Write>(
+    w: &mut W,
+    columns: &[Column],
+    meta: &Metadata,
+) -> std::io::Result<()> {
     let mut h = String::new();
     h.push_str("# %ECSV 1.0\n# ---\n# delimiter: ','\n# datatype:\n");
     for c in columns {
@@ -291,7 +295,10 @@ mod tests {
             .collect();
         let h = parse_header(&yaml).unwrap();
         assert_eq!(h.delimiter, b',');
-        assert_eq!(h.columns[0].description.as_deref(), Some("seed id, \"quoted\""));
+        assert_eq!(
+            h.columns[0].description.as_deref(),
+            Some("seed id, \"quoted\"")
+        );
         assert_eq!(h.columns[1].unit.as_deref(), Some("Mpc3 / h3"));
         assert_eq!(h.columns[1].datatype, "float64");
         let get = |k: &str| h.meta.iter().find(|(a, _)| a == k).unwrap().1.clone();

@@ -13,7 +13,9 @@
 //! handling. This reader is ~200 lines, reads the whole file at once (catalogs of a few 10⁵
 //! rows) and reports malformed input as [`Error::Format`].
 
-use super::table::{Column, ColumnData, Dtype, MetaValue, Metadata, ReadOptions, Table, TableColumn, TableFormat};
+use super::table::{
+    Column, ColumnData, Dtype, MetaValue, Metadata, ReadOptions, Table, TableColumn, TableFormat,
+};
 use crate::error::{Error, Result};
 use std::io::{Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
@@ -175,12 +177,17 @@ fn parse_value(field: &str) -> Option<CardValue> {
         "" => None,
         "T" => Some(CardValue::Logical(true)),
         "F" => Some(CardValue::Logical(false)),
-        _ => v.parse::<i64>().map(CardValue::Int).ok().or_else(|| v.parse::<i128>().ok().map(CardValue::BigInt)).or_else(|| {
-            v.replace(['D', 'd'], "E")
-                .parse::<f64>()
-                .ok()
-                .map(CardValue::Real)
-        }),
+        _ => v
+            .parse::<i64>()
+            .map(CardValue::Int)
+            .ok()
+            .or_else(|| v.parse::<i128>().ok().map(CardValue::BigInt))
+            .or_else(|| {
+                v.replace(['D', 'd'], "E")
+                    .parse::<f64>()
+                    .ok()
+                    .map(CardValue::Real)
+            }),
     }
 }
 
@@ -535,8 +542,8 @@ fn decode_table(
             "THEAP", "EXTEND",
         ];
         const INDEXED: [&str; 13] = [
-            "TTYPE", "TFORM", "TUNIT", "TSCAL", "TZERO", "TNULL", "TDISP", "TDIM", "TCOMM",
-            "TUCD", "TLMIN", "TLMAX", "TBCOL",
+            "TTYPE", "TFORM", "TUNIT", "TSCAL", "TZERO", "TNULL", "TDISP", "TDIM", "TCOMM", "TUCD",
+            "TLMIN", "TLMAX", "TBCOL",
         ];
         FIXED.contains(&k)
             || INDEXED.iter().any(|p| {
@@ -570,7 +577,6 @@ fn decode_table(
     })
 }
 
-
 impl FitsTable {
     /// Header keywords that are not part of the table structure (e.g. `CREATOR`, `RNGSEED`), with
     /// their values as text.
@@ -600,7 +606,11 @@ impl FitsTable {
                 name: name.clone(),
                 unit: self.units[j].clone(),
                 description: self.descriptions[j].clone(),
-                repeat: if self.types[j] == 'A' { 1 } else { self.repeats[j] },
+                repeat: if self.types[j] == 'A' {
+                    1
+                } else {
+                    self.repeats[j]
+                },
                 data,
             });
         }
@@ -715,7 +725,7 @@ fn string_cards(key: &str, value: &str, comment: &str) -> Vec<u8> {
     let last = chunks.len() - 1;
     for (i, ch) in chunks.iter().enumerate() {
         let amp = if i < last { "&" } else { "" };
-        let text = format!("{}", quoted(&format!("{ch}{amp}"), 0));
+        let text = quoted(&format!("{ch}{amp}"), 0);
         let cm = if i == last { comment } else { "" };
         if i == 0 {
             out.extend(card(key, &text, cm));
@@ -754,8 +764,7 @@ fn meta_cards(key: &str, v: &MetaValue) -> Vec<u8> {
     };
     let short_ok = |k: &str| {
         k.len() <= 8
-            && k
-                .bytes()
+            && k.bytes()
                 .all(|b| b.is_ascii_uppercase() || b.is_ascii_digit() || b == b'_' || b == b'-')
     };
     let key_for = |k: &str| {
@@ -829,18 +838,35 @@ pub fn write_table_header<W: Write + Seek>(
     h.extend(num_card("EXTEND", "T", "extensions follow"));
     h.extend(card("END", "", ""));
     h.truncate(h.len() - FITS_CARD);
-    h.extend(b"END".iter().copied().chain(std::iter::repeat_n(b' ', FITS_CARD - 3)));
+    h.extend(
+        b"END"
+            .iter()
+            .copied()
+            .chain(std::iter::repeat_n(b' ', FITS_CARD - 3)),
+    );
     pad_block(&mut h, b' ');
     let row_bytes: usize = columns.iter().map(|c| c.dtype.fits_width()).sum();
-    h.extend(string_cards("XTENSION", "BINTABLE", "binary table extension"));
+    h.extend(string_cards(
+        "XTENSION",
+        "BINTABLE",
+        "binary table extension",
+    ));
     h.extend(num_card("BITPIX", "8", "8-bit bytes"));
     h.extend(num_card("NAXIS", "2", "2-dimensional table"));
-    h.extend(num_card("NAXIS1", &row_bytes.to_string(), "width of a row in bytes"));
+    h.extend(num_card(
+        "NAXIS1",
+        &row_bytes.to_string(),
+        "width of a row in bytes",
+    ));
     let naxis2_card = start + h.len() as u64;
     h.extend(num_card("NAXIS2", "0", "number of rows"));
     h.extend(num_card("PCOUNT", "0", "no heap"));
     h.extend(num_card("GCOUNT", "1", "one group"));
-    h.extend(num_card("TFIELDS", &columns.len().to_string(), "number of columns"));
+    h.extend(num_card(
+        "TFIELDS",
+        &columns.len().to_string(),
+        "number of columns",
+    ));
     for (i, c) in columns.iter().enumerate() {
         let n = i + 1;
         h.extend(string_cards(
@@ -848,12 +874,20 @@ pub fn write_table_header<W: Write + Seek>(
             &c.name,
             c.description.as_deref().unwrap_or(""),
         ));
-        h.extend(string_cards(&format!("TFORM{n}"), &c.dtype.fits_tform(), ""));
+        h.extend(string_cards(
+            &format!("TFORM{n}"),
+            &c.dtype.fits_tform(),
+            "",
+        ));
         if let Some(u) = &c.unit {
             h.extend(string_cards(&format!("TUNIT{n}"), u, ""));
         }
         if c.dtype == Dtype::U32 {
-            h.extend(num_card(&format!("TZERO{n}"), "2147483648", "unsigned 32-bit"));
+            h.extend(num_card(
+                &format!("TZERO{n}"),
+                "2147483648",
+                "unsigned 32-bit",
+            ));
             h.extend(num_card(&format!("TSCAL{n}"), "1", ""));
         }
         if let Some(d) = &c.description {
@@ -861,12 +895,21 @@ pub fn write_table_header<W: Write + Seek>(
         }
     }
     if columns.iter().any(|c| c.description.is_some()) || meta.command.is_some() {
-        h.extend(string_cards("LONGSTRN", "OGIP 1.0", "long strings: CONTINUE convention"));
+        h.extend(string_cards(
+            "LONGSTRN",
+            "OGIP 1.0",
+            "long strings: CONTINUE convention",
+        ));
     }
     for (k, v) in meta.entries() {
         h.extend(meta_cards(&k, &v));
     }
-    h.extend(b"END".iter().copied().chain(std::iter::repeat_n(b' ', FITS_CARD - 3)));
+    h.extend(
+        b"END"
+            .iter()
+            .copied()
+            .chain(std::iter::repeat_n(b' ', FITS_CARD - 3)),
+    );
     pad_block(&mut h, b' ');
     w.write_all(&h)?;
     Ok(FitsStream {

@@ -31,8 +31,7 @@ pub const MAX_EXCERPT: usize = 200;
 /// characters, control characters shown as `\u{..}` escapes, the length noted when cut.
 pub fn clip(s: &str) -> String {
     let mut out = String::new();
-    let mut n = 0;
-    for c in s.chars() {
+    for (n, c) in s.chars().enumerate() {
         if n >= MAX_EXCERPT {
             out.push_str(&format!("… ({} bytes in all)", s.len()));
             return out;
@@ -42,7 +41,6 @@ pub fn clip(s: &str) -> String {
         } else {
             out.push(c);
         }
-        n += 1;
     }
     out
 }

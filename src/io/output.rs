@@ -226,7 +226,9 @@ impl AtomicFile {
         let w = self.w.take().ok_or_else(|| {
             io_error(&path, std::io::Error::other("output file already finished"))
         })?;
-        let f = w.into_inner().map_err(|e| io_error(&path, e.into_error()))?;
+        let f = w
+            .into_inner()
+            .map_err(|e| io_error(&path, e.into_error()))?;
         let Some(tmp) = self.tmp.clone() else {
             // In place (a device): nothing to rename; sync is meaningless for most devices.
             return Ok(());
@@ -363,9 +365,7 @@ impl Output {
     pub fn commit(self) -> Result<()> {
         match self {
             Output::File(f) => f.commit(),
-            Output::Stdout(mut w) => w
-                .flush()
-                .map_err(|e| io_error(Path::new(STDOUT_PATH), e)),
+            Output::Stdout(mut w) => w.flush().map_err(|e| io_error(Path::new(STDOUT_PATH), e)),
         }
     }
 }
@@ -527,6 +527,10 @@ mod tests {
     #[test]
     fn missing_folder_names_the_path() {
         let e = AtomicFile::create("/nonexistent-vorocosm-dir/x.csv").unwrap_err();
-        assert!(e.to_string().starts_with("/nonexistent-vorocosm-dir/x.csv: "), "{e}");
+        assert!(
+            e.to_string()
+                .starts_with("/nonexistent-vorocosm-dir/x.csv: "),
+            "{e}"
+        );
     }
 }

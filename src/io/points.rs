@@ -138,7 +138,10 @@ pub fn read_points(path: impl AsRef<Path>, spec: &PointColumns) -> Result<Points
 /// As [`read_points`].
 pub fn points_from_table(t: Table, spec: &PointColumns) -> Result<Points> {
     let headerless = t.columns.first().is_some_and(|c| c.name == "col1")
-        && t.columns.iter().enumerate().all(|(i, c)| c.name == format!("col{}", i + 1));
+        && t.columns
+            .iter()
+            .enumerate()
+            .all(|(i, c)| c.name == format!("col{}", i + 1));
     let xyz: [String; 3] = match &spec.xyz {
         Some(v) => v.clone(),
         None if headerless && t.columns.len() == 3 => ["col1".into(), "col2".into(), "col3".into()],
@@ -176,12 +179,14 @@ pub fn points_from_table(t: Table, spec: &PointColumns) -> Result<Points> {
         units.push(c.unit.clone());
         cols.push(t.f64_column(n)?);
     }
-    let n = t.nrows;
-    let mut pts = Vec::with_capacity(n);
-    for i in 0..n {
-        let p = [cols[0][i], cols[1][i], cols[2][i]];
+    let mut pts = Vec::with_capacity(t.nrows);
+    for (i, ((&x, &y), &z)) in cols[0].iter().zip(&cols[1]).zip(&cols[2]).enumerate() {
+        let p = [x, y, z];
         if let Some(&v) = p.iter().find(|v| !v.is_finite()) {
-            let k = p.iter().position(|x| x.to_bits() == v.to_bits()).unwrap_or(0);
+            let k = p
+                .iter()
+                .position(|x| x.to_bits() == v.to_bits())
+                .unwrap_or(0);
             return Err(Error::Format {
                 path: t.path.clone(),
                 line: 0,
@@ -190,9 +195,9 @@ pub fn points_from_table(t: Table, spec: &PointColumns) -> Result<Points> {
                     i + 1,
                     names[k],
                     if v.is_nan() {
-                        "empty or NaN".to_string()
+                        "not a finite number (empty or NaN)".to_string()
                     } else {
-                        format!("{v}")
+                        format!("not a finite number ({v})")
                     }
                 ),
             });
@@ -249,7 +254,12 @@ mod tests {
     use crate::io::csv::read_text_from;
 
     fn pts(s: &str, spec: &PointColumns) -> Result<Points> {
-        let t = read_text_from(s.as_bytes(), Path::new("t.csv"), TableFormat::Csv, &spec.read)?;
+        let t = read_text_from(
+            s.as_bytes(),
+            Path::new("t.csv"),
+            TableFormat::Csv,
+            &spec.read,
+        )?;
         points_from_table(t, spec)
     }
 
@@ -259,7 +269,14 @@ mod tests {
         let p = pts("# seeds\nid,Z,y,x,w\n5,3,2,1,9\n3,0.5,0.25,0.125,9\n", &d).unwrap();
         assert_eq!(p.seeds.xyz, vec![[1.0, 2.0, 3.0], [0.125, 0.25, 0.5]]);
         assert_eq!(p.ids, Some(vec![5, 3]));
-        let p = pts("id,x,y,z\n5,3,2,1\n", &PointColumns { id: IdColumn::Rows, ..d.clone() }).unwrap();
+        let p = pts(
+            "id,x,y,z\n5,3,2,1\n",
+            &PointColumns {
+                id: IdColumn::Rows,
+                ..d.clone()
+            },
+        )
+        .unwrap();
         assert_eq!(p.ids, None);
         let spec = PointColumns::default()
             .with_columns("ra,dec,dist")
@@ -274,14 +291,19 @@ mod tests {
     #[test]
     fn bad_ids_and_coordinates() {
         let d = PointColumns::default();
-        let e = pts("id,x,y,z\n1,0,0,0\n1,1,1,1\n", &d).unwrap_err().to_string();
+        let e = pts("id,x,y,z\n1,0,0,0\n1,1,1,1\n", &d)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("appears in rows 1 and 2"), "{e}");
         let e = pts("id,x,y,z\n-1,0,0,0\n", &d).unwrap_err().to_string();
         assert!(e.contains("negative"), "{e}");
         let e = pts("id,x,y,z\n1.5,0,0,0\n", &d).unwrap_err().to_string();
         assert!(e.contains("not an integer"), "{e}");
         let e = pts("x,y,z\n0,,0\n", &d).unwrap_err().to_string();
-        assert!(e.contains("row 1") && e.contains("'y' is empty"), "{e}");
+        assert!(
+            e.contains("row 1") && e.contains("'y' is not a finite number (empty"),
+            "{e}"
+        );
         let e = pts("x,y\n0,0\n", &d).unwrap_err().to_string();
         assert!(e.contains("missing column 'z'"), "{e}");
         let e = pts("1 2\n3 4\n", &d).unwrap_err().to_string();

@@ -398,7 +398,7 @@ impl Metadata {
 }
 
 /// `unit` raised to `p` in astropy's generic unit syntax: `Mpc` → `Mpc3`, `Mpc/h` → `Mpc3 / h3`,
-/// `km s-1` → `km3 s-3`; anything it cannot split into simple factors becomes `(unit)p`.
+/// `km s-1` → `km3 / s3`; anything it cannot split into simple factors becomes `(unit)p`.
 pub fn unit_power(unit: &str, p: i32) -> String {
     // Factors separated by spaces, '.', '*' or one '/': name[exponent].
     let parse = |s: &str| -> Option<Vec<(String, i32)>> {
@@ -512,7 +512,10 @@ impl TableFormat {
             "fits" | "fit" => Ok(TableFormat::Fits),
             _ => Err(Error::param(
                 "format",
-                format!("unknown table format '{}' (csv, ecsv, fits)", super::clip(s)),
+                format!(
+                    "unknown table format '{}' (csv, ecsv, fits)",
+                    super::clip(s)
+                ),
             )),
         }
     }
@@ -841,7 +844,10 @@ impl TableWriter {
         }
         for (i, c) in columns.iter().enumerate() {
             if c.name.is_empty() {
-                return Err(Error::param("table", format!("column {} has no name", i + 1)));
+                return Err(Error::param(
+                    "table",
+                    format!("column {} has no name", i + 1),
+                ));
             }
             if columns[..i].iter().any(|d| d.name == c.name) {
                 return Err(Error::param(
@@ -972,7 +978,9 @@ impl TableWriter {
             ));
         }
         self.flush_pending()?;
-        self.out.write_all(&enc.buf).map_err(|e| self.out.io_error(e))?;
+        self.out
+            .write_all(&enc.buf)
+            .map_err(|e| self.out.io_error(e))?;
         self.rows += enc.rows;
         enc.clear();
         Ok(())
@@ -1137,7 +1145,10 @@ impl Table {
                 msg: format!(
                     "column name '{}' is ambiguous: {}",
                     super::clip(name),
-                    m.iter().map(|c| c.name.as_str()).collect::<Vec<_>>().join(", ")
+                    m.iter()
+                        .map(|c| c.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
                 ),
             }),
         }
@@ -1204,10 +1215,7 @@ impl Table {
             ColumnData::I64(v) => v.iter().map(|&x| x as f64).collect(),
             ColumnData::Bool(v) => v.iter().map(|&b| f64::from(u8::from(b))).collect(),
             ColumnData::Str(_) => {
-                return Err(self.fmt_err(format!(
-                    "column '{}' holds text, not numbers",
-                    c.name
-                )))
+                return Err(self.fmt_err(format!("column '{}' holds text, not numbers", c.name)))
             }
         })
     }
@@ -1261,7 +1269,10 @@ impl Table {
                     String::from_utf8_lossy(&b).into_owned()
                 })
                 .collect(),
-            ColumnData::Bool(v) => v.iter().map(|b| if *b { "True" } else { "False" }.into()).collect(),
+            ColumnData::Bool(v) => v
+                .iter()
+                .map(|b| if *b { "True" } else { "False" }.into())
+                .collect(),
         })
     }
 
@@ -1323,7 +1334,10 @@ pub fn read_csv_column(path: &Path, column: &str) -> Result<Vec<f64>> {
         return Err(Error::Format {
             path: path.to_path_buf(),
             line: 0,
-            msg: format!("column '{column}', row {}: {x} is not a finite number", i + 1),
+            msg: format!(
+                "column '{column}', row {}: {x} is not a finite number",
+                i + 1
+            ),
         });
     }
     let out: Vec<f64> = v.into_iter().filter(|x| !x.is_nan()).collect();
@@ -1348,7 +1362,17 @@ mod tests {
 
     #[test]
     fn floats_round_trip_and_match_display_in_the_fixed_range() {
-        for x in [0.5, 1.0, -2.0, 0.1, 1.0 / 3.0, 123456.789, 1e-5, 9.99e15, 0.0] {
+        for x in [
+            0.5,
+            1.0,
+            -2.0,
+            0.1,
+            1.0 / 3.0,
+            123456.789,
+            1e-5,
+            9.99e15,
+            0.0,
+        ] {
             assert_eq!(f(x), format!("{x}"), "{x}");
         }
         for x in [1e-7, 1e-300, 5e-324, 1.7976931348623157e308, 1e16, -0.0] {
@@ -1380,7 +1404,10 @@ mod tests {
         push_text_field(&mut b, "a,b", b',');
         push_text_field(&mut b, "say \"hi\"", b',');
         push_text_field(&mut b, "", b',');
-        assert_eq!(String::from_utf8(b).unwrap(), "plain\"a,b\"\"say \"\"hi\"\"\"\"\"");
+        assert_eq!(
+            String::from_utf8(b).unwrap(),
+            "plain\"a,b\"\"say \"\"hi\"\"\"\"\""
+        );
     }
 
     #[test]
