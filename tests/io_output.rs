@@ -31,11 +31,37 @@ fn temp_file_lives_beside_the_target_until_commit() {
     let mut f = AtomicFile::create(&p).unwrap();
     let tmp = f.temp_path().unwrap().to_path_buf();
     assert_eq!(tmp.parent(), Some(d.as_path()));
+    let tname = tmp.file_name().unwrap().to_string_lossy().into_owned();
+    assert!(
+        tname.starts_with(".out.") && tname.ends_with(".tmp.csv"),
+        "{tname}"
+    );
     f.write_all(&vec![b'a'; 1 << 20]).unwrap();
     assert!(!p.exists());
     f.commit().unwrap();
     assert_eq!(entries(&d), ["out.csv"]);
     assert_eq!(std::fs::metadata(&p).unwrap().len(), 1 << 20);
+}
+
+#[test]
+fn path_taking_writers_go_through_the_temporary_path() {
+    let d = dir("via");
+    let p = d.join("fig.svg");
+    vorocosm::io::output::write_via_path(&p, |tmp| {
+        assert!(tmp.to_string_lossy().ends_with(".tmp.svg"));
+        std::fs::write(tmp, "<svg/>").map_err(|e| Error::Io {
+            path: tmp.to_path_buf(),
+            source: e,
+        })
+    })
+    .unwrap();
+    assert_eq!(entries(&d), ["fig.svg"]);
+    assert_eq!(std::fs::read_to_string(&p).unwrap(), "<svg/>");
+    let e = vorocosm::io::output::write_via_path(d.join("g.png"), |_| {
+        Err(Error::param("plot", "failed"))
+    });
+    assert!(e.is_err());
+    assert_eq!(entries(&d), ["fig.svg"]);
 }
 
 #[test]

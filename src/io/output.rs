@@ -10,7 +10,8 @@
 //!
 //! # Which files are written atomically
 //! A path that does not exist yet, or names a regular file (or a symbolic link to one), is
-//! written to `.<name>.<pid>.<n>.tmp` in the same folder and renamed onto the path by `commit`
+//! written to `.<stem>.<pid>.<n>.tmp.<ext>` in the same folder (the extension last, for writers
+//! that choose a format from it) and renamed onto the path by `commit`
 //! (after `flush` and `fsync`, so a crash after the rename leaves the complete file). The
 //! existing file's permissions are kept. A path that names something else — a character device
 //! such as `/dev/null` or `/dev/full`, a FIFO, a socket — is written directly (a rename there
@@ -159,7 +160,15 @@ impl AtomicFile {
             _ => PathBuf::from("."),
         };
         let id = NEXT_ID.fetch_add(1, Ordering::Relaxed);
-        let tmp = dir.join(format!(".{name}.{}.{id}.tmp", std::process::id()));
+        // The extension stays last (`.fig.123.0.tmp.png`): writers such as plotters choose the
+        // format from it.
+        let pid = std::process::id();
+        let tmp = match name.rsplit_once('.') {
+            Some((stem, ext)) if !stem.is_empty() && !ext.is_empty() => {
+                dir.join(format!(".{stem}.{pid}.{id}.tmp.{ext}"))
+            }
+            _ => dir.join(format!(".{name}.{pid}.{id}.tmp")),
+        };
         // Register before creating, so a signal between the two cannot leave the file unknown.
         registry().push((id, tmp.clone()));
         let f = match std::fs::OpenOptions::new()
@@ -402,6 +411,23 @@ pub fn write_atomic(
 ) -> Result<()> {
     let mut f = AtomicFile::create(path)?;
     fill(&mut f)?;
+    f.commit()
+}
+
+/// Writes a file atomically through a writer that takes a path (plotters, an external tool):
+/// `write(tmp)` writes the content to `tmp` (the temporary path, with the target's extension
+/// last; for a device, the device itself), then the file is committed.
+///
+/// # Errors
+/// As [`write_atomic`]; errors returned by `write` are passed through (the temporary file is
+/// removed).
+pub fn write_via_path(
+    path: impl AsRef<Path>,
+    write: impl FnOnce(&Path) -> Result<()>,
+) -> Result<()> {
+    let f = AtomicFile::create(path)?;
+    let target = f.temp_path().unwrap_or(f.path()).to_path_buf();
+    write(&target)?;
     f.commit()
 }
 
