@@ -45,6 +45,7 @@ pub mod error;
 pub mod geom;
 pub mod io;
 pub mod lattice;
+pub mod mesh;
 pub mod plot;
 pub mod reproduce;
 pub mod sections;

@@ -196,11 +196,7 @@ fn parse_value(field: &str) -> Option<CardValue> {
 /// Cards must be printable ASCII (FITS 4.0 §4.1.2.1). `HIERARCH` cards (ESO convention) give
 /// keys with blanks; `CONTINUE` cards extend a string value ending in `&` (long-string
 /// convention). Works on bytes: no slicing of text can split a character.
-fn parse_header(
-    bytes: &[u8],
-    pos: usize,
-    path: &Path,
-) -> Result<(Vec<(String, CardValue)>, usize)> {
+fn parse_header(bytes: &[u8], pos: usize, path: &Path) -> Result<(Cards, usize)> {
     let mut cards: Vec<(String, CardValue)> = Vec::new();
     let mut p = pos;
     // Index of the last string card whose value ended in '&'.
@@ -264,31 +260,64 @@ fn parse_header(
         }
     }
     let end = p.div_ceil(FITS_BLOCK) * FITS_BLOCK;
-    Ok((cards, end))
+    let mut index = std::collections::HashMap::with_capacity(cards.len());
+    for (i, (k, _)) in cards.iter().enumerate() {
+        index.entry(k.clone()).or_insert(i);
+    }
+    Ok((Cards { list: cards, index }, end))
 }
 
-fn get<'a>(cards: &'a [(String, CardValue)], key: &str) -> Option<&'a CardValue> {
-    cards.iter().find(|(k, _)| k == key).map(|(_, v)| v)
+/// The keyword cards of one header, in order, with an index by key (the first card of a key
+/// wins), so that look-ups stay O(1) however many cards a file has.
+#[derive(Debug, Default)]
+struct Cards {
+    list: Vec<(String, CardValue)>,
+    index: std::collections::HashMap<String, usize>,
 }
 
-fn get_int(cards: &[(String, CardValue)], key: &str, path: &Path) -> Result<i64> {
+fn get<'a>(cards: &'a Cards, key: &str) -> Option<&'a CardValue> {
+    cards.index.get(key).map(|&i| &cards.list[i].1)
+}
+
+fn get_int(cards: &Cards, key: &str, path: &Path) -> Result<i64> {
     get(cards, key)
         .and_then(CardValue::as_i64)
         .ok_or_else(|| format_err(path, format!("missing or non-integer keyword {key}")))
 }
 
-/// Bytes of the data unit described by a header (FITS 4.0 eq. 2), before block padding.
-fn data_size(cards: &[(String, CardValue)], path: &Path) -> Result<usize> {
+/// Largest NAXIS (FITS 4.0 §4.4.1.1).
+const MAX_NAXIS: i64 = 999;
+/// Largest TFIELDS (FITS 4.0 §7.3.1).
+const MAX_TFIELDS: i64 = 999;
+
+/// Bytes of the data unit described by a header (FITS 4.0 eq. 2), before block padding; every
+/// product is checked, and a size beyond the file is reported by the caller.
+fn data_size(cards: &Cards, path: &Path) -> Result<usize> {
     let bitpix = get_int(cards, "BITPIX", path)?;
+    if ![8, 16, 32, 64, -32, -64].contains(&bitpix) {
+        return Err(format_err(
+            path,
+            format!("BITPIX = {bitpix} is not 8, 16, 32, 64, -32 or -64"),
+        ));
+    }
     let naxis = get_int(cards, "NAXIS", path)?;
+    if !(0..=MAX_NAXIS).contains(&naxis) {
+        return Err(format_err(
+            path,
+            format!("NAXIS = {naxis} is outside 0..{MAX_NAXIS}"),
+        ));
+    }
     if naxis == 0 {
         return Ok(0);
     }
+    let overflow = || format_err(path, "the data size overflows");
     let mut n: i64 = 1;
     for i in 1..=naxis {
-        n = n
-            .checked_mul(get_int(cards, &format!("NAXIS{i}"), path)?)
-            .ok_or_else(|| format_err(path, "data size overflows"))?;
+        let k = get_int(cards, &format!("NAXIS{i}"), path)?;
+        if k < 0 {
+            return Err(format_err(path, format!("NAXIS{i} = {k} is negative")));
+        }
+        n = n.checked_mul(k).ok_or_else(overflow)?;
     }
     let pcount = get(cards, "PCOUNT")
         .and_then(CardValue::as_i64)
@@ -296,33 +325,40 @@ fn data_size(cards: &[(String, CardValue)], path: &Path) -> Result<usize> {
     let gcount = get(cards, "GCOUNT")
         .and_then(CardValue::as_i64)
         .unwrap_or(1);
-    let size = bitpix.abs() / 8 * gcount * (pcount + n);
-    usize::try_from(size).map_err(|_| format_err(path, "negative data size"))
+    if pcount < 0 || gcount < 0 {
+        return Err(format_err(
+            path,
+            format!("PCOUNT = {pcount}, GCOUNT = {gcount}: must be >= 0"),
+        ));
+    }
+    let size = (bitpix.abs() / 8)
+        .checked_mul(gcount)
+        .and_then(|x| x.checked_mul(pcount.checked_add(n)?))
+        .ok_or_else(overflow)?;
+    usize::try_from(size).map_err(|_| overflow())
 }
 
-/// Width in bytes of a field of `repeat` elements of TFORM type `t`.
+/// Width in bytes of a field of `repeat` elements of TFORM type `t` (`None`: unknown type or
+/// overflow).
 fn field_width(t: char, repeat: usize) -> Option<usize> {
-    Some(match t {
-        'L' | 'B' | 'A' => repeat,
-        'X' => repeat.div_ceil(8),
-        'I' => 2 * repeat,
-        'J' | 'E' => 4 * repeat,
-        'K' | 'D' | 'C' | 'P' => 8 * repeat,
-        'M' | 'Q' => 16 * repeat,
-        _ => return None,
-    })
+    match t {
+        'L' | 'B' | 'A' => Some(repeat),
+        'X' => Some(repeat.div_ceil(8)),
+        'I' => repeat.checked_mul(2),
+        'J' | 'E' => repeat.checked_mul(4),
+        'K' | 'D' | 'C' | 'P' => repeat.checked_mul(8),
+        'M' | 'Q' => repeat.checked_mul(16),
+        _ => None,
+    }
 }
 
-/// Parses a TFORMn value "rT..." into (repeat, type letter).
+/// Parses a TFORMn value "rT..." into (repeat, type letter); `None` if malformed or the repeat
+/// count does not fit.
 fn parse_tform(s: &str) -> Option<(usize, char)> {
     let s = s.trim();
-    let digits: String = s.chars().take_while(|c| c.is_ascii_digit()).collect();
-    let t = s[digits.len()..].chars().next()?;
-    let r = if digits.is_empty() {
-        1
-    } else {
-        digits.parse().ok()?
-    };
+    let n = s.bytes().take_while(|c| c.is_ascii_digit()).count();
+    let t = s[n..].chars().next()?;
+    let r = if n == 0 { 1 } else { s[..n].parse().ok()? };
     Some((r, t.to_ascii_uppercase()))
 }
 
@@ -330,7 +366,7 @@ fn parse_tform(s: &str) -> Option<(usize, char)> {
 ///
 /// # Errors
 /// [`Error::Io`] if the file cannot be read; [`Error::Format`] if it is not a FITS file, has no
-/// BINTABLE extension, is truncated, or its TFORMs do not add up to NAXIS1.
+/// BINTABLE extension, is truncated, or its header is inconsistent (see [`parse_bintable`]).
 ///
 /// # Examples
 /// ```no_run
@@ -344,38 +380,90 @@ pub fn read_bintable(path: impl AsRef<Path>) -> Result<FitsTable> {
         path: path.to_path_buf(),
         source,
     })?;
+    parse_bintable(&bytes, path)
+}
+
+/// Parses the first BINTABLE extension from the bytes of a FITS file (`path` is used in
+/// messages). Never panics and never allocates more than a small multiple of `bytes.len()`,
+/// whatever the bytes (fuzzed in `tests/fits_fuzz.rs`).
+///
+/// # Errors
+/// [`Error::Format`]: no SIMPLE card, a card with non-ASCII bytes, no END card, keyword values
+/// out of range (BITPIX, NAXIS ≤ 999, TFIELDS ≤ 999, negative or overflowing sizes, TFORMs that
+/// do not add up to NAXIS1), a truncated data unit, no BINTABLE extension.
+pub fn parse_bintable(bytes: &[u8], path: &Path) -> Result<FitsTable> {
     if !bytes.starts_with(b"SIMPLE  =") {
         return Err(format_err(path, "not a FITS file (no SIMPLE card)"));
     }
     let mut pos = 0usize;
     let mut first = true;
     while pos < bytes.len() {
-        let (cards, data_start) = parse_header(&bytes, pos, path)?;
-        let size = data_size(&cards, path)?;
-        let next = data_start + size.div_ceil(FITS_BLOCK) * FITS_BLOCK;
+        let (cards, data_start) = parse_header(bytes, pos, path)?;
         let is_table =
             !first && matches!(get(&cards, "XTENSION"), Some(CardValue::Str(s)) if s == "BINTABLE");
-        first = false;
         if is_table {
-            return decode_table(&bytes, &cards, data_start, path);
+            return decode_table(bytes, &cards, data_start, path);
         }
-        pos = next;
+        let size = data_size(&cards, path)?;
+        first = false;
+        pos = size
+            .div_ceil(FITS_BLOCK)
+            .checked_mul(FITS_BLOCK)
+            .and_then(|s| s.checked_add(data_start))
+            .ok_or_else(|| format_err(path, "the data size overflows"))?;
     }
     Err(format_err(path, "no BINTABLE extension found"))
 }
 
-fn decode_table(
-    bytes: &[u8],
-    cards: &[(String, CardValue)],
-    start: usize,
-    path: &Path,
-) -> Result<FitsTable> {
+fn decode_table(bytes: &[u8], cards: &Cards, start: usize, path: &Path) -> Result<FitsTable> {
     let to_usize = |v: i64, k: &str| {
         usize::try_from(v).map_err(|_| format_err(path, format!("{k} = {v} is negative")))
     };
+    let pcount = get(cards, "PCOUNT")
+        .and_then(CardValue::as_i64)
+        .unwrap_or(0);
+    let gcount = get(cards, "GCOUNT")
+        .and_then(CardValue::as_i64)
+        .unwrap_or(1);
+    if get_int(cards, "BITPIX", path)? != 8
+        || get_int(cards, "NAXIS", path)? != 2
+        || gcount != 1
+        || pcount < 0
+    {
+        return Err(format_err(
+            path,
+            "a BINTABLE needs BITPIX = 8, NAXIS = 2, GCOUNT = 1 and PCOUNT >= 0",
+        ));
+    }
     let row_len = to_usize(get_int(cards, "NAXIS1", path)?, "NAXIS1")?;
     let nrows = to_usize(get_int(cards, "NAXIS2", path)?, "NAXIS2")?;
-    let ncols = to_usize(get_int(cards, "TFIELDS", path)?, "TFIELDS")?;
+    let tfields = get_int(cards, "TFIELDS", path)?;
+    if !(0..=MAX_TFIELDS).contains(&tfields) {
+        return Err(format_err(
+            path,
+            format!("TFIELDS = {tfields} is outside 0..{MAX_TFIELDS}"),
+        ));
+    }
+    let ncols = tfields as usize;
+    let need = row_len
+        .checked_mul(nrows)
+        .and_then(|n| n.checked_add(start))
+        .ok_or_else(|| format_err(path, "the table size overflows"))?;
+    if bytes.len() < need {
+        return Err(format_err(
+            path,
+            format!(
+                "truncated: the table needs {need} bytes, the file has {}",
+                bytes.len()
+            ),
+        ));
+    }
+    if row_len == 0 && nrows > 0 {
+        return Err(format_err(
+            path,
+            format!("NAXIS1 = 0 with NAXIS2 = {nrows}: rows without bytes"),
+        ));
+    }
     let mut names = Vec::with_capacity(ncols);
     let mut units = Vec::with_capacity(ncols);
     let mut types = Vec::with_capacity(ncols);
@@ -390,29 +478,32 @@ fn decode_table(
         names.push(s("TTYPE").unwrap_or(format!("col{i}")));
         units.push(s("TUNIT"));
         let tform = s("TFORM").ok_or_else(|| format_err(path, format!("TFORM{i} missing")))?;
+        let show = super::clip(&tform);
         let (r, t) = parse_tform(&tform)
-            .ok_or_else(|| format_err(path, format!("TFORM{i} = '{tform}' is not valid")))?;
-        let w = field_width(t, r)
-            .ok_or_else(|| format_err(path, format!("TFORM{i} = '{tform}': unknown type '{t}'")))?;
+            .ok_or_else(|| format_err(path, format!("TFORM{i} = '{show}' is not valid")))?;
+        let w = field_width(t, r).ok_or_else(|| {
+            format_err(
+                path,
+                format!("TFORM{i} = '{show}': unknown type or too large"),
+            )
+        })?;
         types.push(t);
         repeats.push(r);
         offsets.push(offset);
-        offset += w;
+        offset = offset
+            .checked_add(w)
+            .filter(|&o| o <= row_len)
+            .ok_or_else(|| {
+                format_err(
+                    path,
+                    format!("the TFORMs up to TFORM{i} exceed NAXIS1 = {row_len} bytes per row"),
+                )
+            })?;
     }
     if offset != row_len {
         return Err(format_err(
             path,
             format!("the TFORMs add up to {offset} bytes per row but NAXIS1 = {row_len}"),
-        ));
-    }
-    let need = start + row_len * nrows;
-    if bytes.len() < need {
-        return Err(format_err(
-            path,
-            format!(
-                "truncated: the table needs {need} bytes, the file has {}",
-                bytes.len()
-            ),
         ));
     }
     let mut values = Vec::with_capacity(ncols);
@@ -552,6 +643,7 @@ fn decode_table(
             })
     };
     let meta = cards
+        .list
         .iter()
         .filter(|(k, _)| !structural(k))
         .map(|(k, v)| (k.clone(), v.text()))
