@@ -44,7 +44,9 @@ fn every_format_from_the_command_line() {
         "--out",
         vtu.to_str().unwrap(),
     ]);
-    let r = read_vtu(&std::fs::read_to_string(&vtu).unwrap());
+    let r = read_vtu(&mesh_readers::vtk_xml_to_ascii(
+        &std::fs::read(&vtu).unwrap(),
+    ));
     assert!(r.cells.is_empty() && !r.faces.is_empty());
     assert!(r.points.iter().all(|p| p[0] <= 2.0 && p[1] <= 1.0));
 

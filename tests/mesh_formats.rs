@@ -163,7 +163,7 @@ fn write_mesh_files_and_formats_agree() {
         let b = std::fs::read(&p).unwrap();
         let r = match f {
             MeshFormat::Vtk => read_vtk(std::str::from_utf8(&b).unwrap()),
-            MeshFormat::Vtu => read_vtu(std::str::from_utf8(&b).unwrap()),
+            MeshFormat::Vtu => read_vtu(&mesh_readers::vtk_xml_to_ascii(&b)),
             MeshFormat::Obj => read_obj(std::str::from_utf8(&b).unwrap()),
             _ => read_ply(&b),
         };

@@ -8,6 +8,7 @@ pub use crate::mesh::{
     MeshCell, MeshSelection,
 };
 
+use super::table::Metadata;
 use crate::error::{Error, Result};
 use std::path::{Path, PathBuf};
 
@@ -17,8 +18,18 @@ pub enum MeshFormat {
     /// VTK legacy (`.vtk`, ASCII, version 4.2): unstructured grid of `VTK_POLYHEDRON` cells, or
     /// polydata of polygons in face mode.
     Vtk,
-    /// VTK XML unstructured grid (`.vtu`, ASCII data arrays).
+    /// VTK XML unstructured grid (`.vtu`), data appended as raw binary.
     Vtu,
+    /// VTK XML unstructured grid, ASCII data arrays.
+    VtuAscii,
+    /// VTK XML unstructured grid, data appended zlib-compressed.
+    VtuZlib,
+    /// VTK XML PolyData (`.vtp`: the face polygons, for `--faces-only`), raw binary.
+    Vtp,
+    /// VTK XML PolyData, ASCII.
+    VtpAscii,
+    /// VTK XML PolyData, zlib-compressed.
+    VtpZlib,
     /// PLY, binary little-endian.
     PlyBinary,
     /// PLY, ASCII.
@@ -27,12 +38,28 @@ pub enum MeshFormat {
     Obj,
 }
 
-/// Writes `mesh` to `path` in `format`.
+/// Writes `mesh` to `path` in `format`, atomically (see [`super::output`]), with the default
+/// [`Metadata`] (version and command line; the VTK XML formats store it as FieldData).
 ///
 /// # Errors
-/// [`Error::Io`] on a write failure; [`Error::param`] if ids exceed the 32-bit signed integers
-/// the formats store.
+/// As [`write_mesh_with`].
 pub fn write_mesh(path: &Path, mesh: &Mesh, format: MeshFormat) -> Result<()> {
+    write_mesh_with(path, mesh, format, &Metadata::new())
+}
+
+/// Writes `mesh` to `path` in `format` through an [`AtomicFile`](super::output::AtomicFile):
+/// the file appears complete or not at all. `meta` goes into the VTK XML FieldData (and the
+/// comment lines of the other formats carry the version).
+///
+/// # Errors
+/// [`Error::Io`] naming `path` (a full disk included); [`Error::param`] if ids exceed the 32-bit
+/// signed integers PLY and legacy VTK store.
+pub fn write_mesh_with(
+    path: &Path,
+    mesh: &Mesh,
+    format: MeshFormat,
+    meta: &Metadata,
+) -> Result<()> {
     if mesh.points.len() > i32::MAX as usize
         || mesh.cells.iter().any(|c| c.id > i32::MAX as u32)
         || mesh.face_neighbor.iter().any(|&n| n > i32::MAX as i64)
@@ -42,22 +69,22 @@ pub fn write_mesh(path: &Path, mesh: &Mesh, format: MeshFormat) -> Result<()> {
             "more than 2^31 points or seed ids: not representable in the output formats",
         ));
     }
-    let io = |source: std::io::Error| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let f = std::fs::File::create(path).map_err(io)?;
-    let mut w = std::io::BufWriter::new(f);
-    match format {
-        MeshFormat::Vtk => super::vtk::write_vtk_legacy(&mut w, mesh),
-        MeshFormat::Vtu => super::vtk::write_vtu(&mut w, mesh),
-        MeshFormat::PlyBinary => super::ply::write_ply(&mut w, mesh, false),
-        MeshFormat::PlyAscii => super::ply::write_ply(&mut w, mesh, true),
-        MeshFormat::Obj => super::obj::write_obj(&mut w, mesh),
-    }
-    .map_err(io)?;
-    use std::io::Write;
-    w.flush().map_err(io)
+    use super::vtkxml::{write_vtk_xml, VtkEncoding as E, VtkXmlKind as K};
+    super::output::write_atomic(path, |w| {
+        match format {
+            MeshFormat::Vtk => super::vtk::write_vtk_legacy(w, mesh),
+            MeshFormat::Vtu => write_vtk_xml(w, mesh, K::UnstructuredGrid, E::Binary, meta),
+            MeshFormat::VtuAscii => write_vtk_xml(w, mesh, K::UnstructuredGrid, E::Ascii, meta),
+            MeshFormat::VtuZlib => write_vtk_xml(w, mesh, K::UnstructuredGrid, E::Zlib, meta),
+            MeshFormat::Vtp => write_vtk_xml(w, mesh, K::PolyData, E::Binary, meta),
+            MeshFormat::VtpAscii => write_vtk_xml(w, mesh, K::PolyData, E::Ascii, meta),
+            MeshFormat::VtpZlib => write_vtk_xml(w, mesh, K::PolyData, E::Zlib, meta),
+            MeshFormat::PlyBinary => super::ply::write_ply(w, mesh, false),
+            MeshFormat::PlyAscii => super::ply::write_ply(w, mesh, true),
+            MeshFormat::Obj => super::obj::write_obj(w, mesh),
+        }
+        .map_err(|e| w.io_error(e))
+    })
 }
 
 /// Reads a list of seed ids: integers separated by whitespace, commas or newlines; `#` starts a

@@ -10,7 +10,8 @@
 //!   coordinate columns, an id column carried to outputs).
 //! * [`cell_table`] — the columns of the cells and faces tables of `vorocosm cells`.
 //! * [`csv`], [`ecsv`], [`fits`] — the formats themselves.
-//! * [`mesh`], [`vtk`], [`ply`], [`obj`] — face meshes.
+//! * [`mesh`] (writing; the mesh model is [`crate::mesh`]), [`vtk`] (legacy and ASCII VTU),
+//!   [`vtkxml`] (binary/zlib VTU and VTP with FieldData), [`ply`], [`obj`] — face meshes.
 
 pub mod cell_table;
 pub mod csv;
@@ -23,6 +24,7 @@ pub mod ply;
 pub mod points;
 pub mod table;
 pub mod vtk;
+pub mod vtkxml;
 
 /// Longest excerpt of user input an error message quotes (characters).
 pub const MAX_EXCERPT: usize = 200;

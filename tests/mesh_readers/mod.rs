@@ -422,3 +422,136 @@ pub fn closed_surface(faces: &[Vec<usize>]) -> Result<(usize, usize, usize), Str
     }
     Ok((verts.len(), dir.len() / 2, faces.len()))
 }
+
+/// Turns a VTK XML file with appended data (raw or `vtkZLibDataCompressor`, UInt64 headers,
+/// little-endian) into the equivalent ASCII XML text, decoding each `format="appended"` array
+/// at its `offset` after the `_` of `<AppendedData encoding="raw">` (VTK file-format spec).
+/// ASCII files pass through unchanged.
+pub fn vtk_xml_to_ascii(bytes: &[u8]) -> String {
+    let Some(app) = find(bytes, b"<AppendedData") else {
+        return String::from_utf8(bytes.to_vec()).unwrap();
+    };
+    let head = std::str::from_utf8(&bytes[..app]).unwrap();
+    let us = app + find(&bytes[app..], b"_").unwrap() + 1;
+    let data = &bytes[us..];
+    let zlib = head.contains("compressor=\"vtkZLibDataCompressor\"");
+    assert!(head.contains("header_type=\"UInt64\"") && head.contains("LittleEndian"));
+    let u64_at = |b: &[u8], i: usize| u64::from_le_bytes(b[i..i + 8].try_into().unwrap());
+    let decode = |off: usize| -> Vec<u8> {
+        if !zlib {
+            let n = u64_at(data, off) as usize;
+            return data[off + 8..off + 8 + n].to_vec();
+        }
+        let nb = u64_at(data, off) as usize;
+        let mut pos = off + 24 + 8 * nb;
+        let mut out = Vec::new();
+        for k in 0..nb {
+            let cs = u64_at(data, off + 24 + 8 * k) as usize;
+            let mut d = flate2::read::ZlibDecoder::new(&data[pos..pos + cs]);
+            std::io::Read::read_to_end(&mut d, &mut out).unwrap();
+            pos += cs;
+        }
+        let (bs, last) = (u64_at(data, off + 8), u64_at(data, off + 16));
+        let want = if nb == 0 {
+            0
+        } else {
+            (nb as u64 - 1) * bs + if last == 0 { bs } else { last }
+        };
+        assert_eq!(out.len() as u64, want, "zlib sizes");
+        out
+    };
+    let mut out = String::new();
+    let mut rest = head;
+    while let Some(i) = rest.find("<DataArray") {
+        out.push_str(&rest[..i]);
+        let r = &rest[i..];
+        let close = r.find("/>").unwrap();
+        let attrs = &r[..close];
+        assert!(attrs.contains("format=\"appended\""), "{attrs}");
+        let off: usize = attr(attrs, "offset").unwrap().parse().unwrap();
+        let ty = attr(attrs, "type").unwrap();
+        let raw = decode(off);
+        let vals: Vec<String> = match ty.as_str() {
+            "Float64" => raw
+                .chunks(8)
+                .map(|c| f64::from_le_bytes(c.try_into().unwrap()).to_string())
+                .collect(),
+            "Int64" => raw
+                .chunks(8)
+                .map(|c| i64::from_le_bytes(c.try_into().unwrap()).to_string())
+                .collect(),
+            "Int32" => raw
+                .chunks(4)
+                .map(|c| i32::from_le_bytes(c.try_into().unwrap()).to_string())
+                .collect(),
+            "UInt64" => raw
+                .chunks(8)
+                .map(|c| u64::from_le_bytes(c.try_into().unwrap()).to_string())
+                .collect(),
+            "UInt8" | "String" => raw.iter().map(|b| b.to_string()).collect(),
+            t => panic!("type {t}"),
+        };
+        let a = attrs.replace(
+            &format!("format=\"appended\" offset=\"{off}\""),
+            "format=\"ascii\"",
+        );
+        out.push_str(&format!("{a}>\n{}\n</DataArray>", vals.join(" ")));
+        rest = &r[close + 2..];
+    }
+    out.push_str(rest);
+    out.push_str("</VTKFile>\n");
+    out
+}
+
+fn find(h: &[u8], n: &[u8]) -> Option<usize> {
+    h.windows(n.len()).position(|w| w == n)
+}
+
+/// VTK XML PolyData (`.vtp`) with ASCII arrays: the polygons and their cell data.
+pub fn read_vtp(text: &str) -> ReadMesh {
+    assert!(text.contains("<VTKFile type=\"PolyData\""));
+    let piece = text.split("<Piece").nth(1).unwrap();
+    let np: usize = attr(piece, "NumberOfPoints").unwrap().parse().unwrap();
+    let nf: usize = attr(piece, "NumberOfPolys").unwrap().parse().unwrap();
+    let a = xml_arrays(piece);
+    let p: Vec<f64> = nums(&a["Points"].1);
+    assert_eq!(p.len(), 3 * np);
+    let mut m = ReadMesh {
+        points: p.chunks(3).map(|c| [c[0], c[1], c[2]]).collect(),
+        ..Default::default()
+    };
+    let polys = piece.split("<Polys>").nth(1).unwrap();
+    let pa = xml_arrays(polys.split("</Polys>").next().unwrap());
+    let conn: Vec<usize> = nums(&pa["connectivity"].1);
+    let offs: Vec<usize> = nums(&pa["offsets"].1);
+    assert_eq!(offs.len(), nf);
+    let mut s = 0;
+    for &e in &offs {
+        m.faces.push(conn[s..e].to_vec());
+        s = e;
+    }
+    let cd = piece.split("<CellData").nth(1).unwrap();
+    for (name, (_attrs, body)) in xml_arrays(cd) {
+        let v: Vec<f64> = nums(&body);
+        assert_eq!(v.len(), nf);
+        m.data.insert(name, v);
+    }
+    m
+}
+
+/// The FieldData strings of a VTK XML file (ASCII form): name → text.
+pub fn field_strings(text: &str) -> HashMap<String, String> {
+    let Some(fd) = text.split("<FieldData>").nth(1) else {
+        return HashMap::new();
+    };
+    let fd = fd.split("</FieldData>").next().unwrap();
+    xml_arrays(fd)
+        .into_iter()
+        .filter(|(_, (a, _))| a.contains("type=\"String\""))
+        .map(|(k, (_, body))| {
+            let b: Vec<u8> = nums(&body);
+            let s = String::from_utf8(b.split(|&c| c == 0).next().unwrap().to_vec()).unwrap();
+            (k, s)
+        })
+        .collect()
+}
