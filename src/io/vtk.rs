@@ -1,5 +1,5 @@
-//! VTK writers for ParaView and VisIt: the legacy format (`.vtk`, ASCII, version 4.2) and the
-//! XML unstructured grid (`.vtu`, ASCII data arrays).
+//! VTK writers for ParaView and VisIt: the legacy format (`.vtk`, ASCII, version 4.2), and
+//! [`write_vtu`], the ASCII form of the XML writers in [`super::vtkxml`] (binary, zlib, VTP).
 //!
 //! * Polyhedra mode: an unstructured grid with one `VTK_POLYHEDRON` (type 42) per Voronoi cell
 //!   and the cell data `seed_id` (int), `volume`, `surface_area` (double), `n_faces` (int).
@@ -26,20 +26,6 @@ fn write_points<W: Write>(w: &mut W, m: &Mesh) -> Result<()> {
         writeln!(w, "{:e} {:e} {:e}", p[0], p[1], p[2])?;
     }
     Ok(())
-}
-
-/// Distinct points of cell `c`, in order of first use.
-fn cell_points(m: &Mesh, c: usize, seen: &mut [u32]) -> Vec<u32> {
-    let mut out = Vec::new();
-    for f in m.cell_faces(c) {
-        for &p in m.face(f) {
-            if seen[p as usize] != c as u32 {
-                seen[p as usize] = c as u32;
-                out.push(p);
-            }
-        }
-    }
-    out
 }
 
 fn write_lines<W: Write, T: std::fmt::Display>(
@@ -137,134 +123,19 @@ pub fn write_vtk_legacy<W: Write>(w: &mut W, m: &Mesh) -> Result<()> {
     Ok(())
 }
 
-fn data_array<W: Write, T: std::fmt::Display>(
-    w: &mut W,
-    ty: &str,
-    name: &str,
-    it: impl Iterator<Item = T>,
-) -> Result<()> {
-    writeln!(
-        w,
-        "        <DataArray type=\"{ty}\" Name=\"{name}\" format=\"ascii\">"
-    )?;
-    write_lines(w, it)?;
-    writeln!(w, "        </DataArray>")
-}
-
-/// Writes the XML unstructured grid (`.vtu`, VTKFile version 1.0, ASCII arrays). Polyhedra use
-/// the `faces`/`faceoffsets` arrays (read by VTK ≥ 5.8, ParaView, meshio).
+/// Writes the XML unstructured grid (`.vtu`) with ASCII arrays: [`super::vtkxml::write_vtk_xml`]
+/// with [`VtkEncoding::Ascii`](super::vtkxml::VtkEncoding) and the default metadata.
+/// Polyhedra use the `faces`/`faceoffsets` arrays (read by VTK ≥ 5.8, ParaView, meshio).
 ///
 /// # Errors
 /// Write failures.
 pub fn write_vtu<W: Write>(w: &mut W, m: &Mesh) -> Result<()> {
-    let nc = if m.faces_only {
-        m.n_faces()
-    } else {
-        m.cells.len()
-    };
-    writeln!(w, "<?xml version=\"1.0\"?>")?;
-    writeln!(
+    use super::vtkxml::{write_vtk_xml, VtkEncoding, VtkXmlKind};
+    write_vtk_xml(
         w,
-        "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">"
-    )?;
-    writeln!(
-        w,
-        "<!-- vorocosm {} exact Voronoi {}{} -->",
-        env!("CARGO_PKG_VERSION"),
-        if m.faces_only { "faces" } else { "cells" },
-        if m.periodic { ", periodic" } else { "" }
-    )?;
-    writeln!(w, "  <UnstructuredGrid>")?;
-    writeln!(
-        w,
-        "    <Piece NumberOfPoints=\"{}\" NumberOfCells=\"{nc}\">",
-        m.points.len()
-    )?;
-    writeln!(w, "      <Points>")?;
-    data_array(
-        w,
-        "Float64\" NumberOfComponents=\"3",
-        "Points",
-        m.points
-            .iter()
-            .map(|p| format!("{:e} {:e} {:e}", p[0], p[1], p[2])),
-    )?;
-    writeln!(w, "      </Points>")?;
-    writeln!(w, "      <Cells>")?;
-    if m.faces_only {
-        data_array(w, "Int64", "connectivity", m.face_verts.iter())?;
-        data_array(w, "Int64", "offsets", m.face_start[1..].iter())?;
-        data_array(w, "UInt8", "types", (0..nc).map(|_| VTK_POLYGON))?;
-        writeln!(w, "      </Cells>")?;
-        writeln!(w, "      <CellData Scalars=\"cell\">")?;
-        data_array(w, "Int64", "cell", m.face_cell.iter())?;
-        data_array(w, "Int64", "neighbor", m.face_neighbor.iter())?;
-        data_array(
-            w,
-            "Float64",
-            "area",
-            m.face_area.iter().map(|a| format!("{a:e}")),
-        )?;
-    } else {
-        // Streamed from the mesh (no copy of the face stream): each array is one pass.
-        let mut seen = vec![u32::MAX; m.points.len()];
-        data_array(
-            w,
-            "Int64",
-            "connectivity",
-            (0..nc).flat_map(|c| cell_points(m, c, &mut seen)),
-        )?;
-        seen.fill(u32::MAX);
-        data_array(
-            w,
-            "Int64",
-            "offsets",
-            (0..nc).scan(0usize, |acc, c| {
-                *acc += cell_points(m, c, &mut seen).len();
-                Some(*acc)
-            }),
-        )?;
-        data_array(w, "UInt8", "types", (0..nc).map(|_| VTK_POLYHEDRON))?;
-        data_array(
-            w,
-            "Int64",
-            "faces",
-            (0..nc).flat_map(|c| {
-                let r = m.cell_faces(c);
-                std::iter::once(r.len() as u32).chain(r.flat_map(|f| {
-                    let l = m.face(f);
-                    std::iter::once(l.len() as u32).chain(l.iter().copied())
-                }))
-            }),
-        )?;
-        data_array(
-            w,
-            "Int64",
-            "faceoffsets",
-            (0..nc).scan(0usize, |acc, c| {
-                *acc += 1 + m.cell_faces(c).map(|f| 1 + m.face(f).len()).sum::<usize>();
-                Some(*acc)
-            }),
-        )?;
-        writeln!(w, "      </Cells>")?;
-        writeln!(w, "      <CellData Scalars=\"seed_id\">")?;
-        data_array(w, "Int64", "seed_id", m.cells.iter().map(|c| c.id))?;
-        data_array(
-            w,
-            "Float64",
-            "volume",
-            m.cells.iter().map(|c| format!("{:e}", c.volume)),
-        )?;
-        data_array(
-            w,
-            "Float64",
-            "surface_area",
-            m.cells.iter().map(|c| format!("{:e}", c.area)),
-        )?;
-        data_array(w, "Int64", "n_faces", m.cells.iter().map(|c| c.n_faces))?;
-    }
-    writeln!(w, "      </CellData>")?;
-    writeln!(w, "    </Piece>")?;
-    writeln!(w, "  </UnstructuredGrid>")?;
-    writeln!(w, "</VTKFile>")
+        m,
+        VtkXmlKind::UnstructuredGrid,
+        VtkEncoding::Ascii,
+        &super::table::Metadata::default(),
+    )
 }

@@ -228,20 +228,6 @@ impl<W: Write> Writer<'_, W> {
     }
 }
 
-/// Distinct points of cell `c`, in order of first use (`seen` is scratch of `points.len()`).
-fn cell_points(m: &Mesh, c: usize, seen: &mut [u32]) -> Vec<u32> {
-    let mut out = Vec::new();
-    for f in m.cell_faces(c) {
-        for &p in m.face(f) {
-            if seen[p as usize] != c as u32 {
-                seen[p as usize] = c as u32;
-                out.push(p);
-            }
-        }
-    }
-    out
-}
-
 fn field_arrays(meta: &Metadata) -> Vec<Array<'static>> {
     let mut v = Vec::new();
     for (k, val) in meta.entries() {
@@ -403,7 +389,7 @@ pub fn write_vtk_xml<W: Write>(
             emit: Box::new(|f| {
                 let mut seen = vec![u32::MAX; m.points.len()];
                 for c in 0..m.cells.len() {
-                    for p in cell_points(m, c, &mut seen) {
+                    for p in m.cell_points(c, &mut seen) {
                         f(Val::Idx(i64::from(p)));
                     }
                 }
@@ -417,7 +403,7 @@ pub fn write_vtk_xml<W: Write>(
                 let mut seen = vec![u32::MAX; m.points.len()];
                 let mut acc = 0i64;
                 for c in 0..m.cells.len() {
-                    acc += cell_points(m, c, &mut seen).len() as i64;
+                    acc += m.cell_points(c, &mut seen).len() as i64;
                     f(Val::Idx(acc));
                 }
             }),

@@ -158,6 +158,22 @@ impl Mesh {
         self.cell_face_start[c] as usize..self.cell_face_start[c + 1] as usize
     }
 
+    /// Distinct points of cell number `c`, in order of first use. `seen` is scratch of
+    /// `points.len()` entries, initially `u32::MAX` (reused across cells without clearing, as the
+    /// VTK writers do when they stream the connectivity).
+    pub fn cell_points(&self, c: usize, seen: &mut [u32]) -> Vec<u32> {
+        let mut out = Vec::new();
+        for f in self.cell_faces(c) {
+            for &p in self.face(f) {
+                if seen[p as usize] != c as u32 {
+                    seen[p as usize] = c as u32;
+                    out.push(p);
+                }
+            }
+        }
+        out
+    }
+
     /// Largest number of vertices of a face.
     pub fn max_face_len(&self) -> usize {
         self.face_start
