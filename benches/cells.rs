@@ -35,14 +35,7 @@ fn run_vorocosm(s: &SeedSet, periodic: bool, side: f64) -> f64 {
     } else {
         Domain::walls([0.0; 3], [side; 3])
     };
-    let t = Tessellation::new(s.clone(), d).unwrap();
-    let mut st = CellStats::default();
-    t.visit_numbers(&Selection::All, Order::Spatial, |c| {
-        st.add(&c);
-        Ok(())
-    })
-    .unwrap();
-    st.summary().volume_sum
+    summary_of(&Tessellation::new(s.clone(), d).unwrap())
 }
 
 fn summary_of(t: &Tessellation) -> f64 {

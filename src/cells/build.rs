@@ -114,6 +114,17 @@ fn offset(q: &Vec3, sl: &Vec3, p: &Vec3) -> Vec3 {
     std::array::from_fn(|a| (q[a] + sl[a]) - p[a])
 }
 
+/// Two seeds at one position (a candidate at distance 0 without image shift).
+fn duplicate(own: u32, id: u32, p: &Vec3) -> Error {
+    Error::DuplicateSeed {
+        first: own.min(id) as usize,
+        second: own.max(id) as usize,
+        x: p[0],
+        y: p[1],
+        z: p[2],
+    }
+}
+
 /// Squared norm, as the gatherer computes it (the rejection pass's slack assumes these bits).
 #[inline(always)]
 fn norm2(r: &Vec3) -> f64 {
@@ -855,13 +866,7 @@ impl Tessellation {
                 let r = offset(&q, &sl, &p);
                 let d2 = norm2(&r);
                 if d2 == 0.0 && shift == [0; 3] {
-                    return Err(Error::DuplicateSeed {
-                        first: own.min(id) as usize,
-                        second: own.max(id) as usize,
-                        x: p[0],
-                        y: p[1],
-                        z: p[2],
-                    });
+                    return Err(duplicate(own, id, &p));
                 }
                 if s.cc.clip_bisector(id, q, shift, &r, d2, tol)? {
                     reach2 = reach_of(&s.cc);
@@ -1147,13 +1152,7 @@ impl Tessellation {
                 let q = g.pts[k as usize];
                 let id = g.ids[k as usize];
                 if d2 == 0.0 && sg.shift == [0; 3] {
-                    return Err(Error::DuplicateSeed {
-                        first: own.min(id) as usize,
-                        second: own.max(id) as usize,
-                        x: p[0],
-                        y: p[1],
-                        z: p[2],
-                    });
+                    return Err(duplicate(own, id, &p));
                 }
                 let r = offset(&q, &sg.sl, &p);
                 if s.cc.clip_bisector(id, q, sg.shift, &r, d2, sg.tol)? {

@@ -678,36 +678,10 @@ pub fn section_cell_into(
 ) -> Result<()> {
     let r = cell_radius(cell);
     let periodic = t.domain().periodic;
-    let per = t.domain().period();
     let b = t.domain().bounds;
-    let slack = 1e-9 * (r + per[0].max(per[1]).max(per[2]) + norm(&cell.seed));
     for (ip, pl) in planes.iter().enumerate() {
-        let un = norm(&pl.n);
         let axis = pl.aligned_axis();
-        // Periodic images to test: all 27 (oblique planes) or the 3 along the axis.
-        let n_sh = if periodic { 27 } else { 1 };
-        for si in 0..n_sh {
-            let sh: [i32; 3] = if periodic {
-                [si / 9 - 1, (si / 3) % 3 - 1, si % 3 - 1]
-            } else {
-                [0; 3]
-            };
-            if let Some(a) = axis {
-                if periodic && (0..3).any(|k| k != a && sh[k] != 0) {
-                    continue;
-                }
-            }
-            let c: Vec3 = std::array::from_fn(|k| cell.seed[k] + sh[k] as f64 * per[k]);
-            let dist = (dot(&pl.n, &c) - pl.d) / un;
-            if dist.abs() > r + slack {
-                continue;
-            }
-            if periodic && axis.is_none() {
-                // The image must reach the box.
-                if (0..3).any(|k| c[k] + r + slack < b.lo[k] || c[k] - r - slack > b.hi[k]) {
-                    continue;
-                }
-            }
+        for sh in images_near(t, &cell.seed, r, pl) {
             if let Some(mut p) = section_cell(t, cell, pl, sh, s)? {
                 p.plane = ip;
                 if periodic {
@@ -866,40 +840,52 @@ where
 /// cell's vertices. When `r` bounds that radius, a `false` here means [`section_cell_into`]
 /// tests no image, so the cell has no polygon.
 pub fn planes_may_cut(t: &Tessellation, seed: &Vec3, r: f64, planes: &[Plane]) -> bool {
+    planes
+        .iter()
+        .any(|pl| images_near(t, seed, r, pl).next().is_some())
+}
+
+/// The periodic images (shifts) of a cell with seed `seed` and radius `r` that [`section_cell_into`]
+/// sections with plane `pl`: all 27 for oblique planes or the 3 along the axis of an aligned one
+/// (one without periodicity), those whose ball reaches the plane (and, for oblique planes in a
+/// periodic box, the box), with a slack of 10⁻⁹ of the scale.
+fn images_near<'a>(
+    t: &'a Tessellation,
+    seed: &'a Vec3,
+    r: f64,
+    pl: &'a Plane,
+) -> impl Iterator<Item = [i32; 3]> + 'a {
     let periodic = t.domain().periodic;
     let per = t.domain().period();
     let b = t.domain().bounds;
     let slack = 1e-9 * (r + per[0].max(per[1]).max(per[2]) + norm(seed));
-    for pl in planes {
-        let un = norm(&pl.n);
-        let axis = pl.aligned_axis();
-        let n_sh = if periodic { 27 } else { 1 };
-        for si in 0..n_sh {
-            let sh: [i32; 3] = if periodic {
-                [si / 9 - 1, (si / 3) % 3 - 1, si % 3 - 1]
-            } else {
-                [0; 3]
-            };
-            if let Some(a) = axis {
-                if periodic && (0..3).any(|k| k != a && sh[k] != 0) {
-                    continue;
-                }
+    let un = norm(&pl.n);
+    let axis = pl.aligned_axis();
+    let n_sh = if periodic { 27 } else { 1 };
+    (0..n_sh).filter_map(move |si| {
+        let sh: [i32; 3] = if periodic {
+            [si / 9 - 1, (si / 3) % 3 - 1, si % 3 - 1]
+        } else {
+            [0; 3]
+        };
+        if let Some(a) = axis {
+            if periodic && (0..3).any(|k| k != a && sh[k] != 0) {
+                return None;
             }
-            let c: Vec3 = std::array::from_fn(|k| seed[k] + sh[k] as f64 * per[k]);
-            let dist = (dot(&pl.n, &c) - pl.d) / un;
-            if dist.abs() > r + slack {
-                continue;
-            }
-            if periodic
-                && axis.is_none()
-                && (0..3).any(|k| c[k] + r + slack < b.lo[k] || c[k] - r - slack > b.hi[k])
-            {
-                continue;
-            }
-            return true;
         }
-    }
-    false
+        let c: Vec3 = std::array::from_fn(|k| seed[k] + sh[k] as f64 * per[k]);
+        let dist = (dot(&pl.n, &c) - pl.d) / un;
+        if dist.abs() > r + slack {
+            return None;
+        }
+        if periodic
+            && axis.is_none()
+            && (0..3).any(|k| c[k] + r + slack < b.lo[k] || c[k] - r - slack > b.hi[k])
+        {
+            return None;
+        }
+        Some(sh)
+    })
 }
 
 /// All section polygons of all planes, in cell-id order (within a cell: plane order).
