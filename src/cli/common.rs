@@ -103,9 +103,54 @@ pub struct SeedDomainArgs {
     /// Worker threads (default: all cores).
     #[arg(long, value_name = "T")]
     pub threads: Option<usize>,
+    /// Names of the x,y,z columns of --seeds (CSV, ECSV or FITS).
+    #[arg(long, value_name = "X,Y,Z", conflicts_with = "sky")]
+    pub columns: Option<String>,
+    /// Seeds given as sky coordinates: the ra,dec,redshift columns of --seeds (degrees,
+    /// degrees, z), converted to comoving Cartesian (observer at the origin) with --cosmology.
+    /// Without --side/--box the domain is the points' bounding box (with the origin), padded 1 %.
+    #[arg(long, value_name = "RA,DEC,Z")]
+    pub sky: Option<String>,
+    /// Distance-redshift relation for --sky (and catalogs): euclid[:h=H] (z = H0 D/c) or
+    /// flat:h=H,om=OM (flat LCDM); lengths in Mpc for H0 = 100 h (h = 1: Mpc/h).
+    #[arg(long, value_name = "euclid|flat:h=..,om=..", default_value = "euclid")]
+    pub cosmology: String,
+}
+
+fn is_plain_csv(p: &std::path::Path) -> bool {
+    !matches!(
+        p.extension()
+            .and_then(|e| e.to_str())
+            .map(|e| e.to_ascii_lowercase())
+            .as_deref(),
+        Some("fits" | "fit" | "fts" | "ecsv")
+    )
 }
 
 impl SeedDomainArgs {
+    /// The cosmology of --cosmology.
+    pub fn sky_cosmology(&self) -> anyhow::Result<vorocosm::catalogs::SkyCosmology> {
+        Ok(vorocosm::catalogs::SkyCosmology::parse(&self.cosmology)?)
+    }
+
+    /// Points of --seeds read as a table (--columns / --sky; CSV, ECSV or FITS).
+    pub fn read_table_points(&self, p: &std::path::Path) -> anyhow::Result<Vec<[f64; 3]>> {
+        use vorocosm::catalogs::real::{read_points, PointColumns};
+        let three = |s: &str, what: &str| -> anyhow::Result<[String; 3]> {
+            let v: Vec<String> = s.split(',').map(|t| t.trim().to_string()).collect();
+            if v.len() != 3 || v.iter().any(|t| t.is_empty()) {
+                bail!("{what} needs three column names a,b,c, got '{s}'");
+            }
+            Ok([v[0].clone(), v[1].clone(), v[2].clone()])
+        };
+        let cols = match (&self.sky, &self.columns) {
+            (Some(s), _) => PointColumns::Sky(three(s, "--sky")?),
+            (None, Some(c)) => PointColumns::Cartesian(three(c, "--columns")?),
+            (None, None) => PointColumns::Cartesian(["x".into(), "y".into(), "z".into()]),
+        };
+        Ok(read_points(p, &cols, &self.sky_cosmology()?)?)
+    }
+
     /// The analysis box.
     pub fn analysis_box(&self) -> anyhow::Result<Aabb> {
         if let Some(NumList(b)) = &self.bbox {
@@ -145,10 +190,22 @@ impl SeedDomainArgs {
 
     /// Reads or generates the seeds and builds the tessellation.
     pub fn tessellation(&self) -> anyhow::Result<Tessellation> {
-        if self.seeds.is_some() && self.side.is_none() && self.bbox.is_none() {
+        // Named columns, sky coordinates, ECSV and FITS go through the catalogs' table reader.
+        let table_pts = match &self.seeds {
+            Some(p) if self.columns.is_some() || self.sky.is_some() || !is_plain_csv(p) => Some(
+                self.read_table_points(p)
+                    .with_context(|| format!("reading seeds from {}", p.display()))?,
+            ),
+            _ => None,
+        };
+        let auto_box = self.sky.is_some() && self.side.is_none() && self.bbox.is_none();
+        if self.seeds.is_some() && self.side.is_none() && self.bbox.is_none() && !auto_box {
             bail!("--seeds needs the domain: give --side L or --box x0,y0,z0,x1,y1,z1");
         }
-        let inner = self.analysis_box()?;
+        let inner = match (&table_pts, auto_box) {
+            (Some(pts), true) => vorocosm::catalogs::real::padded_bounds(pts),
+            _ => self.analysis_box()?,
+        };
         let base = if self.periodic {
             Domain::periodic(inner.lo, inner.hi)
         } else {
@@ -164,7 +221,9 @@ impl SeedDomainArgs {
             }
             None => base,
         };
-        let seeds = if let Some(p) = &self.seeds {
+        let seeds = if let Some(pts) = table_pts {
+            SeedSet::new(pts)
+        } else if let Some(p) = &self.seeds {
             vorocosm::io::csv::read_seeds(p)
                 .with_context(|| format!("reading seeds from {}", p.display()))?
         } else if let Some(n) = self.poisson {

@@ -3,6 +3,7 @@
 //! plotters is built without system fonts (`ab_glyph`), so a font must be registered once
 //! before any text is drawn: call [`register_fonts`] at the start of every plotting function.
 
+pub mod catalog;
 pub mod faces;
 pub mod histogram;
 pub mod nz;

@@ -1,0 +1,547 @@
+//! A mock catalog: galaxies sampled on the tessellation, seen by an observer, cut by a survey
+//! footprint and a photometric selection, as rows of a table.
+
+use super::mags::{paper_magnitude, select_paper, select_physical, MagSampler, Photometry, Route};
+use super::output::{ColType, Column, Value};
+use super::sample::{visit_galaxies_with, Galaxy, SampleParams, SampleStats, Structure, NO_GEN};
+use super::sky::{galactic_from_icrs, sky_from_cartesian, SkyCosmology};
+use super::survey::{latitude_band, select_per_band, Survey, SurveyKind};
+use crate::cells::{Selection, Tessellation};
+use crate::error::{Error, Result};
+use crate::geom::Vec3;
+use rand::RngExt;
+use serde::Serialize;
+
+/// Purpose tags of the per-galaxy random streams ([`Galaxy::rng`]).
+pub mod purpose {
+    /// The luminosity draw.
+    pub const MAGNITUDE: u64 = 1;
+    /// The paper route's acceptance uniform.
+    pub const PAPER: u64 = 2;
+    /// The radio-source draw (p_rs).
+    pub const RADIO: u64 = 3;
+    /// The latitude-band selection key (RC3).
+    pub const BAND: u64 = 4;
+}
+
+/// One catalog row.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct CatalogRow {
+    /// Position (box unit).
+    pub pos: Vec3,
+    /// Right ascension (degrees).
+    pub ra: f64,
+    /// Declination (degrees).
+    pub dec: f64,
+    /// Comoving distance from the observer (box unit).
+    pub distance: f64,
+    /// Redshift (cosmological, from the distance).
+    pub redshift: f64,
+    /// Galactic longitude (degrees).
+    pub l: f64,
+    /// Galactic latitude (degrees).
+    pub b: f64,
+    /// Apparent magnitude (NaN without photometry).
+    pub mag: f64,
+    /// Absolute magnitude M − 5 log10 h (NaN without photometry).
+    pub abs_mag: f64,
+    /// Owner cell.
+    pub cell: u32,
+    /// Generators (see [`Galaxy::gens`]).
+    pub gens: [i64; 4],
+    /// Number of generators.
+    pub n_gens: u8,
+    /// Face area or edge length (0 for vertices).
+    pub measure: f64,
+    /// Offset from the structure (thick sampling).
+    pub offset: f64,
+    /// Random key of the galaxy's stream (for later selections).
+    pub key: u64,
+    /// Index in its element.
+    pub index: u32,
+}
+
+impl CatalogRow {
+    fn galaxy_rng(&self, purpose: u64) -> rand_pcg::Pcg64 {
+        Galaxy {
+            pos: self.pos,
+            gens: self.gens,
+            n_gens: self.n_gens,
+            cell: self.cell,
+            measure: self.measure,
+            offset: self.offset,
+            key: self.key,
+            index: self.index,
+        }
+        .rng(purpose)
+    }
+}
+
+/// What a catalog run needs besides the tessellation.
+#[derive(Clone, Debug)]
+pub struct CatalogParams {
+    /// Sampling on the tessellation.
+    pub sample: SampleParams,
+    /// The survey (observer, footprint, distances).
+    pub survey: Survey,
+    /// Distance–redshift relation.
+    pub cosmology: SkyCosmology,
+    /// Photometric selection (`None`: every galaxy in the footprint is kept, no magnitudes).
+    pub photometry: Option<Photometry>,
+    /// The radio-source probability p_rs: keep each galaxy with this probability (the paper's
+    /// N_rs = p_rs N_g subset).
+    pub radio: Option<f64>,
+}
+
+/// Counters of a catalog run.
+#[derive(Clone, Copy, Debug, Default, Serialize)]
+pub struct CatalogStats {
+    /// Sampling counters (galaxies drawn on the elements the survey may meet).
+    pub sample: SampleStats,
+    /// Galaxies inside the footprint.
+    pub in_footprint: u64,
+    /// Galaxies kept (after the photometric and radio selections).
+    pub kept: u64,
+}
+
+impl CatalogParams {
+    /// Checks the parameters.
+    ///
+    /// # Errors
+    /// Bad sampling or photometric parameters, p_rs outside (0, 1].
+    pub fn validate(&self) -> Result<()> {
+        self.sample.validate()?;
+        if let Some(p) = &self.photometry {
+            p.validate()?;
+        }
+        if let Some(p) = self.radio {
+            if !(p > 0.0 && p <= 1.0) {
+                return Err(Error::param(
+                    "radio",
+                    format!("p_rs must be in (0, 1], got {p}"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+fn wrap(p: &Vec3, t: &Tessellation) -> Vec3 {
+    let d = t.domain();
+    if !d.periodic {
+        return *p;
+    }
+    let b = &d.bounds;
+    std::array::from_fn(|k| {
+        let l = b.hi[k] - b.lo[k];
+        let mut x = p[k];
+        if x < b.lo[k] {
+            x += l * ((b.lo[k] - x) / l).ceil();
+        }
+        if x >= b.hi[k] {
+            x -= l * ((x - b.hi[k]) / l).floor() + l;
+        }
+        x.clamp(b.lo[k], b.hi[k])
+    })
+}
+
+/// Streams the catalog in seed-id order (the physical photometric route, or none) to `sink`,
+/// one chunk of rows per cell. The paper's route and RC3's latitude bands need the whole
+/// footprint sample: use [`collect_catalog`].
+///
+/// # Errors
+/// Invalid parameters; errors of the tessellation, of redshifts or of the sink.
+pub fn visit_catalog<S>(t: &Tessellation, cp: &CatalogParams, mut sink: S) -> Result<CatalogStats>
+where
+    S: FnMut(&[CatalogRow]) -> Result<()>,
+{
+    cp.validate()?;
+    let sampler = match &cp.photometry {
+        Some(p) => Some(MagSampler::new(&p.lf, p.abs_min, p.abs_max)?),
+        None => None,
+    };
+    let physical = matches!(
+        cp.photometry,
+        Some(Photometry {
+            route: Route::Physical,
+            ..
+        })
+    );
+    let survey = &cp.survey;
+    let mut stats = CatalogStats::default();
+    let h = cp.cosmology.h;
+    let s = visit_galaxies_with(
+        t,
+        &Selection::All,
+        &cp.sample,
+        |c, r| survey.may_meet(c, r),
+        |gals: &[Galaxy]| -> Result<(u64, Vec<CatalogRow>)> {
+            let mut rows = Vec::new();
+            let mut inside = 0u64;
+            for g in gals {
+                let pos = wrap(&g.pos, t);
+                if !survey.contains(&pos) {
+                    continue;
+                }
+                inside += 1;
+                let sp = sky_from_cartesian(&pos, &survey.observer);
+                let z = cp.cosmology.redshift(sp.distance)?;
+                let (l, b) = galactic_from_icrs(sp.ra, sp.dec);
+                let mut row = CatalogRow {
+                    pos,
+                    ra: sp.ra,
+                    dec: sp.dec,
+                    distance: sp.distance,
+                    redshift: z,
+                    l,
+                    b,
+                    mag: f64::NAN,
+                    abs_mag: f64::NAN,
+                    cell: g.cell,
+                    gens: g.gens,
+                    n_gens: g.n_gens,
+                    measure: g.measure,
+                    offset: g.offset,
+                    key: g.key,
+                    index: g.index,
+                };
+                if physical {
+                    if let (Some(smp), Some(p)) = (&sampler, &cp.photometry) {
+                        let dl = cp.cosmology.luminosity_distance(z);
+                        let mut rng = g.rng(purpose::MAGNITUDE);
+                        let (mh, m, keep) = select_physical(smp, p, dl, h, &mut rng);
+                        if !keep {
+                            continue;
+                        }
+                        row.abs_mag = mh;
+                        row.mag = m;
+                    }
+                }
+                if let Some(prs) = cp.radio {
+                    let u: f64 = g.rng(purpose::RADIO).random();
+                    if u >= prs {
+                        continue;
+                    }
+                }
+                rows.push(row);
+            }
+            Ok((inside, rows))
+        },
+        |r| {
+            let (inside, rows) = r?;
+            stats.in_footprint += inside;
+            stats.kept += rows.len() as u64;
+            sink(&rows)
+        },
+    )?;
+    stats.sample = s;
+    Ok(stats)
+}
+
+/// The whole catalog in memory, with the in-memory selections applied: the paper's
+/// photometric route (keeping `target` galaxies on average; default: all in the footprint
+/// times the mean acceptance is not defined, so a target is required) and, for RC3, the
+/// paper's latitude bands of `band_deg` with N_i = M ΔΩ_i (an isotropic sky of the surviving
+/// count: the "no ZOA" simulation; bands inside the ZOA get zero).
+///
+/// # Errors
+/// As [`visit_catalog`]; the paper route without a target.
+pub fn collect_catalog(
+    t: &Tessellation,
+    cp: &CatalogParams,
+    target: Option<usize>,
+    band_deg: Option<f64>,
+) -> Result<(Vec<CatalogRow>, CatalogStats)> {
+    let mut rows = Vec::new();
+    let mut stats = visit_catalog(t, cp, |r| {
+        rows.extend_from_slice(r);
+        Ok(())
+    })?;
+    if let Some(p) = &cp.photometry {
+        if p.route == Route::Paper {
+            let target = target.ok_or_else(|| {
+                Error::param(
+                    "target",
+                    "the paper route needs a target count (--target N)",
+                )
+            })?;
+            let sampler = MagSampler::new(&p.lf, p.abs_min, p.abs_max)?;
+            let z: Vec<f64> = rows.iter().map(|r| r.redshift).collect();
+            let u: Vec<f64> = rows
+                .iter()
+                .map(|r| r.galaxy_rng(purpose::PAPER).random::<f64>())
+                .collect();
+            let keep = select_paper(p, &z, &u, target, cp.cosmology.h)?;
+            let mut out = Vec::with_capacity(target + target / 10);
+            for (r, k) in rows.iter().zip(keep) {
+                if !k {
+                    continue;
+                }
+                let dl = cp.cosmology.luminosity_distance(r.redshift);
+                let uu: f64 = r.galaxy_rng(purpose::MAGNITUDE).random();
+                if let Some((mh, m)) = paper_magnitude(&sampler, p, dl, cp.cosmology.h, uu) {
+                    let mut r = *r;
+                    r.abs_mag = mh;
+                    r.mag = m;
+                    out.push(r);
+                }
+            }
+            rows = out;
+        }
+    }
+    if let (Some(db), SurveyKind::Rc3) = (band_deg, cp.survey.kind) {
+        let (omega, mut ni) = super::survey::latitude_weights(db, None, 1.0)?;
+        let bands: Vec<usize> = rows.iter().map(|r| latitude_band(r.b, db)).collect();
+        let keys: Vec<f64> = rows
+            .iter()
+            .map(|r| r.galaxy_rng(purpose::BAND).random::<f64>())
+            .collect();
+        // The largest isotropic sample the bands allow: M = min_i (available_i / ΔΩ_i) over the
+        // bands outside the ZOA.
+        let mut avail = vec![0usize; omega.len()];
+        for &b in &bands {
+            avail[b] += 1;
+        }
+        let zoa = cp.survey.zoa_deg;
+        let open = |i: usize| {
+            let b1 = -90.0 + i as f64 * db;
+            let b2 = b1 + db;
+            b2 <= -zoa || b1 >= zoa
+        };
+        let m = (0..omega.len())
+            .filter(|&i| open(i))
+            .map(|i| avail[i] as f64 / omega[i])
+            .fold(f64::INFINITY, f64::min);
+        for (i, n) in ni.iter_mut().enumerate() {
+            *n = if open(i) && m.is_finite() {
+                (m * omega[i]).floor()
+            } else {
+                0.0
+            };
+        }
+        let keep = select_per_band(&bands, &keys, &ni);
+        rows = rows
+            .into_iter()
+            .zip(keep)
+            .filter(|(_, k)| *k)
+            .map(|(r, _)| r)
+            .collect();
+    }
+    stats.kept = rows.len() as u64;
+    Ok((rows, stats))
+}
+
+/// The catalog table's columns for a run on `on` (edges add `gen3`, vertices `gen3`, `gen4`;
+/// both add `ngens`), with the length unit.
+pub fn catalog_columns(unit: &str, on: Structure) -> Vec<Column> {
+    use ColType::{F64, I64};
+    let mut c = vec![
+        Column::new("x", unit, F64, "Cartesian x (box frame = equatorial frame)"),
+        Column::new("y", unit, F64, "Cartesian y"),
+        Column::new(
+            "z",
+            unit,
+            F64,
+            "Cartesian z (towards the north celestial pole)",
+        ),
+        Column::new("ra", "deg", F64, "right ascension seen from the observer"),
+        Column::new("dec", "deg", F64, "declination seen from the observer"),
+        Column::new("distance", unit, F64, "comoving distance from the observer"),
+        Column::new("redshift", "", F64, "cosmological redshift of the distance"),
+        Column::new(
+            "l",
+            "deg",
+            F64,
+            "galactic longitude (Hipparcos ICRS->galactic)",
+        ),
+        Column::new("b", "deg", F64, "galactic latitude"),
+        Column::new("mag", "mag", F64, "apparent magnitude (NaN without --lf)"),
+        Column::new(
+            "abs_mag",
+            "mag",
+            F64,
+            "absolute magnitude M - 5 log10 h (NaN without --lf)",
+        ),
+        Column::new(
+            "cell",
+            "",
+            I64,
+            "owner cell (seed id) that sampled the element",
+        ),
+        Column::new(
+            "neighbor",
+            "",
+            I64,
+            "faces: cell across the face (< 0: wall); edges, vertices: 2nd generator",
+        ),
+        Column::new(
+            "measure",
+            "",
+            F64,
+            "face area [unit^2] or edge length [unit]; 0 for vertices",
+        ),
+        Column::new(
+            "offset",
+            unit,
+            F64,
+            "offset from the structure (thick sampling)",
+        ),
+    ];
+    if on != Structure::Faces {
+        c.push(Column::new(
+            "gen3",
+            "",
+            I64,
+            "3rd generator (sorted seed ids, walls < 0)",
+        ));
+    }
+    if on == Structure::Vertices {
+        c.push(Column::new("gen4", "", I64, "4th generator"));
+    }
+    if on != Structure::Faces {
+        c.push(Column::new(
+            "ngens",
+            "",
+            I64,
+            "number of generators (degenerate elements: > 3 or 4)",
+        ));
+    }
+    c
+}
+
+/// The row's values in [`catalog_columns`] order.
+pub fn catalog_values(r: &CatalogRow, on: Structure) -> Vec<Value> {
+    let g = |k: usize| {
+        if r.gens[k] == NO_GEN {
+            Value::I(i64::MIN)
+        } else {
+            Value::I(r.gens[k])
+        }
+    };
+    let mut v = vec![
+        Value::F(r.pos[0]),
+        Value::F(r.pos[1]),
+        Value::F(r.pos[2]),
+        Value::F(r.ra),
+        Value::F(r.dec),
+        Value::F(r.distance),
+        Value::F(r.redshift),
+        Value::F(r.l),
+        Value::F(r.b),
+        Value::F(r.mag),
+        Value::F(r.abs_mag),
+        Value::I(r.cell as i64),
+        g(1),
+        Value::F(r.measure),
+        Value::F(r.offset),
+    ];
+    if on != Structure::Faces {
+        v.push(g(2));
+    }
+    if on == Structure::Vertices {
+        v.push(g(3));
+    }
+    if on != Structure::Faces {
+        v.push(Value::I(r.n_gens as i64));
+    }
+    v
+}
+
+/// Summary numbers of a catalog's redshifts, as in the paper's tables zvalori and rc3catalog:
+/// count, z_min, z_pos-max (the centre of the fullest bin of `bins` equal bins on
+/// [0, z_max]), mean and z_max.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct RedshiftSummary {
+    /// Galaxies.
+    pub elements: usize,
+    /// Smallest redshift.
+    pub z_min: f64,
+    /// Position of the maximum of the redshift histogram.
+    pub z_pos_max: f64,
+    /// Mean redshift.
+    pub z_ave: f64,
+    /// Largest redshift.
+    pub z_max: f64,
+}
+
+/// A streaming [`RedshiftSummary`]: min, max, compensated mean and a histogram of `bins` bins
+/// on a fixed range [0, z_cap] (memory independent of the number of galaxies).
+#[derive(Clone, Debug)]
+pub struct RedshiftAcc {
+    n: usize,
+    min: f64,
+    max: f64,
+    sum: crate::cells::stats::KahanSum,
+    cap: f64,
+    hist: Vec<u64>,
+}
+
+impl RedshiftAcc {
+    /// An accumulator with `bins` bins on [0, z_cap].
+    pub fn new(z_cap: f64, bins: usize) -> Self {
+        RedshiftAcc {
+            n: 0,
+            min: f64::INFINITY,
+            max: f64::NEG_INFINITY,
+            sum: Default::default(),
+            cap: z_cap.max(f64::MIN_POSITIVE),
+            hist: vec![0; bins.max(1)],
+        }
+    }
+
+    /// Adds a redshift.
+    pub fn add(&mut self, z: f64) {
+        self.n += 1;
+        self.min = self.min.min(z);
+        self.max = self.max.max(z);
+        self.sum.add(z);
+        let b = self.hist.len();
+        self.hist[((z / self.cap * b as f64).max(0.0) as usize).min(b - 1)] += 1;
+    }
+
+    /// The summary (z_pos-max: the centre of the fullest bin of [0, z_cap]).
+    pub fn summary(&self) -> RedshiftSummary {
+        if self.n == 0 {
+            return RedshiftSummary::default();
+        }
+        let b = self.hist.len();
+        let k = (0..b)
+            .max_by_key(|&k| (self.hist[k], std::cmp::Reverse(k)))
+            .unwrap_or(0);
+        RedshiftSummary {
+            elements: self.n,
+            z_min: self.min,
+            z_pos_max: (k as f64 + 0.5) * self.cap / b as f64,
+            z_ave: self.sum.value() / self.n as f64,
+            z_max: self.max,
+        }
+    }
+}
+
+/// [`RedshiftSummary`] of redshifts `z` with a histogram of `bins` bins on [0, max z].
+pub fn redshift_summary(z: &[f64], bins: usize) -> RedshiftSummary {
+    if z.is_empty() || bins == 0 {
+        return RedshiftSummary::default();
+    }
+    let zmin = z.iter().copied().fold(f64::INFINITY, f64::min);
+    let zmax = z.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let mut h = vec![0usize; bins];
+    for &x in z {
+        let k = ((x / zmax * bins as f64) as usize).min(bins - 1);
+        h[k] += 1;
+    }
+    let kmax = (0..bins)
+        .max_by_key(|&k| (h[k], std::cmp::Reverse(k)))
+        .unwrap_or(0);
+    let mut s = crate::cells::stats::KahanSum::default();
+    for &x in z {
+        s.add(x);
+    }
+    RedshiftSummary {
+        elements: z.len(),
+        z_min: zmin,
+        z_pos_max: (kmax as f64 + 0.5) * zmax / bins as f64,
+        z_ave: s.value() / z.len() as f64,
+        z_max: zmax,
+    }
+}
