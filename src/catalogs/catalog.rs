@@ -151,7 +151,24 @@ fn wrap(p: &Vec3, t: &Tessellation) -> Vec3 {
 ///
 /// # Errors
 /// Invalid parameters; errors of the tessellation, of redshifts or of the sink.
-pub fn visit_catalog<S>(t: &Tessellation, cp: &CatalogParams, mut sink: S) -> Result<CatalogStats>
+pub fn visit_catalog<S>(t: &Tessellation, cp: &CatalogParams, sink: S) -> Result<CatalogStats>
+where
+    S: FnMut(&[CatalogRow]) -> Result<()>,
+{
+    visit_catalog_in(t, &Selection::All, cp, sink)
+}
+
+/// [`visit_catalog`] on the cells of a selection (e.g. only the cells that can reach the
+/// survey).
+///
+/// # Errors
+/// As [`visit_catalog`].
+pub fn visit_catalog_in<S>(
+    t: &Tessellation,
+    sel: &Selection,
+    cp: &CatalogParams,
+    mut sink: S,
+) -> Result<CatalogStats>
 where
     S: FnMut(&[CatalogRow]) -> Result<()>,
 {
@@ -160,6 +177,13 @@ where
         Some(p) => Some(MagSampler::new(&p.lf, p.abs_min, p.abs_max)?),
         None => None,
     };
+    let paper = matches!(
+        cp.photometry,
+        Some(Photometry {
+            route: Route::Paper,
+            ..
+        })
+    );
     let physical = matches!(
         cp.photometry,
         Some(Photometry {
@@ -172,7 +196,7 @@ where
     let h = cp.cosmology.h;
     let s = visit_galaxies_with(
         t,
-        &Selection::All,
+        sel,
         &cp.sample,
         |c, r| survey.may_meet(c, r),
         |gals: &[Galaxy]| -> Result<(u64, Vec<CatalogRow>)> {
@@ -217,7 +241,7 @@ where
                         row.mag = m;
                     }
                 }
-                if let Some(prs) = cp.radio {
+                if let (Some(prs), false) = (cp.radio, paper) {
                     let u: f64 = g.rng(purpose::RADIO).random();
                     if u >= prs {
                         continue;
@@ -252,8 +276,22 @@ pub fn collect_catalog(
     target: Option<usize>,
     band_deg: Option<f64>,
 ) -> Result<(Vec<CatalogRow>, CatalogStats)> {
+    collect_catalog_in(t, &Selection::All, cp, target, band_deg)
+}
+
+/// [`collect_catalog`] on the cells of a selection.
+///
+/// # Errors
+/// As [`collect_catalog`].
+pub fn collect_catalog_in(
+    t: &Tessellation,
+    sel: &Selection,
+    cp: &CatalogParams,
+    target: Option<usize>,
+    band_deg: Option<f64>,
+) -> Result<(Vec<CatalogRow>, CatalogStats)> {
     let mut rows = Vec::new();
-    let mut stats = visit_catalog(t, cp, |r| {
+    let mut stats = visit_catalog_in(t, sel, cp, |r| {
         rows.extend_from_slice(r);
         Ok(())
     })?;
@@ -265,70 +303,130 @@ pub fn collect_catalog(
                     "the paper route needs a target count (--target N)",
                 )
             })?;
-            let sampler = MagSampler::new(&p.lf, p.abs_min, p.abs_max)?;
-            let z: Vec<f64> = rows.iter().map(|r| r.redshift).collect();
-            let u: Vec<f64> = rows
-                .iter()
-                .map(|r| r.galaxy_rng(purpose::PAPER).random::<f64>())
-                .collect();
-            let keep = select_paper(p, &z, &u, target, cp.cosmology.h)?;
-            let mut out = Vec::with_capacity(target + target / 10);
-            for (r, k) in rows.iter().zip(keep) {
-                if !k {
-                    continue;
-                }
-                let dl = cp.cosmology.luminosity_distance(r.redshift);
-                let uu: f64 = r.galaxy_rng(purpose::MAGNITUDE).random();
-                if let Some((mh, m)) = paper_magnitude(&sampler, p, dl, cp.cosmology.h, uu) {
-                    let mut r = *r;
-                    r.abs_mag = mh;
-                    r.mag = m;
-                    out.push(r);
-                }
+            rows = apply_paper_route(&rows, p, target, &cp.cosmology)?;
+            if let Some(prs) = cp.radio {
+                rows = apply_radio(&rows, prs);
             }
-            rows = out;
         }
     }
     if let (Some(db), SurveyKind::Rc3) = (band_deg, cp.survey.kind) {
-        let (omega, mut ni) = super::survey::latitude_weights(db, None, 1.0)?;
-        let bands: Vec<usize> = rows.iter().map(|r| latitude_band(r.b, db)).collect();
-        let keys: Vec<f64> = rows
-            .iter()
-            .map(|r| r.galaxy_rng(purpose::BAND).random::<f64>())
-            .collect();
-        // The largest isotropic sample the bands allow: M = min_i (available_i / ΔΩ_i) over the
-        // bands outside the ZOA.
-        let mut avail = vec![0usize; omega.len()];
-        for &b in &bands {
-            avail[b] += 1;
-        }
-        let zoa = cp.survey.zoa_deg;
-        let open = |i: usize| {
-            let b1 = -90.0 + i as f64 * db;
-            let b2 = b1 + db;
-            b2 <= -zoa || b1 >= zoa
-        };
-        let m = (0..omega.len())
-            .filter(|&i| open(i))
-            .map(|i| avail[i] as f64 / omega[i])
-            .fold(f64::INFINITY, f64::min);
-        for (i, n) in ni.iter_mut().enumerate() {
-            *n = if open(i) && m.is_finite() {
-                (m * omega[i]).floor()
-            } else {
-                0.0
-            };
-        }
-        let keep = select_per_band(&bands, &keys, &ni);
-        rows = rows
-            .into_iter()
-            .zip(keep)
-            .filter(|(_, k)| *k)
-            .map(|(r, _)| r)
-            .collect();
+        rows = apply_latitude_bands(&rows, db, cp.survey.zoa_deg)?;
     }
     stats.kept = rows.len() as u64;
     Ok((rows, stats))
+}
+
+/// The physical photometric route on rows without magnitudes (what [`visit_catalog`] does per
+/// galaxy): each row draws M − 5 log10 h from its own stream and is kept when m is in the band.
+///
+/// # Errors
+/// An LF that cannot be normalised on the absolute range.
+pub fn apply_physical_route(
+    rows: &[CatalogRow],
+    p: &Photometry,
+    c: &SkyCosmology,
+) -> Result<Vec<CatalogRow>> {
+    let smp = MagSampler::new(&p.lf, p.abs_min, p.abs_max)?;
+    let mut out = Vec::new();
+    for r in rows {
+        let dl = c.luminosity_distance(r.redshift);
+        let mut rng = r.galaxy_rng(purpose::MAGNITUDE);
+        let (mh, m, keep) = select_physical(&smp, p, dl, c.h, &mut rng);
+        if keep {
+            let mut r = *r;
+            r.abs_mag = mh;
+            r.mag = m;
+            out.push(r);
+        }
+    }
+    Ok(out)
+}
+
+/// The paper's photometric route on a whole sample (see [`super::mags::select_paper`]): keeps
+/// `target` rows on average with probability ∝ N(z)/z² and gives each an LF magnitude inside
+/// the band at its distance.
+///
+/// # Errors
+/// A target larger than the sample, or errors of N(z).
+pub fn apply_paper_route(
+    rows: &[CatalogRow],
+    p: &Photometry,
+    target: usize,
+    c: &SkyCosmology,
+) -> Result<Vec<CatalogRow>> {
+    let sampler = MagSampler::new(&p.lf, p.abs_min, p.abs_max)?;
+    let z: Vec<f64> = rows.iter().map(|r| r.redshift).collect();
+    let u: Vec<f64> = rows
+        .iter()
+        .map(|r| r.galaxy_rng(purpose::PAPER).random::<f64>())
+        .collect();
+    let keep = select_paper(p, &z, &u, target, c.h)?;
+    let mut out = Vec::with_capacity(target + target / 10);
+    for (r, k) in rows.iter().zip(keep) {
+        if !k {
+            continue;
+        }
+        let dl = c.luminosity_distance(r.redshift);
+        let uu: f64 = r.galaxy_rng(purpose::MAGNITUDE).random();
+        if let Some((mh, m)) = paper_magnitude(&sampler, p, dl, c.h, uu) {
+            let mut r = *r;
+            r.abs_mag = mh;
+            r.mag = m;
+            out.push(r);
+        }
+    }
+    Ok(out)
+}
+
+/// The radio-source subset: each row kept with probability p_rs (its own stream).
+pub fn apply_radio(rows: &[CatalogRow], prs: f64) -> Vec<CatalogRow> {
+    rows.iter()
+        .filter(|r| r.galaxy_rng(purpose::RADIO).random::<f64>() < prs)
+        .copied()
+        .collect()
+}
+
+/// A Zone of Avoidance: drops the rows with |b| < `zoa_deg`.
+pub fn apply_zoa(rows: &[CatalogRow], zoa_deg: f64) -> Vec<CatalogRow> {
+    rows.iter()
+        .filter(|r| r.b.abs() >= zoa_deg)
+        .copied()
+        .collect()
+}
+
+/// The paper's latitude weighting (eqs. solid, nteorico): bands of `db` degrees in galactic
+/// latitude, band counts F_i, M = max F_i / max ΔΩ_i, and N_i = M ΔΩ_i rows kept in each band
+/// (all of a band's rows when it holds fewer; zero inside a ZOA of half-width `zoa_deg`), the
+/// rows with the smallest per-galaxy keys.
+///
+/// # Errors
+/// A band width outside (0, 180].
+pub fn apply_latitude_bands(rows: &[CatalogRow], db: f64, zoa_deg: f64) -> Result<Vec<CatalogRow>> {
+    let bands: Vec<usize> = rows.iter().map(|r| latitude_band(r.b, db)).collect();
+    let nb = (180.0 / db).round() as usize;
+    let mut f = vec![0.0; nb];
+    for &b in &bands {
+        f[b] += 1.0;
+    }
+    let (_, mut ni) = super::survey::latitude_weights(db, Some(&f), 0.0)?;
+    for (i, n) in ni.iter_mut().enumerate() {
+        let b1 = -90.0 + i as f64 * db;
+        let b2 = b1 + db;
+        if !(b2 <= -zoa_deg || b1 >= zoa_deg) {
+            *n = 0.0;
+        }
+    }
+    let keys: Vec<f64> = rows
+        .iter()
+        .map(|r| r.galaxy_rng(purpose::BAND).random::<f64>())
+        .collect();
+    let keep = select_per_band(&bands, &keys, &ni);
+    Ok(rows
+        .iter()
+        .zip(keep)
+        .filter(|(_, k)| *k)
+        .map(|(r, _)| *r)
+        .collect())
 }
 
 /// The catalog table's columns for a run on `on` (edges add `gen3`, vertices `gen3`, `gen4`;

@@ -131,12 +131,25 @@ impl LcdmTable {
             d: Vec::with_capacity(n + 1),
         };
         t.d.push(0.0);
-        let mut acc = 0.0;
+        let mut acc = crate::cells::stats::KahanSum::default();
         for k in 0..n {
             let (a, b) = (k as f64 * LCDM_TABLE_DZ, (k + 1) as f64 * LCDM_TABLE_DZ);
-            let i = integrate(|z| 1.0 / t.e(z), a, b, QuadTol::new(0.0, 1e-15))?;
-            acc += i.value;
-            t.d.push(acc);
+            acc.add(gauss_legendre8(|z| 1.0 / t.e(z), a, b));
+            t.d.push(acc.value());
+        }
+        // Cross-check against the project's adaptive Gauss–Kronrod quadrature.
+        let whole = integrate(
+            |z| 1.0 / t.e(z),
+            0.0,
+            LCDM_TABLE_ZMAX,
+            QuadTol::new(0.0, 1e-13),
+        )?;
+        let last = t.d[n];
+        if (whole.value - last).abs() > 1e-12 * last {
+            return Err(Error::Numerical(format!(
+                "ΛCDM distance table: {last} vs adaptive quadrature {}",
+                whole.value
+            )));
         }
         Ok(t)
     }

@@ -33,13 +33,13 @@ pub struct CatalogArgs {
     /// m ≤ 16.5), rc3 (all sky minus the Zone of Avoidance), sdss (the DR7 footprint of
     /// --footprint).
     #[arg(long, value_name = "NAME", default_value = "box")]
-    pub survey: SurveyKind,
+    pub survey: String,
     /// Observer position (default: the centre of the box); must lie in the box.
     #[arg(long, value_name = "x,y,z", allow_hyphen_values = true)]
     pub observer: Option<NumList>,
     /// Structure carrying the galaxies.
     #[arg(long, value_name = "faces|edges|vertices", default_value = "faces")]
-    pub on: Structure,
+    pub on: String,
     /// Mean galaxies per unit area (faces), length (edges) or per vertex.
     #[arg(long, value_name = "D", conflicts_with = "galaxies")]
     pub density: Option<f64>,
@@ -79,7 +79,7 @@ pub struct CatalogArgs {
     /// Photometric route: physical (luminosity per galaxy, flux cut) or paper (N(z) extraction,
     /// needs --target).
     #[arg(long, value_name = "physical|paper", default_value = "physical")]
-    pub select: Route,
+    pub select: String,
     /// Galaxies to keep on average with --select paper.
     #[arg(long, value_name = "N")]
     pub target: Option<usize>,
@@ -194,6 +194,9 @@ fn seeds_desc(sd: &SeedDomainArgs) -> String {
 
 fn run_in_pool(a: CatalogArgs, threads: usize) -> anyhow::Result<()> {
     let start = Instant::now();
+    let kind: SurveyKind = a.survey.parse().map_err(anyhow::Error::msg)?;
+    let on: Structure = a.on.parse().map_err(anyhow::Error::msg)?;
+    let route: Route = a.select.parse().map_err(anyhow::Error::msg)?;
     // Validate everything before any file is created.
     if a.out.is_none() && a.volumes.is_none() && !a.summary && a.plot_dir.is_none() {
         bail!("nothing to do: give --out, --volumes, --plot-dir or --summary");
@@ -220,7 +223,7 @@ fn run_in_pool(a: CatalogArgs, threads: usize) -> anyhow::Result<()> {
         Some(name) => {
             let mag_max = a
                 .mag_max
-                .or(a.survey.default_mag_max())
+                .or(kind.default_mag_max())
                 .context("--lf needs --mag-max M (this survey has no default limit)")?;
             let p = Photometry {
                 lf: lf_named(name)?,
@@ -228,7 +231,7 @@ fn run_in_pool(a: CatalogArgs, threads: usize) -> anyhow::Result<()> {
                 abs_max: a.abs_max,
                 mag_min: a.mag_min.unwrap_or(0.0),
                 mag_max,
-                route: a.select,
+                route,
             };
             p.validate()?;
             Some(p)
@@ -240,13 +243,13 @@ fn run_in_pool(a: CatalogArgs, threads: usize) -> anyhow::Result<()> {
             None
         }
     };
-    if a.select == Route::Paper && photometry.is_none() {
+    if route == Route::Paper && photometry.is_none() {
         bail!("--select paper needs --lf");
     }
-    if a.select == Route::Paper && a.target.is_none() {
+    if route == Route::Paper && a.target.is_none() {
         bail!("--select paper needs --target N");
     }
-    if a.lat_bands.is_some() && a.survey != SurveyKind::Rc3 {
+    if a.lat_bands.is_some() && kind != SurveyKind::Rc3 {
         bail!("--lat-bands applies to --survey rc3");
     }
     let t = a.sd.tessellation()?;
@@ -257,7 +260,7 @@ fn run_in_pool(a: CatalogArgs, threads: usize) -> anyhow::Result<()> {
         None if a.sd.sky.is_some() => [0.0; 3],
         None => bounds.center(),
     };
-    let survey = if a.survey == SurveyKind::Sdss {
+    let survey = if kind == SurveyKind::Sdss {
         let ft = read_table(&a.footprint).with_context(|| {
             format!("reading the sdss footprint from {}", a.footprint.display())
         })?;
@@ -270,10 +273,10 @@ fn run_in_pool(a: CatalogArgs, threads: usize) -> anyhow::Result<()> {
             &cosmology,
         )?
     } else {
-        Survey::preset(a.survey, observer, bounds, a.zmax, a.zoa, &cosmology)?
+        Survey::preset(kind, observer, bounds, a.zmax, a.zoa, &cosmology)?
     };
     let sample = SampleParams {
-        on: a.on,
+        on,
         amount,
         thick: a.thick,
         walls: a.walls,
@@ -296,7 +299,6 @@ fn run_in_pool(a: CatalogArgs, threads: usize) -> anyhow::Result<()> {
         None => None,
     };
     let mut kept: Vec<CatalogRow> = Vec::new();
-    let on = cp.sample.on;
     // Streaming summary range: the survey's depth, else the farthest corner of the box.
     let r_cap = if cp.survey.r_max.is_finite() {
         cp.survey.r_max
@@ -314,7 +316,7 @@ fn run_in_pool(a: CatalogArgs, threads: usize) -> anyhow::Result<()> {
     };
     let z_cap = cp.cosmology.redshift(r_cap).unwrap_or(1.0) * (1.0 + 1e-9);
     let mut zacc = RedshiftAcc::new(z_cap, 40);
-    let in_memory = (a.select == Route::Paper && photometry.is_some()) || a.lat_bands.is_some();
+    let in_memory = (route == Route::Paper && photometry.is_some()) || a.lat_bands.is_some();
     let stats = if in_memory {
         let (rows, st) = collect_catalog(&t, &cp, a.target, a.lat_bands)?;
         if let Some(w) = writer.as_mut() {

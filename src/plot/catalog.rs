@@ -104,7 +104,6 @@ fn draw_cone<DB: DrawingBackend>(
         .border_style(BLACK)
         .draw()
         .map_err(s)?;
-    root.present().map_err(s)?;
     Ok(())
 }
 
@@ -114,22 +113,33 @@ fn draw_cone<DB: DrawingBackend>(
 /// # Errors
 /// [`Error::Io`] if a file cannot be written.
 pub fn plot_cone(stem: &Path, sets: &[ConeSet], zmax: f64, title: &str) -> Result<()> {
+    plot_cones(stem, &[(title.to_string(), sets.to_vec())], zmax)
+}
+
+/// Cone diagrams side by side (one panel per entry: title and point sets), to `stem.png` and
+/// `stem.svg`.
+///
+/// # Errors
+/// [`Error::Io`] if a file cannot be written.
+pub fn plot_cones(stem: &Path, panels: &[(String, Vec<ConeSet>)], zmax: f64) -> Result<()> {
     super::register_fonts();
     let (png, svg) = (stem.with_extension("png"), stem.with_extension("svg"));
-    draw_cone(
-        BitMapBackend::new(&png, (800, 800)).into_drawing_area(),
-        sets,
-        zmax,
-        title,
-    )
-    .map_err(|e| plot_err(&png, e))?;
-    draw_cone(
-        SVGBackend::new(&svg, (800, 800)).into_drawing_area(),
-        sets,
-        zmax,
-        title,
-    )
-    .map_err(|e| plot_err(&svg, e))?;
+    let n = panels.len().max(1);
+    let size = (760 * n as u32, 760);
+    let go = |root: DrawingArea<BitMapBackend, Shift>| -> R {
+        for (a, (t, sets)) in root.split_evenly((1, n)).into_iter().zip(panels) {
+            draw_cone(a, sets, zmax, t)?;
+        }
+        root.present().map_err(s)
+    };
+    go(BitMapBackend::new(&png, size).into_drawing_area()).map_err(|e| plot_err(&png, e))?;
+    let go = |root: DrawingArea<SVGBackend, Shift>| -> R {
+        for (a, (t, sets)) in root.split_evenly((1, n)).into_iter().zip(panels) {
+            draw_cone(a, sets, zmax, t)?;
+        }
+        root.present().map_err(s)
+    };
+    go(SVGBackend::new(&svg, size).into_drawing_area()).map_err(|e| plot_err(&svg, e))?;
     Ok(())
 }
 
@@ -219,20 +229,32 @@ fn draw_sky<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, sets: &[SkySet], t
 /// # Errors
 /// [`Error::Io`] if a file cannot be written.
 pub fn plot_sky(stem: &Path, sets: &[SkySet], title: &str) -> Result<()> {
+    plot_skies(stem, &[(title.to_string(), sets.to_vec())])
+}
+
+/// Hammer–Aitoff maps stacked vertically (one panel per entry), to `stem.png` and `stem.svg`.
+///
+/// # Errors
+/// [`Error::Io`] if a file cannot be written.
+pub fn plot_skies(stem: &Path, panels: &[(String, Vec<SkySet>)]) -> Result<()> {
     super::register_fonts();
     let (png, svg) = (stem.with_extension("png"), stem.with_extension("svg"));
-    draw_sky(
-        BitMapBackend::new(&png, (1000, 560)).into_drawing_area(),
-        sets,
-        title,
-    )
-    .map_err(|e| plot_err(&png, e))?;
-    draw_sky(
-        SVGBackend::new(&svg, (1000, 560)).into_drawing_area(),
-        sets,
-        title,
-    )
-    .map_err(|e| plot_err(&svg, e))?;
+    let n = panels.len().max(1);
+    let size = (1000, 540 * n as u32);
+    let go = |root: DrawingArea<BitMapBackend, Shift>| -> R {
+        for (a, (t, sets)) in root.split_evenly((n, 1)).into_iter().zip(panels) {
+            draw_sky(a, sets, t)?;
+        }
+        root.present().map_err(s)
+    };
+    go(BitMapBackend::new(&png, size).into_drawing_area()).map_err(|e| plot_err(&png, e))?;
+    let go = |root: DrawingArea<SVGBackend, Shift>| -> R {
+        for (a, (t, sets)) in root.split_evenly((n, 1)).into_iter().zip(panels) {
+            draw_sky(a, sets, t)?;
+        }
+        root.present().map_err(s)
+    };
+    go(SVGBackend::new(&svg, size).into_drawing_area()).map_err(|e| plot_err(&svg, e))?;
     Ok(())
 }
 

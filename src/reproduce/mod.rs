@@ -5,6 +5,8 @@
 //! Poisson–Voronoi cell statistics against their exact values. Each later experiment of the paper
 //! is added here as its engine lands; the report lists those not yet available.
 
+pub mod catalogs;
+
 use crate::cells::stats::CellStats;
 use crate::cells::validate::validate_tessellation;
 use crate::cells::{Domain, Order, Selection, Tessellation};
@@ -291,6 +293,8 @@ pub struct ReproduceReport {
     pub sections: Vec<StatRow>,
     /// The paper's stereology check on the exact sections.
     pub stereology: Option<StereologyOutcome>,
+    /// Mock catalogs and survey simulations (tables zvalori, rc3catalog; SDSS real vs mock).
+    pub catalogs: Option<catalogs::CatalogsOutcome>,
     /// Experiments of the paper not yet available in this build.
     pub not_yet: Vec<String>,
 }
@@ -456,8 +460,12 @@ pub fn run_reproduce(cfg: &ReproduceConfig, out_dir: &Path) -> Result<ReproduceR
     let phot = photometry()?;
     let mesh = meshes(cfg, out_dir)?;
     let (sect, stereo) = sections(cfg, out_dir)?;
-    let not_yet =
-        vec!["mock galaxy catalogs, correlation function, the paper's lattice method".to_string()];
+    let cats = catalogs::run_catalogs(
+        cfg.seed,
+        out_dir,
+        Some(Path::new("../shared/data/sdss-dr7-vollim.fits")),
+    )?;
+    let not_yet = vec!["correlation function, the paper's lattice method".to_string()];
     let rep = ReproduceReport {
         config: cfg.clone(),
         invariants: inv,
@@ -468,6 +476,7 @@ pub fn run_reproduce(cfg: &ReproduceConfig, out_dir: &Path) -> Result<ReproduceR
         meshes: mesh,
         sections: sect,
         stereology: Some(stereo),
+        catalogs: Some(cats),
         not_yet,
     };
     let mut md = String::new();
@@ -559,6 +568,9 @@ pub fn run_reproduce(cfg: &ReproduceConfig, out_dir: &Path) -> Result<ReproduceR
         let _ = writeln!(md, "| {f} | {p} | {n} | {c} |");
     }
     let _ = writeln!(md, "\nRendered: `faces.png`.\n");
+    if let Some(c) = &rep.catalogs {
+        let _ = writeln!(md, "{}", c.markdown);
+    }
     let _ = writeln!(md, "## Not yet available\n");
     for s in &rep.not_yet {
         let _ = writeln!(md, "- {s}");
