@@ -172,6 +172,26 @@ pub fn visit_catalog_in<S>(
 where
     S: FnMut(&[CatalogRow]) -> Result<()>,
 {
+    visit_catalog_with(t, sel, cp, |_| (), |rows, _| sink(rows))
+}
+
+/// [`visit_catalog_in`] with a per-cell `post` step on the rows (run in parallel, e.g. to
+/// format table rows) whose result goes to `sink` with the rows, in seed-id order.
+///
+/// # Errors
+/// As [`visit_catalog`].
+pub fn visit_catalog_with<P, T, S>(
+    t: &Tessellation,
+    sel: &Selection,
+    cp: &CatalogParams,
+    post: P,
+    mut sink: S,
+) -> Result<CatalogStats>
+where
+    P: Fn(&[CatalogRow]) -> T + Sync,
+    T: Send,
+    S: FnMut(&[CatalogRow], T) -> Result<()>,
+{
     cp.validate()?;
     let sampler = match &cp.photometry {
         Some(p) => Some(MagSampler::new(&p.lf, p.abs_min, p.abs_max)?),
@@ -199,7 +219,7 @@ where
         sel,
         &cp.sample,
         |c, r| survey.may_meet(c, r),
-        |gals: &[Galaxy]| -> Result<(u64, Vec<CatalogRow>)> {
+        |gals: &[Galaxy]| -> Result<(u64, Vec<CatalogRow>, T)> {
             let mut rows = Vec::new();
             let mut inside = 0u64;
             for g in gals {
@@ -249,13 +269,14 @@ where
                 }
                 rows.push(row);
             }
-            Ok((inside, rows))
+            let x = post(&rows);
+            Ok((inside, rows, x))
         },
         |r| {
-            let (inside, rows) = r?;
+            let (inside, rows, x) = r?;
             stats.in_footprint += inside;
             stats.kept += rows.len() as u64;
-            sink(&rows)
+            sink(&rows, x)
         },
     )?;
     stats.sample = s;

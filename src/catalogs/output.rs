@@ -356,6 +356,50 @@ impl TableWriter {
         Ok(())
     }
 
+    /// Encodes rows in the body format of `format` (for parallel formatting; write the bytes
+    /// with [`TableWriter::write_encoded`]).
+    pub fn encode_rows<'a, I: IntoIterator<Item = &'a [Value]>>(
+        format: Format,
+        rows: I,
+    ) -> Vec<u8> {
+        let mut out = Vec::new();
+        for row in rows {
+            match format {
+                Format::Csv | Format::Ecsv => {
+                    let sep = if format == Format::Csv { b',' } else { b' ' };
+                    out.extend_from_slice(&ryu_free_row(row, sep));
+                    out.push(b'\n');
+                }
+                Format::Fits => {
+                    for v in row {
+                        match v {
+                            Value::F(x) => out.extend_from_slice(&x.to_be_bytes()),
+                            Value::I(x) => out.extend_from_slice(&x.to_be_bytes()),
+                        }
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// The table's format.
+    pub fn format(&self) -> Format {
+        self.format
+    }
+
+    /// Writes `nrows` rows already encoded by [`TableWriter::encode_rows`] for this format.
+    ///
+    /// # Errors
+    /// [`Error::Io`].
+    pub fn write_encoded(&mut self, bytes: &[u8], nrows: u64) -> Result<()> {
+        let path = self.path.clone();
+        let w = self.w.as_mut().expect("open writer");
+        w.write_all(bytes).map_err(|e| io_err(&path, e))?;
+        self.rows += nrows;
+        Ok(())
+    }
+
     /// Rows written so far.
     pub fn rows(&self) -> u64 {
         self.rows

@@ -221,7 +221,7 @@ pub fn read_points(path: &Path, cols: &PointColumns, c: &SkyCosmology) -> Result
     }
 }
 
-/// The box holding `pts` and the origin (the observer of sky catalogs), enlarged by 1 % of its
+/// The box holding `pts` and the origin (the observer of sky catalogs), enlarged by 5 % of its
 /// largest extent on every side.
 pub fn padded_bounds(pts: &[Vec3]) -> Aabb {
     let mut lo = [0.0f64; 3];
@@ -233,7 +233,7 @@ pub fn padded_bounds(pts: &[Vec3]) -> Aabb {
         }
     }
     let ext = (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max).max(1e-30);
-    let pad = 0.01 * ext;
+    let pad = 0.05 * ext;
     Aabb::new(
         std::array::from_fn(|k| lo[k] - pad),
         std::array::from_fn(|k| hi[k] + pad),

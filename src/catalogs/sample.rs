@@ -57,6 +57,7 @@ use crate::geom::{cross, dot, norm, scale, sub, Vec3};
 use rand::{RngExt, SeedableRng};
 use rand_distr::{Binomial, Distribution, Poisson, StandardNormal};
 use rand_pcg::Pcg64;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// Which structure of the tessellation carries the galaxies.
@@ -631,6 +632,10 @@ fn poisson<R: rand::Rng + ?Sized>(lambda: f64, rng: &mut R) -> u64 {
     }
 }
 
+/// Galaxies held in memory at once by a streaming run (about; galaxies): the visit works on
+/// pieces of cells sized to hold this many.
+pub const GALAXY_CHUNK: usize = 1 << 16;
+
 /// How far a thick structure's galaxies may stray from the element for pre-filters: 10 σ
 /// (probability below 1e-23 per galaxy).
 pub const THICK_FILTER_SIGMAS: f64 = 10.0;
@@ -673,6 +678,34 @@ pub fn total_measure(t: &Tessellation, sel: &Selection, p: &SampleParams) -> Res
         },
     )?;
     Ok((sum.value(), n))
+}
+
+/// The total measure for [`Amount::Total`]: for faces of a whole domain (no amplify guard)
+/// from the engine's fast per-cell numbers — Σ areas of the cells is twice the shared-face
+/// area plus the wall area, and the walls tile the box surface — else a full pass
+/// ([`total_measure`]). The fast value agrees with the face sum to rounding; the sampler's last
+/// element absorbs the difference, so the total count is exact either way.
+///
+/// # Errors
+/// Errors of the tessellation.
+pub fn total_measure_for(t: &Tessellation, sel: &Selection, p: &SampleParams) -> Result<f64> {
+    if p.on == Structure::Faces && *sel == Selection::All && t.inner().is_none() {
+        let mut sum = KahanSum::default();
+        t.visit_numbers(sel, Order::Id, |n| {
+            sum.add(n.area);
+            Ok(())
+        })?;
+        let d = t.domain();
+        let walls = if d.periodic {
+            0.0
+        } else {
+            let e = d.bounds.size();
+            2.0 * (e[0] * e[1] + e[1] * e[2] + e[2] * e[0])
+        };
+        let shared = 0.5 * (sum.value() - walls);
+        return Ok(if p.walls { shared + walls } else { shared });
+    }
+    Ok(total_measure(t, sel, p)?.0)
 }
 
 /// Streams the galaxies of the cells of `sel`, cell by cell in seed-id order, to `sink`.
@@ -722,42 +755,59 @@ where
     match p.amount {
         Amount::Density(d) => {
             let mut total = KahanSum::default();
-            t.visit(
-                sel,
-                Order::Id,
-                |c| {
-                    let mut ce = CellElements::default();
-                    cell_elements(t, c, p, &mut ce);
-                    let mut out = Vec::new();
-                    let mut m = KahanSum::default();
-                    for e in &ce.elems {
-                        m.add(e.measure);
-                        if !keep(&e.center, e.radius + grow) {
-                            continue;
+            // Pieces of cells sized so that a piece holds about GALAXY_CHUNK galaxies: memory
+            // stays independent of the number of galaxies (the output does not depend on the
+            // piece sizes: every element has its own stream).
+            let ids = t.selection_ids(sel, Order::Id)?;
+            let mut at = 0usize;
+            let mut piece = 256usize;
+            while at < ids.len() {
+                let end = (at + piece).min(ids.len());
+                let piece_sel = Selection::Ids(ids[at..end].to_vec());
+                let before = stats.galaxies;
+                t.visit(
+                    &piece_sel,
+                    Order::Id,
+                    |c| {
+                        let mut ce = CellElements::default();
+                        cell_elements(t, c, p, &mut ce);
+                        let mut out = Vec::new();
+                        let mut m = KahanSum::default();
+                        for e in &ce.elems {
+                            m.add(e.measure);
+                            if !keep(&e.center, e.radius + grow) {
+                                continue;
+                            }
+                            let mut rng = Pcg64::seed_from_u64(e.key);
+                            let n = poisson(d * e.measure, &mut rng);
+                            sample_element(e, ce.points(e), c.id, n, p.thick, &mut rng, &mut out);
                         }
-                        let mut rng = Pcg64::seed_from_u64(e.key);
-                        let n = poisson(d * e.measure, &mut rng);
-                        sample_element(e, ce.points(e), c.id, n, p.thick, &mut rng, &mut out);
-                    }
-                    (
-                        ce.elems.len() as u64,
-                        m.value(),
-                        out.len() as u64,
-                        transform(&out),
-                    )
-                },
-                |(ne, m, ng, g)| {
-                    stats.cells += 1;
-                    stats.elements += ne;
-                    total.add(m);
-                    stats.galaxies += ng;
-                    sink(g)
-                },
-            )?;
+                        (
+                            ce.elems.len() as u64,
+                            m.value(),
+                            out.len() as u64,
+                            transform(&out),
+                        )
+                    },
+                    |(ne, m, ng, g)| {
+                        stats.cells += 1;
+                        stats.elements += ne;
+                        total.add(m);
+                        stats.galaxies += ng;
+                        sink(g)
+                    },
+                )?;
+                let per_cell = (stats.galaxies - before) as f64 / (end - at) as f64;
+                piece = ((GALAXY_CHUNK as f64 / per_cell.max(1e-9)) as usize)
+                    .clamp(64, crate::config::STREAM_CHUNK);
+                at = end;
+            }
             stats.total_measure = total.value();
         }
+        // Nothing to draw: no pass over the cells at all.
+        Amount::Total(0) => {}
         Amount::Total(n_total) => {
-            let (m_total, n_elems) = total_measure(t, sel, p)?;
+            let m_total = total_measure_for(t, sel, p)?;
             if n_total > 0 && !(m_total > 0.0) {
                 return Err(Error::param(
                     "galaxies",
@@ -770,8 +820,56 @@ where
             let mut rng = Pcg64::seed_from_u64(mix(&[p.seed, 0x6d75_6c74_696e_6f6d]));
             let mut n_rem = n_total;
             let mut done = KahanSum::default();
-            let mut seen = 0u64;
-            let mut out = Vec::new();
+            // Cells in order with their elements' counts; the counts are the sequential
+            // conditional binomials n_e ~ Bin(N_rem, m_e / M_rem) in seed-id order. The last
+            // element seen is held back (its q stored) until the next one arrives, so that the
+            // very last element takes exactly what remains. Positions are then drawn in
+            // parallel, chunk by chunk, from each element's own stream.
+            let mut buf: Vec<(CellElements, Vec<u64>)> = Vec::new();
+            let mut pending: Option<(usize, usize, f64)> = None;
+            let mut decided = 0u64;
+            let flush = |cells: Vec<(CellElements, Vec<u64>)>,
+                         stats: &mut SampleStats,
+                         sink: &mut S|
+             -> Result<()> {
+                let out: Vec<(u64, u64, T)> = cells
+                    .par_iter()
+                    .map(|(ce, ks)| {
+                        let mut g = Vec::new();
+                        for (e, &k) in ce.elems.iter().zip(ks) {
+                            if k > 0 && keep(&e.center, e.radius + grow) {
+                                let mut r = Pcg64::seed_from_u64(e.key);
+                                sample_element(
+                                    e,
+                                    ce.points(e),
+                                    ce.cell,
+                                    k,
+                                    p.thick,
+                                    &mut r,
+                                    &mut g,
+                                );
+                            }
+                        }
+                        (ce.elems.len() as u64, g.len() as u64, transform(&g))
+                    })
+                    .collect();
+                for (ne, ng, x) in out {
+                    stats.cells += 1;
+                    stats.elements += ne;
+                    stats.galaxies += ng;
+                    sink(x)?;
+                }
+                Ok(())
+            };
+            let draw = |n_rem: u64, q: f64, rng: &mut Pcg64| -> u64 {
+                if n_rem == 0 || q <= 0.0 {
+                    return 0;
+                }
+                match Binomial::new(n_rem, q.clamp(0.0, 1.0)) {
+                    Ok(b) => b.sample(rng),
+                    Err(_) => 0,
+                }
+            };
             t.visit(
                 sel,
                 Order::Id,
@@ -781,36 +879,40 @@ where
                     ce
                 },
                 |ce| {
-                    out.clear();
-                    stats.cells += 1;
-                    for e in &ce.elems {
-                        seen += 1;
+                    let n = ce.elems.len();
+                    let bi = buf.len();
+                    buf.push((ce, vec![0; n]));
+                    for ei in 0..n {
+                        if let Some((pb, pe, q)) = pending.take() {
+                            let k = draw(n_rem, q, &mut rng);
+                            n_rem -= k;
+                            decided += k;
+                            buf[pb].1[pe] = k;
+                        }
+                        let m = buf[bi].0.elems[ei].measure;
                         let rest = m_total - done.value();
-                        done.add(e.measure);
-                        // Sequential conditional binomials: n_e ~ Bin(N_rem, m_e / M_rem); the
-                        // last element takes what remains (M_rem equals m_e up to rounding).
-                        let k = if seen == n_elems {
-                            n_rem
-                        } else if n_rem == 0 || e.measure <= 0.0 {
-                            0
-                        } else {
-                            let q = (e.measure / rest).clamp(0.0, 1.0);
-                            match Binomial::new(n_rem, q) {
-                                Ok(b) => b.sample(&mut rng),
-                                Err(_) => 0,
+                        done.add(m);
+                        pending = Some((bi, ei, if rest > 0.0 { m / rest } else { 1.0 }));
+                    }
+                    if buf.len() >= crate::config::STREAM_CHUNK || decided >= GALAXY_CHUNK as u64 {
+                        decided = 0;
+                        let cut = pending.map_or(buf.len(), |(pb, _, _)| pb);
+                        if cut > 0 {
+                            let rest: Vec<_> = buf.split_off(cut);
+                            let head = std::mem::replace(&mut buf, rest);
+                            if let Some((pb, pe, q)) = pending {
+                                pending = Some((pb - cut, pe, q));
                             }
-                        };
-                        n_rem -= k;
-                        if k > 0 && keep(&e.center, e.radius + grow) {
-                            let mut r = Pcg64::seed_from_u64(e.key);
-                            sample_element(e, ce.points(e), ce.cell, k, p.thick, &mut r, &mut out);
+                            flush(head, &mut stats, &mut sink)?;
                         }
                     }
-                    stats.elements += ce.elems.len() as u64;
-                    stats.galaxies += out.len() as u64;
-                    sink(transform(&out))
+                    Ok(())
                 },
             )?;
+            if let Some((pb, pe, _)) = pending {
+                buf[pb].1[pe] = n_rem;
+            }
+            flush(std::mem::take(&mut buf), &mut stats, &mut sink)?;
             stats.total_measure = m_total;
         }
     }

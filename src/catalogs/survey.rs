@@ -280,7 +280,7 @@ impl Survey {
             mask: Some(SkyMask::from_points(ra, dec, 360, 180, 1)?),
             bounds,
         };
-        check_fits(&s)?;
+        check_mask_fits(&s)?;
         Ok(s)
     }
 
@@ -351,6 +351,43 @@ impl Survey {
             SurveyKind::Sdss => self.mask.as_ref().map_or(0.0, |m| m.solid_angle()),
         }
     }
+}
+
+/// The footprint of a masked survey must fit in the box: every corner of every inside mask
+/// cell, at the largest distance (and the box must hold the observer).
+fn check_mask_fits(s: &Survey) -> Result<()> {
+    let Some(m) = &s.mask else {
+        return check_fits(s);
+    };
+    let b = &s.bounds;
+    let slack = 1e-9 * s.r_max;
+    for j in 0..m.n_dec {
+        for i in 0..m.n_ra {
+            if !m.inside[j * m.n_ra + i] {
+                continue;
+            }
+            for (di, dj) in [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)] {
+                let ra = (i as f64 + di) / m.n_ra as f64 * 360.0;
+                let sd = ((j as f64 + dj) / m.n_dec as f64 * 2.0 - 1.0).clamp(-1.0, 1.0);
+                let p = super::sky::cartesian_from_sky(
+                    ra,
+                    sd.asin().to_degrees(),
+                    s.r_max,
+                    &s.observer,
+                );
+                if (0..3).any(|k| p[k] < b.lo[k] - slack || p[k] > b.hi[k] + slack) {
+                    return Err(Error::param(
+                        "survey",
+                        format!(
+                            "the sdss footprint reaches ({:.3}, {:.3}, {:.3}) at distance {:.3}, outside the box {:?} .. {:?}",
+                            p[0], p[1], p[2], s.r_max, b.lo, b.hi
+                        ),
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 fn check_observer(o: &Vec3, b: &Aabb) -> Result<()> {

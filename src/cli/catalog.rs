@@ -6,8 +6,8 @@ use anyhow::{bail, Context};
 use std::path::PathBuf;
 use std::time::Instant;
 use vorocosm::catalogs::catalog::{
-    catalog_columns, catalog_values, collect_catalog, visit_catalog, CatalogParams, CatalogRow,
-    RedshiftAcc,
+    catalog_columns, catalog_values, collect_catalog, visit_catalog_with, CatalogParams,
+    CatalogRow, RedshiftAcc,
 };
 use vorocosm::catalogs::mags::{Photometry, Route, DEFAULT_ABS_MAX, DEFAULT_ABS_MIN};
 use vorocosm::catalogs::output::{ColType, Column, TableWriter, Value};
@@ -25,7 +25,7 @@ use vorocosm::cosmo::LuminosityFunction;
       --lf schechter --mag-max 19.45 --out 2df.ecsv --plot-dir plots
   vorocosm catalog --poisson 5000 --side 200 --on edges --thick 0.8 --density 1 --out e.fits
   vorocosm catalog --seeds ../shared/data/sdss-dr7-vollim.fits --sky ra,dec,z \\
-      --survey sdss --volumes sdss-cells.csv --galaxies 0 --summary")]
+      --survey sdss --volumes sdss-cells.csv --summary")]
 pub struct CatalogArgs {
     #[command(flatten)]
     pub sd: SeedDomainArgs,
@@ -41,10 +41,10 @@ pub struct CatalogArgs {
     #[arg(long, value_name = "faces|edges|vertices", default_value = "faces")]
     pub on: String,
     /// Mean galaxies per unit area (faces), length (edges) or per vertex.
-    #[arg(long, value_name = "D", conflicts_with = "galaxies")]
+    #[arg(long, value_name = "D", conflicts_with = "galaxies", allow_hyphen_values = true)]
     pub density: Option<f64>,
     /// Exactly N galaxies on the structure of the reported cells (multinomial), before the
-    /// survey and photometric cuts.
+    /// survey and photometric cuts. (Neither --density nor --galaxies: only --volumes.)
     #[arg(long, value_name = "N")]
     pub galaxies: Option<u64>,
     /// Thick structures: Gaussian offset σ (length unit) across faces / around edges and
@@ -215,6 +215,7 @@ fn run_in_pool(a: CatalogArgs, threads: usize) -> anyhow::Result<()> {
     let amount = match (a.density, a.galaxies) {
         (Some(d), _) => Amount::Density(d),
         (None, Some(n)) => Amount::Total(n),
+        (None, None) if a.volumes.is_some() => Amount::Total(0),
         (None, None) => bail!("give --density D or --galaxies N"),
     };
     let cosmology = a.sd.sky_cosmology()?;
@@ -328,21 +329,33 @@ fn run_in_pool(a: CatalogArgs, threads: usize) -> anyhow::Result<()> {
         st
     } else {
         // Streaming: memory independent of the number of galaxies unless figures need them.
+        // Rows are formatted in parallel (post step), written in seed-id order.
         let keep_rows = a.plot_dir.is_some();
-        visit_catalog(&t, &cp, |rows| {
-            if let Some(w) = writer.as_mut() {
-                for r in rows {
-                    w.write_row(&catalog_values(r, on))?;
+        let fmt = writer.as_ref().map(|w| w.format());
+        visit_catalog_with(
+            &t,
+            &Selection::All,
+            &cp,
+            |rows| {
+                fmt.map(|f| {
+                    let vals: Vec<Vec<Value>> =
+                        rows.iter().map(|r| catalog_values(r, on)).collect();
+                    TableWriter::encode_rows(f, vals.iter().map(|v| v.as_slice()))
+                })
+            },
+            |rows, bytes| {
+                if let (Some(w), Some(b)) = (writer.as_mut(), bytes) {
+                    w.write_encoded(&b, rows.len() as u64)?;
                 }
-            }
-            for r in rows {
-                zacc.add(r.redshift);
-            }
-            if keep_rows {
-                kept.extend_from_slice(rows);
-            }
-            Ok(())
-        })?
+                for r in rows {
+                    zacc.add(r.redshift);
+                }
+                if keep_rows {
+                    kept.extend_from_slice(rows);
+                }
+                Ok(())
+            },
+        )?
     };
     // Real galaxies: the per-cell table with survey-boundary flags.
     let mut flagged = 0u64;

@@ -67,7 +67,8 @@ use vorocosm::seeds::{Lattice, SeedSet};
 /// The seed and domain options shared by `cells`, `section`, `mesh` and `stereology`.
 #[derive(clap::Args, Debug, Clone)]
 pub struct SeedDomainArgs {
-    /// Seeds from a CSV file with a header naming columns x,y,z (other columns ignored).
+    /// Seeds from a table: CSV with a header naming columns x,y,z (other columns ignored), or
+    /// ECSV / FITS (see --columns and --sky).
     #[arg(long, value_name = "FILE.csv", group = "seedsrc")]
     pub seeds: Option<PathBuf>,
     /// N uniform (Poisson) seeds in the domain.
@@ -108,7 +109,7 @@ pub struct SeedDomainArgs {
     pub columns: Option<String>,
     /// Seeds given as sky coordinates: the ra,dec,redshift columns of --seeds (degrees,
     /// degrees, z), converted to comoving Cartesian (observer at the origin) with --cosmology.
-    /// Without --side/--box the domain is the points' bounding box (with the origin), padded 1 %.
+    /// Without --side/--box the domain is the points' bounding box (with the origin), padded 5 %.
     #[arg(long, value_name = "RA,DEC,Z")]
     pub sky: Option<String>,
     /// Distance-redshift relation for --sky (and catalogs): euclid[:h=H] (z = H0 D/c) or

@@ -64,7 +64,7 @@ fn draw_cone<DB: DrawingBackend>(
         chart
             .draw_series(std::iter::once(Text::new(
                 format!("z = {:.3}", r),
-                (r * 0.707, r * 0.707),
+                (r * 0.1, r * 1.0),
                 ("sans-serif", 13).into_font().color(&RGBColor(90, 90, 90)),
             )))
             .map_err(s)?;
