@@ -78,8 +78,8 @@ fn lcdm_distances() {
     // Closed forms: Ω_m = 1: D_C = 2 D_H (1 − 1/√(1+z)); Ω_m = 0: D_C = D_H z.
     let eds = SkyCosmology::flat_lcdm(1.0, 1.0).unwrap();
     let ds = SkyCosmology::flat_lcdm(0.7, 0.0).unwrap();
-    for &z in &[1e-4, 0.01, 0.1, 0.37, 1.0, 2.5, 7.0, 19.9] {
-        let q = (1.0 + z as f64).sqrt();
+    for &z in &[1e-4f64, 0.01, 0.1, 0.37, 1.0, 2.5, 7.0, 19.9] {
+        let q = (1.0 + z).sqrt();
         let exact = 2.0 * eds.hubble_distance() * z / (q * (1.0 + q)); // 2(1 − 1/√(1+z)), no cancellation
         assert!(
             (eds.comoving_distance(z) - exact).abs() < 1e-13 * exact,

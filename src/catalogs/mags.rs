@@ -125,7 +125,7 @@ impl MagSampler {
     /// # Errors
     /// An empty range or an LF that cannot be normalised there.
     pub fn new(lf: &LuminosityFunction, m1: f64, m2: f64) -> Result<Self> {
-        if !(m1 < m2) {
+        if m1 >= m2 || m1.is_nan() || m2.is_nan() {
             return Err(Error::param("abs-min", "needs abs-min < abs-max"));
         }
         let total = lf.density_between_magnitudes(m1, m2)?;
@@ -188,7 +188,7 @@ impl MagSampler {
         };
         for _ in 0..3 {
             let pdf = self.lf.phi_m_h(x) / self.total;
-            if !(pdf > 0.0) {
+            if pdf.is_nan() || pdf <= 0.0 {
                 break;
             }
             let step = (self.cdf(x) - u) / pdf;
@@ -235,7 +235,7 @@ pub fn select_physical<R: rand::Rng + ?Sized>(
 /// # Errors
 /// Errors of the N(z) quadrature.
 pub fn paper_weight(p: &Photometry, z: f64, h: f64) -> Result<f64> {
-    if !(z > 0.0) {
+    if z.is_nan() || z <= 0.0 {
         return Ok(0.0);
     }
     let (f1, f2) = p.flux_range();
@@ -272,7 +272,7 @@ pub fn select_paper(
         .collect::<Result<_>>()?;
     let expected = |c: f64| w.iter().map(|&x| (c * x).min(1.0)).sum::<f64>();
     let wmax = w.iter().copied().fold(0.0, f64::max);
-    if !(wmax > 0.0) {
+    if wmax.is_nan() || wmax <= 0.0 {
         return Ok(vec![false; z.len()]);
     }
     let (mut lo, mut hi) = (0.0, 1.0 / wmax);
@@ -309,7 +309,7 @@ pub fn paper_magnitude(
     let (r1, r2) = s.range();
     let a = (p.mag_min - mu).max(r1);
     let b = (p.mag_max - mu).min(r2);
-    if !(a < b) {
+    if a.is_nan() || b.is_nan() || a >= b {
         return None;
     }
     let (ca, cb) = (s.cdf(a), s.cdf(b));

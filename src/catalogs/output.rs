@@ -449,7 +449,7 @@ pub const FITS_BLOCK: usize = 2880;
 
 fn write_block<W: Write>(w: &mut W, cards: &mut [String]) -> std::io::Result<()> {
     let mut bytes: Vec<u8> = cards.iter().flat_map(|c| c.bytes()).collect();
-    while bytes.len() % FITS_BLOCK != 0 {
+    while !bytes.len().is_multiple_of(FITS_BLOCK) {
         bytes.push(b' ');
     }
     w.write_all(&bytes)

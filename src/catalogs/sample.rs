@@ -808,7 +808,7 @@ where
         Amount::Total(0) => {}
         Amount::Total(n_total) => {
             let m_total = total_measure_for(t, sel, p)?;
-            if n_total > 0 && !(m_total > 0.0) {
+            if n_total > 0 && (m_total.is_nan() || m_total <= 0.0) {
                 return Err(Error::param(
                     "galaxies",
                     format!(

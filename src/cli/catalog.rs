@@ -41,7 +41,12 @@ pub struct CatalogArgs {
     #[arg(long, value_name = "faces|edges|vertices", default_value = "faces")]
     pub on: String,
     /// Mean galaxies per unit area (faces), length (edges) or per vertex.
-    #[arg(long, value_name = "D", conflicts_with = "galaxies", allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_name = "D",
+        conflicts_with = "galaxies",
+        allow_hyphen_values = true
+    )]
     pub density: Option<f64>,
     /// Exactly N galaxies on the structure of the reported cells (multinomial), before the
     /// survey and photometric cuts. (Neither --density nor --galaxies: only --volumes.)
@@ -283,7 +288,7 @@ fn run_in_pool(a: CatalogArgs, threads: usize) -> anyhow::Result<()> {
         walls: a.walls,
         seed: a
             .sample_seed
-            .unwrap_or_else(|| mix(&[a.sd.seed, 0x6361_7461_6c6f_67])),
+            .unwrap_or_else(|| mix(&[a.sd.seed, 0x0063_6174_616c_6f67])),
     };
     let cp = CatalogParams {
         sample,

@@ -31,7 +31,7 @@ enum Command {
     /// Compute exact Voronoi cells: tables and a JSON summary.
     Cells(cells::CellsArgs),
     /// Mock galaxy catalogs on the exact faces, edges or vertices, through survey geometries.
-    Catalog(catalog::CatalogArgs),
+    Catalog(Box<catalog::CatalogArgs>),
     /// Run the paper's experiments (embedded default configuration) and write a report.
     Reproduce(reproduce::ReproduceArgs),
     /// Luminosity functions, N(z), the photometric maximum and Malmquist completeness.
@@ -55,7 +55,7 @@ pub fn run() -> ExitCode {
     let cli = Cli::parse();
     let result: anyhow::Result<()> = match cli.command {
         Command::Cells(a) => cells::run(a),
-        Command::Catalog(a) => catalog::run(a),
+        Command::Catalog(a) => catalog::run(*a),
         Command::Reproduce(a) => reproduce::run(a),
         Command::Lf(a) => lf::run(a),
         Command::Mesh(a) => mesh::run(a),

@@ -279,7 +279,7 @@ pub fn run_catalogs(
         let z: Vec<f64> = rows.iter().map(|r| r.redshift).collect();
         let (edges, counts) = histogram(&z, 40, 0.2);
         let mc = model_counts(&edges, z.len() as f64, model);
-        let mp = model_counts(&edges, z.len() as f64, &paper_nz);
+        let mp = model_counts(&edges, z.len() as f64, paper_nz);
         let mut models = vec![NzModel {
             label: label.into(),
             counts: mc,
