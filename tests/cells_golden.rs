@@ -4,8 +4,10 @@
 //! the bit — must not change silently. The table `tests/golden/golden_cells.txt` was written by
 //! `cargo run --release --example golden_cells > tests/golden/golden_cells.txt` (same code,
 //! `tests/golden/dump.rs`); a deliberate change of the engine's output regenerates it, and the
-//! diff is reviewed. Its volumes were cross-checked against an independent computation (see
-//! docs/performance.md, "Golden table").
+//! diff is reviewed. It was checked for the tessellation invariants (volume sums equal to the
+//! box volume, twin faces with identical areas, Euler's formula: `tests/cells_invariants.rs`,
+//! `tests/lattices.rs` on the same generators); an independent cross-check of its volumes
+//! against voro++ or scipy has not been made yet.
 
 use vorocosm::prelude::*;
 
