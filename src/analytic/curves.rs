@@ -102,7 +102,11 @@ impl NamedCurve {
         let Some(&(_, spec, extra)) = fam.filter(|_| known.iter().any(|k| k == name)) else {
             return Err(Error::param(
                 "NAME",
-                format!("unknown curve '{name}' (known: {})", known.join(", ")),
+                format!(
+                    "unknown curve '{}' (`vorocosm curve --list` lists the {} names)",
+                    name.chars().take(40).collect::<String>(),
+                    known.len()
+                ),
             ));
         };
         for k in params.keys() {

@@ -1,53 +1,112 @@
 //! `vorocosm cells`: compute the Voronoi cells, write tables, print a summary.
 
-use super::common::SeedDomainArgs;
-use anyhow::Context;
+use super::common::{self, SeedDomainArgs};
+use super::output::{self, OutFile};
+use super::progress::Progress;
+use anyhow::{bail, Context};
 use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 use vorocosm::cells::stats::{CellNumbers, CellStats};
-use vorocosm::cells::{Order, Selection};
+use vorocosm::cells::{Order, Selection, Tessellation};
+
+const EXAMPLES: &str = "\
+Examples:
+  vorocosm cells --poisson 1e5 --side 100 --length-unit Mpc/h --summary
+  vorocosm cells --seeds seeds.csv --box 0,0,0,50,50,50 --periodic --out cells.csv --faces faces.csv
+  vorocosm cells --lattice bcc --per-side 16 --periodic --out - | head
+
+Units: x,y,z in the length unit L; volume L³; area L². Tables are written complete or not at all.";
 
 /// Compute exact Voronoi cells.
 #[derive(clap::Args, Debug)]
+#[command(after_help = EXAMPLES)]
 pub struct CellsArgs {
     #[command(flatten)]
     pub sd: SeedDomainArgs,
-    /// Cells table (id,x,y,z,volume,area,faces,vertices,edges).
+    /// Cells table (id,x,y,z,volume,area,faces,vertices,edges), `-` for stdout.
     #[arg(long, value_name = "cells.csv")]
     pub out: Option<PathBuf>,
-    /// Faces table (cell,neighbor,area,vertices,nx,ny,nz); neighbor < 0 is a wall.
+    /// Faces table (cell,neighbor,area,vertices,nx,ny,nz; neighbor < 0 is a wall), `-` for
+    /// stdout.
     #[arg(long, value_name = "faces.csv")]
     pub faces: Option<PathBuf>,
-    /// Print a JSON summary on stdout.
+    /// Print a JSON summary (statistics and run metadata) on stdout.
     #[arg(long)]
     pub summary: bool,
 }
 
-fn create(p: &PathBuf) -> anyhow::Result<std::io::BufWriter<std::fs::File>> {
-    let f = std::fs::File::create(p).with_context(|| format!("creating {}", p.display()))?;
-    Ok(std::io::BufWriter::new(f))
+/// Number of cells the visit will report.
+pub fn reported_cells(t: &Tessellation) -> u64 {
+    match t.inner() {
+        None => t.len() as u64,
+        Some(_) => (0..t.len() as u32).filter(|&i| t.is_reported(i)).count() as u64,
+    }
+}
+
+/// Refuses an analysis box that holds no seed (the amplify guard with too few seeds).
+///
+/// # Errors
+/// No cell is reported.
+pub fn require_cells(t: &Tessellation, n: u64) -> anyhow::Result<()> {
+    if n == 0 {
+        match t.inner() {
+            Some(b) => bail!(
+                "no seed lies in the analysis box ({:?} .. {:?}): with --amplify the {} seeds fill the enlarged box; use more seeds or a smaller factor",
+                b.lo,
+                b.hi,
+                t.len()
+            ),
+            None => bail!("no cell to report"),
+        }
+    }
+    Ok(())
 }
 
 /// Runs the sub-command.
 pub fn run(a: CellsArgs) -> anyhow::Result<()> {
-    let pool = a.sd.pool()?;
+    let mut outs = Vec::new();
+    if let Some(p) = &a.out {
+        outs.push(("--out", p.as_path()));
+    }
+    if let Some(p) = &a.faces {
+        outs.push(("--faces", p.as_path()));
+    }
+    if a.summary {
+        outs.push(("--summary", std::path::Path::new("-")));
+    }
+    if outs.is_empty() {
+        bail!("nothing to write: give --out FILE, --faces FILE or --summary");
+    }
+    let ins: Vec<(&str, &std::path::Path)> =
+        a.sd.seeds
+            .iter()
+            .map(|p| ("--seeds", p.as_path()))
+            .collect();
+    output::check_distinct(&outs, &ins)?;
+    common::check_memory(&a.sd.memory_need()?)?;
+    let pool = common::pool()?;
     let threads = pool.current_num_threads();
+    let progress = Progress::start();
     pool.install(|| -> anyhow::Result<()> {
-        let t = a.sd.tessellation()?;
+        let t = a.sd.tessellation(&progress)?;
+        let n_cells = reported_cells(&t);
+        require_cells(&t, n_cells)?;
         let start = Instant::now();
         let mut stats = CellStats::default();
-        let mut cw = a.out.as_ref().map(create).transpose()?;
-        let mut fw = a.faces.as_ref().map(create).transpose()?;
+        let mut cw = a.out.as_deref().map(OutFile::create).transpose()?;
+        let mut fw = a.faces.as_deref().map(OutFile::create).transpose()?;
         if let Some(w) = cw.as_mut() {
             writeln!(w, "{}", vorocosm::io::csv::CELLS_HEADER)?;
         }
         if let Some(w) = fw.as_mut() {
             writeln!(w, "{}", vorocosm::io::csv::FACES_HEADER)?;
         }
+        progress.phase("cells", Some(n_cells));
         if cw.is_none() && fw.is_none() {
             t.visit_numbers(&Selection::All, Order::Spatial, |n| {
                 stats.add(&n);
+                progress.inc(1);
                 Ok(())
             })?;
         } else {
@@ -70,6 +129,10 @@ pub fn run(a: CellsArgs) -> anyhow::Result<()> {
                 },
                 |(n, row, frows)| {
                     stats.add(&n);
+                    progress.inc(1);
+                    if io_err.is_some() {
+                        return Ok(());
+                    }
                     let r = (|| -> std::io::Result<()> {
                         if let Some(w) = cw.as_mut() {
                             w.write_all(&row)?;
@@ -80,19 +143,23 @@ pub fn run(a: CellsArgs) -> anyhow::Result<()> {
                         Ok(())
                     })();
                     if let Err(e) = r {
-                        io_err.get_or_insert(e);
+                        io_err = Some(e);
+                        // Stop the visit: nothing more can be written.
+                        return Err(vorocosm::Error::Internal("write failed".into()));
                     }
                     Ok(())
                 },
-            )?;
+            )
+            .or_else(|e| if io_err.is_some() { Ok(()) } else { Err(e) })?;
             if let Some(e) = io_err {
-                return Err(e).context("writing the tables");
+                return Err(e.into());
             }
-            if let Some(mut w) = cw {
-                w.flush().context("writing the cells table")?;
+            progress.phase("writing the tables", None);
+            if let Some(w) = cw {
+                w.finish().context("the cells table")?;
             }
-            if let Some(mut w) = fw {
-                w.flush().context("writing the faces table")?;
+            if let Some(w) = fw {
+                w.finish().context("the faces table")?;
             }
         }
         let seconds = start.elapsed().as_secs_f64();
@@ -103,6 +170,7 @@ pub fn run(a: CellsArgs) -> anyhow::Result<()> {
                 None => t.domain().volume(),
             };
             let (exact, sos, unresolved) = vorocosm::geom::predicates::exact_path_counters();
+            let u = &a.sd.length_unit;
             let j = serde_json::json!({
                 "cells": s.cells,
                 "box_volume": box_volume,
@@ -126,8 +194,19 @@ pub fn run(a: CellsArgs) -> anyhow::Result<()> {
                 "ties_broken": sos,
                 "unresolved_ties": unresolved,
                 "version": env!("CARGO_PKG_VERSION"),
+                "units": {
+                    "box_volume": format!("{u}^3"), "volume_sum": format!("{u}^3"),
+                    "mean_volume": format!("{u}^3"), "var_volume": format!("{u}^6"),
+                    "mean_area": format!("{u}^2"), "seconds": "s",
+                },
+                "meta": common::run_meta(
+                    a.sd.poisson.map(|_| a.sd.seed),
+                    Some(a.sd.domain_meta(&t)),
+                    Some(u),
+                ),
             });
-            println!("{}", serde_json::to_string_pretty(&j)?);
+            progress.finish();
+            output::print_json(&j)?;
         }
         Ok(())
     })

@@ -1,8 +1,35 @@
-//! Helpers shared by the sub-commands.
+//! Helpers shared by the sub-commands: error lines, number parsing, the seed and domain options
+//! and the run metadata of every `--summary`.
+
+use super::limits::{self, MemoryNeed};
+use super::progress::{self, Progress};
+use anyhow::{bail, Context};
+use std::io::Write;
+use std::path::PathBuf;
+use vorocosm::cells::{Domain, Tessellation};
+use vorocosm::geom::Aabb;
+use vorocosm::seeds::{Lattice, SeedSet};
+
+/// Longest error line printed (characters): long inputs echoed by a message are cut.
+pub const MAX_ERROR_LINE: usize = 300;
+
+/// Prints `error: msg` as one line of at most [`MAX_ERROR_LINE`] characters (a closed stderr
+/// is ignored: there is nowhere left to report to).
+pub fn print_error_line(msg: &str) {
+    let one: String = msg
+        .chars()
+        .map(|c| if c == '\n' || c == '\r' { ' ' } else { c })
+        .collect();
+    let mut line = format!("error: {one}");
+    if line.chars().count() > MAX_ERROR_LINE {
+        line = line.chars().take(MAX_ERROR_LINE - 1).collect::<String>() + "…";
+    }
+    let _ = writeln!(std::io::stderr(), "{line}");
+}
 
 /// Prints an error and its causes on one line of stderr.
 pub fn report_error(e: &anyhow::Error) {
-    let mut msg = format!("error: {e}");
+    let mut msg = format!("{e}");
     for cause in e.chain().skip(1) {
         let c = cause.to_string();
         if !msg.contains(&c) {
@@ -10,32 +37,27 @@ pub fn report_error(e: &anyhow::Error) {
             msg.push_str(&c);
         }
     }
-    eprintln!("{}", msg.replace('\n', " "));
+    print_error_line(&msg);
 }
 
 /// Parses a number, accepting fractions like `7/3`.
 pub fn parse_number(s: &str) -> Result<f64, String> {
     let t = s.trim();
+    let bad = || format!("'{}' is not a number", limits::clip(s));
     let v = if let Some((a, b)) = t.split_once('/') {
-        let a: f64 = a
-            .trim()
-            .parse()
-            .map_err(|_| format!("'{s}' is not a number"))?;
-        let b: f64 = b
-            .trim()
-            .parse()
-            .map_err(|_| format!("'{s}' is not a number"))?;
+        let a: f64 = a.trim().parse().map_err(|_| bad())?;
+        let b: f64 = b.trim().parse().map_err(|_| bad())?;
         if b == 0.0 {
-            return Err(format!("'{s}': division by zero"));
+            return Err(format!("'{}': division by zero", limits::clip(s)));
         }
         a / b
     } else {
-        t.parse().map_err(|_| format!("'{s}' is not a number"))?
+        t.parse().map_err(|_| bad())?
     };
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(format!("'{s}' is not a finite number"))
+        Err(format!("'{}' is not a finite number", limits::clip(s)))
     }
 }
 
@@ -58,31 +80,52 @@ pub fn parse_list(s: &str) -> Result<Vec<f64>, String> {
         .collect()
 }
 
-use anyhow::{bail, Context};
-use std::path::PathBuf;
-use vorocosm::cells::{Domain, Tessellation};
-use vorocosm::geom::Aabb;
-use vorocosm::seeds::{Lattice, SeedSet};
+/// Builds the rayon pool of the run (global `--threads`, capped with a warning).
+///
+/// # Errors
+/// The pool cannot be created.
+pub fn pool() -> anyhow::Result<rayon::ThreadPool> {
+    let (t, warning) = limits::threads(super::global().threads);
+    if let Some(w) = warning {
+        progress::warn(&w);
+    }
+    let mut b = rayon::ThreadPoolBuilder::new();
+    if let Some(t) = t {
+        b = b.num_threads(t);
+    }
+    b.build().context("creating the thread pool")
+}
+
+/// Checks a run's memory need against the limit of this run (`--max-memory` or the detected
+/// available memory).
+///
+/// # Errors
+/// The need exceeds the limit.
+pub fn check_memory(need: &MemoryNeed) -> anyhow::Result<()> {
+    let lim = limits::memory_limit(super::global().max_memory);
+    need.check(lim.as_ref())
+}
 
 /// The seed and domain options shared by `cells`, `section`, `mesh` and `stereology`.
 #[derive(clap::Args, Debug, Clone)]
 pub struct SeedDomainArgs {
-    /// Seeds from a CSV file with a header naming columns x,y,z (other columns ignored).
+    /// Seeds from a CSV file with a header naming columns x,y,z (other columns ignored); needs
+    /// --side or --box.
     #[arg(long, value_name = "FILE.csv", group = "seedsrc")]
     pub seeds: Option<PathBuf>,
-    /// N uniform (Poisson) seeds in the domain.
-    #[arg(long, value_name = "N", group = "seedsrc")]
+    /// N uniform (Poisson) seeds in the domain (1e5 accepted).
+    #[arg(long, value_name = "N", group = "seedsrc", value_parser = limits::count::<2>, allow_hyphen_values = true)]
     pub poisson: Option<usize>,
     /// A lattice: sc, bcc or fcc (with --per-side K).
     #[arg(long, value_name = "sc|bcc|fcc", group = "seedsrc")]
     pub lattice: Option<Lattice>,
-    /// Lattice cells per side K (spacing h = L/K).
-    #[arg(long, value_name = "K")]
+    /// Lattice cells per side K (spacing h = L/K; K³, 2K³ or 4K³ seeds).
+    #[arg(long, value_name = "K", value_parser = limits::count::<1>, allow_hyphen_values = true)]
     pub per_side: Option<usize>,
-    /// Cube [0, L]^3.
+    /// The cube [0, L]³, in --length-unit [default: 1 when neither --side nor --box is given].
     #[arg(long, value_name = "L", conflicts_with = "bbox", allow_hyphen_values = true, value_parser = parse_number)]
     pub side: Option<f64>,
-    /// Box x0,y0,z0,x1,y1,z1.
+    /// The box x0,y0,z0,x1,y1,z1, in --length-unit.
     #[arg(
         long = "box",
         id = "bbox",
@@ -90,23 +133,26 @@ pub struct SeedDomainArgs {
         allow_hyphen_values = true
     )]
     pub bbox: Option<NumList>,
-    /// Fully periodic box.
+    /// Fully periodic box (default: walls).
     #[arg(long)]
     pub periodic: bool,
     /// The paper's guard: seeds fill the box enlarged by F (sides × F, same centre), cells are
-    /// reported for seeds in the given box only.
+    /// reported for seeds in the given box only [default: none].
     #[arg(long, value_name = "F", allow_hyphen_values = true, value_parser = parse_number)]
     pub amplify: Option<f64>,
     /// RNG seed of the Poisson generator.
-    #[arg(long, value_name = "S", default_value_t = vorocosm::config::DEFAULT_RNG_SEED)]
+    #[arg(long, value_name = "S", default_value_t = vorocosm::config::DEFAULT_RNG_SEED, value_parser = limits::rng_seed, allow_hyphen_values = true)]
     pub seed: u64,
-    /// Worker threads (default: all cores).
-    #[arg(long, value_name = "T")]
-    pub threads: Option<usize>,
+    /// Name of the length unit of coordinates, recorded in every output (e.g. Mpc/h).
+    #[arg(long, value_name = "UNIT", default_value = "unit")]
+    pub length_unit: String,
 }
 
 impl SeedDomainArgs {
     /// The analysis box.
+    ///
+    /// # Errors
+    /// A malformed or empty box.
     pub fn analysis_box(&self) -> anyhow::Result<Aabb> {
         if let Some(NumList(b)) = &self.bbox {
             if b.len() != 6 {
@@ -116,7 +162,7 @@ impl SeedDomainArgs {
             for k in 0..3 {
                 if bx.hi[k] <= bx.lo[k] {
                     bail!(
-                        "--box has zero or negative extent on axis {k}: {} .. {}",
+                        "--box has zero or negative extent on axis {k}: {:?} .. {:?}",
                         bx.lo[k],
                         bx.hi[k]
                     );
@@ -126,27 +172,84 @@ impl SeedDomainArgs {
         }
         let l = self.side.unwrap_or(1.0);
         if l <= 0.0 {
-            bail!("--side must be positive, got {l}");
+            bail!("--side must be positive, got {l:?}");
         }
         Ok(Aabb::new([0.0; 3], [l; 3]))
     }
 
-    /// Builds a rayon pool honouring --threads.
-    pub fn pool(&self) -> anyhow::Result<rayon::ThreadPool> {
-        let mut b = rayon::ThreadPoolBuilder::new();
-        if let Some(t) = self.threads {
-            if t == 0 {
-                bail!("--threads must be at least 1");
-            }
-            b = b.num_threads(t);
+    /// The flag that named the domain (for messages).
+    fn domain_flag(&self) -> &'static str {
+        if self.bbox.is_some() {
+            "--box"
+        } else if self.side.is_some() {
+            "--side"
+        } else {
+            "the default --side 1"
         }
-        b.build().context("creating the thread pool")
     }
 
-    /// Reads or generates the seeds and builds the tessellation.
-    pub fn tessellation(&self) -> anyhow::Result<Tessellation> {
+    /// The number of seeds the run will hold (for a file: an estimate from its size, at least
+    /// one seed per 24 bytes), checked against the 32-bit id limit.
+    ///
+    /// # Errors
+    /// More seeds than ids, or no seed source.
+    pub fn seed_count(&self) -> anyhow::Result<u64> {
+        let n: u128 = if let Some(p) = &self.seeds {
+            let len = std::fs::metadata(p)
+                .with_context(|| format!("reading seeds from {}", p.display()))?
+                .len();
+            (len / 24).max(2) as u128
+        } else if let Some(n) = self.poisson {
+            n as u128
+        } else if let Some(kind) = self.lattice {
+            let k = self.per_side.context("--lattice needs --per-side K")? as u128;
+            k.pow(3) * kind.offsets().len() as u128
+        } else {
+            bail!(
+                "no seeds: give --seeds FILE.csv, --poisson N or --lattice sc|bcc|fcc --per-side K"
+            );
+        };
+        if n > limits::MAX_SEEDS as u128 && self.seeds.is_none() {
+            let what = if self.poisson.is_some() {
+                format!("--poisson {n}")
+            } else {
+                format!(
+                    "--lattice --per-side {} gives {n} seeds",
+                    self.per_side.unwrap_or(0)
+                )
+            };
+            bail!(
+                "{what}: at most {} seeds (seed ids are 32-bit)",
+                limits::MAX_SEEDS
+            );
+        }
+        Ok(n as u64)
+    }
+
+    /// The memory of the tessellation, for [`check_memory`].
+    ///
+    /// # Errors
+    /// As [`SeedDomainArgs::seed_count`].
+    pub fn memory_need(&self) -> anyhow::Result<MemoryNeed> {
+        let n = self.seed_count()?;
+        let mut m = MemoryNeed::default();
+        m.add(
+            n as u128 * limits::BYTES_PER_SEED as u128,
+            format!("{n} seeds at ~{} B each", limits::BYTES_PER_SEED),
+        );
+        Ok(m)
+    }
+
+    /// Reads or generates the seeds and builds the tessellation (progress: its phases).
+    ///
+    /// # Errors
+    /// Bad options or bad seeds, one line each.
+    pub fn tessellation(&self, progress: &Progress) -> anyhow::Result<Tessellation> {
         if self.seeds.is_some() && self.side.is_none() && self.bbox.is_none() {
             bail!("--seeds needs the domain: give --side L or --box x0,y0,z0,x1,y1,z1");
+        }
+        if self.per_side.is_some() && self.lattice.is_none() {
+            bail!("--per-side only applies to --lattice");
         }
         let inner = self.analysis_box()?;
         let base = if self.periodic {
@@ -154,39 +257,89 @@ impl SeedDomainArgs {
         } else {
             Domain::walls(inner.lo, inner.hi)
         };
-        base.validate()?;
+        base.validate()
+            .with_context(|| format!("the box of {}", self.domain_flag()))?;
         let domain = match self.amplify {
             Some(f) => {
                 if self.periodic {
                     bail!("--amplify is a guard for boxes with walls; a periodic box needs none");
                 }
-                base.amplified(f)?
+                let d = base.amplified(f)?;
+                d.validate().with_context(|| {
+                    format!("the box of {} amplified by {f:?}", self.domain_flag())
+                })?;
+                d
             }
             None => base,
         };
+        let generated = self.seeds.is_none();
         let seeds = if let Some(p) = &self.seeds {
+            progress.phase(&format!("reading {}", p.display()), None);
             vorocosm::io::csv::read_seeds(p)
                 .with_context(|| format!("reading seeds from {}", p.display()))?
         } else if let Some(n) = self.poisson {
-            if n < 2 {
-                bail!("--poisson needs at least 2 seeds, got {n}");
-            }
+            progress.phase("generating seeds", None);
             SeedSet::poisson(n, &domain.bounds, self.seed)?
         } else if let Some(kind) = self.lattice {
             let k = self.per_side.context("--lattice needs --per-side K")?;
+            progress.phase("generating the lattice", None);
             SeedSet::lattice(kind, k, &domain.bounds)?
         } else {
             bail!(
                 "no seeds: give --seeds FILE.csv, --poisson N or --lattice sc|bcc|fcc --per-side K"
             );
         };
-        if self.per_side.is_some() && self.lattice.is_none() {
-            bail!("--per-side only applies to --lattice");
-        }
-        let mut t = Tessellation::new(seeds, domain)?.with_progress(true);
-        if self.amplify.is_some() {
-            t = t.with_inner(inner)?;
-        }
+        progress.phase("building the neighbour grid", None);
+        let t = match Tessellation::new(seeds, domain) {
+            Err(vorocosm::Error::CoordinateRange { value, .. }) if generated => bail!(
+                "{}: the box is too small (or too large) for exact predicates: a generated seed has the coordinate {value:e}, and coordinates must be 0 or within [1e-40, 1e50]; choose a length unit in which the box is larger",
+                self.domain_flag()
+            ),
+            r => r?,
+        };
+        let t = if self.amplify.is_some() {
+            t.with_inner(inner)?
+        } else {
+            t
+        };
         Ok(t)
     }
+
+    /// The domain part of the run metadata.
+    pub fn domain_meta(&self, t: &Tessellation) -> serde_json::Value {
+        let d = t.domain();
+        let inner = t.inner().copied().unwrap_or(d.bounds);
+        serde_json::json!({
+            "lo": d.bounds.lo,
+            "hi": d.bounds.hi,
+            "periodic": d.periodic,
+            "amplify": self.amplify,
+            "analysis_lo": inner.lo,
+            "analysis_hi": inner.hi,
+            "seed_source": if let Some(p) = &self.seeds {
+                format!("file {}", p.display())
+            } else if let Some(n) = self.poisson {
+                format!("poisson {n}")
+            } else {
+                format!("lattice {:?} per side {}", self.lattice, self.per_side.unwrap_or(0))
+            },
+        })
+    }
+}
+
+/// The metadata of every `--summary` (and, with the io layer, of every table header): version,
+/// command line, RNG seed, domain and units.
+pub fn run_meta(
+    rng_seed: Option<u64>,
+    domain: Option<serde_json::Value>,
+    length_unit: Option<&str>,
+) -> serde_json::Value {
+    let argv: Vec<String> = std::env::args().collect();
+    serde_json::json!({
+        "vorocosm_version": env!("CARGO_PKG_VERSION"),
+        "command_line": argv,
+        "rng_seed": rng_seed,
+        "domain": domain,
+        "length_unit": length_unit,
+    })
 }

@@ -2,14 +2,25 @@
 //! `[{"x": ..., "value": ...}, ...]`.
 
 use super::common::{parse_list, parse_number};
+use super::output;
 use anyhow::{anyhow, Context};
 use clap::Args;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use vorocosm::analytic::curves::{curve_names, NamedCurve};
 
+const EXAMPLES: &str = "\
+Examples:
+  vorocosm curve --list
+  vorocosm curve kiang-pdf --param c=3.31 --at 0.5,1,2
+  vorocosm curve pvt-section-area-sf --at 10,20 --ln
+
+Prints [{\"x\": …, \"value\": …}] on stdout. x is in the curve's own units (normalized
+volumes, areas in λ^{-2/3}, radii in λ^{-1/3}: see docs/analytic.md).";
+
 /// Arguments of `vorocosm curve`.
 #[derive(Args, Debug)]
+#[command(after_help = EXAMPLES)]
 pub struct CurveArgs {
     /// Curve name, e.g. kiang-pdf, fn-sf, pvt-section-area-df (see --list).
     #[arg(required_unless_present = "list")]
@@ -59,8 +70,7 @@ fn parse_params(items: &[String]) -> anyhow::Result<BTreeMap<String, f64>> {
 /// Runs the sub-command.
 pub fn run(args: CurveArgs) -> anyhow::Result<()> {
     if args.list {
-        println!("{}", serde_json::to_string_pretty(&curve_names())?);
-        return Ok(());
+        return output::print_json(&curve_names());
     }
     let name = args.name.unwrap_or_default();
     let xs = parse_list(args.at.as_deref().unwrap_or("")).map_err(|e| anyhow!("--at: {e}"))?;
@@ -73,7 +83,7 @@ pub fn run(args: CurveArgs) -> anyhow::Result<()> {
     for &x in &xs {
         let (value, ln) = curve
             .eval_with_ln(x)
-            .with_context(|| format!("curve {name} at x = {x}"))?;
+            .with_context(|| format!("curve {name} at x = {x:?}"))?;
         out.push(Point {
             x,
             value,
@@ -84,6 +94,5 @@ pub fn run(args: CurveArgs) -> anyhow::Result<()> {
             },
         });
     }
-    println!("{}", serde_json::to_string_pretty(&out)?);
-    Ok(())
+    output::print_json(&out)
 }

@@ -1,8 +1,10 @@
 //! `vorocosm mesh`: exact face meshes for ParaView, MeshLab, Blender (VTK, VTU, PLY, OBJ).
 
-use super::common::{parse_list, SeedDomainArgs};
+use super::common::{self, parse_list, SeedDomainArgs};
+use super::output;
+use super::progress::Progress;
 use anyhow::{bail, Context};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 use vorocosm::geom::Aabb;
 use vorocosm::io::mesh::{build_mesh, read_ids, write_mesh, MeshFormat, MeshSelection};
@@ -20,8 +22,17 @@ pub enum FormatArg {
     Obj,
 }
 
+const EXAMPLES: &str = "\
+Examples:
+  vorocosm mesh --poisson 1000 --format vtu --out cells.vtu
+  vorocosm mesh --poisson 1e4 --side 10 --format ply --faces-only --select sphere:5,5,5,2 --out faces.ply
+  vorocosm mesh --seeds seeds.csv --side 1 --format obj --out - > cells.obj
+
+Coordinates in the length unit of the seeds. The file is written complete or not at all.";
+
 /// Write exact face meshes of the tessellation.
 #[derive(clap::Args, Debug)]
+#[command(after_help = EXAMPLES)]
 pub struct MeshArgs {
     #[command(flatten)]
     pub sd: SeedDomainArgs,
@@ -40,9 +51,44 @@ pub struct MeshArgs {
     /// PLY only: write ASCII instead of binary little-endian.
     #[arg(long)]
     pub ascii: bool,
-    /// Output file (required).
+    /// Output file (required); `-` for stdout.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
+    /// Print a JSON summary (counts, bytes and run metadata) on stdout.
+    #[arg(long)]
+    pub summary: bool,
+}
+
+/// Memory of the mesh: ~3 kB per selected cell (the welded mesh ~1.3 kB and the builder's
+/// peak ~1.7 kB, measured on 1e5 Poisson cells), the selected share estimated from the
+/// selection's volume.
+fn mesh_need(
+    sd: &SeedDomainArgs,
+    sel: &MeshSelection,
+) -> anyhow::Result<super::limits::MemoryNeed> {
+    let mut m = sd.memory_need()?;
+    let n = sd.seed_count()? as f64;
+    let b = sd.analysis_box()?;
+    let share = match sel {
+        MeshSelection::Box(x) => {
+            let v: f64 = (0..3)
+                .map(|k| (x.hi[k].min(b.hi[k]) - x.lo[k].max(b.lo[k])).max(0.0))
+                .product();
+            (v / b.volume()).min(1.0)
+        }
+        MeshSelection::Sphere { radius, .. } => {
+            (4.0 / 3.0 * std::f64::consts::PI * radius.powi(3) / b.volume()).min(1.0)
+        }
+        MeshSelection::Plane { .. } => (3.0 * n.powf(-1.0 / 3.0)).min(1.0),
+        MeshSelection::Ids(v) => (v.len() as f64 / n).min(1.0),
+        MeshSelection::All => 1.0,
+    };
+    let cells = (n * share).ceil();
+    m.add(
+        (cells * 3000.0) as u128,
+        format!("a mesh of ~{cells:.0} cells at ~3 kB each"),
+    );
+    Ok(m)
 }
 
 /// Parses a `--select` value.
@@ -111,6 +157,24 @@ pub fn run(a: MeshArgs) -> anyhow::Result<()> {
             .context("--format vtk|vtu|ply|obj is required")?,
     )?;
     let out = a.out.clone().context("--out FILE is required")?;
+    let mut outs = vec![("--out", out.as_path())];
+    if a.summary {
+        outs.push(("--summary", Path::new("-")));
+    }
+    let mut ins: Vec<(&str, &Path)> =
+        a.sd.seeds
+            .iter()
+            .map(|p| ("--seeds", p.as_path()))
+            .collect();
+    let ids_file = a
+        .select
+        .as_deref()
+        .and_then(|s| s.strip_prefix("ids:"))
+        .map(PathBuf::from);
+    if let Some(p) = &ids_file {
+        ins.push(("--select ids:", p.as_path()));
+    }
+    output::check_distinct(&outs, &ins)?;
     let sel = match &a.select {
         Some(s) => parse_select(s)?,
         None => MeshSelection::All,
@@ -125,11 +189,14 @@ pub fn run(a: MeshArgs) -> anyhow::Result<()> {
         FormatArg::Ply => MeshFormat::PlyBinary,
         FormatArg::Obj => MeshFormat::Obj,
     };
-    let pool = a.sd.pool()?;
+    common::check_memory(&mesh_need(&a.sd, &sel)?)?;
+    let pool = common::pool()?;
     let threads = pool.current_num_threads();
+    let progress = Progress::start();
     pool.install(|| -> anyhow::Result<()> {
-        let t = a.sd.tessellation()?;
+        let t = a.sd.tessellation(&progress)?;
         let start = Instant::now();
+        progress.phase("computing the cells and welding the mesh", None);
         let m = build_mesh(&t, &sel, a.faces_only)?;
         if m.cells.is_empty() {
             bail!(
@@ -138,7 +205,10 @@ pub fn run(a: MeshArgs) -> anyhow::Result<()> {
             );
         }
         let bytes = m.heap_bytes();
-        write_mesh(&out, &m, format)?;
+        progress.phase(&format!("writing {}", out.display()), None);
+        output::write_via_path(&out, |p| {
+            write_mesh(p, &m, format).with_context(|| format!("writing {}", out.display()))
+        })?;
         let seconds = start.elapsed().as_secs_f64();
         let wall_faces = m.face_neighbor.iter().filter(|&&n| n < 0).count();
         let j = serde_json::json!({
@@ -160,8 +230,17 @@ pub fn run(a: MeshArgs) -> anyhow::Result<()> {
             "seconds": seconds,
             "threads": threads,
             "version": env!("CARGO_PKG_VERSION"),
+            "units": {"volume_sum": format!("{}^3", a.sd.length_unit), "mesh_bytes": "B"},
+            "meta": common::run_meta(
+                a.sd.poisson.map(|_| a.sd.seed),
+                Some(a.sd.domain_meta(&t)),
+                Some(&a.sd.length_unit),
+            ),
         });
-        println!("{}", serde_json::to_string_pretty(&j)?);
+        progress.finish();
+        if a.summary {
+            output::print_json(&j)?;
+        }
         Ok(())
     })
 }

@@ -1,15 +1,28 @@
 //! `vorocosm section`: exact sections of the tessellation by planes or spheres.
 
-use super::common::{NumList, SeedDomainArgs};
+use super::cells::{reported_cells, require_cells};
+use super::common::{self, NumList, SeedDomainArgs};
+use super::limits::{self, MemoryNeed};
+use super::output::{self, OutFile};
+use super::progress::Progress;
 use anyhow::{bail, Context};
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use vorocosm::cells::Order;
 use vorocosm::sections::plane::{random_triples, visit_sections_flat, Plane, SummaryAcc};
 use vorocosm::sections::sphere::{visit_sphere_sections, Sphere};
 
+const EXAMPLES: &str = "\
+Examples:
+  vorocosm section --poisson 1e5 --side 10 --triples 5 --out sections.csv --summary
+  vorocosm section --seeds seeds.csv --side 1 --plane 0,0,1,0.5 --polygons polygons.csv
+  vorocosm section --poisson 1e4 --periodic --sphere 0.5,0.5,0.5,0.3 --summary
+
+Units: areas L², perimeters L, solid angles sr (L = --length-unit). A plane is n·x = d.";
+
 /// Exact plane or sphere sections of the Voronoi cells.
 #[derive(clap::Args, Debug)]
+#[command(after_help = EXAMPLES)]
 #[command(group(clap::ArgGroup::new("what").required(true).args(["plane", "triples", "sphere"])))]
 pub struct SectionArgs {
     #[command(flatten)]
@@ -19,37 +32,81 @@ pub struct SectionArgs {
     pub plane: Vec<NumList>,
     /// The paper's protocol: K triples of mutually perpendicular planes, random orientations,
     /// through random points of the box.
-    #[arg(long, value_name = "K")]
+    #[arg(long, value_name = "K", value_parser = limits::count::<1>, allow_hyphen_values = true)]
     pub triples: Option<usize>,
     /// RNG seed of the random triples.
-    #[arg(long, value_name = "S", default_value_t = vorocosm::config::DEFAULT_RNG_SEED)]
+    #[arg(long, value_name = "S", default_value_t = vorocosm::config::DEFAULT_RNG_SEED, value_parser = limits::rng_seed, allow_hyphen_values = true)]
     pub plane_seed: u64,
     /// A sphere (repeatable).
     #[arg(long, value_name = "cx,cy,cz,R", allow_hyphen_values = true)]
     pub sphere: Vec<NumList>,
     /// Sections table: plane,cell,area,perimeter,vertices,boundary (planes) or
-    /// sphere,cell,solid_angle,area,arcs (spheres).
+    /// sphere,cell,solid_angle,area,arcs (spheres); `-` for stdout.
     #[arg(long, value_name = "sections.csv")]
     pub out: Option<PathBuf>,
-    /// Polygon vertices: plane,cell,k,x,y,z.
+    /// Polygon vertices: plane,cell,k,x,y,z; `-` for stdout.
     #[arg(long, value_name = "polygons.csv")]
     pub polygons: Option<PathBuf>,
-    /// Print a JSON summary on stdout.
+    /// Print a JSON summary (statistics and run metadata) on stdout.
     #[arg(long)]
     pub summary: bool,
 }
 
-fn create(p: &PathBuf) -> anyhow::Result<std::io::BufWriter<std::fs::File>> {
-    let f = std::fs::File::create(p).with_context(|| format!("creating {}", p.display()))?;
-    Ok(std::io::BufWriter::new(f))
+/// Memory of one chunk of sectioned cells: polygons per plane bounded by 2.06 n^{2/3} (the
+/// largest cross-section of a box, √2 L², over the mean section area 0.687 λ^{-2/3}) at
+/// ~220 B per polygon (record and vertices), and 32 B per plane.
+fn section_need(sd: &SeedDomainArgs, planes: u128) -> anyhow::Result<MemoryNeed> {
+    let mut m = sd.memory_need()?;
+    let n = sd.seed_count()? as f64;
+    let chunk = (vorocosm::config::STREAM_CHUNK as f64 / n).min(1.0);
+    let polys = planes as f64 * 2.06 * n.powf(2.0 / 3.0) * chunk;
+    m.add(planes * 32, format!("{planes} planes"));
+    m.add(
+        (polys * 220.0) as u128,
+        format!("~{polys:.0} polygons in flight ({planes} planes)"),
+    );
+    Ok(m)
 }
 
 /// Runs the sub-command.
 pub fn run(a: SectionArgs) -> anyhow::Result<()> {
-    let pool = a.sd.pool()?;
+    let mut outs = Vec::new();
+    if let Some(p) = &a.out {
+        outs.push(("--out", p.as_path()));
+    }
+    if let Some(p) = &a.polygons {
+        outs.push(("--polygons", p.as_path()));
+    }
+    if a.summary {
+        outs.push(("--summary", Path::new("-")));
+    }
+    if outs.is_empty() {
+        bail!("nothing to write: give --out FILE, --polygons FILE or --summary");
+    }
+    let ins: Vec<(&str, &Path)> =
+        a.sd.seeds
+            .iter()
+            .map(|p| ("--seeds", p.as_path()))
+            .collect();
+    output::check_distinct(&outs, &ins)?;
+    let n_planes = match a.triples {
+        Some(k) => 3 * k as u128,
+        None => (a.plane.len() + a.sphere.len()) as u128,
+    };
+    common::check_memory(&section_need(&a.sd, n_planes)?)?;
+    let pool = common::pool()?;
+    let progress = Progress::start();
+    let unit = a.sd.length_unit.clone();
     pool.install(|| -> anyhow::Result<()> {
-        let t = a.sd.tessellation()?;
+        let t = a.sd.tessellation(&progress)?;
+        let n_cells = reported_cells(&t);
+        require_cells(&t, n_cells)?;
         let start = std::time::Instant::now();
+        let meta = common::run_meta(
+            a.sd.poisson.map(|_| a.sd.seed),
+            Some(a.sd.domain_meta(&t)),
+            Some(&unit),
+        );
         if !a.sphere.is_empty() {
             if a.polygons.is_some() {
                 bail!("--polygons applies to plane sections only");
@@ -61,14 +118,19 @@ pub fn run(a: SectionArgs) -> anyhow::Result<()> {
                 }
                 spheres.push(Sphere::new([v[0], v[1], v[2]], v[3])?);
             }
-            let mut w = a.out.as_ref().map(create).transpose()?;
+            let mut w = a.out.as_deref().map(OutFile::create).transpose()?;
             if let Some(w) = w.as_mut() {
                 writeln!(w, "sphere,cell,solid_angle,area,arcs")?;
             }
+            progress.phase("sphere sections", Some(n_cells));
             let mut omega = vec![0.0; spheres.len()];
             let mut regions = 0usize;
             let mut io_err: Option<std::io::Error> = None;
             visit_sphere_sections(&t, &spheres, Order::Id, |regs| {
+                progress.inc(1);
+                if io_err.is_some() {
+                    return Err(vorocosm::Error::Internal("write failed".into()));
+                }
                 for r in regs {
                     omega[r.sphere] += r.solid_angle;
                     regions += 1;
@@ -87,12 +149,13 @@ pub fn run(a: SectionArgs) -> anyhow::Result<()> {
                     }
                 }
                 Ok(())
-            })?;
+            })
+            .or_else(|e| if io_err.is_some() { Ok(()) } else { Err(e) })?;
             if let Some(e) = io_err {
-                return Err(e).context("writing the sections table");
+                return Err(e.into());
             }
-            if let Some(mut w) = w {
-                w.flush().context("writing the sections table")?;
+            if let Some(w) = w {
+                w.finish().context("the sections table")?;
             }
             if a.summary {
                 let j = serde_json::json!({
@@ -103,15 +166,15 @@ pub fn run(a: SectionArgs) -> anyhow::Result<()> {
                     "seeds": t.len(),
                     "seconds": start.elapsed().as_secs_f64(),
                     "version": env!("CARGO_PKG_VERSION"),
+                    "units": {"solid_angle": "sr", "area": format!("{unit}^2")},
+                    "meta": meta,
                 });
-                println!("{}", serde_json::to_string_pretty(&j)?);
+                progress.finish();
+                output::print_json(&j)?;
             }
             return Ok(());
         }
         let planes: Vec<Plane> = if let Some(k) = a.triples {
-            if k == 0 {
-                bail!("--triples K needs K >= 1, got 0");
-            }
             random_triples(
                 k,
                 &vorocosm::sections::plane::analysis_box(&t),
@@ -127,8 +190,8 @@ pub fn run(a: SectionArgs) -> anyhow::Result<()> {
             }
             v
         };
-        let mut w = a.out.as_ref().map(create).transpose()?;
-        let mut pw = a.polygons.as_ref().map(create).transpose()?;
+        let mut w = a.out.as_deref().map(OutFile::create).transpose()?;
+        let mut pw = a.polygons.as_deref().map(OutFile::create).transpose()?;
         if let Some(w) = w.as_mut() {
             writeln!(w, "plane,cell,area,perimeter,vertices,boundary")?;
         }
@@ -142,7 +205,12 @@ pub fn run(a: SectionArgs) -> anyhow::Result<()> {
         } else {
             Order::Id
         };
+        progress.phase(&format!("sections by {} planes", planes.len()), Some(n_cells));
         visit_sections_flat(&t, &planes, order, |cs| {
+            progress.inc(1);
+            if io_err.is_some() {
+                return Err(vorocosm::Error::Internal("write failed".into()));
+            }
             for (p, verts, _) in cs.iter() {
                 acc.add_meta(p);
                 let r = (|| -> std::io::Result<()> {
@@ -170,15 +238,17 @@ pub fn run(a: SectionArgs) -> anyhow::Result<()> {
                 }
             }
             Ok(())
-        })?;
+        })
+        .or_else(|e| if io_err.is_some() { Ok(()) } else { Err(e) })?;
         if let Some(e) = io_err {
-            return Err(e).context("writing the tables");
+            return Err(e.into());
         }
-        if let Some(mut w) = w {
-            w.flush().context("writing the sections table")?;
+        progress.phase("writing the tables", None);
+        if let Some(w) = w {
+            w.finish().context("the sections table")?;
         }
-        if let Some(mut w) = pw {
-            w.flush().context("writing the polygons table")?;
+        if let Some(w) = pw {
+            w.finish().context("the polygons table")?;
         }
         if a.summary {
             let s = acc.summary();
@@ -198,8 +268,11 @@ pub fn run(a: SectionArgs) -> anyhow::Result<()> {
                 "plane_seed": a.plane_seed,
                 "seconds": start.elapsed().as_secs_f64(),
                 "version": env!("CARGO_PKG_VERSION"),
+                "units": {"total_area": format!("{unit}^2"), "mean_area": format!("{unit}^2"), "total_area_all": format!("{unit}^2")},
+                "meta": meta,
             });
-            println!("{}", serde_json::to_string_pretty(&j)?);
+            progress.finish();
+            output::print_json(&j)?;
         }
         Ok(())
     })

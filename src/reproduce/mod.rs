@@ -4,6 +4,9 @@
 //! Implemented so far: the exact engine's invariants, the lattice polyhedra, and the
 //! Poisson–Voronoi cell statistics against their exact values. Each later experiment of the paper
 //! is added here as its engine lands; the report lists those not yet available.
+//!
+//! `summary.json` is versioned ([`SUMMARY_FORMAT_VERSION`]) and has named fields only: a reader
+//! checks `format` and `format_version`, then reads what it needs by name.
 
 use crate::cells::stats::CellStats;
 use crate::cells::validate::validate_tessellation;
@@ -15,6 +18,11 @@ use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Instant;
+
+pub mod stereology;
+
+/// Version of the layout of `summary.json` (incremented when a field changes meaning or goes).
+pub const SUMMARY_FORMAT_VERSION: u32 = 1;
 
 /// Configuration of `vorocosm reproduce` (every field has the embedded default).
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -38,6 +46,15 @@ pub struct ReproduceConfig {
     pub section_triples: usize,
 }
 
+/// A sample statistic beside the model's.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct SampleModel {
+    /// From the sample.
+    pub sample: f64,
+    /// From the model.
+    pub model: f64,
+}
+
 /// The stereology result of the section run (areas in units of λ^{-2/3}).
 #[derive(Clone, Debug, Serialize)]
 pub struct StereologyOutcome {
@@ -45,12 +62,128 @@ pub struct StereologyOutcome {
     pub polygons: usize,
     /// KS d_max of the areas against the paper's F_A.
     pub ks_dmax_area: f64,
-    /// Sample mean area and the F_A model's.
-    pub mean_area: (f64, f64),
-    /// Sample variance of the area and the model's.
-    pub var_area: (f64, f64),
-    /// Fitted models: (model, variable, parameters, χ², d_max).
-    pub models: Vec<(String, String, String, f64, f64)>,
+    /// Its asymptotic p-value.
+    pub ks_pvalue_area: f64,
+    /// Mean area, sample and F_A.
+    pub mean_area: SampleModel,
+    /// Variance of the area, sample and F_A.
+    pub var_area: SampleModel,
+    /// The χ² table: one row per model (parameters by name).
+    pub models: Vec<crate::stats::stereology::ModelRow>,
+}
+
+/// A pass/fail check with its description.
+#[derive(Clone, Debug, Serialize)]
+pub struct CheckRow {
+    /// What was run.
+    pub run: String,
+    /// Whether it passed.
+    pub pass: bool,
+    /// The measured result.
+    pub result: String,
+}
+
+/// One exported mesh.
+#[derive(Clone, Debug, Serialize)]
+pub struct MeshRow {
+    /// File name (in the output folder).
+    pub file: String,
+    /// Points.
+    pub points: usize,
+    /// Faces.
+    pub faces: usize,
+    /// Cells.
+    pub cells: usize,
+}
+
+/// Throughput of the statistics run.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Throughput {
+    /// Cells per second (wall clock).
+    pub cells_per_second: f64,
+    /// Worker threads.
+    pub threads: usize,
+}
+
+impl ReproduceConfig {
+    /// Checks every field (before anything is computed or written).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the first bad field.
+    pub fn validate(&self) -> Result<()> {
+        let max = u32::MAX as usize;
+        let range = |name: &str, v: usize, lo: usize, hi: usize, why: &str| -> Result<()> {
+            if v < lo || v > hi {
+                return Err(Error::param(
+                    name,
+                    format!("{v} is outside {lo} ..= {hi} ({why})"),
+                ));
+            }
+            Ok(())
+        };
+        range(
+            "validate_seeds",
+            self.validate_seeds,
+            10,
+            max,
+            "seeds of the invariant checks",
+        )?;
+        range(
+            "statistics_seeds",
+            self.statistics_seeds,
+            1000,
+            max,
+            "seeds of the statistics run",
+        )?;
+        range(
+            "batches",
+            self.batches,
+            2,
+            (self.statistics_seeds / 100).max(2),
+            "batch means need at least 100 cells per batch for a standard error",
+        )?;
+        let k = self.lattice_per_side;
+        range("lattice_per_side", k, 1, 1024, "a lattice of 4K³ seeds")?;
+        range(
+            "mesh_seeds",
+            self.mesh_seeds,
+            2,
+            10_000_000,
+            "seeds of the exported meshes",
+        )?;
+        range(
+            "section_seeds",
+            self.section_seeds,
+            100,
+            max,
+            "seeds of the section run",
+        )?;
+        range(
+            "section_triples",
+            self.section_triples,
+            1,
+            100_000,
+            "random triples of planes",
+        )?;
+        Ok(())
+    }
+
+    /// The largest number of seeds one experiment holds at a time, and the cells of the meshes
+    /// (for the caller's memory estimate).
+    pub fn peak_seeds(&self) -> (usize, usize) {
+        let lattice = self.lattice_per_side.saturating_pow(3).saturating_mul(4);
+        let seeds = [
+            self.validate_seeds,
+            self.statistics_seeds,
+            lattice,
+            self.mesh_seeds,
+            self.section_seeds,
+        ]
+        .into_iter()
+        .max()
+        .unwrap_or(0);
+        (seeds, self.mesh_seeds)
+    }
 }
 
 impl Default for ReproduceConfig {
@@ -82,8 +215,12 @@ pub struct StatRow {
     pub expected: f64,
     /// Source of the expected value.
     pub source: String,
-    /// (value − expected) / stderr.
-    pub z: f64,
+    /// (value − expected) / stderr; `None` for an exact check (no standard error).
+    pub z: Option<f64>,
+}
+
+fn z_score(value: f64, expected: f64, stderr: f64) -> Option<f64> {
+    (stderr > 0.0 && stderr.is_finite()).then(|| (value - expected) / stderr)
 }
 
 /// One band of the photometric-maximum table.
@@ -91,16 +228,22 @@ pub struct StatRow {
 pub struct PhotometryRow {
     /// Luminosity function.
     pub lf: String,
-    /// Band (bJ magnitudes).
-    pub band: (f64, f64),
-    /// Flux limits (L_sun/Mpc²).
-    pub flux: (f64, f64),
+    /// Bright apparent magnitude of the band (bJ).
+    pub mag_bright: f64,
+    /// Faint apparent magnitude of the band (bJ).
+    pub mag_faint: f64,
+    /// Faint-end flux limit (L_sun/Mpc²).
+    pub flux_min: f64,
+    /// Bright-end flux limit (L_sun/Mpc²).
+    pub flux_max: f64,
     /// Numeric maximum of N(z) between the two fluxes.
     pub z_numeric: f64,
     /// Analytic z_pos-max at the band's central flux.
     pub z_analytic_mid: f64,
-    /// Analytic bounds (at the bright and faint flux).
-    pub z_analytic_bounds: (f64, f64),
+    /// Analytic z_pos-max at the bright flux.
+    pub z_analytic_at_flux_max: f64,
+    /// Analytic z_pos-max at the faint flux.
+    pub z_analytic_at_flux_min: f64,
 }
 
 fn photometry() -> Result<Vec<PhotometryRow>> {
@@ -131,14 +274,14 @@ fn photometry() -> Result<Vec<PhotometryRow>> {
             })?;
             rows.push(PhotometryRow {
                 lf: name.into(),
-                band,
-                flux: (r.flux_min, r.flux_max),
+                mag_bright: band.0,
+                mag_faint: band.1,
+                flux_min: r.flux_min,
+                flux_max: r.flux_max,
                 z_numeric: r.z_pos_max_numeric,
                 z_analytic_mid: r.z_pos_max_analytic,
-                z_analytic_bounds: (
-                    r.z_pos_max_analytic_at_flux_max,
-                    r.z_pos_max_analytic_at_flux_min,
-                ),
+                z_analytic_at_flux_max: r.z_pos_max_analytic_at_flux_max,
+                z_analytic_at_flux_min: r.z_pos_max_analytic_at_flux_min,
             });
         }
     }
@@ -163,36 +306,23 @@ fn sections(cfg: &ReproduceConfig, out_dir: &Path) -> Result<(Vec<StatRow>, Ster
         .map(|p| p.area * unit)
         .collect();
     let sdir = out_dir.join("stereology");
-    std::fs::create_dir_all(&sdir).map_err(|e| Error::Io {
-        path: sdir.clone(),
-        source: e,
-    })?;
-    let st =
-        crate::stats::stereology::analyze_section_areas(&areas, &Default::default(), Some(&sdir))?;
-    let js = serde_json::to_value(&st).map_err(|e| Error::Internal(e.to_string()))?;
+    let params = crate::stats::stereology::StereologyParams::default();
+    let st = crate::stats::stereology::analyze_section_areas(&areas, &params)?;
+    stereology::write_stereology_files(&sdir, &areas, &st, &params)?;
     let a = &st.moments.area;
-    let models = js["models"]
-        .as_array()
-        .map(|v| {
-            v.iter()
-                .map(|m| {
-                    (
-                        m["model"].as_str().unwrap_or("?").to_string(),
-                        m["variable"].as_str().unwrap_or("?").to_string(),
-                        m["parameters"].to_string(),
-                        m["chi2"].as_f64().unwrap_or(f64::NAN),
-                        m["d_max"].as_f64().unwrap_or(f64::NAN),
-                    )
-                })
-                .collect()
-        })
-        .unwrap_or_default();
     let stereo = StereologyOutcome {
         polygons: st.polygons,
         ks_dmax_area: st.ks_dmax_area,
-        mean_area: (a.sample.mean, a.model.mean),
-        var_area: (a.sample.variance, a.model.variance),
-        models,
+        ks_pvalue_area: st.ks_pvalue_area,
+        mean_area: SampleModel {
+            sample: a.sample.mean,
+            model: a.model.mean,
+        },
+        var_area: SampleModel {
+            sample: a.sample.variance,
+            model: a.model.variance,
+        },
+        models: st.models.clone(),
     };
     // Mean number of sides of all sections of inner-seed cells, batch means over planes (the
     // interior-only subset is biased towards small polygons, see docs/sections.md).
@@ -223,7 +353,7 @@ fn sections(cfg: &ReproduceConfig, out_dir: &Path) -> Result<(Vec<StatRow>, Ster
         stderr: se,
         expected: 6.0,
         source: "6 exactly (Euler relation for plane sections)".into(),
-        z: (mean - 6.0) / se,
+        z: z_score(mean, 6.0, se),
     }];
     // A sphere inside the inner box: its regions tile it.
     let sp = Sphere::new([0.5, 0.5, 0.5], 0.4)?;
@@ -237,13 +367,13 @@ fn sections(cfg: &ReproduceConfig, out_dir: &Path) -> Result<(Vec<StatRow>, Ster
         value: omega,
         stderr: 0.0,
         expected: 4.0 * std::f64::consts::PI,
-        source: "4π".into(),
-        z: 0.0,
+        source: "4π (exact check: no standard error)".into(),
+        z: None,
     });
     Ok((rows, stereo))
 }
 
-fn meshes(cfg: &ReproduceConfig, out_dir: &Path) -> Result<Vec<(String, usize, usize, usize)>> {
+fn meshes(cfg: &ReproduceConfig, out_dir: &Path) -> Result<Vec<MeshRow>> {
     use crate::io::mesh::{build_mesh, write_mesh, MeshFormat, MeshSelection};
     let d = Domain::cube(1.0);
     let s = SeedSet::poisson(cfg.mesh_seeds, &d.bounds, cfg.seed)?;
@@ -256,7 +386,12 @@ fn meshes(cfg: &ReproduceConfig, out_dir: &Path) -> Result<Vec<(String, usize, u
         let m = build_mesh(&t, &MeshSelection::All, faces_only)?;
         let p = out_dir.join(name);
         write_mesh(&p, &m, fmt)?;
-        out.push((name.to_string(), m.points.len(), m.n_faces(), m.cells.len()));
+        out.push(MeshRow {
+            file: name.to_string(),
+            points: m.points.len(),
+            faces: m.n_faces(),
+            cells: m.cells.len(),
+        });
         if faces_only {
             let png = out_dir.join("faces.png");
             crate::plot::faces::render_mesh_png(
@@ -270,23 +405,29 @@ fn meshes(cfg: &ReproduceConfig, out_dir: &Path) -> Result<Vec<(String, usize, u
     Ok(out)
 }
 
-/// Everything `reproduce` measured.
+/// Everything `reproduce` measured (serialized as `summary.json`).
 #[derive(Clone, Debug, Serialize)]
 pub struct ReproduceReport {
+    /// Always `vorocosm-reproduce-summary`.
+    pub format: String,
+    /// [`SUMMARY_FORMAT_VERSION`].
+    pub format_version: u32,
+    /// The vorocosm version that wrote it.
+    pub vorocosm_version: String,
     /// The configuration used.
     pub config: ReproduceConfig,
-    /// Invariant checks: name → description of the result.
-    pub invariants: Vec<(String, String)>,
+    /// Invariant checks.
+    pub invariants: Vec<CheckRow>,
     /// Lattice checks.
-    pub lattices: Vec<(String, String)>,
+    pub lattices: Vec<CheckRow>,
     /// Poisson statistics.
     pub statistics: Vec<StatRow>,
-    /// Cells per second of the statistics run, and threads.
-    pub throughput: (f64, usize),
+    /// Throughput of the statistics run.
+    pub throughput: Throughput,
     /// The photometric maximum of the paper's bJ bands (2dFGRS parameter sets).
     pub photometry: Vec<PhotometryRow>,
-    /// The exported face meshes: (file, points, faces, cells).
-    pub meshes: Vec<(String, usize, usize, usize)>,
+    /// The exported face meshes.
+    pub meshes: Vec<MeshRow>,
     /// Exact plane and sphere sections.
     pub sections: Vec<StatRow>,
     /// The paper's stereology check on the exact sections.
@@ -295,7 +436,7 @@ pub struct ReproduceReport {
     pub not_yet: Vec<String>,
 }
 
-fn invariants(cfg: &ReproduceConfig) -> Result<Vec<(String, String)>> {
+fn invariants(cfg: &ReproduceConfig) -> Result<Vec<CheckRow>> {
     let mut out = Vec::new();
     for periodic in [false, true] {
         let b = Aabb::new([0.0; 3], [1.0, 1.5, 0.75]);
@@ -308,18 +449,19 @@ fn invariants(cfg: &ReproduceConfig) -> Result<Vec<(String, String)>> {
         let t = Tessellation::new(s, d)?;
         let r = validate_tessellation(&t)?;
         let rel = (r.volume_sum - r.domain_volume).abs() / r.domain_volume;
-        out.push((
-            format!("Poisson {} seeds, {}", cfg.validate_seeds, if periodic { "periodic" } else { "walls" }),
-            format!(
+        out.push(CheckRow {
+            run: format!("Poisson {} seeds, {}", cfg.validate_seeds, if periodic { "periodic" } else { "walls" }),
+            pass: true,
+            result: format!(
                 "pass: Σ volumes rel. error {rel:.1e}; {} twin faces (max area rel. diff {:.1e}); {} vertex keys each in exactly its generators' cells; Euler and closure for every cell",
                 r.twin_faces, r.max_twin_area_rel_diff, r.vertex_keys
             ),
-        ));
+        });
     }
     Ok(out)
 }
 
-fn lattices(cfg: &ReproduceConfig) -> Result<Vec<(String, String)>> {
+fn lattices(cfg: &ReproduceConfig) -> Result<Vec<CheckRow>> {
     let k = cfg.lattice_per_side;
     let mut out = Vec::new();
     for (kind, expect, walls) in [
@@ -353,12 +495,16 @@ fn lattices(cfg: &ReproduceConfig) -> Result<Vec<(String, String)>> {
         } else {
             format!("FAIL: {bad} cells differ from F,V,E = {expect:?}")
         };
-        out.push((name, res));
+        out.push(CheckRow {
+            run: name,
+            pass: bad == 0,
+            result: res,
+        });
     }
     Ok(out)
 }
 
-fn statistics(cfg: &ReproduceConfig) -> Result<(Vec<StatRow>, (f64, usize))> {
+fn statistics(cfg: &ReproduceConfig) -> Result<(Vec<StatRow>, Throughput)> {
     let n = cfg.statistics_seeds;
     if n < 1000 || cfg.batches < 2 {
         return Err(Error::param(
@@ -400,7 +546,7 @@ fn statistics(cfg: &ReproduceConfig) -> Result<(Vec<StatRow>, (f64, usize))> {
             stderr,
             expected,
             source: source.into(),
-            z: (value - expected) / stderr,
+            z: z_score(value, expected, stderr),
         });
     };
     push(
@@ -438,27 +584,57 @@ fn statistics(cfg: &ReproduceConfig) -> Result<(Vec<StatRow>, (f64, usize))> {
         1.0,
         "1 (periodic box, exact)",
     );
-    Ok((rows, (n as f64 / secs, rayon::current_num_threads())))
+    Ok((
+        rows,
+        Throughput {
+            cells_per_second: n as f64 / secs,
+            threads: rayon::current_num_threads(),
+        },
+    ))
+}
+
+fn fmt_z(z: Option<f64>) -> String {
+    match z {
+        Some(z) => format!("{z:+.2}"),
+        None => "— (exact)".into(),
+    }
 }
 
 /// Runs every available experiment and writes `report.md` and `summary.json` into `out_dir`.
 ///
 /// # Errors
 /// Invalid configuration, an invariant violation, or an I/O error.
-pub fn run_reproduce(cfg: &ReproduceConfig, out_dir: &Path) -> Result<ReproduceReport> {
+///
+/// `on_phase` is told the name of each experiment as it starts (for progress displays).
+pub fn run_reproduce(
+    cfg: &ReproduceConfig,
+    out_dir: &Path,
+    on_phase: &dyn Fn(&str),
+) -> Result<ReproduceReport> {
+    cfg.validate()?;
     std::fs::create_dir_all(out_dir).map_err(|e| Error::Io {
         path: out_dir.to_path_buf(),
         source: e,
     })?;
+    on_phase("invariant checks");
     let inv = invariants(cfg)?;
+    on_phase("lattices");
     let lat = lattices(cfg)?;
+    on_phase("Poisson–Voronoi statistics");
     let (stats, thr) = statistics(cfg)?;
+    on_phase("photometry");
     let phot = photometry()?;
+    on_phase("face meshes");
     let mesh = meshes(cfg, out_dir)?;
+    on_phase("sections and stereology");
     let (sect, stereo) = sections(cfg, out_dir)?;
+    on_phase("writing the report");
     let not_yet =
         vec!["mock galaxy catalogs, correlation function, the paper's lattice method".to_string()];
     let rep = ReproduceReport {
+        format: "vorocosm-reproduce-summary".into(),
+        format_version: SUMMARY_FORMAT_VERSION,
+        vorocosm_version: env!("CARGO_PKG_VERSION").into(),
         config: cfg.clone(),
         invariants: inv,
         lattices: lat,
@@ -482,12 +658,12 @@ pub fn run_reproduce(cfg: &ReproduceConfig, out_dir: &Path) -> Result<ReproduceR
         md,
         "## Exact engine invariants\n\n| run | result |\n|---|---|"
     );
-    for (a, b) in &rep.invariants {
-        let _ = writeln!(md, "| {a} | {b} |");
+    for r in &rep.invariants {
+        let _ = writeln!(md, "| {} | {} |", r.run, r.result);
     }
     let _ = writeln!(md, "\n## Lattices\n\n| lattice | result |\n|---|---|");
-    for (a, b) in &rep.lattices {
-        let _ = writeln!(md, "| {a} | {b} |");
+    for r in &rep.lattices {
+        let _ = writeln!(md, "| {} | {} |", r.run, r.result);
     }
     let _ = writeln!(
         md,
@@ -497,14 +673,19 @@ pub fn run_reproduce(cfg: &ReproduceConfig, out_dir: &Path) -> Result<ReproduceR
     for r in &rep.statistics {
         let _ = writeln!(
             md,
-            "| {} | {:.5} | {:.5} | {:.5} | {:+.2} | {} |",
-            r.name, r.value, r.stderr, r.expected, r.z, r.source
+            "| {} | {:.5} | {:.5} | {:.5} | {} | {} |",
+            r.name,
+            r.value,
+            r.stderr,
+            r.expected,
+            fmt_z(r.z),
+            r.source
         );
     }
     let _ = writeln!(
         md,
         "\nThroughput: {:.0} cells/s on {} threads (wall clock, this run).\n",
-        rep.throughput.0, rep.throughput.1
+        rep.throughput.cells_per_second, rep.throughput.threads
     );
     let _ = writeln!(
         md,
@@ -516,18 +697,36 @@ pub fn run_reproduce(cfg: &ReproduceConfig, out_dir: &Path) -> Result<ReproduceR
     for r in &rep.sections {
         let _ = writeln!(
             md,
-            "| {} | {:.10} | {:.5} | {:.10} | {:+.2} | {} |",
-            r.name, r.value, r.stderr, r.expected, r.z, r.source
+            "| {} | {:.10} | {:.5} | {:.10} | {} | {} |",
+            r.name,
+            r.value,
+            r.stderr,
+            r.expected,
+            fmt_z(r.z),
+            r.source
         );
     }
     if let Some(st) = &rep.stereology {
         let _ = writeln!(
             md,
             "\n### Stereology on the exact sections ({} interior polygons, areas in λ^(-2/3))\n\nKS d_max of the areas against the paper's F_A: **{:.4}** (the paper reports 0.039 for 100,168 polygons of its pixel lattice). Mean area {:.4} (F_A: {:.4}), variance {:.4} (F_A: {:.4}). Tables and figures: `stereology/`.\n\n| model | variable | fitted parameters | χ² | d_max |\n|---|---|---|---|---|",
-            st.polygons, st.ks_dmax_area, st.mean_area.0, st.mean_area.1, st.var_area.0, st.var_area.1
+            st.polygons, st.ks_dmax_area, st.mean_area.sample, st.mean_area.model, st.var_area.sample, st.var_area.model
         );
-        for (m, v, p, c, d) in &st.models {
-            let _ = writeln!(md, "| {m} | {v} | {p} | {c:.1} | {d:.4} |");
+        for m in &st.models {
+            let p: Vec<String> = m
+                .parameters
+                .iter()
+                .map(|(k, v)| format!("{k} = {v:.4}"))
+                .collect();
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} | {:.1} | {:.4} |",
+                m.model,
+                m.variable,
+                p.join(", "),
+                m.chi2,
+                m.d_max
+            );
         }
     }
     let _ = writeln!(md);
@@ -540,14 +739,14 @@ pub fn run_reproduce(cfg: &ReproduceConfig, out_dir: &Path) -> Result<ReproduceR
             md,
             "| {} | {:.2}–{:.2} | {:.1}–{:.1} | {:.6} | {:.6} | {:.6}–{:.6} |",
             r.lf,
-            r.band.0,
-            r.band.1,
-            r.flux.0,
-            r.flux.1,
+            r.mag_bright,
+            r.mag_faint,
+            r.flux_min,
+            r.flux_max,
             r.z_numeric,
             r.z_analytic_mid,
-            r.z_analytic_bounds.0,
-            r.z_analytic_bounds.1
+            r.z_analytic_at_flux_max,
+            r.z_analytic_at_flux_min
         );
     }
     let _ = writeln!(
@@ -555,8 +754,12 @@ pub fn run_reproduce(cfg: &ReproduceConfig, out_dir: &Path) -> Result<ReproduceR
         "\n## Face meshes ({} Poisson seeds, unit cube)\n\n| file | points | faces | cells |\n|---|---|---|---|",
         cfg.mesh_seeds
     );
-    for (f, p, n, c) in &rep.meshes {
-        let _ = writeln!(md, "| {f} | {p} | {n} | {c} |");
+    for m in &rep.meshes {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} |",
+            m.file, m.points, m.faces, m.cells
+        );
     }
     let _ = writeln!(md, "\nRendered: `faces.png`.\n");
     let _ = writeln!(md, "## Not yet available\n");
