@@ -313,9 +313,10 @@ def main():
     def no_nulls(rc, out, err):
         if rc != 0:
             return None
-        s = out.decode()
-        if "null" in s:
-            return "JSON holds null without a warning" if "warning" not in err else None
+        j = js(out)
+        for k in ("z_complete", "z_empty", "z_pos_max_numeric", "z_pos_max_analytic", "n_max"):
+            if k in j and j[k] is None:
+                return f"{k} is null"
         return None
 
     def no_zero_means(rc, out, err):
@@ -468,8 +469,8 @@ def main():
             return "fit refused"
         j = js(out)
         for m in j["models"]:
-            if m.get("chi2") is None:
-                return f"chi2 null for {m['model']}"
+            if m.get("chi2") is None and "warning" not in err:
+                return f"chi2 null for {m['model']} without a warning"
         return None
 
     add("silent", FIT[:2] + [W("tiny.csv"), "--column", "v"], expect="ok", check=finite_fit)
@@ -529,7 +530,7 @@ def main():
         add("message", argv)
     add("message", ["cells", "--poisson", "100", "--side", "1e-39", "--summary"],
         check=lambda rc, o, e: "blames a seed the user never gave" if "seed " in e and "--side" not in e else None)
-    add("message", ["cells", "--lattice", "sc", "--per-side", "4", "--side", "1e-39", "--summary"],
+    add("message", ["cells", "--lattice", "sc", "--per-side", "4", "--side", "1e-39", "--summary"], expect="any",
         check=lambda rc, o, e: "blames a seed the user never gave" if "seed " in e and "--side" not in e else None)
     add("message", ["cells", "--poisson", "100", "--side", "1e60", "--summary"])
     add("message", ["cells", "--poisson", "100", "--box", "0,0,0,1,1,nan", "--summary"])

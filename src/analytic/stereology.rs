@@ -255,10 +255,25 @@ fn cosh_integral<D: Distribution1D + ?Sized, W: Fn(f64) -> f64>(
     let u_peak = if mode > r { (mode / r).acosh() } else { 0.0 };
     // Upper end: ln F falls below l0 + cut.
     let mut u_hi = u_peak + 0.5;
-    let mut k = 0;
-    while lnf(u_hi) - l0 > cut && k < 200 {
-        u_hi = u_hi * 1.5 + 0.5;
-        k += 1;
+    if lnf(u_hi) - l0 < cut {
+        // A narrow peak (far tails: ln F(r cosh u) falls like r³ u²): bracket the crossing so
+        // that the quadrature sees the peak at its own scale.
+        let (mut a, mut b) = (u_peak, u_hi);
+        for _ in 0..200 {
+            let m = 0.5 * (a + b);
+            if lnf(m) - l0 < cut {
+                b = m;
+            } else {
+                a = m;
+            }
+        }
+        u_hi = b;
+    } else {
+        let mut k = 0;
+        while lnf(u_hi) - l0 > cut && k < 200 {
+            u_hi = u_hi * 1.5 + 0.5;
+            k += 1;
+        }
     }
     // Lower end.
     let mut u_lo = 0.0;
@@ -275,9 +290,11 @@ fn cosh_integral<D: Distribution1D + ?Sized, W: Fn(f64) -> f64>(
         u_lo = a;
     }
     let breaks = [u_peak];
+    // ln F(r cosh u) − l0 carries a rounding error of a few ε·|l0|: in the far tails (|l0| up
+    // to 1e10) that, not 1e-13, bounds the relative accuracy the integrand allows.
     let tol = QuadTol {
         abs: 0.0,
-        rel: 1e-13,
+        rel: 1e-13f64.max(16.0 * f64::EPSILON * l0.abs()),
         rel_abs: 0.0,
         max_panels: 4000,
     };

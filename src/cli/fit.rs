@@ -1,6 +1,9 @@
 //! `vorocosm fit --data FILE.csv --column COL [--normalize mean] [--models LIST] [--bins N]`:
 //! prints, per model, the fitted parameters, χ², d_max and the bin count as JSON.
 
+use super::limits;
+use super::output;
+use super::progress;
 use anyhow::{anyhow, Context};
 use clap::Args;
 use serde::Serialize;
@@ -8,8 +11,18 @@ use std::path::PathBuf;
 use vorocosm::io::table::read_csv_column;
 use vorocosm::stats::{fit_model, FitMethod, FitModel, FitOptions, FitResult};
 
+const EXAMPLES: &str = "\
+Examples:
+  vorocosm fit --data cells.csv --column volume --normalize mean
+  vorocosm fit --data sections.csv --column area --models pvt-area,exp --bins 40 --method chi2
+
+Prints one JSON object: per model the fitted parameter, χ² (with its degrees of freedom and
+p-value), KS d_max and Anderson–Darling A² with their p-values (conservative for a fitted
+parameter). The paper's models kiang, fn have mean 1: normalize volumes with --normalize mean.";
+
 /// Arguments of `vorocosm fit`.
 #[derive(Args, Debug)]
+#[command(after_help = EXAMPLES)]
 pub struct FitArgs {
     /// CSV file with a header row.
     #[arg(long)]
@@ -23,8 +36,8 @@ pub struct FitArgs {
     /// Models, comma-separated: kiang, kiang-d, fn, exp, pvt-radius, npvt-radius, pvt-area.
     #[arg(long, default_value = "kiang,fn,exp")]
     models: String,
-    /// Histogram bins for χ².
-    #[arg(long, default_value_t = 30)]
+    /// Histogram bins for χ² (at most 100000).
+    #[arg(long, default_value_t = 30, value_parser = limits::count::<1>, allow_hyphen_values = true)]
     bins: usize,
     /// Fit objective: ml (maximum likelihood), lsq (least squares on the histogram) or chi2.
     #[arg(long, default_value = "ml")]
@@ -48,12 +61,7 @@ struct FitOutput {
 
 /// Runs the sub-command.
 pub fn run(args: FitArgs) -> anyhow::Result<()> {
-    if args.bins == 0 || args.bins > 1_000_000 {
-        return Err(anyhow!(
-            "--bins must be between 1 and 1000000, got {}",
-            args.bins
-        ));
-    }
+    limits::at_most("--bins", args.bins, limits::MAX_BINS, "a histogram needs no more")?;
     let method = FitMethod::parse(&args.method)?;
     let models: Vec<FitModel> = args
         .models
@@ -94,9 +102,30 @@ pub fn run(args: FitArgs) -> anyhow::Result<()> {
         bins: args.bins,
         ..Default::default()
     };
+    if args.normalize.is_none() && !(0.1..=10.0).contains(&mean) {
+        let unit_mean: Vec<&str> = models
+            .iter()
+            .filter(|m| matches!(m, FitModel::Kiang | FitModel::KiangD | FitModel::FerencNeda))
+            .map(|m| m.name())
+            .collect();
+        if !unit_mean.is_empty() {
+            progress::warn(&format!(
+                "the sample mean is {mean:e} but {} describe values of mean 1: give --normalize mean",
+                unit_mean.join(", ")
+            ));
+        }
+    }
     let mut results = Vec::new();
     for m in models {
-        results.push(fit_model(&x, m, &opts).with_context(|| format!("fitting {}", m.name()))?);
+        let r = fit_model(&x, m, &opts).with_context(|| format!("fitting {}", m.name()))?;
+        if !r.chi2.is_finite() {
+            progress::warn(&format!(
+                "{}: χ² is infinite (chi2 null in the JSON, p-value 0): values fall where the model has no probability{}",
+                r.model,
+                if args.normalize.is_none() { "; are the data normalized (--normalize mean)?" } else { "" }
+            ));
+        }
+        results.push(r);
     }
     let out = FitOutput {
         data: args.data.display().to_string(),
@@ -108,6 +137,5 @@ pub fn run(args: FitArgs) -> anyhow::Result<()> {
         method: args.method,
         models: results,
     };
-    println!("{}", serde_json::to_string_pretty(&out)?);
-    Ok(())
+    output::print_json(&out)
 }

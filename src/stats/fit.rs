@@ -15,13 +15,13 @@
 //! moment estimate (moved while the minimum sits at its edge), then Brent's method (relative
 //! precision 1e-9).
 
-use super::gof::{chi_square, ks_test};
+use super::gof::{anderson_darling, chi_square, chi_square_p_value, ks_test};
 use super::histogram::{ExpectedRule, Histogram};
 use super::moments::sample_moments;
 use crate::analytic::solve::minimize_scan;
 use crate::analytic::special::ln_gamma;
 use crate::analytic::stereology::{Model, SectionArea, SectionRadius};
-use crate::analytic::{Distribution1D, Exponential, FerencNeda, Kiang, Moments};
+use crate::analytic::{Distribution1D, Exponential, FerencNeda, Kiang};
 use crate::{Error, Result};
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -132,17 +132,16 @@ impl FitModel {
         }
     }
 
-    /// Moment estimate of θ from the sample moments.
-    pub fn initial_guess(self, m: &Moments) -> f64 {
-        let cv2 = m.variance / (m.mean * m.mean);
+    /// Moment estimate of θ from the sample mean and squared coefficient of variation.
+    pub fn initial_guess(self, mean: f64, cv2: f64) -> f64 {
         let g = match self {
             FitModel::Kiang => 1.0 / cv2,
             FitModel::KiangD => 0.5 / cv2,
             FitModel::FerencNeda => (2.0 / cv2 - 1.0) / 3.0,
-            FitModel::Exponential => m.mean,
-            FitModel::PvtRadius => m.mean * SectionRadius::unit_mean_b(Model::Pvt),
-            FitModel::NpvtRadius => m.mean * SectionRadius::unit_mean_b(Model::Npvt),
-            FitModel::PvtArea => m.mean / SectionArea::pvt().mean(),
+            FitModel::Exponential => mean,
+            FitModel::PvtRadius => mean * SectionRadius::unit_mean_b(Model::Pvt),
+            FitModel::NpvtRadius => mean * SectionRadius::unit_mean_b(Model::Npvt),
+            FitModel::PvtArea => mean / SectionArea::pvt().mean(),
         };
         if g.is_finite() && g > 0.0 {
             g
@@ -214,10 +213,19 @@ pub struct FitResult {
     pub chi2: f64,
     /// Number of bins in χ².
     pub bins: usize,
+    /// Degrees of freedom of χ²: bins − 1 − fitted parameters.
+    pub chi2_dof: usize,
+    /// P(χ²_dof ≥ χ²) (`None` without a degree of freedom; 0 for an infinite χ²).
+    pub chi2_p_value: Option<f64>,
     /// Kolmogorov–Smirnov d_max of the sample against the fitted DF.
     pub d_max: f64,
-    /// Asymptotic KS p-value.
+    /// Asymptotic KS p-value (conservative for a fitted parameter).
     pub ks_p_value: f64,
+    /// Anderson–Darling A² against the fitted DF (weights the tails).
+    pub ad_a2: f64,
+    /// Anderson–Darling p-value of the fully specified case (conservative for a fitted
+    /// parameter).
+    pub ad_p_value: f64,
     /// Log-likelihood Σ ln f(x_i).
     pub ln_likelihood: f64,
     /// Sample size.
@@ -252,13 +260,25 @@ fn check_data(x: &[f64]) -> Result<()> {
 /// Fits one model to a sample.
 pub fn fit_model(x: &[f64], model: FitModel, opts: &FitOptions) -> Result<FitResult> {
     check_data(x)?;
-    let m = sample_moments(x)?;
-    if m.variance.is_nan() || m.variance <= 0.0 {
+    // Moments of the sample scaled by a power of two near its largest value (exact), so that
+    // values near 1e-300 (variance below the smallest double) or 1e300 (squares overflow)
+    // keep their relative spread.
+    let top = x.iter().fold(0.0f64, |a, &b| a.max(b));
+    let scale = if top > 0.0 {
+        2f64.powi(top.log2().floor() as i32)
+    } else {
+        1.0
+    };
+    let scaled: Vec<f64> = x.iter().map(|v| v / scale).collect();
+    let ms = sample_moments(&scaled)?;
+    if ms.variance.is_nan() || ms.variance <= 0.0 {
         return Err(Error::param(
             "data",
             "the sample has zero variance: nothing to fit",
         ));
     }
+    let mean = ms.mean * scale;
+    let cv2 = ms.variance / (ms.mean * ms.mean);
     let hist = Histogram::from_sample(x, opts.bins)?;
     let obs = hist.observed();
     let n = x.len() as f64;
@@ -298,7 +318,7 @@ pub fn fit_model(x: &[f64], model: FitModel, opts: &FitOptions) -> Result<FitRes
     };
     // Scan ±1 e-fold around the moment estimate; move the window while the minimum is at
     // its edge (up to ±8 e-folds).
-    let mut u0 = model.initial_guess(&m).ln();
+    let mut u0 = model.initial_guess(mean, cv2).ln();
     let (mut u, mut fu) = (u0, f64::INFINITY);
     for _ in 0..8 {
         let (lo, hi) = (u0 - 1.0, u0 + 1.0);
@@ -318,6 +338,8 @@ pub fn fit_model(x: &[f64], model: FitModel, opts: &FitOptions) -> Result<FitRes
         )));
     }
     let mut r = evaluate_model(x, model, u.exp(), opts)?;
+    r.chi2_dof = r.bins.saturating_sub(2);
+    r.chi2_p_value = chi_square_p_value(r.chi2, r.chi2_dof);
     r.method = match opts.method {
         FitMethod::MaxLikelihood => "ml",
         FitMethod::LeastSquares => "lsq",
@@ -339,6 +361,8 @@ pub fn evaluate_model(
     let hist = Histogram::from_sample(x, opts.bins)?;
     let chi = chi_square(&hist.observed(), &hist.expected(d.as_ref(), opts.rule))?;
     let ks = ks_test(x, d.as_ref())?;
+    let ad = anderson_darling(x, d.as_ref())?;
+    let dof = chi.bins.saturating_sub(1);
     let mut parameters = BTreeMap::new();
     parameters.insert(model.parameter().to_string(), theta);
     if model == FitModel::Kiang {
@@ -353,8 +377,12 @@ pub fn evaluate_model(
         method: "fixed".into(),
         chi2: chi.chi2,
         bins: chi.bins,
+        chi2_dof: dof,
+        chi2_p_value: chi_square_p_value(chi.chi2, dof),
         d_max: ks.d_max,
         ks_p_value: ks.p_value,
+        ad_a2: ad.a2,
+        ad_p_value: ad.p_value,
         ln_likelihood: ln_likelihood(d.as_ref(), x),
         n: x.len(),
     })
