@@ -156,7 +156,7 @@ fn curve_errors_exit_2() {
 #[test]
 fn meijer_g_command() {
     let (code, out, err) = run(&[
-        "meijer-g", "--m", "1", "--n", "0", "--b", "0.5", "--at", "1,2",
+        "meijer-g", "--order", "1,0", "--lower", "0.5", "--at", "1,2",
     ]);
     assert_eq!(code, 0, "{err}");
     let v = json(&out);
@@ -166,13 +166,11 @@ fn meijer_g_command() {
     // The paper's f(r) G-function with fractions, DLMF order.
     let (code, out, err) = run(&[
         "meijer-g",
-        "--m",
-        "4",
-        "--n",
-        "1",
-        "--a",
+        "--order",
+        "4,1",
+        "--upper",
         "5/6,1/6,1/2",
-        "--b",
+        "--lower",
         "7/3,2/3,1/3,0,17/6",
         "--at",
         "0.5",
@@ -181,14 +179,10 @@ fn meijer_g_command() {
     assert!(json(&out)[0]["value"].as_f64().unwrap() > 0.0);
     // Errors: m > q, negative z, coincident poles.
     for args in [
+        vec!["meijer-g", "--order", "2,0", "--lower", "0.5", "--at", "1"],
+        vec!["meijer-g", "--order", "1,0", "--lower", "0.5", "--at", "-1"],
         vec![
-            "meijer-g", "--m", "2", "--n", "0", "--b", "0.5", "--at", "1",
-        ],
-        vec![
-            "meijer-g", "--m", "1", "--n", "0", "--b", "0.5", "--at", "-1",
-        ],
-        vec![
-            "meijer-g", "--m", "1", "--n", "1", "--a", "1.5", "--b", "0.5", "--at", "1",
+            "meijer-g", "--order", "1,1", "--upper", "1.5", "--lower", "0.5", "--at", "1",
         ],
     ] {
         let (code, _, err) = run(&args);

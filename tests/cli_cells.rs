@@ -115,7 +115,7 @@ fn bad_input_gives_one_line_and_exit_code_2() {
         p
     };
     let cases: Vec<(Vec<String>, &str)> = vec![
-        (vec!["--poisson".into(), "1".into()], "at least 2"),
+        (vec!["--poisson".into(), "1".into()], "≥ 2"),
         (
             vec![
                 "--poisson".into(),

@@ -21,11 +21,11 @@ fn nz_prints_the_maximum_and_writes_the_curve() {
         "nz",
         "--lf",
         "schechter",
-        "--mag-min",
+        "--mag-bright",
         "15.27",
-        "--mag-max",
+        "--mag-faint",
         "15.65",
-        "--h",
+        "--hubble-h",
         "0.623",
         "--points",
         "200",
@@ -33,6 +33,7 @@ fn nz_prints_the_maximum_and_writes_the_curve() {
         "0.2",
         "--out",
         csv.to_str().unwrap(),
+        "--summary",
     ]);
     let want = reference()["zmax_band"][0]["z_pos_max"].as_f64().unwrap(); // Schechter 15.27–15.65
     let zn = j["z_pos_max_numeric"].as_f64().unwrap();
@@ -70,10 +71,11 @@ fn nz_of_all_three_lfs_and_overrides() {
             "nz",
             "--lf",
             lf,
-            "--mag-min",
+            "--mag-bright",
             "15.02",
-            "--mag-max",
+            "--mag-faint",
             "15.31",
+            "--summary",
         ]);
         let zn = j["z_pos_max_numeric"].as_f64().unwrap();
         assert!(zn > 0.02 && zn < 0.04, "{lf}: {zn}");
@@ -84,28 +86,30 @@ fn nz_of_all_three_lfs_and_overrides() {
         "nz",
         "--lf",
         "ml",
-        "--mag-min",
+        "--mag-bright",
         "15",
-        "--mag-max",
+        "--mag-faint",
         "16",
-        "--a",
+        "--exponent-a",
         "1.5",
-        "--c",
+        "--shape-c",
         "0.3",
+        "--summary",
     ]);
     let b = run_json(&[
         "lf",
         "nz",
         "--lf",
         "gengamma",
-        "--mag-min",
+        "--mag-bright",
         "15",
-        "--mag-max",
+        "--mag-faint",
         "16",
-        "--k",
+        "--shape-k",
         "2/3",
-        "--c",
+        "--shape-c",
         "0.3",
+        "--summary",
     ]);
     let (za, zb) = (
         a["z_pos_max_numeric"].as_f64().unwrap(),
@@ -118,22 +122,24 @@ fn nz_of_all_three_lfs_and_overrides() {
         "nz",
         "--lf",
         "schechter",
-        "--mag-min",
+        "--mag-bright",
         "15",
-        "--mag-max",
+        "--mag-faint",
         "15.001",
+        "--summary",
     ]);
     let s1 = run_json(&[
         "lf",
         "nz",
         "--lf",
         "schechter",
-        "--mag-min",
+        "--mag-bright",
         "15",
-        "--mag-max",
+        "--mag-faint",
         "15.001",
-        "--mstar",
+        "--abs-mag-star",
         "-20.79",
+        "--summary",
     ]);
     let r = s1["z_pos_max_analytic"].as_f64().unwrap() / s0["z_pos_max_analytic"].as_f64().unwrap();
     assert!((r - 10f64.powf(0.2)).abs() < 1e-12);
@@ -149,6 +155,7 @@ fn completeness_prints_z_complete_and_writes_the_curve() {
         "19.61",
         "--out",
         csv.to_str().unwrap(),
+        "--summary",
     ]);
     let want = reference()["z_complete_2dfgrs_mmax_minus16"]
         .as_f64()
@@ -173,7 +180,15 @@ fn completeness_prints_z_complete_and_writes_the_curve() {
         }
     }
     // h does not change the completeness redshift.
-    let k = run_json(&["lf", "completeness", "--mag-limit", "19.61", "--h", "0.623"]);
+    let k = run_json(&[
+        "lf",
+        "completeness",
+        "--mag-limit",
+        "19.61",
+        "--hubble-h",
+        "0.623",
+        "--summary",
+    ]);
     assert!((k["z_complete"].as_f64().unwrap() / want - 1.0).abs() < 1e-12);
 }
 
@@ -185,9 +200,9 @@ fn bad_input_exits_with_code_2_and_one_line() {
             "nz",
             "--lf",
             "schechter",
-            "--mag-min",
+            "--mag-bright",
             "15.65",
-            "--mag-max",
+            "--mag-faint",
             "15.27",
         ],
         &[
@@ -195,9 +210,9 @@ fn bad_input_exits_with_code_2_and_one_line() {
             "nz",
             "--lf",
             "schechter",
-            "--mag-min",
+            "--mag-bright",
             "15",
-            "--mag-max",
+            "--mag-faint",
             "15",
         ],
         &[
@@ -205,11 +220,11 @@ fn bad_input_exits_with_code_2_and_one_line() {
             "nz",
             "--lf",
             "schechter",
-            "--mag-min",
+            "--mag-bright",
             "15",
-            "--mag-max",
+            "--mag-faint",
             "16",
-            "--h",
+            "--hubble-h",
             "0",
         ],
         &[
@@ -217,11 +232,11 @@ fn bad_input_exits_with_code_2_and_one_line() {
             "nz",
             "--lf",
             "schechter",
-            "--mag-min",
+            "--mag-bright",
             "15",
-            "--mag-max",
+            "--mag-faint",
             "16",
-            "--h",
+            "--hubble-h",
             "-0.7",
         ],
         &[
@@ -229,9 +244,9 @@ fn bad_input_exits_with_code_2_and_one_line() {
             "nz",
             "--lf",
             "schechter",
-            "--mag-min",
+            "--mag-bright",
             "15",
-            "--mag-max",
+            "--mag-faint",
             "16",
             "--alpha",
             "-2.2",
@@ -241,9 +256,9 @@ fn bad_input_exits_with_code_2_and_one_line() {
             "nz",
             "--lf",
             "schechter",
-            "--mag-min",
+            "--mag-bright",
             "15",
-            "--mag-max",
+            "--mag-faint",
             "16",
             "--phistar",
             "0",
@@ -253,11 +268,11 @@ fn bad_input_exits_with_code_2_and_one_line() {
             "nz",
             "--lf",
             "ml",
-            "--mag-min",
+            "--mag-bright",
             "15",
-            "--mag-max",
+            "--mag-faint",
             "16",
-            "--a",
+            "--exponent-a",
             "0",
         ],
         &[
@@ -265,11 +280,11 @@ fn bad_input_exits_with_code_2_and_one_line() {
             "nz",
             "--lf",
             "ml",
-            "--mag-min",
+            "--mag-bright",
             "15",
-            "--mag-max",
+            "--mag-faint",
             "16",
-            "--c",
+            "--shape-c",
             "-1",
         ],
         &[
@@ -277,11 +292,11 @@ fn bad_input_exits_with_code_2_and_one_line() {
             "nz",
             "--lf",
             "gengamma",
-            "--mag-min",
+            "--mag-bright",
             "15",
-            "--mag-max",
+            "--mag-faint",
             "16",
-            "--k",
+            "--shape-k",
             "-0.5",
         ],
         &[
@@ -289,9 +304,9 @@ fn bad_input_exits_with_code_2_and_one_line() {
             "nz",
             "--lf",
             "gengamma",
-            "--mag-min",
+            "--mag-bright",
             "15",
-            "--mag-max",
+            "--mag-faint",
             "16",
             "--alpha",
             "-1",
@@ -301,9 +316,9 @@ fn bad_input_exits_with_code_2_and_one_line() {
             "nz",
             "--lf",
             "schechter",
-            "--mag-min",
+            "--mag-bright",
             "15",
-            "--mag-max",
+            "--mag-faint",
             "16",
             "--zmax",
             "0.001",
@@ -313,12 +328,19 @@ fn bad_input_exits_with_code_2_and_one_line() {
             "completeness",
             "--mag-limit",
             "19.61",
-            "--m-min",
+            "--abs-mag-bright",
             "-16",
-            "--m-max",
+            "--abs-mag-faint",
             "-22",
         ],
-        &["lf", "completeness", "--mag-limit", "19.61", "--h", "0"],
+        &[
+            "lf",
+            "completeness",
+            "--mag-limit",
+            "19.61",
+            "--hubble-h",
+            "0",
+        ],
     ];
     for args in cases {
         let out = bin().args(*args).output().unwrap();
@@ -341,12 +363,11 @@ fn sample_nz_reads_the_sdss_sample_when_present() {
     let j = run_json(&[
         "lf",
         "sample-nz",
-        "--out-png",
+        "--figure",
         png.to_str().unwrap(),
-        "--out-svg",
-        svg.to_str().unwrap(),
         "--out",
         csv.to_str().unwrap(),
+        "--summary",
     ]);
     assert_eq!(j["n"].as_u64(), Some(120_606));
     assert!((j["z_max"].as_f64().unwrap() - 0.107).abs() < 1e-6);
@@ -378,16 +399,15 @@ fn nz_figure_draws_the_presets() {
     let j = run_json(&[
         "lf",
         "nz-figure",
-        "--mag-min",
+        "--mag-bright",
         "15.27",
-        "--mag-max",
+        "--mag-faint",
         "15.65",
         "--lfs",
         "schechter,ml,gengamma",
-        "--out-png",
+        "--figure",
         png.to_str().unwrap(),
-        "--out-svg",
-        svg.to_str().unwrap(),
+        "--summary",
     ]);
     let c = j["curves"].as_array().unwrap();
     assert_eq!(c.len(), 3);
@@ -405,19 +425,14 @@ fn nz_figure_draws_the_presets() {
         .args([
             "lf",
             "nz-figure",
-            "--mag-min",
+            "--mag-bright",
             "15",
-            "--mag-max",
+            "--mag-faint",
             "16",
             "--lfs",
             "foo",
         ])
-        .args([
-            "--out-png",
-            png.to_str().unwrap(),
-            "--out-svg",
-            svg.to_str().unwrap(),
-        ])
+        .args(["--figure", png.to_str().unwrap()])
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));

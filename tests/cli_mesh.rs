@@ -19,6 +19,7 @@ fn every_format_from_the_command_line() {
         "vtk",
         "--out",
         vtk.to_str().unwrap(),
+        "--summary",
     ]);
     assert_eq!(j["cells"], 27);
     assert_eq!(j["points"], 64);
@@ -43,6 +44,7 @@ fn every_format_from_the_command_line() {
         "--faces-only",
         "--out",
         vtu.to_str().unwrap(),
+        "--summary",
     ]);
     let r = read_vtu(&std::fs::read_to_string(&vtu).unwrap());
     assert!(r.cells.is_empty() && !r.faces.is_empty());
@@ -61,6 +63,7 @@ fn every_format_from_the_command_line() {
         "sphere:0.5,0.5,0.5,0.3",
         "--out",
         ply.to_str().unwrap(),
+        "--summary",
     ]);
     let r = read_ply(&std::fs::read(&ply).unwrap());
     assert_eq!(r.faces.len() as u64, j["faces"].as_u64().unwrap());
@@ -81,6 +84,7 @@ fn every_format_from_the_command_line() {
         "sphere:0.5,0.5,0.5,0.3",
         "--out",
         plya.to_str().unwrap(),
+        "--summary",
     ]);
     assert!(std::fs::read_to_string(&plya)
         .unwrap()
@@ -100,6 +104,7 @@ fn every_format_from_the_command_line() {
         &format!("ids:{}", ids.display()),
         "--out",
         obj.to_str().unwrap(),
+        "--summary",
     ]);
     assert_eq!(j["cells"], 4);
     let r = read_obj(&std::fs::read_to_string(&obj).unwrap());
@@ -119,6 +124,7 @@ fn every_format_from_the_command_line() {
         "plane:1,0,0,1/2",
         "--out",
         plane.to_str().unwrap(),
+        "--summary",
     ]);
     assert_eq!(j["cells"], 16);
     std::fs::remove_dir_all(vtk.parent().unwrap()).unwrap();

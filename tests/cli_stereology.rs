@@ -17,7 +17,8 @@ fn small_run_reports_the_documented_keys_and_files() {
             "3",
             "--bins",
             "20",
-            "--out",
+            "--summary",
+            "--out-dir",
         ])
         .arg(&dir)
         .output()

@@ -2,6 +2,7 @@
 
 use vorocosm::analytic::stereology::{section_area_moments, Model};
 use vorocosm::analytic::*;
+use vorocosm::reproduce::stereology::write_stereology_files;
 use vorocosm::stats::stereology::{analyze_section_areas, StereologyParams};
 
 fn tmpdir(name: &str) -> std::path::PathBuf {
@@ -14,7 +15,8 @@ fn tmpdir(name: &str) -> std::path::PathBuf {
 fn variates_of_f_a_give_a_small_d_max() {
     let areas = SectionArea::pvt().sample_n(20_000, 41);
     let dir = tmpdir("stereo-ok");
-    let s = analyze_section_areas(&areas, &StereologyParams::default(), Some(&dir)).unwrap();
+    let s = analyze_section_areas(&areas, &StereologyParams::default()).unwrap();
+    write_stereology_files(&dir, &areas, &s, &StereologyParams::default()).unwrap();
     assert_eq!(s.polygons, 20_000);
     assert!(s.ks_dmax_area < 0.012, "d_max = {}", s.ks_dmax_area);
     assert!(s.ks_pvalue_area > 0.01);
@@ -88,17 +90,16 @@ fn a_wrong_model_gives_a_large_d_max() {
         .iter()
         .map(|x| x * mean)
         .collect();
-    let s = analyze_section_areas(&areas, &StereologyParams::default(), None).unwrap();
+    let s = analyze_section_areas(&areas, &StereologyParams::default()).unwrap();
     assert!(s.ks_dmax_area > 0.05, "d_max = {}", s.ks_dmax_area);
     assert!(s.ks_pvalue_area < 1e-10);
-    assert!(s.files.is_empty());
 }
 
 #[test]
 fn bad_input() {
     let p = StereologyParams::default();
-    assert!(analyze_section_areas(&[], &p, None).is_err());
-    assert!(analyze_section_areas(&[1.0], &p, None).is_err());
-    assert!(analyze_section_areas(&[1.0, -1.0, 2.0], &p, None).is_err());
-    assert!(analyze_section_areas(&[1.0, f64::NAN, 2.0], &p, None).is_err());
+    assert!(analyze_section_areas(&[], &p).is_err());
+    assert!(analyze_section_areas(&[1.0], &p).is_err());
+    assert!(analyze_section_areas(&[1.0, -1.0, 2.0], &p).is_err());
+    assert!(analyze_section_areas(&[1.0, f64::NAN, 2.0], &p).is_err());
 }

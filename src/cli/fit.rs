@@ -61,7 +61,12 @@ struct FitOutput {
 
 /// Runs the sub-command.
 pub fn run(args: FitArgs) -> anyhow::Result<()> {
-    limits::at_most("--bins", args.bins, limits::MAX_BINS, "a histogram needs no more")?;
+    limits::at_most(
+        "--bins",
+        args.bins,
+        limits::MAX_BINS,
+        "a histogram needs no more",
+    )?;
     let method = FitMethod::parse(&args.method)?;
     let models: Vec<FitModel> = args
         .models

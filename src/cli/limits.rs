@@ -72,6 +72,9 @@ fn parse_whole(s: &str, min: u64) -> Result<u64, String> {
         let f: f64 = t
             .parse()
             .map_err(|_| format!("'{}' is not a number; {need}", clip(t)))?;
+        if f.is_nan() {
+            return Err(need);
+        }
         if !f.is_finite() {
             return Err(format!("too large (at most {})", u64::MAX));
         }

@@ -121,7 +121,10 @@ pub fn chi_square_p_value(chi2: f64, dof: usize) -> Option<f64> {
     if chi2 == f64::INFINITY {
         return Some(0.0);
     }
-    Some(crate::analytic::special::gamma_q(dof as f64 / 2.0, chi2.max(0.0) / 2.0))
+    Some(crate::analytic::special::gamma_q(
+        dof as f64 / 2.0,
+        chi2.max(0.0) / 2.0,
+    ))
 }
 
 /// Result of a one-sample Anderson–Darling test.
@@ -172,11 +175,7 @@ pub fn anderson_darling<D: Distribution1D + ?Sized>(x: &[f64], d: &D) -> Result<
     } else {
         0.0
     };
-    Ok(AndersonDarling {
-        a2,
-        p_value: p,
-        n,
-    })
+    Ok(AndersonDarling { a2, p_value: p, n })
 }
 
 /// P(A² < z) for n uniform variates (Marsaglia & Marsaglia 2004).
@@ -193,8 +192,7 @@ fn ad_inf(z: f64) -> f64 {
     if z < 2.0 {
         (-1.2337141 / z).exp() / z.sqrt()
             * (2.00012
-                + (0.247105
-                    - (0.0649821 - (0.0347962 - (0.011672 - 0.00168691 * z) * z) * z) * z)
+                + (0.247105 - (0.0649821 - (0.0347962 - (0.011672 - 0.00168691 * z) * z) * z) * z)
                     * z)
     } else {
         (-(1.0776
