@@ -140,6 +140,10 @@ struct Seg {
     tol: f64,
 }
 
+/// Certified vertex position error, in units of u·max|v|, above which the summary fast path
+/// takes the full cell (exact positions for ill-conditioned vertices).
+const SUMMARY_EXACT_THRESHOLD: f64 = (1u64 << 20) as f64;
+
 /// Distance classes of a shell's candidates (see `shells`).
 const BUCKETS: usize = 32;
 
@@ -486,7 +490,14 @@ impl Tessellation {
     /// [`Tessellation::numbers_with`] for the seed at position `pos` of the grid.
     fn numbers_at(&self, pos: usize, s: &mut Scratch) -> Result<CellNumbers> {
         self.clip_at(pos, s)?;
-        if s.cc.degenerate {
+        // Ill-conditioned vertices (clustered seeds: nearly parallel bisectors) take exact
+        // positions in the full cell; from the dual form's f64 positions the volume would be off
+        // by ~(position error) × area. The certified bounds of well-conditioned vertices stay
+        // below 2^20 u·max|v| (Poisson seeds: max 5.6e5 u·max|v| over 2e4 cells, median 6e3);
+        // clustered seeds (σ = 1e-5 … 1e-11) put ~4 % of their cells at 1e11 … 1e15.
+        let ill = s.cc.max_position_error()
+            > SUMMARY_EXACT_THRESHOLD * crate::geom::predicates::U * s.cc.r2max.sqrt();
+        if s.cc.degenerate || ill {
             let c = s.cc.finish()?;
             return Ok(CellNumbers::from(&c));
         }

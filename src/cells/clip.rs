@@ -454,6 +454,15 @@ impl ClipCell {
         self.exact_side(t, e).0
     }
 
+    /// The largest certified position error of the current vertices (unlike `e_max`, removed
+    /// vertices do not count).
+    pub fn max_position_error(&self) -> f64 {
+        let n = self.verts.len();
+        self.verr[..n]
+            .iter()
+            .fold(0.0f64, |a, &b| if b > a { b } else { a })
+    }
+
     fn update_maxima(&mut self) {
         let n = self.verts.len();
         let (mut r2, mut e) = (0.0f64, 0.0f64);
