@@ -43,7 +43,7 @@
 use super::quad::{integrate_with, QuadTol};
 use super::special::{gamma, ln_gamma_complex, rgamma};
 use crate::{Error, Result};
-use nalgebra::Complex;
+use num_complex::Complex;
 use std::f64::consts::PI;
 
 type C64 = Complex<f64>;

@@ -240,6 +240,36 @@ pub fn integrate<F: FnMut(f64) -> f64>(f: F, a: f64, b: f64, tol: QuadTol) -> Re
     integrate_with(f, a, b, &[], tol)
 }
 
+/// Integrates f over [a, b] to a tolerance relative to ∫|f| (`rel_tol`), within `max_panels`
+/// panels; an integral whose ∫|f| is below [`TINY_INTEGRAL`] counts as converged (deep tails
+/// of the luminosity functions). The value only.
+///
+/// # Errors
+/// [`Error::Numerical`] for a non-finite integrand or no convergence.
+pub fn integrate_rel_abs<F: FnMut(f64) -> f64>(
+    f: F,
+    a: f64,
+    b: f64,
+    rel_tol: f64,
+    max_panels: usize,
+) -> Result<f64> {
+    integrate(
+        f,
+        a,
+        b,
+        QuadTol {
+            abs: TINY_INTEGRAL * rel_tol,
+            rel: 0.0,
+            rel_abs: rel_tol,
+            max_panels,
+        },
+    )
+    .map(|r| r.value)
+}
+
+/// ∫|f| below which [`integrate_rel_abs`] stops refining (the integral is negligible).
+pub const TINY_INTEGRAL: f64 = 1e-280;
+
 /// Integrates f over [a, ∞) through x = a + t/(1 − t), t ∈ [0, 1). The integrand must decay
 /// faster than 1/x.
 pub fn integrate_to_inf<F: FnMut(f64) -> f64>(mut f: F, a: f64, tol: QuadTol) -> Result<Integral> {

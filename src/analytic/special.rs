@@ -12,7 +12,7 @@
 //! prefactor xᵃ e⁻ˣ / Γ(a + 1) computed as exp(a·log1pmx((x − a)/a) − Stirling correction) so
 //! that large shapes keep their accuracy (Temme's form of the prefactor).
 
-use nalgebra::Complex;
+use num_complex::Complex;
 use std::f64::consts::PI;
 
 /// ½ ln(2π).

@@ -13,9 +13,9 @@
 use super::lf::LuminosityFunction;
 use super::nz::{n_z_closed_form, z_pos_max_analytic};
 use super::photometry::Cosmology;
-use super::quad::integrate;
+use crate::analytic::quad::integrate_rel_abs as integrate;
+use crate::analytic::special::gamma;
 use crate::error::{Error, Result};
-use statrs::function::gamma::gamma;
 use std::f64::consts::PI;
 
 /// Galaxies per steradian with flux in [f_min, f_max] and redshift in [z1, z2] (Euclidean

@@ -16,9 +16,9 @@
 //!   α < −1 normalise over the magnitude range in use ([`LuminosityFunction::density_between_magnitudes`]).
 
 use super::photometry::{luminosity_from_absolute, Cosmology};
+use crate::analytic::special::{gamma, ln_gamma, ln_gamma_q};
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
-use statrs::function::gamma::{gamma, gamma_ui, ln_gamma};
 
 /// 0.4 ln 10, the Jacobian factor between magnitudes and ln L.
 pub const LN10_04: f64 = 0.921_034_037_197_618_3;
@@ -402,7 +402,7 @@ impl LuminosityFunction {
         if u == 1.0 {
             return Ok(m2);
         }
-        super::quad::find_root_brent(
+        crate::analytic::solve::find_root_try(
             |m| {
                 if m <= m1 {
                     return Ok(-u);
@@ -433,7 +433,8 @@ pub fn upper_gamma(s: f64, u: f64) -> f64 {
         if u == 0.0 {
             return gamma(s);
         }
-        return gamma_ui(s, u);
+        // Γ(s, u) = Γ(s)·Q(s, u), from logarithms (no overflow of Γ(s) for large s).
+        return (ln_gamma(s) + ln_gamma_q(s, u)).exp();
     }
     if s.fract() == 0.0 {
         // Integer s ≤ 0 (e.g. Γ(0, u) = E1(u)) would divide by zero in the recurrence:
@@ -450,7 +451,7 @@ fn upper_gamma_by_quadrature(s: f64, u: f64) -> f64 {
     let mut width = 1.0;
     while a < 800.0 {
         let f = |y: f64| ((s - 1.0) * (u + y).ln() - u - y).exp();
-        match super::quad::integrate(f, a, a + width, 1e-14, 400) {
+        match crate::analytic::quad::integrate_rel_abs(f, a, a + width, 1e-14, 400) {
             Ok(v) => total += v,
             Err(_) => return f64::NAN,
         }
@@ -463,7 +464,7 @@ fn upper_gamma_by_quadrature(s: f64, u: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::cosmo::quad::integrate;
+    use crate::analytic::quad::integrate_rel_abs as integrate;
 
     fn c1() -> Cosmology {
         Cosmology::euclidean(1.0).unwrap()

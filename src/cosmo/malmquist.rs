@@ -9,7 +9,7 @@
 //! observable). The catalog is complete while M_L(z) ≥ M_max.
 
 use super::photometry::{Cosmology, DistanceModel};
-use super::quad::find_root_brent;
+use crate::analytic::solve::find_root_try as find_root_brent;
 use crate::error::{Error, Result};
 use serde::Serialize;
 

@@ -24,7 +24,6 @@ pub mod lf;
 pub mod malmquist;
 pub mod nz;
 pub mod photometry;
-pub mod quad;
 pub mod sample;
 
 pub use lf::{LfShape, LuminosityFunction};

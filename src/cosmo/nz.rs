@@ -19,7 +19,8 @@
 
 use super::lf::{LfShape, LuminosityFunction};
 use super::photometry::{flux_from_apparent, Cosmology, C_KM_S};
-use super::quad::{find_root_brent, integrate};
+use crate::analytic::quad::integrate_rel_abs as integrate;
+use crate::analytic::solve::find_root_try as find_root_brent;
 use crate::error::{Error, Result};
 use serde::Serialize;
 use std::f64::consts::PI;

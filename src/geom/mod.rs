@@ -1,7 +1,7 @@
 //! Geometry: small vector helpers, convex polygons, and the exact predicates.
 //!
-//! Points are `[f64; 3]` in hot arrays; [`nalgebra::Point3`] is used at API boundaries where
-//! linear algebra helps. Everything here is I/O-free and sequential.
+//! Points are `[f64; 3]` everywhere (no linear-algebra crate is needed: the few 3-vector
+//! operations are the helpers below). Everything here is I/O-free and sequential.
 
 mod expansion;
 pub mod predicates;

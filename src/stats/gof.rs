@@ -252,7 +252,8 @@ mod tests {
         assert!((1.0 - ad_inf(3.857) - 0.01).abs() < 5e-4);
         let x: Vec<f64> = (1..=500).map(|i| i as f64 / 250.0).collect();
         let r = anderson_darling(&x, &Exponential::new(1.0).unwrap()).unwrap();
-        assert!(r.p_value < 1e-6, "{r:?}");
+        // The approximation is accurate to ~1e-6 in absolute terms, also in the far tail.
+        assert!(r.a2 > 20.0 && r.p_value < 1e-5, "{r:?}");
     }
 
     #[test]
