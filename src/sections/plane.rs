@@ -29,6 +29,10 @@ use crate::geom::Expansion;
 use crate::geom::{add, dot, norm, polygon_area_vector, polygon_perimeter, scale, sub, Aabb, Vec3};
 use rand::{RngExt, SeedableRng};
 
+// The polygon types live with the polygon helpers (no plane ↔ polygon import circle); the old
+// paths stay valid.
+pub use super::polygon::{PointTag, SectionPolygon};
+
 /// A section plane `n·x = d` (the normal need not be a unit vector; the exact predicates use
 /// `n` and `d` as given).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -210,42 +214,6 @@ pub fn random_triples(k: usize, bounds: &Aabb, rng_seed: u64) -> Result<Vec<Plan
         }
     }
     Ok(out)
-}
-
-/// Where a vertex of a section polygon comes from.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum PointTag {
-    /// The crossing of the cell edge between the faces with these two generators (neighbour
-    /// seed id ≥ 0 with its periodic shift, or wall id < 0), in the cell's frame.
-    Edge(GenKey, GenKey),
-    /// A cell vertex lying exactly on the plane (its index in the cell; its global identity is
-    /// `cell.vertex_keys(k)`).
-    Vertex(u32),
-    /// A corner created by clipping to the box (periodic oblique planes) or the inner box.
-    Clip,
-}
-
-/// One polygon of a plane section: plane ∩ cell (or ∩ a periodic image of the cell).
-#[derive(Clone, Debug, PartialEq)]
-pub struct SectionPolygon {
-    /// Index of the plane in the list given.
-    pub plane: usize,
-    /// Cell (seed id).
-    pub cell: u32,
-    /// Periodic image of the cell the polygon belongs to (zero outside periodic domains).
-    pub shift: [i32; 3],
-    /// Vertices in 3D, counter-clockwise seen from the side the plane normal points to.
-    pub vertices: Vec<Vec3>,
-    /// Origin of each vertex.
-    pub tags: Vec<PointTag>,
-    /// Area.
-    pub area: f64,
-    /// Perimeter.
-    pub perimeter: f64,
-    /// Number of sides (distinct vertices).
-    pub n_sides: usize,
-    /// Cut by the domain boundary, cell touching a wall, or in the amplify guard.
-    pub boundary: bool,
 }
 
 /// The exact position of vertex `k` of `cell` (translated by `shift` periods) in homogeneous

@@ -1,8 +1,45 @@
-//! Convex-polygon helpers for sections: clipping by axis-aligned half-spaces (Sutherland–
-//! Hodgman on a convex polygon, an `f64` construction) and 2D areas.
+//! Section polygons ([`SectionPolygon`], [`PointTag`]) and convex-polygon helpers: clipping by
+//! axis-aligned half-spaces (Sutherland–Hodgman on a convex polygon, an `f64` construction) and
+//! 2D areas.
 
-use super::plane::PointTag;
+use crate::cells::GenKey;
 use crate::geom::Vec3;
+
+/// Where a vertex of a section polygon comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PointTag {
+    /// The crossing of the cell edge between the faces with these two generators (neighbour
+    /// seed id ≥ 0 with its periodic shift, or wall id < 0), in the cell's frame.
+    Edge(GenKey, GenKey),
+    /// A cell vertex lying exactly on the plane (its index in the cell; its global identity is
+    /// `cell.vertex_keys(k)`).
+    Vertex(u32),
+    /// A corner created by clipping to the box (periodic oblique planes) or the inner box.
+    Clip,
+}
+
+/// One polygon of a plane section: plane ∩ cell (or ∩ a periodic image of the cell).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SectionPolygon {
+    /// Index of the plane in the list given.
+    pub plane: usize,
+    /// Cell (seed id).
+    pub cell: u32,
+    /// Periodic image of the cell the polygon belongs to (zero outside periodic domains).
+    pub shift: [i32; 3],
+    /// Vertices in 3D, counter-clockwise seen from the side the plane normal points to.
+    pub vertices: Vec<Vec3>,
+    /// Origin of each vertex.
+    pub tags: Vec<PointTag>,
+    /// Area.
+    pub area: f64,
+    /// Perimeter.
+    pub perimeter: f64,
+    /// Number of sides (distinct vertices).
+    pub n_sides: usize,
+    /// Cut by the domain boundary, cell touching a wall, or in the amplify guard.
+    pub boundary: bool,
+}
 
 /// Clips a convex polygon to `x_axis ≥ c` (`upper = false`) or `x_axis ≤ c` (`upper = true`).
 pub fn clip_axis(poly: &[Vec3], axis: usize, c: f64, upper: bool) -> Vec<Vec3> {
