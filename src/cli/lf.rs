@@ -337,10 +337,9 @@ fn run_figure(a: FigureArgs) -> Result<()> {
     if curves.is_empty() {
         bail!("--lfs is empty");
     }
-    let band = format!("{} ≤ m ≤ {}", a.mag_bright, a.mag_faint);
     output::write_via_path(&png, |p| {
         output::write_via_path(&svg, |q| {
-            vorocosm::plot::nz::plot_model_nz(p, q, &curves, &band)?;
+            vorocosm::plot::nz::plot_model_nz(p, q, &curves, "")?;
             Ok(())
         })
     })?;

@@ -5,6 +5,12 @@
 //!
 //! In polyhedra mode the faces pointing away from the viewer are culled (they are outward
 //! oriented); in face mode nothing is culled and faces are shaded by `|n·view|`.
+//!
+//! The painter's algorithm is exact only where the drawn faces cannot overlap wrongly: a single
+//! convex polyhedron, or the box's outer surface. For the documentation figures use
+//! [`View::walls_only`]: the wall faces of the tessellation (the cells' traces on the box), with
+//! back faces culled — the three visible sides of the box never overlap, so the picture has no
+//! depth-sort errors. Interior faces of many cells need a z-buffer (ParaView).
 
 use crate::error::{Error, Result};
 use crate::io::mesh::Mesh;
@@ -24,6 +30,9 @@ pub struct View {
     pub height: u32,
     /// Margin around the projected mesh, pixels (the title, if any, is drawn in the top margin).
     pub margin: u32,
+    /// Draw only the wall faces (neighbor < 0) that face the viewer: an exact picture of the
+    /// tessellation's trace on the box (see the module docs).
+    pub walls_only: bool,
 }
 
 impl Default for View {
@@ -34,6 +43,7 @@ impl Default for View {
             width: 800,
             height: 700,
             margin: 40,
+            walls_only: false,
         }
     }
 }
@@ -123,6 +133,7 @@ fn draw<DB: DrawingBackend>(
     mesh: &Mesh,
     cam: &Camera,
     title: Option<&str>,
+    walls_only: bool,
 ) -> std::result::Result<(), String> {
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     // Light from the upper left, in front.
@@ -137,6 +148,9 @@ fn draw<DB: DrawingBackend>(
     };
     let mut order: Vec<(f64, usize, f64)> = Vec::with_capacity(mesh.n_faces());
     for f in 0..mesh.n_faces() {
+        if walls_only && mesh.face_neighbor[f] >= 0 {
+            continue;
+        }
         let pts: Vec<[f64; 3]> = mesh
             .face(f)
             .iter()
@@ -149,7 +163,7 @@ fn draw<DB: DrawingBackend>(
         }
         let n = [a[0] / an, a[1] / an, a[2] / an];
         let facing = dot(&n, &cam.toward);
-        if !mesh.faces_only && facing <= 0.0 {
+        if (walls_only || !mesh.faces_only) && facing <= 0.0 {
             continue;
         }
         let depth = pts.iter().map(|p| dot(p, &cam.toward)).sum::<f64>() / pts.len() as f64;
@@ -199,7 +213,8 @@ pub fn render_mesh_rgb(mesh: &Mesh, view: &View, title: Option<&str>) -> Result<
     {
         let root =
             BitMapBackend::with_buffer(&mut buf, (view.width, view.height)).into_drawing_area();
-        draw(root, mesh, &cam, title).map_err(|e| Error::Numerical(format!("render: {e}")))?;
+        draw(root, mesh, &cam, title, view.walls_only)
+            .map_err(|e| Error::Numerical(format!("render: {e}")))?;
     }
     Ok((buf, cam))
 }
@@ -223,7 +238,7 @@ pub fn render_mesh_png(path: &Path, mesh: &Mesh, view: &View, title: Option<&str
     super::register_fonts();
     let cam = Camera::fit(mesh, view);
     let root = BitMapBackend::new(path, (view.width, view.height)).into_drawing_area();
-    draw(root, mesh, &cam, title).map_err(|e| Error::Io {
+    draw(root, mesh, &cam, title, view.walls_only).map_err(|e| Error::Io {
         path: path.to_path_buf(),
         source: std::io::Error::other(e),
     })
@@ -250,6 +265,7 @@ mod tests {
             width: 400,
             height: 400,
             margin: 30,
+            walls_only: false,
         };
         let (buf, cam) = render_mesh_rgb(&m, &view, None).unwrap();
         let covered = buf

@@ -1,4 +1,6 @@
-//! N(z) figures: a catalog's redshift histogram beside model curves (PNG and SVG).
+//! N(z) figures: a catalog's redshift histogram (with √N error bars) beside model curves, and
+//! model N(z) curves with their maxima (PNG and SVG). No title unless one is given: captions
+//! belong to the document that shows the figure.
 
 use crate::cosmo::sample::SampleNz;
 use crate::error::{Error, Result};
@@ -30,9 +32,12 @@ fn draw<DB: DrawingBackend>(
         .fold(0.0f64, f64::max)
         * 1.08;
     let xmax = *s.edges.last().unwrap_or(&1.0);
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 22))
-        .margin(12)
+    let mut b = ChartBuilder::on(&root);
+    if !title.is_empty() {
+        b.caption(title, ("sans-serif", 22));
+    }
+    let mut chart = b
+        .margin(14)
         .x_label_area_size(42)
         .y_label_area_size(64)
         .build_cartesian_2d(0.0..xmax, 0.0..ymax.max(1.0))
@@ -41,8 +46,8 @@ fn draw<DB: DrawingBackend>(
         .configure_mesh()
         .x_desc("redshift z")
         .y_desc("galaxies per bin")
-        .label_style(("sans-serif", 15))
-        .axis_desc_style(("sans-serif", 17))
+        .label_style(("sans-serif", 18))
+        .axis_desc_style(("sans-serif", 20))
         .draw()
         .map_err(|e| e.to_string())?;
     // Data: step histogram with √N error bars.
@@ -89,7 +94,7 @@ fn draw<DB: DrawingBackend>(
     chart
         .configure_series_labels()
         .position(SeriesLabelPosition::UpperLeft)
-        .label_font(("sans-serif", 14))
+        .label_font(("sans-serif", 17))
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .draw()
@@ -157,9 +162,12 @@ fn draw_models<DB: DrawingBackend>(
         .flat_map(|c| c.n.iter().copied())
         .fold(0.0f64, f64::max)
         * 1.08;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 22))
-        .margin(12)
+    let mut b = ChartBuilder::on(&root);
+    if !title.is_empty() {
+        b.caption(title, ("sans-serif", 22));
+    }
+    let mut chart = b
+        .margin(14)
         .x_label_area_size(42)
         .y_label_area_size(80)
         .build_cartesian_2d(0.0..xmax.max(1e-6), 0.0..ymax.max(1e-300))
@@ -169,8 +177,8 @@ fn draw_models<DB: DrawingBackend>(
         .x_desc("redshift z")
         .y_desc("N(z)  [galaxies sr⁻¹ per unit z]")
         .y_label_formatter(&|v| format!("{v:.2e}"))
-        .label_style(("sans-serif", 15))
-        .axis_desc_style(("sans-serif", 17))
+        .label_style(("sans-serif", 18))
+        .axis_desc_style(("sans-serif", 20))
         .draw()
         .map_err(|e| e.to_string())?;
     let palette = [
@@ -201,7 +209,7 @@ fn draw_models<DB: DrawingBackend>(
     chart
         .configure_series_labels()
         .position(SeriesLabelPosition::UpperRight)
-        .label_font(("sans-serif", 14))
+        .label_font(("sans-serif", 17))
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .draw()

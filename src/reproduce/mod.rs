@@ -394,11 +394,16 @@ fn meshes(cfg: &ReproduceConfig, out_dir: &Path) -> Result<Vec<MeshRow>> {
         });
         if faces_only {
             let png = out_dir.join("faces.png");
+            // The cells' traces on the box walls: an exact picture (no interior face can be
+            // drawn over a nearer one); the caption is in the report.
             crate::plot::faces::render_mesh_png(
                 &png,
                 &m,
-                &crate::plot::faces::View::default(),
-                Some("Voronoi faces (exact, welded)"),
+                &crate::plot::faces::View {
+                    walls_only: true,
+                    ..Default::default()
+                },
+                None,
             )?;
         }
     }
@@ -761,7 +766,10 @@ pub fn run_reproduce(
             m.file, m.points, m.faces, m.cells
         );
     }
-    let _ = writeln!(md, "\nRendered: `faces.png`.\n");
+    let _ = writeln!(
+        md,
+        "\n`faces.png`: the Voronoi cells' traces on the three visible walls of the unit cube (the wall faces of `faces.ply`, one colour per cell).\n"
+    );
     let _ = writeln!(md, "## Not yet available\n");
     for s in &rep.not_yet {
         let _ = writeln!(md, "- {s}");

@@ -169,7 +169,7 @@ fn write_outputs(
     files.extend(write_hist(
         dir,
         "hist_normalized_area",
-        "normalized area A/<A>",
+        "normalized area A / mean(A)",
         &h,
         &curves,
     )?);
@@ -185,7 +185,7 @@ fn write_outputs(
     files.extend(write_hist(
         dir,
         "hist_normalized_radius",
-        "normalized radius r/<r>",
+        "normalized radius r / mean(r)",
         &h,
         &curves,
     )?);
@@ -197,7 +197,7 @@ fn write_outputs(
     files.extend(write_hist(
         dir,
         "hist_area",
-        "area A (units of lambda^-2/3)",
+        "section area A  [λ⁻²ᐟ³]",
         &h,
         &fa,
     )?);
@@ -231,8 +231,8 @@ fn write_outputs(
     let stem = dir.join("df_area");
     files.extend(plot_df(
         &stem,
-        "Distribution of section areas",
-        "area A (units of lambda^-2/3)",
+        "",
+        "section area A  [λ⁻²ᐟ³]",
         &emp,
         &[Series {
             label: "F_A".into(),
@@ -298,12 +298,6 @@ fn write_hist(
         densities: &dens,
         n: h.n,
     };
-    files.extend(plot_histogram(
-        &dir.join(stem),
-        &format!("{} polygons", h.n),
-        xlabel,
-        bars,
-        &series,
-    )?);
+    files.extend(plot_histogram(&dir.join(stem), "", xlabel, bars, &series)?);
     Ok(files)
 }
