@@ -254,7 +254,7 @@ fn the_same_path_twice_and_output_equal_input_are_refused() {
             "--faces",
             x2.to_str().unwrap(),
         ],
-        "same output",
+        "name the same output file",
         &d,
     );
     let seeds = d.join("seeds.csv");
@@ -270,12 +270,12 @@ fn the_same_path_twice_and_output_equal_input_are_refused() {
             "--out",
             seeds.to_str().unwrap(),
         ],
-        "also the input",
+        "would overwrite the input",
     );
     assert_eq!(std::fs::read_to_string(&seeds).unwrap(), text);
     fails(
         &["cells", "--poisson", "100", "--out", "-", "--summary"],
-        "same output",
+        "standard output",
     );
 }
 

@@ -199,11 +199,7 @@ pub fn run(a: CellsArgs) -> anyhow::Result<()> {
                     "mean_volume": format!("{u}^3"), "var_volume": format!("{u}^6"),
                     "mean_area": format!("{u}^2"), "seconds": "s",
                 },
-                "meta": common::run_meta(
-                    a.sd.poisson.map(|_| a.sd.seed),
-                    Some(a.sd.domain_meta(&t)),
-                    Some(u),
-                ),
+                "meta": common::metadata(&a.sd, &t).to_json(),
             });
             progress.finish();
             output::print_json(&j)?;

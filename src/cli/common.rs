@@ -304,42 +304,39 @@ impl SeedDomainArgs {
         };
         Ok(t)
     }
-
-    /// The domain part of the run metadata.
-    pub fn domain_meta(&self, t: &Tessellation) -> serde_json::Value {
-        let d = t.domain();
-        let inner = t.inner().copied().unwrap_or(d.bounds);
-        serde_json::json!({
-            "lo": d.bounds.lo,
-            "hi": d.bounds.hi,
-            "periodic": d.periodic,
-            "amplify": self.amplify,
-            "analysis_lo": inner.lo,
-            "analysis_hi": inner.hi,
-            "seed_source": if let Some(p) = &self.seeds {
-                format!("file {}", p.display())
-            } else if let Some(n) = self.poisson {
-                format!("poisson {n}")
-            } else {
-                format!("lattice {:?} per side {}", self.lattice, self.per_side.unwrap_or(0))
-            },
-        })
-    }
 }
 
-/// The metadata of every `--summary` (and, with the io layer, of every table header): version,
-/// command line, RNG seed, domain and units.
-pub fn run_meta(
-    rng_seed: Option<u64>,
-    domain: Option<serde_json::Value>,
-    length_unit: Option<&str>,
-) -> serde_json::Value {
-    let argv: Vec<String> = std::env::args().collect();
-    serde_json::json!({
-        "vorocosm_version": env!("CARGO_PKG_VERSION"),
-        "command_line": argv,
-        "rng_seed": rng_seed,
-        "domain": domain,
-        "length_unit": length_unit,
-    })
+/// The metadata of every `--summary` (and of the table and mesh headers): the io layer's
+/// [`Metadata`](vorocosm::io::table::Metadata) — version, command line, RNG seed, domain bounds,
+/// periodicity, amplify, length unit — with the analysis box and the seed source.
+pub fn metadata(sd: &SeedDomainArgs, t: &Tessellation) -> vorocosm::io::table::Metadata {
+    let mut m = vorocosm::io::table::Metadata::new()
+        .domain(t.domain())
+        .amplify(sd.amplify)
+        .length_unit(sd.length_unit.as_str());
+    if sd.poisson.is_some() {
+        m = m.rng_seed(sd.seed);
+    }
+    let inner = t.inner().copied().unwrap_or(t.domain().bounds);
+    m.with("analysis_lo", inner.lo)
+        .with("analysis_hi", inner.hi)
+        .with(
+            "seed_source",
+            if let Some(p) = &sd.seeds {
+                format!("file {}", p.display())
+            } else if let Some(n) = sd.poisson {
+                format!("poisson {n}")
+            } else {
+                format!(
+                    "lattice {:?} per side {}",
+                    sd.lattice,
+                    sd.per_side.unwrap_or(0)
+                )
+            },
+        )
+}
+
+/// The `meta` of a summary without a tessellation (version and command line).
+pub fn run_meta() -> serde_json::Value {
+    vorocosm::io::table::Metadata::new().to_json()
 }

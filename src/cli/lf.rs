@@ -347,7 +347,7 @@ fn run_figure(a: FigureArgs) -> Result<()> {
         output::print_json(&json!({
             "curves": summary, "figure_png": png, "figure_svg": svg,
             "units": {"n": "galaxies per steradian per unit z"},
-            "meta": common::run_meta(None, None, None),
+            "meta": common::run_meta(),
         }))?;
     }
     Ok(())
@@ -484,7 +484,7 @@ fn run_nz(a: NzArgs) -> Result<()> {
             "zmax": a.zmax,
             "points": a.points,
             "out": a.out,
-            "meta": common::run_meta(None, None, None),
+            "meta": common::run_meta(),
         }))?;
     }
     Ok(())
@@ -551,7 +551,7 @@ fn run_completeness(a: CompletenessArgs) -> Result<()> {
             "z_empty": r.z_empty,
             "units": {"abs_mag_bright": "M - 5 log10 h", "epsilon": "percent"},
             "out": a.out,
-            "meta": common::run_meta(None, None, None),
+            "meta": common::run_meta(),
         }))?;
     }
     Ok(())
@@ -635,7 +635,7 @@ fn run_sample(a: SampleArgs) -> Result<()> {
             "z_peak_flux_model": s.z_peak_flux_model,
             "flux_model_lf": lf,
             "note": "a volume-limited sample is not flux-limited: the comparison with the flux-limited model is qualitative",
-            "meta": common::run_meta(None, None, None),
+            "meta": common::run_meta(),
         }))?;
     }
     Ok(())

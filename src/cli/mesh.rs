@@ -7,15 +7,17 @@ use anyhow::{bail, Context};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use vorocosm::geom::Aabb;
-use vorocosm::io::mesh::{build_mesh, read_ids, write_mesh, MeshFormat, MeshSelection};
+use vorocosm::io::mesh::{build_mesh, read_ids, write_mesh_with, MeshFormat, MeshSelection};
 
 /// Output format names of `--format`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FormatArg {
     /// VTK legacy unstructured grid (ASCII).
     Vtk,
-    /// VTK XML unstructured grid.
+    /// VTK XML unstructured grid (binary; --ascii, --compress).
     Vtu,
+    /// VTK XML PolyData: the face polygons (binary; --ascii, --compress).
+    Vtp,
     /// PLY (binary little-endian; `--ascii` for text).
     Ply,
     /// Wavefront OBJ.
@@ -36,9 +38,10 @@ Coordinates in the length unit of the seeds. The file is written complete or not
 pub struct MeshArgs {
     #[command(flatten)]
     pub sd: SeedDomainArgs,
-    /// Output format: vtk (legacy), vtu (XML), ply (binary little-endian; --ascii for text),
-    /// obj (required).
-    #[arg(long, value_name = "vtk|vtu|ply|obj")]
+    /// Output format (required): vtk (legacy ASCII), vtu (XML unstructured grid, binary), vtp
+    /// (XML PolyData of the faces, binary: the pair of --faces-only), ply (binary little-endian),
+    /// obj.
+    #[arg(long, value_name = "vtk|vtu|vtp|ply|obj")]
     pub format: Option<String>,
     /// Each face once with both cell ids (cell, neighbor; neighbor < 0 = wall), instead of one
     /// closed polyhedron per cell.
@@ -48,9 +51,12 @@ pub struct MeshArgs {
     /// cut by n·x = d) | ids:FILE (whitespace/comma separated ids). Default: all cells.
     #[arg(long, value_name = "SPEC", allow_hyphen_values = true)]
     pub select: Option<String>,
-    /// PLY only: write ASCII instead of binary little-endian.
+    /// vtu, vtp, ply: write ASCII instead of binary.
     #[arg(long)]
     pub ascii: bool,
+    /// vtu, vtp: zlib-compress the binary data.
+    #[arg(long)]
+    pub compress: bool,
     /// Output file (required); `-` for stdout.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
@@ -143,9 +149,13 @@ pub fn parse_format(s: &str) -> anyhow::Result<FormatArg> {
     Ok(match s.to_ascii_lowercase().as_str() {
         "vtk" => FormatArg::Vtk,
         "vtu" => FormatArg::Vtu,
+        "vtp" => FormatArg::Vtp,
         "ply" => FormatArg::Ply,
         "obj" => FormatArg::Obj,
-        _ => bail!("--format '{s}': expected vtk, vtu, ply or obj"),
+        _ => bail!(
+            "--format '{}': expected vtk, vtu, vtp, ply or obj",
+            super::limits::clip(s)
+        ),
     })
 }
 
@@ -154,7 +164,7 @@ pub fn run(a: MeshArgs) -> anyhow::Result<()> {
     let fmt = parse_format(
         a.format
             .as_deref()
-            .context("--format vtk|vtu|ply|obj is required")?,
+            .context("--format vtk|vtu|vtp|ply|obj is required")?,
     )?;
     let out = a.out.clone().context("--out FILE is required")?;
     let mut outs = vec![("--out", out.as_path())];
@@ -179,12 +189,23 @@ pub fn run(a: MeshArgs) -> anyhow::Result<()> {
         Some(s) => parse_select(s)?,
         None => MeshSelection::All,
     };
-    if a.ascii && fmt != FormatArg::Ply {
-        bail!("--ascii only applies to --format ply (VTK, VTU and OBJ are written as text)");
+    if a.ascii && matches!(fmt, FormatArg::Vtk | FormatArg::Obj) {
+        bail!("--ascii applies to --format vtu, vtp and ply (vtk and obj are text already)");
+    }
+    if a.compress && !matches!(fmt, FormatArg::Vtu | FormatArg::Vtp) {
+        bail!("--compress applies to --format vtu and vtp");
+    }
+    if a.compress && a.ascii {
+        bail!("--compress and --ascii exclude each other");
     }
     let format = match fmt {
         FormatArg::Vtk => MeshFormat::Vtk,
+        FormatArg::Vtu if a.ascii => MeshFormat::VtuAscii,
+        FormatArg::Vtu if a.compress => MeshFormat::VtuZlib,
         FormatArg::Vtu => MeshFormat::Vtu,
+        FormatArg::Vtp if a.ascii => MeshFormat::VtpAscii,
+        FormatArg::Vtp if a.compress => MeshFormat::VtpZlib,
+        FormatArg::Vtp => MeshFormat::Vtp,
         FormatArg::Ply if a.ascii => MeshFormat::PlyAscii,
         FormatArg::Ply => MeshFormat::PlyBinary,
         FormatArg::Obj => MeshFormat::Obj,
@@ -205,9 +226,11 @@ pub fn run(a: MeshArgs) -> anyhow::Result<()> {
             );
         }
         let bytes = m.heap_bytes();
+        let meta = common::metadata(&a.sd, &t);
         progress.phase(&format!("writing {}", out.display()), None);
         output::write_via_path(&out, |p| {
-            write_mesh(p, &m, format).with_context(|| format!("writing {}", out.display()))
+            write_mesh_with(p, &m, format, &meta)
+                .with_context(|| format!("writing {}", out.display()))
         })?;
         let seconds = start.elapsed().as_secs_f64();
         let wall_faces = m.face_neighbor.iter().filter(|&&n| n < 0).count();
@@ -231,11 +254,7 @@ pub fn run(a: MeshArgs) -> anyhow::Result<()> {
             "threads": threads,
             "version": env!("CARGO_PKG_VERSION"),
             "units": {"volume_sum": format!("{}^3", a.sd.length_unit), "mesh_bytes": "B"},
-            "meta": common::run_meta(
-                a.sd.poisson.map(|_| a.sd.seed),
-                Some(a.sd.domain_meta(&t)),
-                Some(&a.sd.length_unit),
-            ),
+            "meta": meta.to_json(),
         });
         progress.finish();
         if a.summary {

@@ -144,7 +144,7 @@ impl Cli {
 fn finish_error(e: &anyhow::Error) -> ExitCode {
     output::remove_unfinished();
     progress::clear();
-    if output::stdout_closed() {
+    if output::stdout_closed() || output::note_broken_pipe(e) {
         return ExitCode::from(141);
     }
     common::report_error(e);

@@ -102,11 +102,7 @@ pub fn run(a: SectionArgs) -> anyhow::Result<()> {
         let n_cells = reported_cells(&t);
         require_cells(&t, n_cells)?;
         let start = std::time::Instant::now();
-        let meta = common::run_meta(
-            a.sd.poisson.map(|_| a.sd.seed),
-            Some(a.sd.domain_meta(&t)),
-            Some(&unit),
-        );
+        let meta = common::metadata(&a.sd, &t).to_json();
         if !a.sphere.is_empty() {
             if a.polygons.is_some() {
                 bail!("--polygons applies to plane sections only");

@@ -165,11 +165,7 @@ pub fn run(mut a: StereologyArgs) -> anyhow::Result<()> {
                 "area": "lambda^(-2/3)", "radius": "lambda^(-1/3)",
                 "density": format!("{}^-3", a.sd.length_unit),
             },
-            "meta": common::run_meta(
-                a.sd.poisson.map(|_| a.sd.seed),
-                Some(a.sd.domain_meta(&t)),
-                Some(&a.sd.length_unit),
-            ),
+            "meta": common::metadata(&a.sd, &t).to_json(),
         });
         let text = serde_json::to_string_pretty(&j)?;
         std::fs::write(dir.path().join("summary.json"), &text)
