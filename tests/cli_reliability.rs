@@ -214,7 +214,7 @@ fn interrupted_runs_remove_unfinished_outputs() {
     for (sig, code) in [("INT", 130), ("TERM", 143)] {
         let d = folder(&format!("signal-{sig}"));
         let out = d.join("big.csv");
-        let mut child = bin()
+        let child = bin()
             .args(["cells", "--poisson", "3e6", "--out", out.to_str().unwrap()])
             .stdout(Stdio::null())
             .stderr(Stdio::piped())
