@@ -3,7 +3,7 @@
 use super::common::{self, SeedDomainArgs};
 use super::output::{self, OutFile};
 use super::progress::Progress;
-use anyhow::{bail, Context};
+use anyhow::bail;
 use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -155,12 +155,7 @@ pub fn run(a: CellsArgs) -> anyhow::Result<()> {
                 return Err(e.into());
             }
             progress.phase("writing the tables", None);
-            if let Some(w) = cw {
-                w.finish().context("the cells table")?;
-            }
-            if let Some(w) = fw {
-                w.finish().context("the faces table")?;
-            }
+            output::finish_all(cw.into_iter().chain(fw).collect())?;
         }
         let seconds = start.elapsed().as_secs_f64();
         if a.summary {

@@ -195,6 +195,22 @@ impl Write for OutFile {
     }
 }
 
+/// Finishes several outputs of one run: every buffer is flushed first (so that a failing
+/// output — a full disk — is found before any other is committed), then each is committed.
+///
+/// # Errors
+/// The first failing flush or commit (the outputs not yet committed are removed).
+pub fn finish_all(files: Vec<OutFile>) -> anyhow::Result<()> {
+    let mut files = files;
+    for f in files.iter_mut() {
+        f.flush()?;
+    }
+    for f in files {
+        f.finish()?;
+    }
+    Ok(())
+}
+
 /// Writes an output through a function that takes a path (plotters, the mesh writers), staged
 /// by [`vorocosm::io::output::write_via_path`]; `-` (stdout) is staged in the system's
 /// temporary folder and copied to stdout.

@@ -240,12 +240,7 @@ pub fn run(a: SectionArgs) -> anyhow::Result<()> {
             return Err(e.into());
         }
         progress.phase("writing the tables", None);
-        if let Some(w) = w {
-            w.finish().context("the sections table")?;
-        }
-        if let Some(w) = pw {
-            w.finish().context("the polygons table")?;
-        }
+        output::finish_all(w.into_iter().chain(pw).collect())?;
         if a.summary {
             let s = acc.summary();
             let j = serde_json::json!({
