@@ -430,22 +430,27 @@ fn build_lf(a: &NzArgs) -> Result<LuminosityFunction> {
     Ok(lf)
 }
 
-fn run_nz(a: NzArgs) -> Result<()> {
+/// The checks shared by the curve commands: bounded points, something to write, distinct paths.
+fn check_curve_outputs(points: usize, out: Option<&Path>, summary: bool) -> Result<()> {
     limits::at_most(
         "--points",
-        a.points,
+        points,
         MAX_CURVE_POINTS,
         "a curve needs no more",
     )?;
     let mut outs = Vec::new();
-    if let Some(p) = &a.out {
-        outs.push(("--out", p.as_path()));
+    if let Some(p) = out {
+        outs.push(("--out", p));
     }
-    if a.summary {
+    if summary {
         outs.push(("--summary", Path::new("-")));
     }
     require_output(&outs, "--out FILE (the curve), --out - or --summary")?;
-    output::check_distinct(&outs, &[])?;
+    output::check_distinct(&outs, &[])
+}
+
+fn run_nz(a: NzArgs) -> Result<()> {
+    check_curve_outputs(a.points, a.out.as_deref(), a.summary)?;
     let lf = build_lf(&a)?;
     let cosmo = Cosmology::euclidean(a.hubble_h)?;
     let p = nz::NzParams {
@@ -491,21 +496,7 @@ fn run_nz(a: NzArgs) -> Result<()> {
 }
 
 fn run_completeness(a: CompletenessArgs) -> Result<()> {
-    limits::at_most(
-        "--points",
-        a.points,
-        MAX_CURVE_POINTS,
-        "a curve needs no more",
-    )?;
-    let mut outs = Vec::new();
-    if let Some(p) = &a.out {
-        outs.push(("--out", p.as_path()));
-    }
-    if a.summary {
-        outs.push(("--summary", Path::new("-")));
-    }
-    require_output(&outs, "--out FILE (the curve), --out - or --summary")?;
-    output::check_distinct(&outs, &[])?;
+    check_curve_outputs(a.points, a.out.as_deref(), a.summary)?;
     let cosmo = match a.q0 {
         Some(q0) => Cosmology::mattig(a.hubble_h, q0)?,
         None => Cosmology::euclidean(a.hubble_h)?,
