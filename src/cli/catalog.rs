@@ -136,7 +136,7 @@ fn lf_named(s: &str) -> anyhow::Result<LuminosityFunction> {
 
 /// Runs the sub-command.
 pub fn run(a: CatalogArgs) -> anyhow::Result<()> {
-    let pool = a.sd.pool()?;
+    let pool = super::common::pool()?;
     let threads = pool.current_num_threads();
     pool.install(|| run_in_pool(a, threads))
 }
@@ -258,7 +258,8 @@ fn run_in_pool(a: CatalogArgs, threads: usize) -> anyhow::Result<()> {
     if a.lat_bands.is_some() && kind != SurveyKind::Rc3 {
         bail!("--lat-bands applies to --survey rc3");
     }
-    let t = a.sd.tessellation()?;
+    let progress = super::progress::Progress::start();
+    let t = a.sd.tessellation(&progress)?;
     let bounds = t.inner().copied().unwrap_or(t.domain().bounds);
     let observer = match &a.observer {
         Some(NumList(v)) if v.len() == 3 => [v[0], v[1], v[2]],
