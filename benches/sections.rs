@@ -17,12 +17,11 @@ use vorocosm::sections::plane::{
 
 fn setup(n: usize) -> (Tessellation, Vec<Plane>) {
     let inner = Domain::cube(1.0);
-    let d = inner.amplified(1.2).unwrap();
-    let s = SeedSet::poisson(n, &d.bounds, 7).unwrap();
-    let t = Tessellation::new(s, d)
-        .unwrap()
-        .with_inner(inner.bounds)
+    let d = inner
+        .with_amplify(vorocosm::cells::Amplify::side(1.2))
         .unwrap();
+    let s = SeedSet::poisson(n, &d.bounds, 7).unwrap();
+    let t = Tessellation::new(s, d).unwrap();
     let planes = random_triples(41, &inner.bounds, 11).unwrap();
     (t, planes)
 }

@@ -26,7 +26,8 @@ pub const MAX_COORDINATE_MAGNITUDE: f64 = 1e50;
 /// Default RNG seed of every random process when the user gives none (dimensionless).
 pub const DEFAULT_RNG_SEED: u64 = 20_260_213;
 
-/// Default amplify factor of the paper's guard box (ratio of sides, dimensionless).
+/// Default amplify factor of the paper's guard box (dimensionless; the paper multiplies the
+/// volume by it, see [`crate::cells::AmplifyOf`]).
 pub const PAPER_AMPLIFY: f64 = 1.2;
 
 /// Minimum number of cells of a run before a progress bar is shown (cells).

@@ -278,6 +278,8 @@ fn amplify_reports_inner_cells_only() {
             "2000",
             "--amplify",
             "1.2",
+            "--amplify-of",
+            "side",
             "--summary",
         ])
         .output()

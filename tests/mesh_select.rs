@@ -147,11 +147,11 @@ fn ids_from_file() {
 #[test]
 fn amplify_guard_reports_inner_cells_only() {
     let inner = Aabb::new([0.0; 3], [1.0; 3]);
-    let d = Domain::walls([0.0; 3], [1.0; 3]).amplified(1.5).unwrap();
-    let t = Tessellation::new(SeedSet::poisson(800, &d.bounds, 4).unwrap(), d)
-        .unwrap()
-        .with_inner(inner)
+    let d = Domain::walls([0.0; 3], [1.0; 3])
+        .with_amplify(vorocosm::cells::Amplify::side(1.5))
         .unwrap();
+    assert_eq!(d.inner_box(), inner);
+    let t = Tessellation::new(SeedSet::poisson(800, &d.bounds, 4).unwrap(), d).unwrap();
     let m = build_mesh(&t, &MeshSelection::All, false).unwrap();
     assert!(m.cells.iter().all(|c| inner.contains(&t.seed(c.id))));
     let n_inner = (0..800).filter(|&i| inner.contains(&t.seed(i))).count();

@@ -316,12 +316,11 @@ fn mean_sides_of_poisson_sections_is_six() {
     // interior-only mean, which drops polygons crossing the inner box, favours small polygons
     // and comes out near 5.97 for large runs: an edge effect, not a property of V_p(2,3).)
     let inner = Domain::cube(1.0);
-    let d = inner.amplified(1.2).unwrap();
-    let s = SeedSet::poisson(20_000, &d.bounds, 2026).unwrap();
-    let t = Tessellation::new(s, d)
-        .unwrap()
-        .with_inner(inner.bounds)
+    let d = inner
+        .with_amplify(vorocosm::cells::Amplify::side(1.2))
         .unwrap();
+    let s = SeedSet::poisson(20_000, &d.bounds, 2026).unwrap();
+    let t = Tessellation::new(s, d).unwrap();
     let planes = random_triples(3, &inner.bounds, 99).unwrap();
     let polys = section_planes(&t, &planes).unwrap();
     let mut acc = SummaryAcc::default();

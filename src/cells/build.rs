@@ -164,14 +164,15 @@ impl Tessellation {
             bound_scale,
             domain,
             grid,
-            inner: None,
+            inner: domain.guard.map(|g| g.inner),
             n,
             progress: false,
         })
     }
 
     /// Reports only the cells whose seeds lie in `inner` (the paper's amplify guard: seeds were
-    /// generated in the enlarged domain, statistics are taken on the inner box).
+    /// generated in the enlarged domain, statistics are taken on the inner box). A domain made
+    /// by [`Domain::with_amplify`] already sets it.
     ///
     /// # Errors
     /// `inner` not inside the domain.

@@ -1,15 +1,124 @@
 //! Domains: a box with walls, a fully periodic box, and the paper's `amplify` guard.
+//!
+//! # The amplify guard (one concept)
+//! The paper inserts its seeds "in a volume pixels³ × amplify" bigger than the box it analyses,
+//! to keep the analysed cells away from the walls. A guarded [`Domain`] knows both boxes:
+//! [`Domain::bounds`] is the **outer** box (seeds and walls), [`Domain::inner_box`] the
+//! **inner** (analysis) box whose seeds' cells are reported. Build one with
+//! [`Domain::with_amplify`]; a [`Tessellation`](crate::cells::Tessellation) of a guarded domain
+//! reports the inner cells without further calls.
+//!
+//! The factor has two readings ([`AmplifyOf`]): the paper's text multiplies the **volume**
+//! (sides × F^{1/3}: with F = 1.2 the inner box holds 1/1.2 = 83 % of the seeds), an older
+//! reading of this code multiplied the **sides** (volume × F³ = 1.728: 58 % of the seeds inside).
+//!
+//! ```
+//! use vorocosm::cells::{Amplify, Domain};
+//! let d = Domain::cube(1.0).with_amplify(Amplify::volume(1.2)).unwrap();
+//! assert!((d.volume() - 1.2).abs() < 1e-12);
+//! assert_eq!(d.inner_box(), Domain::cube(1.0).bounds);
+//! let s = Domain::cube(1.0).with_amplify(Amplify::side(1.2)).unwrap();
+//! assert!((s.volume() - 1.728).abs() < 1e-12);
+//! ```
 
 use crate::error::{Error, Result};
 use crate::geom::{Aabb, Vec3};
 
+/// What the amplify factor multiplies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum AmplifyOf {
+    /// The volume (the paper's text: "a volume pixels³ × amplify"); sides × F^{1/3}.
+    Volume,
+    /// The sides (volume × F³).
+    Side,
+}
+
+impl std::str::FromStr for AmplifyOf {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        match s.to_ascii_lowercase().as_str() {
+            "volume" | "vol" => Ok(AmplifyOf::Volume),
+            "side" | "sides" => Ok(AmplifyOf::Side),
+            _ => Err(format!("unknown amplify reading '{s}' (expected side or volume)")),
+        }
+    }
+}
+
+impl AmplifyOf {
+    /// The name used on the command line and in summaries (`volume`, `side`).
+    pub fn name(self) -> &'static str {
+        match self {
+            AmplifyOf::Volume => "volume",
+            AmplifyOf::Side => "side",
+        }
+    }
+}
+
+/// An amplify factor with its reading.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Amplify {
+    /// The factor F (≥ 1).
+    pub factor: f64,
+    /// What it multiplies.
+    pub of: AmplifyOf,
+}
+
+impl Amplify {
+    /// F multiplies the volume (the paper's reading).
+    pub fn volume(factor: f64) -> Amplify {
+        Amplify {
+            factor,
+            of: AmplifyOf::Volume,
+        }
+    }
+
+    /// F multiplies the sides.
+    pub fn side(factor: f64) -> Amplify {
+        Amplify {
+            factor,
+            of: AmplifyOf::Side,
+        }
+    }
+
+    /// The factor applied to each side: F or F^{1/3}.
+    pub fn side_factor(&self) -> f64 {
+        match self.of {
+            AmplifyOf::Side => self.factor,
+            AmplifyOf::Volume => self.factor.cbrt(),
+        }
+    }
+
+    /// The ratio of outer to inner volume: F³ or F.
+    pub fn volume_factor(&self) -> f64 {
+        match self.of {
+            AmplifyOf::Side => self.factor.powi(3),
+            AmplifyOf::Volume => self.factor,
+        }
+    }
+}
+
+/// The amplify guard of a domain: the inner (analysis) box and the factor that made the outer
+/// box from it.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Guard {
+    /// The inner box: only the cells of seeds inside it are reported.
+    pub inner: Aabb,
+    /// The factor and its reading.
+    pub amplify: Amplify,
+}
+
 /// The region a tessellation fills.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Domain {
-    /// The box (for periodic domains: one period, seeds in `[lo, hi)`).
+    /// The box (for periodic domains: one period, seeds in `[lo, hi)`); under an amplify guard
+    /// the outer box, where the seeds are.
     pub bounds: Aabb,
     /// Periodic in all three axes (otherwise the six faces are walls).
     pub periodic: bool,
+    /// The amplify guard, if any (walls only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub guard: Option<Guard>,
 }
 
 impl Domain {
@@ -18,6 +127,7 @@ impl Domain {
         Domain {
             bounds: Aabb::new(lo, hi),
             periodic: false,
+            guard: None,
         }
     }
 
@@ -26,6 +136,7 @@ impl Domain {
         Domain {
             bounds: Aabb::new(lo, hi),
             periodic: true,
+            guard: None,
         }
     }
 
@@ -82,26 +193,70 @@ impl Domain {
         Ok(())
     }
 
-    /// The paper's guard: the box scaled by `factor` (> 1) about its centre, for generating seeds
-    /// of which only those in `self` are reported.
+    /// The paper's guard with the sides multiplied by `factor`: the same as
+    /// `self.with_amplify(Amplify::side(factor))`.
     ///
     /// # Errors
-    /// `factor` not finite or below 1.
+    /// As [`Domain::with_amplify`].
     pub fn amplified(&self, factor: f64) -> Result<Domain> {
+        self.with_amplify(Amplify::side(factor))
+    }
+
+    /// The paper's guard: seeds fill this box scaled about its centre (sides × F, or
+    /// × F^{1/3} when F multiplies the volume), cells are reported for the seeds in this box
+    /// (the inner box of the result).
+    ///
+    /// # Errors
+    /// A factor not finite or below 1, a periodic domain (it needs no guard), or a domain that
+    /// already has a guard.
+    pub fn with_amplify(&self, amplify: Amplify) -> Result<Domain> {
+        let factor = amplify.factor;
         if !(factor.is_finite() && factor >= 1.0) {
             return Err(Error::param(
                 "amplify",
                 format!("must be a finite number >= 1, got {factor}"),
             ));
         }
+        if self.periodic {
+            return Err(Error::param(
+                "amplify",
+                "is a guard for boxes with walls; a periodic box needs none",
+            ));
+        }
+        if self.guard.is_some() {
+            return Err(Error::param("amplify", "the domain already has a guard"));
+        }
+        let f = amplify.side_factor();
         let c = self.bounds.center();
         let s = self.bounds.size();
-        let lo = std::array::from_fn(|k| c[k] - 0.5 * factor * s[k]);
-        let hi = std::array::from_fn(|k| c[k] + 0.5 * factor * s[k]);
+        // Rounding of the scaled sides must not cut the inner box.
+        let lo: Vec3 =
+            std::array::from_fn(|k| f64::min(c[k] - 0.5 * f * s[k], self.bounds.lo[k]));
+        let hi: Vec3 =
+            std::array::from_fn(|k| f64::max(c[k] + 0.5 * f * s[k], self.bounds.hi[k]));
         Ok(Domain {
             bounds: Aabb::new(lo, hi),
-            periodic: self.periodic,
+            periodic: false,
+            guard: Some(Guard {
+                inner: self.bounds,
+                amplify,
+            }),
         })
+    }
+
+    /// The analysis box: the inner box under a guard, else [`Domain::bounds`].
+    pub fn inner_box(&self) -> Aabb {
+        self.guard.map(|g| g.inner).unwrap_or(self.bounds)
+    }
+
+    /// The outer box (seeds and walls): [`Domain::bounds`].
+    pub fn outer_box(&self) -> Aabb {
+        self.bounds
+    }
+
+    /// The amplify factor and reading, if the domain has a guard.
+    pub fn amplify(&self) -> Option<Amplify> {
+        self.guard.map(|g| g.amplify)
     }
 }
 

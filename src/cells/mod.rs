@@ -1,7 +1,8 @@
 //! Voronoi cells: domains, half-space clipping with exact signs, the parallel streaming builder,
 //! and tessellation-wide validation.
 //!
-//! * [`Domain`]: a box with walls, a periodic box; [`Domain::amplified`] for the paper's guard.
+//! * [`Domain`]: a box with walls, a periodic box; [`Domain::with_amplify`] for the paper's
+//!   guard (the domain knows its inner and outer box; [`AmplifyOf`] says what the factor multiplies).
 //! * [`Tessellation`]: validated seeds plus the neighbour grid; [`Tessellation::visit`] computes
 //!   cells in parallel and streams them, in a deterministic order, to a sink.
 //! * [`Cell`], [`Face`], [`VertexKey`]: a finished cell with ordered face loops and the
@@ -17,4 +18,4 @@ pub mod validate;
 
 pub use build::{Order, Scratch, Selection, Tessellation, VertexFrame};
 pub use cell::{Cell, Face, GenKey, VertexKey};
-pub use domain::{wall_name, Domain};
+pub use domain::{wall_name, Amplify, AmplifyOf, Domain, Guard};

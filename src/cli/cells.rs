@@ -119,6 +119,7 @@ pub fn run(a: CellsArgs) -> anyhow::Result<()> {
                 "seeds": t.len(),
                 "periodic": t.domain().periodic,
                 "amplify": a.sd.amplify,
+                "amplify_of": a.sd.amplify.map(|_| a.sd.amplify_of.name()),
                 "rng_seed": a.sd.seed,
                 "seconds": seconds,
                 "threads": threads,

@@ -93,10 +93,14 @@ pub struct SeedDomainArgs {
     /// Fully periodic box.
     #[arg(long)]
     pub periodic: bool,
-    /// The paper's guard: seeds fill the box enlarged by F (sides × F, same centre), cells are
-    /// reported for seeds in the given box only.
+    /// The paper's guard: seeds fill the box enlarged by F about the same centre (see
+    /// --amplify-of), cells are reported for seeds in the given box only.
     #[arg(long, value_name = "F", allow_hyphen_values = true, value_parser = parse_number)]
     pub amplify: Option<f64>,
+    /// What --amplify multiplies: `volume` (the paper's "volume pixels³ × amplify": sides ×
+    /// F^(1/3)) or `side` (sides × F, volume × F³).
+    #[arg(long, value_name = "volume|side", default_value = "volume")]
+    pub amplify_of: vorocosm::cells::AmplifyOf,
     /// RNG seed of the Poisson generator.
     #[arg(long, value_name = "S", default_value_t = vorocosm::config::DEFAULT_RNG_SEED)]
     pub seed: u64,
@@ -160,7 +164,10 @@ impl SeedDomainArgs {
                 if self.periodic {
                     bail!("--amplify is a guard for boxes with walls; a periodic box needs none");
                 }
-                base.amplified(f)?
+                base.with_amplify(vorocosm::cells::Amplify {
+                    factor: f,
+                    of: self.amplify_of,
+                })?
             }
             None => base,
         };
@@ -183,10 +190,6 @@ impl SeedDomainArgs {
         if self.per_side.is_some() && self.lattice.is_none() {
             bail!("--per-side only applies to --lattice");
         }
-        let mut t = Tessellation::new(seeds, domain)?.with_progress(true);
-        if self.amplify.is_some() {
-            t = t.with_inner(inner)?;
-        }
-        Ok(t)
+        Ok(Tessellation::new(seeds, domain)?.with_progress(true))
     }
 }

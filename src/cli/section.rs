@@ -195,6 +195,7 @@ pub fn run(a: SectionArgs) -> anyhow::Result<()> {
                 "seeds": t.len(),
                 "periodic": t.domain().periodic,
                 "amplify": a.sd.amplify,
+                "amplify_of": a.sd.amplify.map(|_| a.sd.amplify_of.name()),
                 "plane_seed": a.plane_seed,
                 "seconds": start.elapsed().as_secs_f64(),
                 "version": env!("CARGO_PKG_VERSION"),

@@ -8,8 +8,8 @@ use vorocosm::sections::plane::{random_triples, visit_sections_flat};
 use vorocosm::stats::stereology::{analyze_section_areas, StereologyParams};
 
 /// The paper's stereology check (V_p(2,3) areas against F_A and the fitted models) on exact
-/// sections. Defaults: 300,000 Poisson seeds, amplify 1.2, 41 random triples of perpendicular
-/// planes, interior polygons only.
+/// sections. Defaults: 300,000 Poisson seeds, amplify 1.2 (of the volume, the paper's reading),
+/// 41 random triples of perpendicular planes, interior polygons only.
 #[derive(clap::Args, Debug)]
 pub struct StereologyArgs {
     #[command(flatten)]
@@ -93,6 +93,8 @@ pub fn run(mut a: StereologyArgs) -> anyhow::Result<()> {
             "mean_sides_all": sides_all as f64 / n_all.max(1) as f64,
             "planes": planes.len(),
             "seeds": t.len(),
+            "amplify": t.domain().amplify().map(|a| a.factor),
+            "amplify_of": t.domain().amplify().map(|a| a.of.name()),
             "density": lambda,
             "rng_seed": a.sd.seed,
             "plane_seed": a.plane_seed,

@@ -149,9 +149,10 @@ fn sections(cfg: &ReproduceConfig, out_dir: &Path) -> Result<(Vec<StatRow>, Ster
     use crate::sections::plane::{random_triples, section_planes};
     use crate::sections::sphere::{section_spheres, Sphere};
     let inner = Domain::cube(1.0);
-    let outer = inner.amplified(crate::config::PAPER_AMPLIFY)?;
+    // The paper's guard: amplify multiplies the volume.
+    let outer = inner.with_amplify(crate::cells::Amplify::volume(crate::config::PAPER_AMPLIFY))?;
     let s = SeedSet::poisson(cfg.section_seeds, &outer.bounds, cfg.seed)?;
-    let t = Tessellation::new(s, outer)?.with_inner(inner.bounds)?;
+    let t = Tessellation::new(s, outer)?;
     let planes = random_triples(cfg.section_triples, &inner.bounds, cfg.seed)?;
     let polys = section_planes(&t, &planes)?;
     // Stereology on the interior polygons (the paper's selection), areas in λ^{-2/3}.
