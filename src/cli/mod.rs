@@ -9,6 +9,7 @@ pub mod cells;
 pub mod common;
 pub mod curve;
 pub mod fit;
+pub mod lattice;
 pub mod lf;
 pub mod meijer_g;
 pub mod mesh;
@@ -35,6 +36,8 @@ enum Command {
     Lf(lf::LfArgs),
     /// Exact face meshes for ParaView and other viewers (VTK, VTU, PLY, OBJ).
     Mesh(mesh::MeshArgs),
+    /// The paper's pixel-lattice method and its error against the exact cells.
+    Lattice(lattice::LatticeArgs),
     /// Exact sections of the cells by planes (V_p(2,3)) or spheres (V_s(2,3)).
     Section(section::SectionArgs),
     /// The paper's stereology check on exact sections: areas against F_A and fitted models.
@@ -55,6 +58,7 @@ pub fn run() -> ExitCode {
         Command::Reproduce(a) => reproduce::run(a),
         Command::Lf(a) => lf::run(a),
         Command::Mesh(a) => mesh::run(a),
+        Command::Lattice(a) => lattice::run(a),
         Command::Section(a) => section::run(a),
         Command::Stereology(a) => stereology::run(a),
         Command::Curve(a) => curve::run(a),

@@ -130,6 +130,9 @@ pub struct ErrorStats {
     pub mean_abs_pixels: f64,
     /// RMS of (lattice − exact) in pixels.
     pub rms_pixels: f64,
+    /// Mean |lattice − exact| divided by the mean exact value: the typical error of a cell of
+    /// typical size (insensitive to slivers, which dominate the relative RMS).
+    pub mean_abs_over_mean: f64,
 }
 
 impl ErrorStats {
@@ -167,6 +170,7 @@ impl ErrorStats {
             total_rel: (sl - se) / se,
             mean_abs_pixels: sa / nf,
             rms_pixels: (s2 / nf).sqrt(),
+            mean_abs_over_mean: sa * unit / se,
         }
     }
 }
