@@ -312,43 +312,52 @@ impl Labeller {
         self.label_with(x, &mut sc)
     }
 
-    /// The label by brute force over every seed (and, periodic, its 27 images): the reference
-    /// the tests compare with.
+    /// The label by brute force over every seed (and, periodic, its 27 images), without tiles
+    /// or grid: the reference the tests compare with. The `f64` distances select the seeds the
+    /// filter cannot separate from the best; the exact rule decides among those.
     pub fn label_brute_force(&self, x: &Vec3) -> u32 {
-        let mut best: Option<(usize, [i32; 3])> = None;
         let shifts: Vec<[i32; 3]> = if self.periodic {
             (0..27).map(|i| [i / 9 - 1, (i / 3) % 3 - 1, i % 3 - 1]).collect()
         } else {
             vec![[0; 3]]
         };
+        let mut all: Vec<(usize, [i32; 3], f64)> = Vec::new();
         for pos in 0..self.grid.pts.len() {
             for &s in &shifts {
-                best = Some(match best {
-                    None => (pos, s),
-                    Some((bp, bs)) => {
-                        let o = cmp_dist2_exact(
-                            x,
-                            &self.grid.pts[pos],
-                            s,
-                            &self.grid.pts[bp],
-                            bs,
-                            &self.period,
-                        );
-                        let better = match o {
-                            Ordering::Less => true,
-                            Ordering::Greater => false,
-                            Ordering::Equal => self.grid.ids[pos] < self.grid.ids[bp],
-                        };
-                        if better {
-                            (pos, s)
-                        } else {
-                            (bp, bs)
-                        }
-                    }
-                });
+                all.push((pos, s, dist2(x, &self.image(pos, s))));
             }
         }
-        best.map(|(p, _)| self.grid.ids[p]).unwrap_or(NO_LABEL)
+        let best = all.iter().map(|c| c.2).fold(f64::INFINITY, f64::min);
+        let mut win: Option<(usize, [i32; 3])> = None;
+        for &(pos, s, d) in &all {
+            if cmp_dist2_filtered(best, d, self.image_err) == Some(Ordering::Less) {
+                continue;
+            }
+            win = Some(match win {
+                None => (pos, s),
+                Some((bp, bs)) => {
+                    let o = cmp_dist2_exact(
+                        x,
+                        &self.grid.pts[pos],
+                        s,
+                        &self.grid.pts[bp],
+                        bs,
+                        &self.period,
+                    );
+                    let better = match o {
+                        Ordering::Less => true,
+                        Ordering::Greater => false,
+                        Ordering::Equal => self.grid.ids[pos] < self.grid.ids[bp],
+                    };
+                    if better {
+                        (pos, s)
+                    } else {
+                        (bp, bs)
+                    }
+                }
+            });
+        }
+        win.map(|(p, _)| self.grid.ids[p]).unwrap_or(NO_LABEL)
     }
 }
 
