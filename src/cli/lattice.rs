@@ -76,7 +76,7 @@ pub struct LatticeArgs {
     pub galaxies: usize,
     /// Thick faces: the probability grid P(i,j,k) with Gaussian σ (box units), the paper's way
     /// (distance to the nearest face pixel) and exactly (to the nearest exact face).
-    #[arg(long, value_name = "SIGMA", value_parser = super::common::parse_number)]
+    #[arg(long, value_name = "SIGMA", allow_hyphen_values = true, value_parser = super::common::parse_number)]
     pub thick: Option<f64>,
     /// Compare with the exact engine on the same seeds and cuts.
     #[arg(long)]
@@ -91,7 +91,7 @@ pub struct LatticeArgs {
     #[arg(long)]
     pub summary: bool,
     /// Memory limit in GB (default: 80% of the available memory).
-    #[arg(long, value_name = "GB", value_parser = super::common::parse_number)]
+    #[arg(long, value_name = "GB", allow_hyphen_values = true, value_parser = super::common::parse_number)]
     pub memory_limit: Option<f64>,
 }
 
