@@ -190,6 +190,9 @@ pub struct SampleStats {
     pub ks_fa: f64,
     /// KS d_max of the areas rescaled to F_A's mean (A·0.8243/⟨A⟩) against F_A.
     pub ks_fa_rescaled: f64,
+    /// The smallest KS d_max against F_A over all scalings `A·s` (golden-section search on
+    /// `s/s_mean ∈ [0.5, 2]`), and that `s` relative to the mean-matching scale.
+    pub ks_fa_best_scale: (f64, f64),
 }
 
 impl SampleStats {
@@ -211,6 +214,37 @@ impl SampleStats {
         let ks = ks_test(areas, &fa)?.d_max;
         let k = fa.mean() / mean;
         let resc: Vec<f64> = areas.iter().map(|a| a * k).collect();
+        let mut sorted = resc.clone();
+        sorted.sort_by(|a, b| a.total_cmp(b));
+        let ks_at = |s: f64| {
+            let n = sorted.len() as f64;
+            let mut d = 0.0f64;
+            for (i, &x) in sorted.iter().enumerate() {
+                let f = fa.cdf(x * s);
+                d = d.max((f - i as f64 / n).abs()).max(((i + 1) as f64 / n - f).abs());
+            }
+            d
+        };
+        let (mut a, mut b) = (0.5f64.ln(), 2f64.ln());
+        let g = (5f64.sqrt() - 1.0) / 2.0;
+        let (mut c, mut e) = (b - g * (b - a), a + g * (b - a));
+        let (mut fc, mut fe) = (ks_at(c.exp()), ks_at(e.exp()));
+        for _ in 0..40 {
+            if fc < fe {
+                b = e;
+                e = c;
+                fe = fc;
+                c = b - g * (b - a);
+                fc = ks_at(c.exp());
+            } else {
+                a = c;
+                c = e;
+                fc = fe;
+                e = a + g * (b - a);
+                fe = ks_at(e.exp());
+            }
+        }
+        let (s, d) = if fc < fe { (c.exp(), fc) } else { (e.exp(), fe) };
         Ok(SampleStats {
             n: areas.len(),
             mean,
@@ -218,6 +252,7 @@ impl SampleStats {
             variance_normalised: var / (mean * mean),
             ks_fa: ks,
             ks_fa_rescaled: ks_test(&resc, &fa)?.d_max,
+            ks_fa_best_scale: (d, s),
         })
     }
 }

@@ -161,15 +161,16 @@ impl PlaneLattice {
     /// Labels of every point, `a·n[1] + b`; [`NO_LABEL`] outside the box.
     pub fn label(&self, l: &Labeller) -> Vec<u32> {
         let (na, nb) = (self.n[0], self.n[1]);
+        let tile = l.tile_points(self.d[0].min(self.d[1]), PLANE_TILE);
         let mut out = vec![NO_LABEL; na * nb];
-        out.par_chunks_mut(PLANE_TILE * nb)
+        out.par_chunks_mut(tile * nb)
             .enumerate()
             .for_each_init(TileScratch::default, |sc, (ta, chunk)| {
-                let a0 = ta * PLANE_TILE;
-                let a1 = (a0 + PLANE_TILE).min(na);
+                let a0 = ta * tile;
+                let a1 = (a0 + tile).min(na);
                 let mut b0 = 0;
                 while b0 < nb {
-                    let b1 = (b0 + PLANE_TILE).min(nb);
+                    let b1 = (b0 + tile).min(nb);
                     let mut lo = [f64::MAX; 3];
                     let mut hi = [f64::MIN; 3];
                     let mut any = false;
@@ -382,14 +383,18 @@ impl SphereLattice {
     /// Labels of all points, ring by ring.
     pub fn label(&self, l: &Labeller) -> Vec<u32> {
         let mut out = vec![NO_LABEL; self.n];
+        let tile = l.tile_points(
+            std::f64::consts::TAU * self.sphere.r / self.rings.iter().map(|r| r.2).max().unwrap_or(1) as f64,
+            PLANE_TILE * PLANE_TILE / 8,
+        );
         let chunks: Vec<(usize, usize, usize)> = self
             .rings
             .iter()
             .enumerate()
             .flat_map(|(i, &(_, s, m, _))| {
                 (0..m)
-                    .step_by(PLANE_TILE)
-                    .map(move |j| (i, s + j, (m - j).min(PLANE_TILE)))
+                    .step_by(tile)
+                    .map(move |j| (i, s + j, (m - j).min(tile)))
             })
             .collect();
         let res: Vec<(usize, Vec<u32>)> = chunks

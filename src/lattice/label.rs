@@ -27,6 +27,9 @@ use std::cmp::Ordering;
 /// Label of a point that is not labelled (outside the analysed box).
 pub const NO_LABEL: u32 = u32::MAX;
 
+/// Width of a tile in seed spacings (see [`Labeller::tile_points`]).
+const TILE_SPACINGS: f64 = 1.0;
+
 /// Seeds per block of the labeller's grid (fewer than the engine's: tiles gather by boxes).
 const LABEL_GRID_SEEDS_PER_BLOCK: f64 = 1.0;
 
@@ -95,6 +98,17 @@ impl Labeller {
     pub fn from_tessellation(t: &Tessellation) -> Result<Labeller> {
         let seeds: Vec<Vec3> = (0..t.len() as u32).map(|i| t.seed(i)).collect();
         Labeller::new(&seeds, t.domain())
+    }
+
+    /// Mean seed spacing `(V/n)^{1/3}` of the domain.
+    pub fn spacing(&self) -> f64 {
+        (self.grid.bounds.volume() / self.len() as f64).cbrt()
+    }
+
+    /// Points per side of a tile for lattice spacing `delta`: a tile about one seed spacing
+    /// wide (then a few dozen seeds are candidates), between 1 and `max`.
+    pub fn tile_points(&self, delta: f64, max: usize) -> usize {
+        ((TILE_SPACINGS * self.spacing() / delta) as usize).clamp(1, max)
     }
 
     /// Number of seeds.

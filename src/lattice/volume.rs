@@ -139,29 +139,35 @@ impl<'a> VolumeScan<'a> {
         let r = &self.range;
         let (nx, ny) = (r.hi[0] - r.lo[0], r.hi[1] - r.lo[1]);
         let mut labels = vec![NO_LABEL; nx * ny * nz];
-        let chunk = TILE * ny * nz;
+        let tile = self.labeller.tile_points(self.spec.min_delta(), TILE);
+        let chunk = tile * ny * nz;
         labels
             .par_chunks_mut(chunk.max(1))
             .enumerate()
             .for_each_init(TileScratch::default, |sc, (tx, out)| {
-                let i0 = r.lo[0] + tx * TILE;
-                let i1 = (i0 + TILE).min(r.hi[0]);
+                let i0 = r.lo[0] + tx * tile;
+                let i1 = (i0 + tile).min(r.hi[0]);
                 let mut j0 = r.lo[1];
                 while j0 < r.hi[1] {
-                    let j1 = (j0 + TILE).min(r.hi[1]);
-                    let lo = self.spec.point(i0, j0, z0);
-                    let hi = self.spec.point(i1 - 1, j1 - 1, z0 + nz - 1);
-                    self.labeller.tile_candidates(&Aabb::new(lo, hi), sc);
-                    for i in i0..i1 {
-                        let x = self.spec.coord(0, i);
-                        for j in j0..j1 {
-                            let y = self.spec.coord(1, j);
-                            let base = ((i - i0) * ny + (j - r.lo[1])) * nz;
-                            for dz in 0..nz {
-                                let p = [x, y, self.spec.coord(2, z0 + dz)];
-                                out[base + dz] = self.labeller.label_with(&p, sc);
+                    let j1 = (j0 + tile).min(r.hi[1]);
+                    let mut d0 = 0;
+                    while d0 < nz {
+                        let d1 = (d0 + tile).min(nz);
+                        let lo = self.spec.point(i0, j0, z0 + d0);
+                        let hi = self.spec.point(i1 - 1, j1 - 1, z0 + d1 - 1);
+                        self.labeller.tile_candidates(&Aabb::new(lo, hi), sc);
+                        for i in i0..i1 {
+                            let x = self.spec.coord(0, i);
+                            for j in j0..j1 {
+                                let y = self.spec.coord(1, j);
+                                let base = ((i - i0) * ny + (j - r.lo[1])) * nz;
+                                for dz in d0..d1 {
+                                    let p = [x, y, self.spec.coord(2, z0 + dz)];
+                                    out[base + dz] = self.labeller.label_with(&p, sc);
+                                }
                             }
                         }
+                        d0 = d1;
                     }
                     j0 = j1;
                 }

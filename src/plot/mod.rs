@@ -5,6 +5,7 @@
 
 pub mod faces;
 pub mod histogram;
+pub mod lattice;
 pub mod nz;
 
 use std::sync::Once;

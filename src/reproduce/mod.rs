@@ -5,6 +5,8 @@
 //! Poisson–Voronoi cell statistics against their exact values. Each later experiment of the paper
 //! is added here as its engine lands; the report lists those not yet available.
 
+pub mod lattice;
+
 use crate::cells::stats::CellStats;
 use crate::cells::validate::validate_tessellation;
 use crate::cells::{Domain, Order, Selection, Tessellation};
@@ -36,6 +38,8 @@ pub struct ReproduceConfig {
     pub section_seeds: usize,
     /// Random triples of perpendicular planes (the paper uses 41).
     pub section_triples: usize,
+    /// The lattice-method experiments (`reproduce::lattice`).
+    pub lattice: lattice::LatticeConfig,
 }
 
 /// The stereology result of the section run (areas in units of λ^{-2/3}).
@@ -64,6 +68,7 @@ impl Default for ReproduceConfig {
             mesh_seeds: 300,
             section_seeds: 30_000,
             section_triples: 41,
+            lattice: Default::default(),
         }
     }
 }
@@ -292,6 +297,8 @@ pub struct ReproduceReport {
     pub sections: Vec<StatRow>,
     /// The paper's stereology check on the exact sections.
     pub stereology: Option<StereologyOutcome>,
+    /// The paper's lattice method against the exact engine.
+    pub lattice: Option<lattice::LatticeOutcome>,
     /// Experiments of the paper not yet available in this build.
     pub not_yet: Vec<String>,
 }
@@ -457,8 +464,8 @@ pub fn run_reproduce(cfg: &ReproduceConfig, out_dir: &Path) -> Result<ReproduceR
     let phot = photometry()?;
     let mesh = meshes(cfg, out_dir)?;
     let (sect, stereo) = sections(cfg, out_dir)?;
-    let not_yet =
-        vec!["mock galaxy catalogs, correlation function, the paper's lattice method".to_string()];
+    let lattice_outcome = lattice::run_lattice(&cfg.lattice, cfg.seed, out_dir)?;
+    let not_yet = vec!["mock galaxy catalogs, correlation function".to_string()];
     let rep = ReproduceReport {
         config: cfg.clone(),
         invariants: inv,
@@ -469,6 +476,7 @@ pub fn run_reproduce(cfg: &ReproduceConfig, out_dir: &Path) -> Result<ReproduceR
         meshes: mesh,
         sections: sect,
         stereology: Some(stereo),
+        lattice: Some(lattice_outcome),
         not_yet,
     };
     let mut md = String::new();
@@ -560,6 +568,9 @@ pub fn run_reproduce(cfg: &ReproduceConfig, out_dir: &Path) -> Result<ReproduceR
         let _ = writeln!(md, "| {f} | {p} | {n} | {c} |");
     }
     let _ = writeln!(md, "\nRendered: `faces.png`.\n");
+    if let Some(l) = &rep.lattice {
+        let _ = writeln!(md, "{}", lattice::report_md(l));
+    }
     let _ = writeln!(md, "## Not yet available\n");
     for s in &rep.not_yet {
         let _ = writeln!(md, "- {s}");
