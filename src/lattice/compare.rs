@@ -190,6 +190,9 @@ pub struct SampleStats {
     pub ks_fa: f64,
     /// KS d_max of the areas rescaled to F_A's mean (A·0.8243/⟨A⟩) against F_A.
     pub ks_fa_rescaled: f64,
+    /// KS d_max of the areas (λ^{−2/3}) against F_A as printed (coefficient 0.018 instead of
+    /// K/90: the DF scaled by 0.98267, erratum 1).
+    pub ks_fa_printed: f64,
     /// The smallest KS d_max against F_A over all scalings `A·s` (golden-section search on
     /// `s/s_mean ∈ [0.5, 2]`), and that `s` relative to the mean-matching scale.
     pub ks_fa_best_scale: (f64, f64),
@@ -253,6 +256,10 @@ impl SampleStats {
             ks_fa: ks,
             ks_fa_rescaled: ks_test(&resc, &fa)?.d_max,
             ks_fa_best_scale: (d, s),
+            ks_fa_printed: crate::stats::gof::ks_test_cdf(areas, |x| {
+                fa.cdf(x) * 0.018 / (crate::analytic::stereology::pvt_k() / 90.0)
+            })?
+            .d_max,
         })
     }
 }
@@ -285,6 +292,9 @@ pub struct DistributionComparison {
     pub exact: SampleStats,
     /// The lattice's own sample (regions not touching the edge of the cut).
     pub lattice: SampleStats,
+    /// The lattice sample measured on non-face pixels only (what an image analysis of the face
+    /// network sees: cells with no interior pixel vanish); `None` with fewer than 2.
+    pub lattice_interior_pixels: Option<SampleStats>,
     /// Two-sample KS of the normalised areas A/⟨A⟩ (lattice against exact).
     pub ks_lattice_exact: f64,
     /// Exact interior polygons with no pixel.
@@ -375,11 +385,15 @@ pub fn compare_cuts(
         });
     }
     let mut lattice_areas = Vec::new();
+    let mut interior_areas = Vec::new();
     let mut lattice_only = 0;
     for (ip, cells) in lat.planes.iter().enumerate() {
         for c in cells {
             if !c.boundary {
                 lattice_areas.push(c.area * unit);
+                if c.interior_pixels > 0 {
+                    interior_areas.push(c.interior_pixels as f64 * lat.pixel_area[ip] * unit);
+                }
                 if !present.contains_key(&(ip, c.cell)) {
                     lattice_only += 1;
                 }
@@ -400,6 +414,7 @@ pub fn compare_cuts(
         distribution: DistributionComparison {
             exact: e,
             lattice: l,
+            lattice_interior_pixels: SampleStats::of(&interior_areas).ok(),
             ks_lattice_exact: ks_two_sample(&nl, &ne),
             missed,
             split,

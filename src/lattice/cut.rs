@@ -249,6 +249,9 @@ pub struct CutCell {
     pub components: u32,
     /// Whether a pixel of it has a 4-neighbour outside the box (the cell is cut by the box).
     pub boundary: bool,
+    /// Its pixels that are not face pixels (no 4-neighbour with another label): the area an
+    /// image analysis of the drawn face network would measure.
+    pub interior_pixels: u32,
 }
 
 /// Union–find root with path halving.
@@ -277,8 +280,17 @@ fn region_stats(labels: &[u32], na: usize, nb: usize, pixel_area: f64) -> Vec<Cu
                 area: 0.0,
                 components: 0,
                 boundary: false,
+                interior_pixels: 0,
             });
             e.pixels += 1;
+            let other = |o: Option<usize>| o.map(|j| labels[j] != NO_LABEL && labels[j] != c).unwrap_or(false);
+            if !(other(a.checked_sub(1).map(|x| x * nb + b))
+                || other((a + 1 < na).then(|| (a + 1) * nb + b))
+                || other(b.checked_sub(1).map(|x| a * nb + x))
+                || other((b + 1 < nb).then(|| a * nb + b + 1)))
+            {
+                e.interior_pixels += 1;
+            }
             let out = |o: Option<usize>| o.map(|j| labels[j] == NO_LABEL).unwrap_or(true);
             if out(a.checked_sub(1).map(|x| x * nb + b))
                 || out((a + 1 < na).then(|| (a + 1) * nb + b))

@@ -82,6 +82,8 @@ impl Figure for Conv<'_> {
             .configure_mesh()
             .x_desc("pixels per axis")
             .y_desc(self.1)
+            .x_labels(6)
+            .x_label_formatter(&|v| format!("{v:.0}"))
             .y_label_formatter(&|v| format!("{v:.0e}"))
             .label_style(("sans-serif", 17))
             .draw()
