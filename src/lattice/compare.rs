@@ -190,6 +190,9 @@ pub struct SampleStats {
     pub ks_fa: f64,
     /// KS d_max of the areas rescaled to F_A's mean (A·0.8243/⟨A⟩) against F_A.
     pub ks_fa_rescaled: f64,
+    /// d_max of the areas (λ^{−2/3}) against F_A evaluated only at the 41 edges of 40 equal
+    /// bins over [0, max] (a DF read off a histogram).
+    pub ks_fa_binned40: f64,
     /// KS d_max of the areas (λ^{−2/3}) against F_A as printed (coefficient 0.018 instead of
     /// K/90: the DF scaled by 0.98267, erratum 1).
     pub ks_fa_printed: f64,
@@ -248,8 +251,18 @@ impl SampleStats {
             }
         }
         let (s, d) = if fc < fe { (c.exp(), fc) } else { (e.exp(), fe) };
+        let mut raw = areas.to_vec();
+        raw.sort_by(|a, b| a.total_cmp(b));
+        let amax = raw[raw.len() - 1];
+        let mut binned = 0.0f64;
+        for k in 0..=40 {
+            let x = amax * k as f64 / 40.0;
+            let below = raw.partition_point(|&a| a <= x) as f64 / n;
+            binned = binned.max((below - fa.cdf(x)).abs());
+        }
         Ok(SampleStats {
             n: areas.len(),
+            ks_fa_binned40: binned,
             mean,
             variance: var,
             variance_normalised: var / (mean * mean),
