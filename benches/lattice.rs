@@ -79,7 +79,9 @@ fn bench(c: &mut Criterion) {
 
     let mut g = c.benchmark_group("lattice/label3d");
     g.sample_size(10);
-    g.bench_function(format!("{p}_{n}"), |b| b.iter(|| black_box(scan(&l, &spec))));
+    g.bench_function(format!("{p}_{n}"), |b| {
+        b.iter(|| black_box(scan(&l, &spec)))
+    });
     g.finish();
 
     // The same 64³ block of points, three ways.
@@ -132,7 +134,10 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             let mut sum = 0u64;
             for x in &pts {
-                sum += tree.nearest_neighbor(*x).map(|q| q.data as u64).unwrap_or(0);
+                sum += tree
+                    .nearest_neighbor(*x)
+                    .map(|q| q.data as u64)
+                    .unwrap_or(0);
             }
             black_box(sum)
         })

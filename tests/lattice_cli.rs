@@ -7,8 +7,19 @@ use cli_common::{bin, fails, run_json, tmp};
 #[test]
 fn plane_comparison_reports_errors_and_convergence() {
     let j = run_json(&[
-        "lattice", "--poisson", "3000", "--amplify", "1.2", "--pixels", "50,100,200",
-        "--plane", "0,0,1,0.5", "--plane", "1,1,0,1", "--compare", "--summary",
+        "lattice",
+        "--poisson",
+        "3000",
+        "--amplify",
+        "1.2",
+        "--pixels",
+        "50,100,200",
+        "--plane",
+        "0,0,1,0.5",
+        "--plane",
+        "1,1,0,1",
+        "--compare",
+        "--summary",
     ]);
     assert_eq!(j["amplify_of"], "volume");
     assert_eq!(j["pixels"], 200);
@@ -19,7 +30,9 @@ fn plane_comparison_reports_errors_and_convergence() {
     let d = &c["distribution"];
     assert!(d["exact"]["n"].as_u64().unwrap() > 100);
     assert_eq!(d["merged"], 0);
-    let order = j["convergence"]["order_mean_abs_over_mean"].as_f64().unwrap();
+    let order = j["convergence"]["order_mean_abs_over_mean"]
+        .as_f64()
+        .unwrap();
     assert!(order > 1.0 && order < 2.2, "{order}");
     assert_eq!(j["convergence"]["runs"].as_array().unwrap().len(), 3);
 }
@@ -29,7 +42,14 @@ fn the_amplify_readings_put_different_seed_fractions_inside() {
     // Volume reading: 1/1.2 of the seeds inside; side reading: 1/1.728.
     for (of, lo, hi) in [("volume", 1580, 1750), ("side", 1090, 1230)] {
         let j = run_json(&[
-            "cells", "--poisson", "2000", "--amplify", "1.2", "--amplify-of", of, "--summary",
+            "cells",
+            "--poisson",
+            "2000",
+            "--amplify",
+            "1.2",
+            "--amplify-of",
+            of,
+            "--summary",
         ]);
         let n = j["cells"].as_u64().unwrap();
         assert!((lo..hi).contains(&n), "{of}: {n}");
@@ -42,13 +62,25 @@ fn volume_mode_writes_face_pixels_and_tables() {
     let dir = tmp("lattice-out");
     let faces = tmp("faces.csv");
     let out = bin()
-        .args(["lattice", "--poisson", "300", "--pixels", "30", "--compare", "--out-dir"])
+        .args([
+            "lattice",
+            "--poisson",
+            "300",
+            "--pixels",
+            "30",
+            "--compare",
+            "--out-dir",
+        ])
         .arg(&dir)
         .arg("--faces-out")
         .arg(&faces)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(out.stdout.is_empty(), "no --summary: nothing on stdout");
     let text = std::fs::read_to_string(&faces).unwrap();
     let mut lines = text.lines();
@@ -63,17 +95,48 @@ fn volume_mode_writes_face_pixels_and_tables() {
 #[test]
 fn slice_sphere_and_thick_modes_run() {
     let j = run_json(&[
-        "lattice", "--poisson", "2000", "--amplify", "1.2", "--pixels", "80", "--slice",
-        "0,75,3", "--galaxies", "100", "--summary",
+        "lattice",
+        "--poisson",
+        "2000",
+        "--amplify",
+        "1.2",
+        "--pixels",
+        "80",
+        "--slice",
+        "0,75,3",
+        "--galaxies",
+        "100",
+        "--summary",
     ]);
     assert_eq!(j["slice"]["galaxies"], 100);
     assert!(j["slice"]["face_pixels"].as_u64().unwrap() > 100);
     let j = run_json(&[
-        "lattice", "--poisson", "500", "--pixels", "60", "--sphere", "0.5,0.5,0.5,0.3", "--summary",
+        "lattice",
+        "--poisson",
+        "500",
+        "--pixels",
+        "60",
+        "--sphere",
+        "0.5,0.5,0.5,0.3",
+        "--summary",
     ]);
-    assert!(j["compare"]["total_solid_angle_error"].as_f64().unwrap().abs() < 1e-9);
+    assert!(
+        j["compare"]["total_solid_angle_error"]
+            .as_f64()
+            .unwrap()
+            .abs()
+            < 1e-9
+    );
     let j = run_json(&[
-        "lattice", "--poisson", "12", "--amplify", "1.2", "--pixels", "40", "--thick", "0.02",
+        "lattice",
+        "--poisson",
+        "12",
+        "--amplify",
+        "1.2",
+        "--pixels",
+        "40",
+        "--thick",
+        "0.02",
         "--summary",
     ]);
     let t = &j["thick"];
@@ -90,9 +153,15 @@ fn bad_input_exits_2_with_one_line_and_no_files() {
         (vec!["--pixels", "abc"], "pixels"),
         (vec!["--pixels", "50", "--plane", "0,0,1,7"], "does not cut"),
         (vec!["--pixels", "50", "--plane", "0,0,1"], "4 numbers"),
-        (vec!["--pixels", "50", "--sphere", "0.5,0.5,0.5,0.9"], "sphere"),
+        (
+            vec!["--pixels", "50", "--sphere", "0.5,0.5,0.5,0.9"],
+            "sphere",
+        ),
         (vec!["--pixels", "50,60"], "several --pixels"),
-        (vec!["--pixels", "2000", "--thick", "0.1", "--memory-limit", "1"], "GB"),
+        (
+            vec!["--pixels", "2000", "--thick", "0.1", "--memory-limit", "1"],
+            "GB",
+        ),
         (vec!["--pixels", "100000", "--memory-limit", "0.5"], "GB"),
         (vec!["--pixels", "50", "--thick", "-1"], "sigma"),
         (vec!["--pixels", "50", "--galaxies", "5"], "--slice"),

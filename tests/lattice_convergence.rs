@@ -7,7 +7,7 @@
 //! the order of the mean absolute error over the mean area was chosen around the theoretical
 //! 1.5; the measured value is printed.
 
-use vorocosm::lattice::compare::{exact_sections, fit_power, lattice_cuts, compare_cuts};
+use vorocosm::lattice::compare::{compare_cuts, exact_sections, fit_power, lattice_cuts};
 use vorocosm::lattice::{Labeller, LatticeSpec, PixelGrid};
 use vorocosm::prelude::*;
 use vorocosm::sections::plane::Plane;
@@ -41,7 +41,10 @@ fn plane_cut_areas_converge_with_order_about_three_halves() {
     }
     let (slope, _) = fit_power(&pts).unwrap();
     let (mslope, _) = fit_power(&med).unwrap();
-    eprintln!("fitted orders: mean abs {:.3}, median {:.3}", -slope, -mslope);
+    eprintln!(
+        "fitted orders: mean abs {:.3}, median {:.3}",
+        -slope, -mslope
+    );
     assert!((1.3..=1.8).contains(&-slope), "order {}", -slope);
     assert!((1.2..=1.9).contains(&-mslope), "median order {}", -mslope);
     // Errors at 800 pixels are small for a typical cell.

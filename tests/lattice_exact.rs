@@ -81,7 +81,10 @@ fn face_pixels_lie_within_their_neighbourhood_bound_of_an_exact_face() {
         let v = scan_volume(&t, &l, &spec, nbh, true, None).unwrap();
         let dsp = v.displacement.unwrap();
         assert!(dsp.n > 10_000);
-        assert!(dsp.max <= nbh.max_face_distance() + 1e-9, "{nbh:?}: {dsp:?}");
+        assert!(
+            dsp.max <= nbh.max_face_distance() + 1e-9,
+            "{nbh:?}: {dsp:?}"
+        );
         assert!(dsp.mean > 0.2 && dsp.mean < 0.8, "{dsp:?}");
     }
 }

@@ -40,7 +40,9 @@ impl std::str::FromStr for AmplifyOf {
         match s.to_ascii_lowercase().as_str() {
             "volume" | "vol" => Ok(AmplifyOf::Volume),
             "side" | "sides" => Ok(AmplifyOf::Side),
-            _ => Err(format!("unknown amplify reading '{s}' (expected side or volume)")),
+            _ => Err(format!(
+                "unknown amplify reading '{s}' (expected side or volume)"
+            )),
         }
     }
 }
@@ -230,10 +232,8 @@ impl Domain {
         let c = self.bounds.center();
         let s = self.bounds.size();
         // Rounding of the scaled sides must not cut the inner box.
-        let lo: Vec3 =
-            std::array::from_fn(|k| f64::min(c[k] - 0.5 * f * s[k], self.bounds.lo[k]));
-        let hi: Vec3 =
-            std::array::from_fn(|k| f64::max(c[k] + 0.5 * f * s[k], self.bounds.hi[k]));
+        let lo: Vec3 = std::array::from_fn(|k| f64::min(c[k] - 0.5 * f * s[k], self.bounds.lo[k]));
+        let hi: Vec3 = std::array::from_fn(|k| f64::max(c[k] + 0.5 * f * s[k], self.bounds.hi[k]));
         Ok(Domain {
             bounds: Aabb::new(lo, hi),
             periodic: false,

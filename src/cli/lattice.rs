@@ -7,14 +7,12 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use vorocosm::lattice::compare::{
-    exact_sections, fit_power, lattice_cuts, compare_cuts, compare_spheres, SampleStats,
+    compare_cuts, compare_spheres, exact_sections, fit_power, lattice_cuts, SampleStats,
 };
 use vorocosm::lattice::faces::{scan_volume, slice_galaxies};
 use vorocosm::lattice::memory;
 use vorocosm::lattice::thick::{thick_faces, thick_grid_bytes, ThickParams};
-use vorocosm::lattice::{
-    IndexBox, Labeller, LatticeSpec, Neighbourhood, PixelGrid, VolumeScan,
-};
+use vorocosm::lattice::{IndexBox, Labeller, LatticeSpec, Neighbourhood, PixelGrid, VolumeScan};
 use vorocosm::sections::plane::{analysis_box, check_planes, random_triples, Plane};
 use vorocosm::sections::slice::Slice;
 use vorocosm::sections::sphere::{check_spheres, Sphere};
@@ -69,7 +67,11 @@ pub struct LatticeArgs {
     /// The paper's slice, observer at the box centre: RA centre and length and opening angle α
     /// in degrees, optional maximum distance (default: half the smallest side). Points with
     /// |Z − Z_obs| ≤ √(X²+Y²)·tan(α/2).
-    #[arg(long, value_name = "ra,length,alpha[,rmax]", allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_name = "ra,length,alpha[,rmax]",
+        allow_hyphen_values = true
+    )]
     pub slice: Option<NumList>,
     /// Galaxies drawn at random from the slice's face pixels.
     #[arg(long, value_name = "N", default_value_t = 0)]
@@ -98,7 +100,8 @@ pub struct LatticeArgs {
 fn parse_pixels(s: &str) -> anyhow::Result<Vec<usize>> {
     let mut v = Vec::new();
     for t in s.split(',').filter(|t| !t.trim().is_empty()) {
-        let x: f64 = super::common::parse_number(t).map_err(|e| anyhow::anyhow!("--pixels: {e}"))?;
+        let x: f64 =
+            super::common::parse_number(t).map_err(|e| anyhow::anyhow!("--pixels: {e}"))?;
         if x.fract() != 0.0 || x < 2.0 {
             bail!("--pixels must be whole numbers >= 2, got {t}");
         }
@@ -129,7 +132,8 @@ impl OutFile {
             .unwrap_or_default();
         name.push(".partial");
         let tmp = path.with_file_name(name);
-        let f = std::fs::File::create(&tmp).with_context(|| format!("creating {}", path.display()))?;
+        let f =
+            std::fs::File::create(&tmp).with_context(|| format!("creating {}", path.display()))?;
         Ok(OutFile {
             tmp,
             path: path.to_path_buf(),
@@ -240,7 +244,11 @@ pub fn run(a: LatticeArgs) -> anyhow::Result<()> {
             // Memory: one plane's rectangle at the largest lattice (≤ 3 pixels² for an oblique
             // plane through a cube), 8 bytes a pixel.
             let pmax = *pixels.iter().max().unwrap_or(&2) as u64;
-            memory::check("a plane cut", 3 * pmax * pmax * 8 + labeller.heap_bytes() as u64, limit)?;
+            memory::check(
+                "a plane cut",
+                3 * pmax * pmax * 8 + labeller.heap_bytes() as u64,
+                limit,
+            )?;
             summary["planes"] = planes.len().into();
             summary["plane_seed"] = a.plane_seed.into();
             if a.compare {
@@ -354,7 +362,10 @@ pub fn run(a: LatticeArgs) -> anyhow::Result<()> {
             ));
         } else if let Some(NumList(v)) = &a.slice {
             if !(3..=4).contains(&v.len()) {
-                bail!("--slice needs ra,length,alpha[,rmax] in degrees, got {} numbers", v.len());
+                bail!(
+                    "--slice needs ra,length,alpha[,rmax] in degrees, got {} numbers",
+                    v.len()
+                );
             }
             let c = bounds.center();
             let s = bounds.size();
@@ -364,7 +375,11 @@ pub fn run(a: LatticeArgs) -> anyhow::Result<()> {
             }
             let sl = Slice::equatorial(c, v[0], v[1], v[2], (0.0, rmax))?;
             let ib = vorocosm::lattice::cut::slice_index_box(&spec, &sl)?;
-            memory::check("the slice scan", VolumeScan::memory_bytes(&ib) + ib.len() as u64 / 2 * 40, limit)?;
+            memory::check(
+                "the slice scan",
+                VolumeScan::memory_bytes(&ib) + ib.len() as u64 / 2 * 40,
+                limit,
+            )?;
             let (rep, gal) = slice_galaxies(
                 &t,
                 &labeller,
@@ -382,7 +397,14 @@ pub fn run(a: LatticeArgs) -> anyhow::Result<()> {
                     writeln!(
                         f.w(),
                         "{},{},{},{},{},{},{},{:.6e}",
-                        g.pos[0], g.pos[1], g.pos[2], g.index[0], g.index[1], g.index[2], g.label, d
+                        g.pos[0],
+                        g.pos[1],
+                        g.pos[2],
+                        g.index[0],
+                        g.index[1],
+                        g.index[2],
+                        g.label,
+                        d
                     )?;
                 }
                 faces_file = Some(f);
@@ -401,12 +423,15 @@ pub fn run(a: LatticeArgs) -> anyhow::Result<()> {
                 limit,
             )?;
             summary["thick"] = serde_json::to_value(&rep)?;
-            if let Some((z, nx, ny, pp, pe)) = &rep.mid_cut {
-                let mut rows = Vec::with_capacity(pp.len());
-                for i in 0..*nx {
-                    for j in 0..*ny {
-                        let k = i * ny + j;
-                        rows.push(format!("{z},{i},{j},{:.6e},{:.6e}", pp[k], pe[k]));
+            if let Some(m) = &rep.mid_cut {
+                let mut rows = Vec::with_capacity(m.paper.len());
+                for i in 0..m.nx {
+                    for j in 0..m.ny {
+                        let k = i * m.ny + j;
+                        rows.push(format!(
+                            "{},{i},{j},{:.6e},{:.6e}",
+                            m.z, m.paper[k], m.exact[k]
+                        ));
                     }
                 }
                 cells_rows = Some(("k,i,j,p_paper,p_exact".into(), rows));
@@ -415,7 +440,11 @@ pub fn run(a: LatticeArgs) -> anyhow::Result<()> {
             let need = VolumeScan::memory_bytes(&IndexBox::all(&spec))
                 + t.len() as u64 * (9 + if a.compare { 700 } else { 0 });
             memory::check("the 3D scan", need, limit)?;
-            let mut f = a.faces_out.as_ref().map(|p| OutFile::create(p)).transpose()?;
+            let mut f = a
+                .faces_out
+                .as_ref()
+                .map(|p| OutFile::create(p))
+                .transpose()?;
             if let Some(f) = f.as_mut() {
                 writeln!(
                     f.w(),
@@ -429,12 +458,25 @@ pub fn run(a: LatticeArgs) -> anyhow::Result<()> {
                         Some(d) => writeln!(
                             f.w(),
                             "{},{},{},{},{},{},{},{:.6e}",
-                            fp.pos[0], fp.pos[1], fp.pos[2], fp.index[0], fp.index[1], fp.index[2], fp.label, d
+                            fp.pos[0],
+                            fp.pos[1],
+                            fp.pos[2],
+                            fp.index[0],
+                            fp.index[1],
+                            fp.index[2],
+                            fp.label,
+                            d
                         ),
                         None => writeln!(
                             f.w(),
                             "{},{},{},{},{},{},{}",
-                            fp.pos[0], fp.pos[1], fp.pos[2], fp.index[0], fp.index[1], fp.index[2], fp.label
+                            fp.pos[0],
+                            fp.pos[1],
+                            fp.pos[2],
+                            fp.index[0],
+                            fp.index[1],
+                            fp.index[2],
+                            fp.label
                         ),
                     };
                     r.map_err(|e| vorocosm::Error::Io {
@@ -444,7 +486,14 @@ pub fn run(a: LatticeArgs) -> anyhow::Result<()> {
                 }
                 Ok(())
             };
-            let rep = scan_volume(&t, &labeller, &spec, a.neighbourhood, a.compare, Some(&mut sink))?;
+            let rep = scan_volume(
+                &t,
+                &labeller,
+                &spec,
+                a.neighbourhood,
+                a.compare,
+                Some(&mut sink),
+            )?;
             summary["volume"] = serde_json::to_value(&rep)?;
             faces_file = f;
         }

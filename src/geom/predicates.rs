@@ -687,6 +687,85 @@ pub fn point_side_exact(src: &PlaneSrc, p: &[f64; 3], period: &[f64; 3], x: &[f6
         .sign()
 }
 
+// ---------------------------------------------------------------------------------------------
+// Nearest-seed comparisons (the pixel-lattice method, `crate::lattice`).
+
+/// A bound on `|fl(d²) − d²|` for `d² = Σ_k (x_k − y_k)²` evaluated in `f64` as
+/// `Σ fl(x_k − y_k)²` (three differences, three squares, two sums), where the `y_k` used carry an
+/// absolute error of at most `e` each (0 when they are exact input numbers, e.g. seeds in a box
+/// with walls; the rounding of `q + s·L` for a periodic image). `d2` is the computed value.
+///
+/// Derivation: each term `t_k = (δ_k + η_k)²(1 + θ)` with `|η_k| ≤ e + u|δ_k + η_k|` and
+/// `|θ| ≤ γ₃`; summing non-negative terms, the relative part is at most `γ₆ d²` and the absolute
+/// part at most `2e·Σ|δ_k| + 3e² ≤ 2√3·e·√d² + 3e²`, all inflated by `1 + 10⁻⁶` to cover the
+/// evaluation of this bound.
+#[inline]
+pub fn dist2_error_bound(d2: f64, e: f64) -> f64 {
+    let rel = gamma(6.0) * d2;
+    if e == 0.0 {
+        rel * (1.0 + 1e-6)
+    } else {
+        (rel + 3.5 * e * d2.sqrt() + 3.0 * e * e) * (1.0 + 1e-6) + f64::MIN_POSITIVE
+    }
+}
+
+/// Filtered comparison of two computed squared distances `da = fl(|x − a|²)`,
+/// `db = fl(|x − b|²)` whose positions carry absolute errors `e` (see [`dist2_error_bound`]):
+/// `Some(Less)` when `a` is certainly strictly closer, `Some(Greater)` when `b` is, `None` when
+/// the `f64` values cannot decide (then use [`cmp_dist2_exact`]).
+#[inline]
+pub fn cmp_dist2_filtered(da: f64, db: f64, e: f64) -> Option<std::cmp::Ordering> {
+    let m = dist2_error_bound(da, e) + dist2_error_bound(db, e);
+    // The subtraction of two doubles is exact or off by at most u|db − da| (covered by the
+    // slack of the γ₆ bound, which counts one rounding more than the evaluation performs).
+    let diff = db - da;
+    if diff > m {
+        Some(std::cmp::Ordering::Less)
+    } else if -diff > m {
+        Some(std::cmp::Ordering::Greater)
+    } else {
+        None
+    }
+}
+
+/// Exact comparison of `|x − a'|²` with `|x − b'|²`, where `a' = a + sa∘L` and `b' = b + sb∘L`
+/// are (periodic images of) seeds, `L` the period (use zero shifts for walls). All inputs are the
+/// exact input numbers; the images are formed exactly. `Less` means `a'` is strictly closer.
+///
+/// ```
+/// use std::cmp::Ordering;
+/// use vorocosm::geom::predicates::cmp_dist2_exact;
+/// let (x, a, b) = ([0.5, 0.0, 0.0], [0.0, 0.0, 0.0], [1.0, 0.0, 0.0]);
+/// assert_eq!(cmp_dist2_exact(&x, &a, [0; 3], &b, [0; 3], &[1.0; 3]), Ordering::Equal);
+/// // The image of b one period to the left, at 0.0 - 1.0 + ... is farther.
+/// assert_eq!(cmp_dist2_exact(&x, &a, [0; 3], &b, [-1, 0, 0], &[1.0; 3]), Ordering::Less);
+/// ```
+pub fn cmp_dist2_exact(
+    x: &[f64; 3],
+    a: &[f64; 3],
+    sa: [i32; 3],
+    b: &[f64; 3],
+    sb: [i32; 3],
+    period: &[f64; 3],
+) -> std::cmp::Ordering {
+    let d2 = |q: &[f64; 3], s: [i32; 3]| {
+        let mut acc = Expansion::zero();
+        for k in 0..3 {
+            let mut d = Expansion::diff2(x[k], q[k]);
+            if s[k] != 0 {
+                d = d.sub(&Expansion::product2(s[k] as f64, period[k]));
+            }
+            acc = acc.add(&d.mul(&d));
+        }
+        acc
+    };
+    match d2(a, sa).sub(&d2(b, sb)).sign() {
+        s if s < 0 => std::cmp::Ordering::Less,
+        0 => std::cmp::Ordering::Equal,
+        _ => std::cmp::Ordering::Greater,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -841,84 +920,5 @@ mod tests {
         );
         assert_eq!(s0, 0);
         assert_ne!(s, 0);
-    }
-}
-
-// ---------------------------------------------------------------------------------------------
-// Nearest-seed comparisons (the pixel-lattice method, `crate::lattice`).
-
-/// A bound on `|fl(d²) − d²|` for `d² = Σ_k (x_k − y_k)²` evaluated in `f64` as
-/// `Σ fl(x_k − y_k)²` (three differences, three squares, two sums), where the `y_k` used carry an
-/// absolute error of at most `e` each (0 when they are exact input numbers, e.g. seeds in a box
-/// with walls; the rounding of `q + s·L` for a periodic image). `d2` is the computed value.
-///
-/// Derivation: each term `t_k = (δ_k + η_k)²(1 + θ)` with `|η_k| ≤ e + u|δ_k + η_k|` and
-/// `|θ| ≤ γ₃`; summing non-negative terms, the relative part is at most `γ₆ d²` and the absolute
-/// part at most `2e·Σ|δ_k| + 3e² ≤ 2√3·e·√d² + 3e²`, all inflated by `1 + 10⁻⁶` to cover the
-/// evaluation of this bound.
-#[inline]
-pub fn dist2_error_bound(d2: f64, e: f64) -> f64 {
-    let rel = gamma(6.0) * d2;
-    if e == 0.0 {
-        rel * (1.0 + 1e-6)
-    } else {
-        (rel + 3.5 * e * d2.sqrt() + 3.0 * e * e) * (1.0 + 1e-6) + f64::MIN_POSITIVE
-    }
-}
-
-/// Filtered comparison of two computed squared distances `da = fl(|x − a|²)`,
-/// `db = fl(|x − b|²)` whose positions carry absolute errors `e` (see [`dist2_error_bound`]):
-/// `Some(Less)` when `a` is certainly strictly closer, `Some(Greater)` when `b` is, `None` when
-/// the `f64` values cannot decide (then use [`cmp_dist2_exact`]).
-#[inline]
-pub fn cmp_dist2_filtered(da: f64, db: f64, e: f64) -> Option<std::cmp::Ordering> {
-    let m = dist2_error_bound(da, e) + dist2_error_bound(db, e);
-    // The subtraction of two doubles is exact or off by at most u|db − da| (covered by the
-    // slack of the γ₆ bound, which counts one rounding more than the evaluation performs).
-    let diff = db - da;
-    if diff > m {
-        Some(std::cmp::Ordering::Less)
-    } else if -diff > m {
-        Some(std::cmp::Ordering::Greater)
-    } else {
-        None
-    }
-}
-
-/// Exact comparison of `|x − a'|²` with `|x − b'|²`, where `a' = a + sa∘L` and `b' = b + sb∘L`
-/// are (periodic images of) seeds, `L` the period (use zero shifts for walls). All inputs are the
-/// exact input numbers; the images are formed exactly. `Less` means `a'` is strictly closer.
-///
-/// ```
-/// use std::cmp::Ordering;
-/// use vorocosm::geom::predicates::cmp_dist2_exact;
-/// let (x, a, b) = ([0.5, 0.0, 0.0], [0.0, 0.0, 0.0], [1.0, 0.0, 0.0]);
-/// assert_eq!(cmp_dist2_exact(&x, &a, [0; 3], &b, [0; 3], &[1.0; 3]), Ordering::Equal);
-/// // The image of b one period to the left, at 0.0 - 1.0 + ... is farther.
-/// assert_eq!(cmp_dist2_exact(&x, &a, [0; 3], &b, [-1, 0, 0], &[1.0; 3]), Ordering::Less);
-/// ```
-pub fn cmp_dist2_exact(
-    x: &[f64; 3],
-    a: &[f64; 3],
-    sa: [i32; 3],
-    b: &[f64; 3],
-    sb: [i32; 3],
-    period: &[f64; 3],
-) -> std::cmp::Ordering {
-    let d2 = |q: &[f64; 3], s: [i32; 3]| {
-        let mut acc = Expansion::zero();
-        for k in 0..3 {
-            let mut d = Expansion::diff2(x[k], q[k]);
-            if s[k] != 0 {
-                d = d.sub(&Expansion::product2(s[k] as f64, period[k]));
-            }
-            acc = acc.add(&d.mul(&d));
-        }
-        acc
-    };
-    match d2(a, sa).sub(&d2(b, sb)).sign() {
-        s if s < 0 => std::cmp::Ordering::Less,
-        0 => std::cmp::Ordering::Equal,
-        _ => std::cmp::Ordering::Greater,
     }
 }

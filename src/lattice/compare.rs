@@ -47,7 +47,7 @@ pub fn exact_sections(t: &Tessellation, planes: &[Plane]) -> Result<ExactSection
         }
         Ok(())
     })?;
-    polygons.sort_by(|a, b| (a.0, a.1).cmp(&(b.0, b.1)));
+    polygons.sort_by_key(|a| (a.0, a.1));
     // A cell meets a plane in one polygon (walls): merge any duplicates defensively.
     Ok(ExactSections {
         polygons,
@@ -210,7 +210,10 @@ impl SampleStats {
         if areas.len() < 2 {
             return Err(Error::param(
                 "cuts",
-                format!("only {} polygons: use more seeds, planes or pixels", areas.len()),
+                format!(
+                    "only {} polygons: use more seeds, planes or pixels",
+                    areas.len()
+                ),
             ));
         }
         let n = areas.len() as f64;
@@ -227,7 +230,9 @@ impl SampleStats {
             let mut d = 0.0f64;
             for (i, &x) in sorted.iter().enumerate() {
                 let f = fa.cdf(x * s);
-                d = d.max((f - i as f64 / n).abs()).max(((i + 1) as f64 / n - f).abs());
+                d = d
+                    .max((f - i as f64 / n).abs())
+                    .max(((i + 1) as f64 / n - f).abs());
             }
             d
         };
@@ -250,7 +255,11 @@ impl SampleStats {
                 fe = ks_at(e.exp());
             }
         }
-        let (s, d) = if fc < fe { (c.exp(), fc) } else { (e.exp(), fe) };
+        let (s, d) = if fc < fe {
+            (c.exp(), fc)
+        } else {
+            (e.exp(), fe)
+        };
         let mut raw = areas.to_vec();
         raw.sort_by(|a, b| a.total_cmp(b));
         let amax = raw[raw.len() - 1];
@@ -577,10 +586,15 @@ pub fn compare_volumes(
 ) -> Result<ErrorStats> {
     let ids: Vec<u32> = counts.iter().filter(|c| !c.2).map(|c| c.0).collect();
     let mut vol = Vec::with_capacity(ids.len());
-    t.visit(&Selection::Ids(ids), Order::Id, |c| c.volume, |v| {
-        vol.push(v);
-        Ok(())
-    })?;
+    t.visit(
+        &Selection::Ids(ids),
+        Order::Id,
+        |c| c.volume,
+        |v| {
+            vol.push(v);
+            Ok(())
+        },
+    )?;
     let vv = spec.voxel_volume();
     let lat: Vec<f64> = counts
         .iter()

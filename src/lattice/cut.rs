@@ -163,9 +163,9 @@ impl PlaneLattice {
         let (na, nb) = (self.n[0], self.n[1]);
         let tile = l.tile_points(self.d[0].min(self.d[1]), PLANE_TILE);
         let mut out = vec![NO_LABEL; na * nb];
-        out.par_chunks_mut(tile * nb)
-            .enumerate()
-            .for_each_init(TileScratch::default, |sc, (ta, chunk)| {
+        out.par_chunks_mut(tile * nb).enumerate().for_each_init(
+            TileScratch::default,
+            |sc, (ta, chunk)| {
                 let a0 = ta * tile;
                 let a1 = (a0 + tile).min(na);
                 let mut b0 = 0;
@@ -202,7 +202,8 @@ impl PlaneLattice {
                     }
                     b0 = b1;
                 }
-            });
+            },
+        );
         out
     }
 
@@ -283,7 +284,10 @@ fn region_stats(labels: &[u32], na: usize, nb: usize, pixel_area: f64) -> Vec<Cu
                 interior_pixels: 0,
             });
             e.pixels += 1;
-            let other = |o: Option<usize>| o.map(|j| labels[j] != NO_LABEL && labels[j] != c).unwrap_or(false);
+            let other = |o: Option<usize>| {
+                o.map(|j| labels[j] != NO_LABEL && labels[j] != c)
+                    .unwrap_or(false)
+            };
             if !(other(a.checked_sub(1).map(|x| x * nb + b))
                 || other((a + 1 < na).then(|| (a + 1) * nb + b))
                 || other(b.checked_sub(1).map(|x| a * nb + x))
@@ -359,7 +363,10 @@ impl SphereLattice {
         let r = sphere.r;
         let nr = ((std::f64::consts::PI * r / delta).round() as usize).max(1);
         if (nr as f64).powi(2) > 1e9 {
-            return Err(Error::param("sphere", "too many lattice points on the sphere"));
+            return Err(Error::param(
+                "sphere",
+                "too many lattice points on the sphere",
+            ));
         }
         let mut rings = Vec::with_capacity(nr);
         let mut n = 0;
@@ -396,7 +403,8 @@ impl SphereLattice {
     pub fn label(&self, l: &Labeller) -> Vec<u32> {
         let mut out = vec![NO_LABEL; self.n];
         let tile = l.tile_points(
-            std::f64::consts::TAU * self.sphere.r / self.rings.iter().map(|r| r.2).max().unwrap_or(1) as f64,
+            std::f64::consts::TAU * self.sphere.r
+                / self.rings.iter().map(|r| r.2).max().unwrap_or(1) as f64,
             PLANE_TILE * PLANE_TILE / 8,
         );
         let chunks: Vec<(usize, usize, usize)> = self
@@ -541,7 +549,10 @@ pub fn slice_index_box(spec: &LatticeSpec, s: &Slice) -> Result<IndexBox> {
         let m = bulge + 2.0 * spec.delta[k];
         let (a, c) = (lo[k] - m, hi[k] + m);
         if c < spec.bounds.lo[k] || a > spec.bounds.hi[k] {
-            return Err(Error::param("slice", "the slice does not meet the lattice box"));
+            return Err(Error::param(
+                "slice",
+                "the slice does not meet the lattice box",
+            ));
         }
         b.lo[k] = spec.nearest_index(k, a).saturating_sub(1);
         b.hi[k] = (spec.nearest_index(k, c) + 2).min(spec.pixels);

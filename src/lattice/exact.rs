@@ -47,8 +47,7 @@ impl CellFaces {
             cf.planes.push([n[0], n[1], n[2], h]);
             if cf.walls {
                 cf.poly_start.push(cf.verts.len() as u32);
-                cf.verts
-                    .extend(vs.iter().map(|&v| c.vertices[v as usize]));
+                cf.verts.extend(vs.iter().map(|&v| c.vertices[v as usize]));
             }
         }
         cf.poly_start.push(cf.verts.len() as u32);
@@ -67,7 +66,11 @@ impl CellFaces {
         let mut d = f64::INFINITY;
         for (f, p) in self.planes.iter().enumerate() {
             let r = self.poly_start[f] as usize..self.poly_start[f + 1] as usize;
-            d = d.min(point_polygon_distance(x, &self.verts[r], &[p[0], p[1], p[2]]));
+            d = d.min(point_polygon_distance(
+                x,
+                &self.verts[r],
+                &[p[0], p[1], p[2]],
+            ));
         }
         d
     }
@@ -156,10 +159,15 @@ impl FaceDistance {
         for (k, &i) in need.iter().enumerate() {
             self.slot[i as usize] = base + k as u32;
         }
-        t.visit(&Selection::Ids(need), Order::Id, CellFaces::from_cell, |c| {
-            self.cells.push(c);
-            Ok(())
-        })
+        t.visit(
+            &Selection::Ids(need),
+            Order::Id,
+            CellFaces::from_cell,
+            |c| {
+                self.cells.push(c);
+                Ok(())
+            },
+        )
     }
 
     /// Number of cells held.

@@ -331,7 +331,9 @@ impl Labeller {
     /// filter cannot separate from the best; the exact rule decides among those.
     pub fn label_brute_force(&self, x: &Vec3) -> u32 {
         let shifts: Vec<[i32; 3]> = if self.periodic {
-            (0..27).map(|i| [i / 9 - 1, (i / 3) % 3 - 1, i % 3 - 1]).collect()
+            (0..27)
+                .map(|i| [i / 9 - 1, (i / 3) % 3 - 1, i % 3 - 1])
+                .collect()
         } else {
             vec![[0; 3]]
         };
@@ -386,11 +388,11 @@ fn dist2(a: &Vec3, b: &Vec3) -> f64 {
 #[inline]
 fn min_dist2(q: &Vec3, b: &Aabb) -> f64 {
     let mut s = 0.0;
-    for k in 0..3 {
-        let d = if q[k] < b.lo[k] {
-            b.lo[k] - q[k]
-        } else if q[k] > b.hi[k] {
-            q[k] - b.hi[k]
+    for ((&x, &lo), &hi) in q.iter().zip(&b.lo).zip(&b.hi) {
+        let d = if x < lo {
+            lo - x
+        } else if x > hi {
+            x - hi
         } else {
             0.0
         };
@@ -403,8 +405,8 @@ fn min_dist2(q: &Vec3, b: &Aabb) -> f64 {
 #[inline]
 fn max_dist2(q: &Vec3, b: &Aabb) -> f64 {
     let mut s = 0.0;
-    for k in 0..3 {
-        let d = (q[k] - b.lo[k]).abs().max((b.hi[k] - q[k]).abs());
+    for ((&x, &lo), &hi) in q.iter().zip(&b.lo).zip(&b.hi) {
+        let d = (x - lo).abs().max((hi - x).abs());
         s += d * d;
     }
     s * (1.0 + 8.0 * U)

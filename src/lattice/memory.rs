@@ -30,9 +30,7 @@ pub fn available_bytes() -> Option<u64> {
 /// The limit used when the caller gives none: 80 % of the available memory (or 8 GiB when it
 /// cannot be read).
 pub fn default_limit() -> u64 {
-    available_bytes()
-        .map(|b| b / 10 * 8)
-        .unwrap_or(8 << 30)
+    available_bytes().map(|b| b / 10 * 8).unwrap_or(8 << 30)
 }
 
 /// Refuses a plan that needs more than `limit` bytes, saying how much it would need.

@@ -30,8 +30,7 @@ pub fn edt_1d(f: &[f64], w: f64, d: &mut [f64], v: &mut Vec<usize>, z: &mut Vec<
             continue;
         }
         let fq = f[q] + w * (q * q) as f64;
-        loop {
-            let Some(&p) = v.last() else { break };
+        while let Some(&p) = v.last() {
             let fp = f[p] + w * (p * p) as f64;
             let s = (fq - fp) / (2.0 * w * (q - p) as f64);
             if s <= *z.last().unwrap_or(&f64::NEG_INFINITY) {
@@ -103,11 +102,28 @@ pub struct ThickReport {
     pub cells: usize,
     /// Bytes of the distance-transform grid.
     pub grid_bytes: u64,
-    /// The middle layer (z index) of both grids for figures: `(z, nx, ny, paper, exact)`,
-    /// `P` values in `(i, j)` order, i slowest.
+    /// The middle layer of both grids (for figures).
     #[serde(skip)]
-    pub mid_cut: Option<(usize, usize, usize, Vec<f32>, Vec<f32>)>,
+    pub mid_cut: Option<MidCut>,
 }
+
+/// One layer of both probability grids.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MidCut {
+    /// Its z index.
+    pub z: usize,
+    /// Extent in x.
+    pub nx: usize,
+    /// Extent in y.
+    pub ny: usize,
+    /// P the paper's way, `(i, j)` order, i slowest.
+    pub paper: Vec<f32>,
+    /// P exactly, same order.
+    pub exact: Vec<f32>,
+}
+
+/// Per-row partial sums of the comparison (see `thick_faces`).
+type RowAcc = ([f64; 8], f64, Vec<(f32, f32)>);
 
 /// Bytes [`thick_faces`] allocates for its grid.
 pub fn thick_grid_bytes(spec: &LatticeSpec) -> u64 {
@@ -224,7 +240,7 @@ pub fn thick_faces(
         fd.ensure(t, &labels)?;
         let base = ly.z * layer;
         let fdr = &fd;
-        let rows: Vec<Result<([f64; 8], f64, Vec<(f32, f32)>)>> = (0..ly.nx)
+        let rows: Vec<Result<RowAcc>> = (0..ly.nx)
             .into_par_iter()
             .map(|i| {
                 let mut a = [0.0f64; 8];
@@ -269,7 +285,13 @@ pub fn thick_faces(
             }
         }
         if ly.z == zmid {
-            mid = Some((ly.z, ly.nx, ly.ny, cut_p, cut_e));
+            mid = Some(MidCut {
+                z: ly.z,
+                nx: ly.nx,
+                ny: ly.ny,
+                paper: cut_p,
+                exact: cut_e,
+            });
         }
         Ok(())
     })?;
@@ -310,11 +332,11 @@ mod tests {
         let mut d = vec![0.0; f.len()];
         let (mut v, mut z) = (Vec::new(), Vec::new());
         edt_1d(&f, 0.25, &mut d, &mut v, &mut z);
-        for q in 0..f.len() {
+        for (q, &dq) in d.iter().enumerate() {
             let b = (0..f.len())
                 .map(|p| 0.25 * ((q as f64) - p as f64).powi(2) + f[p])
                 .fold(f64::INFINITY, f64::min);
-            assert!((d[q] - b).abs() < 1e-12, "{q}: {} vs {b}", d[q]);
+            assert!((dq - b).abs() < 1e-12, "{q}: {dq} vs {b}");
         }
         let none = [f64::INFINITY; 4];
         let mut d = vec![0.0; 4];

@@ -188,7 +188,8 @@ impl<'a> VolumeScan<'a> {
             return Err(Error::param("lattice", "empty range of lattice points"));
         }
         let (nx, ny) = (r.hi[0] - r.lo[0], r.hi[1] - r.lo[1]);
-        let at = |g: &Group, i: usize, j: usize, z: usize| g.labels[(i * ny + j) * g.nz + (z - g.z0)];
+        let at =
+            |g: &Group, i: usize, j: usize, z: usize| g.labels[(i * ny + j) * g.nz + (z - g.z0)];
         let mut groups: Vec<Group> = Vec::with_capacity(3);
         let mut z_next = r.lo[2];
         let mut face = vec![0u8; nx * ny];
@@ -238,7 +239,9 @@ impl<'a> VolumeScan<'a> {
                                         }
                                         for dj in -1i64..=1 {
                                             let jj = j as i64 + dj;
-                                            if jj < 0 || jj >= ny as i64 || (di, dj, dz) == (0, 0, 0)
+                                            if jj < 0
+                                                || jj >= ny as i64
+                                                || (di, dj, dz) == (0, 0, 0)
                                             {
                                                 continue;
                                             }

@@ -23,7 +23,10 @@ fn plot_err(path: &Path, e: impl std::fmt::Display) -> Error {
 
 /// A figure drawable on any backend.
 trait Figure {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> std::result::Result<(), String>;
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> std::result::Result<(), String>;
 }
 
 fn both<F: Figure>(stem: &Path, size: (u32, u32), fig: &F) -> Result<Vec<PathBuf>> {
@@ -56,9 +59,16 @@ pub struct ErrorSeries {
 struct Conv<'a>(&'a [ErrorSeries], &'a str);
 
 impl Figure for Conv<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> std::result::Result<(), String> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> std::result::Result<(), String> {
         root.fill(&WHITE).map_err(|e| e.to_string())?;
-        let pts = self.0.iter().flat_map(|s| s.points.iter()).filter(|p| p.1 > 0.0);
+        let pts = self
+            .0
+            .iter()
+            .flat_map(|s| s.points.iter())
+            .filter(|p| p.1 > 0.0);
         let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, 0.0f64, f64::MAX, 0.0f64);
         for &(x, y) in pts {
             x0 = x0.min(x);
@@ -95,7 +105,9 @@ impl Figure for Conv<'_> {
                 .draw_series(LineSeries::new(p.clone(), c.stroke_width(2)))
                 .map_err(|e| e.to_string())?
                 .label(s.label.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                });
             chart
                 .draw_series(p.iter().map(|&q| Circle::new(q, 4, c.filled())))
                 .map_err(|e| e.to_string())?;
@@ -149,7 +161,10 @@ pub struct TwoHistograms<'a> {
 }
 
 impl Figure for TwoHistograms<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> std::result::Result<(), String> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> std::result::Result<(), String> {
         root.fill(&WHITE).map_err(|e| e.to_string())?;
         let w = self.xmax / self.bins as f64;
         let dens: Vec<Vec<f64>> = self
@@ -198,7 +213,9 @@ impl Figure for TwoHistograms<'_> {
                 .draw_series(LineSeries::new(steps, c.stroke_width(2)))
                 .map_err(|e| e.to_string())?
                 .label(format!("{label} ({} polygons)", s.len()))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                });
         }
         chart
             .draw_series(LineSeries::new(self.model.1.clone(), BLACK.stroke_width(2)))
@@ -246,7 +263,10 @@ fn cell_color(c: u32) -> RGBColor {
 }
 
 impl Figure for CutFigure {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> std::result::Result<(), String> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> std::result::Result<(), String> {
         root.fill(&WHITE).map_err(|e| e.to_string())?;
         let [u0, u1, v0, v1] = self.window;
         let panels = root.split_evenly((1, 2));
@@ -284,7 +304,11 @@ impl Figure for CutFigure {
                 let h = 0.5 * self.delta;
                 chart
                     .draw_series(self.pixels.iter().map(|&((u, v), c, face)| {
-                        let col = if face { RGBColor(30, 30, 30) } else { cell_color(c) };
+                        let col = if face {
+                            RGBColor(30, 30, 30)
+                        } else {
+                            cell_color(c)
+                        };
                         Rectangle::new([(u - h, v - h), (u + h, v + h)], col.filled())
                     }))
                     .map_err(|e| e.to_string())?;

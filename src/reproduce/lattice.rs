@@ -11,7 +11,9 @@ use crate::lattice::compare::{
 };
 use crate::lattice::cut::PlaneLattice;
 use crate::lattice::{Labeller, LatticeSpec, PixelGrid};
-use crate::plot::lattice::{plot_convergence, plot_cut, plot_two_histograms, CutFigure, ErrorSeries, TwoHistograms};
+use crate::plot::lattice::{
+    plot_convergence, plot_cut, plot_two_histograms, CutFigure, ErrorSeries, TwoHistograms,
+};
 use crate::sections::plane::{random_triples, section_planes, Plane};
 use crate::seeds::SeedSet;
 use crate::stats::stereology::{analyze_section_areas, StereologyParams};
@@ -111,10 +113,18 @@ fn guarded_tess(n: usize, seed: u64) -> Result<Tessellation> {
     Tessellation::new(SeedSet::poisson(n, &d.bounds, seed)?, d)
 }
 
+/// A paper table: name, seeds, bins, and (model, variable, printed values) rows.
+type PaperTable = (
+    &'static str,
+    usize,
+    usize,
+    Vec<(&'static str, &'static str, &'static str)>,
+);
+
 fn table_runs(cfg: &LatticeConfig, seed: u64) -> Result<Vec<TableRow>> {
     // The paper's tables: one cut through the middle of the cube (k = pixels/2), seeds in the
     // volume × 1.2 guard; tablev23: 8,517 seeds, 40 bins; tablechisquare: 15,000 seeds, 30 bins.
-    let printed: [(&str, usize, usize, Vec<(&str, &str, &str)>); 2] = [
+    let printed: [PaperTable; 2] = [
         (
             "tablev23",
             8517,
@@ -129,7 +139,11 @@ fn table_runs(cfg: &LatticeConfig, seed: u64) -> Result<Vec<TableRow>> {
             15000,
             30,
             vec![
-                ("kiang", "normalized_area", "c = 5.8, χ² = 250.8 (variable not stated)"),
+                (
+                    "kiang",
+                    "normalized_area",
+                    "c = 5.8, χ² = 250.8 (variable not stated)",
+                ),
                 ("fn", "normalized_area", "d = 3.53, χ² = 250.8"),
                 ("pvt-radius", "normalized_radius", "b = 2.0514, χ² = 127"),
             ],
@@ -199,15 +213,27 @@ fn cut_figure(t: &Tessellation, l: &Labeller, out: &Path) -> Result<Vec<String>>
     let spec = LatticeSpec::new(Domain::cube(1.0).bounds, 251, PixelGrid::Nodes)?;
     let pl = Plane::axis(2, spec.coord(2, 125))?;
     let win = [0.35, 0.55, 0.35, 0.55];
-    let inside = |u: f64, v: f64| u >= win[0] - 0.05 && u <= win[1] + 0.05 && v >= win[2] - 0.05 && v <= win[3] + 0.05;
+    let inside = |u: f64, v: f64| {
+        u >= win[0] - 0.05 && u <= win[1] + 0.05 && v >= win[2] - 0.05 && v <= win[3] + 0.05
+    };
     let polys = section_planes(t, &[pl])?;
     let polygons: Vec<(u32, Vec<(f64, f64)>)> = polys
         .iter()
-        .map(|p| (p.cell, p.vertices.iter().map(|v| (v[0], v[1])).collect::<Vec<_>>()))
+        .map(|p| {
+            (
+                p.cell,
+                p.vertices.iter().map(|v| (v[0], v[1])).collect::<Vec<_>>(),
+            )
+        })
         .filter(|(_, v)| v.iter().any(|&(u, w)| inside(u, w)))
         .map(|(c, v)| {
             // Clip loosely to the window for drawing.
-            (c, v.into_iter().map(|(u, w)| (u.clamp(win[0], win[1]), w.clamp(win[2], win[3]))).collect())
+            (
+                c,
+                v.into_iter()
+                    .map(|(u, w)| (u.clamp(win[0], win[1]), w.clamp(win[2], win[3])))
+                    .collect(),
+            )
         })
         .collect();
     let lat = PlaneLattice::new(&pl, &spec)?;
@@ -314,23 +340,30 @@ pub fn run_lattice(cfg: &LatticeConfig, seed: u64, out_dir: &Path) -> Result<Lat
             .map(|p| p.display().to_string()),
     );
     let fa = SectionArea::pvt();
-    let model: Vec<(f64, f64)> = (0..=300).map(|k| {
-        let x = 3.0 * k as f64 / 300.0;
-        (x, fa.pdf(x))
-    }).collect();
+    let model: Vec<(f64, f64)> = (0..=300)
+        .map(|k| {
+            let x = 3.0 * k as f64 / 300.0;
+            (x, fa.pdf(x))
+        })
+        .collect();
     let lab = format!("lattice, {}³", cfg.pixels[cfg.pixels.len() - 1]);
-    files.extend(plot_two_histograms(
-        &dir.join("lattice_histograms"),
-        &TwoHistograms {
-            samples: [("exact", &last.exact_areas), (lab.as_str(), &last.lattice_areas)],
-            model: ("f_A (paper, PVT stereology)", model),
-            bins: 40,
-            xmax: 3.0,
-            xlabel: "section area A (λ^-2/3)",
-        },
-    )?
-    .iter()
-    .map(|p| p.display().to_string()));
+    files.extend(
+        plot_two_histograms(
+            &dir.join("lattice_histograms"),
+            &TwoHistograms {
+                samples: [
+                    ("exact", &last.exact_areas),
+                    (lab.as_str(), &last.lattice_areas),
+                ],
+                model: ("f_A (paper, PVT stereology)", model),
+                bins: 40,
+                xmax: 3.0,
+                xlabel: "section area A (λ^-2/3)",
+            },
+        )?
+        .iter()
+        .map(|p| p.display().to_string()),
+    );
     files.extend(cut_figure(&t, &l, &dir)?);
     let tables = table_runs(cfg, seed)?;
     let mut csv = String::from("pixels,mean_abs_over_mean,median_abs_rel,rms_rel,missed,split,ks_fa,ks_lattice_exact,lattice_seconds\n");
@@ -338,11 +371,22 @@ pub fn run_lattice(cfg: &LatticeConfig, seed: u64, out_dir: &Path) -> Result<Lat
         let _ = writeln!(
             csv,
             "{},{:.6e},{:.6e},{:.6e},{},{},{:.6},{:.6},{:.4}",
-            r.pixels, r.mean_abs_over_mean, r.median_abs_rel, r.rms_rel, r.missed, r.split, r.ks_fa, r.ks_lattice_exact, r.lattice_seconds
+            r.pixels,
+            r.mean_abs_over_mean,
+            r.median_abs_rel,
+            r.rms_rel,
+            r.missed,
+            r.split,
+            r.ks_fa,
+            r.ks_lattice_exact,
+            r.lattice_seconds
         );
     }
     let p = dir.join("convergence.csv");
-    std::fs::write(&p, csv).map_err(|e| Error::Io { path: p.clone(), source: e })?;
+    std::fs::write(&p, csv).map_err(|e| Error::Io {
+        path: p.clone(),
+        source: e,
+    })?;
     files.push(p.display().to_string());
     Ok(LatticeOutcome {
         config: cfg.clone(),
@@ -371,7 +415,15 @@ pub fn report_md(o: &LatticeOutcome) -> String {
         let _ = writeln!(
             md,
             "| {} | {:.2e} | {:.2e} | {:.2e} | {} | {} | {:.4} | {:.4} | {:.2} |",
-            r.pixels, r.mean_abs_over_mean, r.median_abs_rel, r.rms_rel, r.missed, r.split, r.ks_fa, r.ks_lattice_exact, r.lattice_seconds
+            r.pixels,
+            r.mean_abs_over_mean,
+            r.median_abs_rel,
+            r.rms_rel,
+            r.missed,
+            r.split,
+            r.ks_fa,
+            r.ks_lattice_exact,
+            r.lattice_seconds
         );
     }
     let d = &o.at_largest["distribution"];
@@ -397,7 +449,17 @@ pub fn report_md(o: &LatticeOutcome) -> String {
         let _ = writeln!(
             md,
             "| {} | {} | {} | {:.3}, {:.1} ({:.1}) | {:.3}, {:.1} ({:.1}) | {:.0} / {:.0} |",
-            r.table, r.model, r.printed, r.exact.0, r.exact.1, r.exact.2, r.lattice.0, r.lattice.1, r.lattice.2, r.polygons.0, r.polygons.1
+            r.table,
+            r.model,
+            r.printed,
+            r.exact.0,
+            r.exact.1,
+            r.exact.2,
+            r.lattice.0,
+            r.lattice.1,
+            r.lattice.2,
+            r.polygons.0,
+            r.polygons.1
         );
     }
     md
