@@ -83,8 +83,9 @@ impl Figure for Conv<'_> {
             .margin(14)
             .x_label_area_size(50)
             .y_label_area_size(80)
+            // x in log10 on a linear axis, so that the labels can be the pixel values.
             .build_cartesian_2d(
-                (x0 / 1.2..x1 * 1.2).log_scale(),
+                (x0 / 1.2).log10()..(x1 * 1.2).log10(),
                 (y0 / 2.0..y1 * 2.0).log_scale(),
             )
             .map_err(|e| e.to_string())?;
@@ -92,15 +93,20 @@ impl Figure for Conv<'_> {
             .configure_mesh()
             .x_desc("pixels per axis")
             .y_desc(self.1)
-            .x_labels(6)
-            .x_label_formatter(&|v| format!("{v:.0}"))
+            .x_labels(8)
+            .x_label_formatter(&|v| format!("{:.0}", 10f64.powf(*v)))
             .y_label_formatter(&|v| format!("{v:.0e}"))
             .label_style(("sans-serif", 17))
             .draw()
             .map_err(|e| e.to_string())?;
         for (k, s) in self.0.iter().enumerate() {
             let c = COLORS[k % COLORS.len()];
-            let p: Vec<(f64, f64)> = s.points.iter().copied().filter(|p| p.1 > 0.0).collect();
+            let p: Vec<(f64, f64)> = s
+                .points
+                .iter()
+                .filter(|p| p.1 > 0.0)
+                .map(|&(x, y)| (x.log10(), y))
+                .collect();
             chart
                 .draw_series(LineSeries::new(p.clone(), c.stroke_width(2)))
                 .map_err(|e| e.to_string())?
@@ -117,8 +123,10 @@ impl Figure for Conv<'_> {
                     .collect();
                 // Dashes: every other segment.
                 for w in xs.windows(2).step_by(2) {
-                    let seg: Vec<(f64, f64)> =
-                        w.iter().map(|&x| (x, coef * x.powf(-order))).collect();
+                    let seg: Vec<(f64, f64)> = w
+                        .iter()
+                        .map(|&x| (x.log10(), coef * x.powf(-order)))
+                        .collect();
                     chart
                         .draw_series(LineSeries::new(seg, c.stroke_width(1)))
                         .map_err(|e| e.to_string())?;
