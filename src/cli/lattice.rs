@@ -116,50 +116,18 @@ fn parse_pixels(s: &str) -> anyhow::Result<Vec<usize>> {
     Ok(v)
 }
 
-/// Writes a file through a temporary sibling renamed at the end, so that an error leaves no
-/// partial file (to be swapped for `io::output::AtomicFile` once it lands).
-struct OutFile {
-    tmp: PathBuf,
-    path: PathBuf,
-    w: Option<std::io::BufWriter<std::fs::File>>,
-}
+/// An output file that appears complete or not at all (`io::output::AtomicFile`).
+struct OutFile(vorocosm::io::output::AtomicFile);
 
 impl OutFile {
     fn create(path: &Path) -> anyhow::Result<OutFile> {
-        let mut name = path
-            .file_name()
-            .map(|s| s.to_os_string())
-            .unwrap_or_default();
-        name.push(".partial");
-        let tmp = path.with_file_name(name);
-        let f =
-            std::fs::File::create(&tmp).with_context(|| format!("creating {}", path.display()))?;
-        Ok(OutFile {
-            tmp,
-            path: path.to_path_buf(),
-            w: Some(std::io::BufWriter::new(f)),
-        })
+        Ok(OutFile(vorocosm::io::output::AtomicFile::create(path)?))
     }
-    fn w(&mut self) -> &mut std::io::BufWriter<std::fs::File> {
-        self.w.as_mut().expect("open")
+    fn w(&mut self) -> &mut vorocosm::io::output::AtomicFile {
+        &mut self.0
     }
-    fn commit(mut self) -> anyhow::Result<()> {
-        let mut w = self.w.take().expect("open");
-        w.flush()
-            .with_context(|| format!("writing {}", self.path.display()))?;
-        drop(w);
-        std::fs::rename(&self.tmp, &self.path)
-            .with_context(|| format!("writing {}", self.path.display()))?;
-        Ok(())
-    }
-}
-
-impl Drop for OutFile {
-    fn drop(&mut self) {
-        if self.w.is_some() {
-            self.w = None;
-            let _ = std::fs::remove_file(&self.tmp);
-        }
+    fn commit(self) -> anyhow::Result<()> {
+        Ok(self.0.commit()?)
     }
 }
 
