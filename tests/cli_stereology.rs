@@ -13,6 +13,11 @@ fn small_run_reports_the_documented_keys_and_files() {
             "4000",
             "--amplify",
             "1.2",
+            // The side reading: a guard of 0.1 side per face. The volume reading's guard
+            // (0.031 side per face, half a seed spacing for 4,000 seeds) lets the walls cut the
+            // boundary cells, which biases `mean_sides_all` low (5.92).
+            "--amplify-of",
+            "side",
             "--triples",
             "3",
             "--bins",
