@@ -737,8 +737,9 @@ pub fn cmp_dist2_filtered(da: f64, db: f64, e: f64) -> Option<std::cmp::Ordering
 /// use vorocosm::geom::predicates::cmp_dist2_exact;
 /// let (x, a, b) = ([0.5, 0.0, 0.0], [0.0, 0.0, 0.0], [1.0, 0.0, 0.0]);
 /// assert_eq!(cmp_dist2_exact(&x, &a, [0; 3], &b, [0; 3], &[1.0; 3]), Ordering::Equal);
-/// // The image of b one period to the left, at 0.0 - 1.0 + ... is farther.
-/// assert_eq!(cmp_dist2_exact(&x, &a, [0; 3], &b, [-1, 0, 0], &[1.0; 3]), Ordering::Less);
+/// // The image of b one period to the right, at 2.0, is farther; one to the left, at 0.0, ties.
+/// assert_eq!(cmp_dist2_exact(&x, &a, [0; 3], &b, [1, 0, 0], &[1.0; 3]), Ordering::Less);
+/// assert_eq!(cmp_dist2_exact(&x, &a, [0; 3], &b, [-1, 0, 0], &[1.0; 3]), Ordering::Equal);
 /// ```
 pub fn cmp_dist2_exact(
     x: &[f64; 3],

@@ -27,7 +27,8 @@
 //! let l = Labeller::from_tessellation(&t).unwrap();
 //! let spec = LatticeSpec::new(d.bounds, 101, PixelGrid::Nodes).unwrap();
 //! let c = compare_planes(&t, &l, &spec, &[Plane::axis(2, 0.5).unwrap()]).unwrap();
-//! assert!(c.errors.rms_rel < 0.1);
+//! // The typical cell is off by a few per cent at 101 pixels (slivers by more).
+//! assert!(c.errors.mean_abs_over_mean < 0.05);
 //! ```
 
 pub mod compare;
