@@ -25,7 +25,8 @@ Areas are in units of λ^{-2/3} (λ the seed density), radii r = √(A/π) in λ
 folder appears only when the run has finished.";
 
 /// The paper's stereology check (V_p(2,3) areas against F_A and the fitted models) on exact
-/// sections.
+/// sections. Defaults: 300,000 Poisson seeds, amplify 1.2 (of the volume, the paper's reading),
+/// 41 random triples of perpendicular planes, interior polygons only.
 #[derive(clap::Args, Debug)]
 #[command(after_help = EXAMPLES)]
 pub struct StereologyArgs {
@@ -156,7 +157,8 @@ pub fn run(mut a: StereologyArgs) -> anyhow::Result<()> {
             "planes": planes.len(),
             "triples": a.triples,
             "seeds": t.len(),
-            "amplify": a.sd.amplify,
+            "amplify": t.domain().amplify().map(|a| a.factor),
+            "amplify_of": t.domain().amplify().map(|a| a.of.name()),
             "paper_defaults": paper_defaults,
             "density": lambda,
             "rng_seed": a.sd.seed,

@@ -6,6 +6,7 @@
 pub mod catalog;
 pub mod faces;
 pub mod histogram;
+pub mod lattice;
 pub mod nz;
 
 use std::sync::Once;
