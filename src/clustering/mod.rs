@@ -1,1 +1,27 @@
-//! Correlation functions of point sets (not yet implemented: see the open issues).
+//! Two-point correlation functions of point catalogues: exact pair counts, estimators,
+//! randoms, jackknife errors and power-law fits.
+//!
+//! * [`bins`] — separation bins (linear, log, Corrfunc bins files) and the bin convention.
+//! * [`points`] — the catalogue type ([`Points`], SoA with weights and jackknife labels) and
+//!   the [`Boundary`] (open or periodic box).
+//! * [`kernel`] — the vectorised pair kernel and its exact arithmetic.
+//! * [`paircount`] — DD/DR/RR on a grid of columns ([`count_pairs_auto`],
+//!   [`count_pairs_cross`]) and the brute-force oracle.
+//!
+//! See `docs/clustering.md` for conventions, the Corrfunc comparison and the SDSS result.
+
+pub mod bins;
+pub mod kernel;
+pub mod paircount;
+pub mod points;
+
+pub use bins::Bins;
+pub use paircount::{count_pairs_auto, count_pairs_brute, count_pairs_cross, CountParams, PairCounts};
+pub use points::{Boundary, Points};
+
+/// Default column refinement of the pair-count grid: columns are `rmax / PAIRCOUNT_REFINE`
+/// wide in x and y (dimensionless). 3 examines ~1.55 candidates per pair found.
+pub const PAIRCOUNT_REFINE: usize = 3;
+
+/// Maximum number of grid columns per axis of the pair counter (columns).
+pub const PAIRCOUNT_MAX_COLUMNS_PER_AXIS: usize = 4096;
