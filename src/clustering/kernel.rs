@@ -29,6 +29,8 @@
 //! or weights each lane scatters into its own bin array, so floating-point sums run in a fixed
 //! order per lane.
 
+use pulp::Simd;
+
 /// Secondaries per chunk of the kernel (a multiple of every SIMD width in use).
 pub const LANES: usize = 8;
 
@@ -119,6 +121,7 @@ impl Acc {
     /// Accumulators for `ne` edges; `full` selects the scatter mode (needed for `ravg` and
     /// weights).
     pub fn new(ne: usize, full: bool) -> Acc {
+        let full = full || ne > MAX_FAST_EDGES;
         let slots = if full { LANES * (ne + 1) } else { 0 };
         Acc {
             ne,
@@ -157,75 +160,112 @@ impl Acc {
     }
 }
 
+/// Largest number of edges of the counts-only fast path (more edges use the scatter path).
+pub const MAX_FAST_EDGES: usize = 17;
+
+/// Loads secondaries `j..j + LANES` (padded with far-away points past the end) as
+/// `LANES / S::F64_LANES` vectors per coordinate.
 #[inline(always)]
-fn chunk_counts(r2: &[f64; LANES], e2: &[f64], below: &mut [[u64; LANES]]) {
-    for (c, &t) in below.iter_mut().zip(e2) {
-        for l in 0..LANES {
-            c[l] += u64::from(r2[l] < t);
-        }
-    }
+fn load_chunk(xs: &[f64], ys: &[f64], zs: &[f64], j: usize) -> ([f64; LANES], [f64; LANES], [f64; LANES]) {
+    let n = xs.len().min(ys.len()).min(zs.len());
+    let mut px = [f64::INFINITY; LANES];
+    let mut py = [0.0; LANES];
+    let mut pz = [0.0; LANES];
+    let m = (n - j).min(LANES);
+    px[..m].copy_from_slice(&xs[j..j + m]);
+    py[..m].copy_from_slice(&ys[j..j + m]);
+    pz[..m].copy_from_slice(&zs[j..j + m]);
+    (px, py, pz)
 }
 
+/// Squared separations of vector `k` of a chunk.
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn chunk_full<const RAVG: bool, const W: bool>(
-    r2: &[f64; LANES],
-    pw: f64,
-    wj: &[f64; LANES],
-    e2: &[f64],
-    acc: &mut Acc,
-) {
-    let mut idx = [0u64; LANES];
-    for &t in e2 {
-        for l in 0..LANES {
-            idx[l] += u64::from(r2[l] >= t);
-        }
+fn vec_r2<S: Simd, const SHIFT: bool>(
+    simd: S,
+    pv: [S::f64s; 3],
+    sv: [S::f64s; 3],
+    x: S::f64s,
+    y: S::f64s,
+    z: S::f64s,
+) -> S::f64s {
+    let (mut dx, mut dy, mut dz) = (
+        simd.sub_f64s(x, pv[0]),
+        simd.sub_f64s(y, pv[1]),
+        simd.sub_f64s(z, pv[2]),
+    );
+    if SHIFT {
+        dx = simd.sub_f64s(dx, sv[0]);
+        dy = simd.sub_f64s(dy, sv[1]);
+        dz = simd.sub_f64s(dz, sv[2]);
     }
-    let stride = acc.ne + 1;
-    for l in 0..LANES {
-        let k = l * stride + (idx[l] as usize).min(acc.ne);
-        acc.cnt[k] += 1;
-        if RAVG {
-            acc.rsum[k] += r2[l].sqrt();
-        }
-        if W {
-            acc.wsum[k] += pw * wj[l];
-        }
-    }
+    // fma(dz, dz, fma(dy, dy, dx·dx)): exact fused multiply–adds (`_e`), as in Corrfunc.
+    let x2 = simd.mul_f64s(dx, dx);
+    let x2py2 = simd.mul_add_e_f64s(dy, dy, x2);
+    simd.mul_add_e_f64s(dz, dz, x2py2)
 }
 
-/// Squared separations of one chunk.
+/// Counts-only kernel with `NE` edges known at compile time, so that the per-edge lane
+/// counters stay in vector registers for the whole run.
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn chunk_r2<const SHIFT: bool>(
+fn run_counts<S: Simd, const SHIFT: bool, const NE: usize>(
+    simd: S,
     p: [f64; 3],
     s: [f64; 3],
     xs: &[f64],
     ys: &[f64],
     zs: &[f64],
-) -> [f64; LANES] {
-    let mut r2 = [0.0; LANES];
-    for l in 0..LANES {
-        let (dx, dy, dz) = if SHIFT {
-            (
-                separation_component(xs[l], p[0], s[0]),
-                separation_component(ys[l], p[1], s[1]),
-                separation_component(zs[l], p[2], s[2]),
-            )
+    e2: &[f64],
+    below: &mut [[u64; LANES]],
+) {
+    let l = S::F64_LANES;
+    let nsub = LANES / l;
+    let t: [S::f64s; NE] = std::array::from_fn(|e| simd.splat_f64s(e2[e]));
+    let zero = simd.splat_u64s(0);
+    let one = simd.splat_u64s(1);
+    let mut acc: [[S::u64s; LANES]; NE] = [[zero; LANES]; NE];
+    let pv = [simd.splat_f64s(p[0]), simd.splat_f64s(p[1]), simd.splat_f64s(p[2])];
+    let sv = [simd.splat_f64s(s[0]), simd.splat_f64s(s[1]), simd.splat_f64s(s[2])];
+    let n = xs.len().min(ys.len()).min(zs.len());
+    let mut j = 0;
+    while j < n {
+        let full_chunk = j + LANES <= n;
+        let pad;
+        let (cx, cy, cz): (&[f64], &[f64], &[f64]) = if full_chunk {
+            (&xs[j..j + LANES], &ys[j..j + LANES], &zs[j..j + LANES])
         } else {
-            (xs[l] - p[0], ys[l] - p[1], zs[l] - p[2])
+            pad = load_chunk(xs, ys, zs, j);
+            (&pad.0[..], &pad.1[..], &pad.2[..])
         };
-        r2[l] = squared_separation(dx, dy, dz);
+        let (vx, _) = S::as_simd_f64s(cx);
+        let (vy, _) = S::as_simd_f64s(cy);
+        let (vz, _) = S::as_simd_f64s(cz);
+        for k in 0..nsub {
+            let r2 = vec_r2::<S, SHIFT>(simd, pv, sv, vx[k], vy[k], vz[k]);
+            for e in 0..NE {
+                let m = simd.less_than_f64s(r2, t[e]);
+                acc[e][k] = simd.add_u64s(acc[e][k], simd.select_u64s(m, one, zero));
+            }
+        }
+        j += LANES;
     }
-    r2
+    for e in 0..NE {
+        for k in 0..nsub {
+            let v: &[u64] = bytemuck::cast_slice(std::slice::from_ref(&acc[e][k]));
+            for (i, c) in v.iter().enumerate() {
+                below[e][k * l + i] += c;
+            }
+        }
+    }
 }
 
-/// Bins the pairs of primary `p` (weight `pw`, image shift `s`) with the secondaries
-/// `xs, ys, zs` (weights `ws`, empty without weights) into `acc`.
-///
-/// `SHIFT = false` is the fast path for an unshifted image (`s` ignored; identical results,
-/// since `d − 0 = d`). `RAVG` / `W` (only in full mode) accumulate Σ r and Σ w_i w_j.
+/// Scatter kernel: per lane, the slot of each candidate (number of squared edges ≤ r²), and
+/// counts, Σ r and Σ w_i w_j by slot.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-pub fn bin_run<const SHIFT: bool, const RAVG: bool, const W: bool>(
+fn run_full<S: Simd, const SHIFT: bool, const RAVG: bool, const W: bool>(
+    simd: S,
     p: [f64; 3],
     s: [f64; 3],
     pw: f64,
@@ -236,49 +276,88 @@ pub fn bin_run<const SHIFT: bool, const RAVG: bool, const W: bool>(
     e2: &[f64],
     acc: &mut Acc,
 ) {
+    let l = S::F64_LANES;
+    let nsub = LANES / l;
+    let pv = [simd.splat_f64s(p[0]), simd.splat_f64s(p[1]), simd.splat_f64s(p[2])];
+    let sv = [simd.splat_f64s(s[0]), simd.splat_f64s(s[1]), simd.splat_f64s(s[2])];
+    let ne = acc.ne;
+    let stride = ne + 1;
+    let (zero, one) = (simd.splat_u64s(0), simd.splat_u64s(1));
     let n = xs.len().min(ys.len()).min(zs.len());
-    let (xs, ys, zs) = (&xs[..n], &ys[..n], &zs[..n]);
-    let full = acc.full;
-    let mut xc = xs.chunks_exact(LANES);
-    let mut yc = ys.chunks_exact(LANES);
-    let mut zc = zs.chunks_exact(LANES);
-    let mut wc = ws.chunks_exact(LANES);
-    let mut wbuf = [0.0; LANES];
-    for ((x, y), z) in (&mut xc).zip(&mut yc).zip(&mut zc) {
-        let r2 = chunk_r2::<SHIFT>(p, s, x, y, z);
-        if full {
-            if W {
-                if let Some(w) = wc.next() {
-                    wbuf.copy_from_slice(w);
+    let mut j = 0;
+    while j < n {
+        let full_chunk = j + LANES <= n;
+        let pad;
+        let (cx, cy, cz): (&[f64], &[f64], &[f64]) = if full_chunk {
+            (&xs[j..j + LANES], &ys[j..j + LANES], &zs[j..j + LANES])
+        } else {
+            pad = load_chunk(xs, ys, zs, j);
+            (&pad.0[..], &pad.1[..], &pad.2[..])
+        };
+        let (vx, _) = S::as_simd_f64s(cx);
+        let (vy, _) = S::as_simd_f64s(cy);
+        let (vz, _) = S::as_simd_f64s(cz);
+        for k in 0..nsub {
+            let r2 = vec_r2::<S, SHIFT>(simd, pv, sv, vx[k], vy[k], vz[k]);
+            let mut idx = simd.splat_u64s(0);
+            for &t in &e2[..ne] {
+                let m = simd.greater_than_or_equal_f64s(r2, simd.splat_f64s(t));
+                idx = simd.add_u64s(idx, simd.select_u64s(m, one, zero));
+            }
+            let rv = if RAVG { simd.sqrt_f64s(r2) } else { r2 };
+            let iv: &[u64] = bytemuck::cast_slice(std::slice::from_ref(&idx));
+            let rs: &[f64] = bytemuck::cast_slice(std::slice::from_ref(&rv));
+            for i in 0..l {
+                let lane = k * l + i;
+                let slot = lane * stride + (iv[i] as usize).min(ne);
+                acc.cnt[slot] += 1;
+                if RAVG {
+                    acc.rsum[slot] += rs[i];
+                }
+                if W {
+                    let jj = j + lane;
+                    let wj = if jj < n && jj < ws.len() { ws[jj] } else { 0.0 };
+                    acc.wsum[slot] += pw * wj;
                 }
             }
-            chunk_full::<RAVG, W>(&r2, pw, &wbuf, e2, acc);
-        } else {
-            chunk_counts(&r2, e2, &mut acc.below);
         }
+        j += LANES;
     }
-    let rem = xc.remainder().len();
-    if rem == 0 {
+}
+
+/// Bins the pairs of primary `p` (weight `pw`, image shift `s`) with the secondaries
+/// `xs, ys, zs` (weights `ws`, empty without weights) into `acc`.
+///
+/// `SHIFT = false` is the fast path for an unshifted image (`s` ignored; identical results,
+/// since `d − 0 = d`). `RAVG` / `W` (only in full mode) accumulate Σ r and Σ w_i w_j.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn bin_run<S: Simd, const SHIFT: bool, const RAVG: bool, const W: bool>(
+    simd: S,
+    p: [f64; 3],
+    s: [f64; 3],
+    pw: f64,
+    xs: &[f64],
+    ys: &[f64],
+    zs: &[f64],
+    ws: &[f64],
+    e2: &[f64],
+    acc: &mut Acc,
+) {
+    if acc.full {
+        run_full::<S, SHIFT, RAVG, W>(simd, p, s, pw, xs, ys, zs, ws, e2, acc);
         return;
     }
-    // The tail, padded with far-away secondaries (r² = ∞ falls in no bin).
-    let mut px = [f64::INFINITY; LANES];
-    let mut py = [0.0; LANES];
-    let mut pz = [0.0; LANES];
-    px[..rem].copy_from_slice(xc.remainder());
-    py[..rem].copy_from_slice(yc.remainder());
-    pz[..rem].copy_from_slice(zc.remainder());
-    let r2 = chunk_r2::<SHIFT>(p, s, &px, &py, &pz);
-    if full {
-        let mut wt = [0.0; LANES];
-        if W {
-            let tail = wc.remainder();
-            wt[..tail.len().min(rem)].copy_from_slice(&tail[..tail.len().min(rem)]);
-        }
-        chunk_full::<RAVG, W>(&r2, pw, &wt, e2, acc);
-    } else {
-        chunk_counts(&r2, e2, &mut acc.below);
+    macro_rules! dispatch {
+        ($($ne:literal)*) => {
+            match e2.len() {
+                $($ne => run_counts::<S, SHIFT, $ne>(simd, p, s, xs, ys, zs, e2, &mut acc.below),)*
+                // Acc::new selects the full mode beyond MAX_FAST_EDGES.
+                _ => {}
+            }
+        };
     }
+    dispatch!(2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17);
 }
 
 #[cfg(test)]
@@ -292,7 +371,8 @@ mod tests {
             let mut acc = Acc::new(3, full);
             // three secondaries at distances 0.5, 1 (an edge: bin 1) and 3 (outside)
             let xs = [0.5, 1.0, 3.0];
-            bin_run::<false, true, false>(
+            bin_run::<pulp::Scalar, false, true, false>(
+                pulp::Scalar,
                 [0.0; 3],
                 [0.0; 3],
                 1.0,

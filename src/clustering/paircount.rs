@@ -482,7 +482,8 @@ fn images_of(a: &Run, ai: usize, sec: &Grid, frame: &Frame, rmax: f64, auto: boo
 /// the unordered (auto) or ordered (cross) sums.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn work_item<const RAVG: bool, const W: bool>(
+fn work_item<S: pulp::Simd, const RAVG: bool, const W: bool>(
+    simd: S,
     ai: usize,
     prim: &Grid,
     sec: &Grid,
@@ -536,9 +537,9 @@ fn work_item<const RAVG: bool, const W: bool>(
             let (xs, ys, zs) = (&bx[lo..hi], &by[lo..hi], &bz[lo..hi]);
             let ws = if W { &bw[lo..hi] } else { &bw[0..0] };
             if shifted {
-                bin_run::<true, RAVG, W>(p, s, pw, xs, ys, zs, ws, e2, &mut acc);
+                bin_run::<S, true, RAVG, W>(simd, p, s, pw, xs, ys, zs, ws, e2, &mut acc);
             } else {
-                bin_run::<false, RAVG, W>(p, s, pw, xs, ys, zs, ws, e2, &mut acc);
+                bin_run::<S, false, RAVG, W>(simd, p, s, pw, xs, ys, zs, ws, e2, &mut acc);
             }
         }
         let slot = match out.iter().position(|(r, _)| *r == b.region) {
@@ -559,6 +560,41 @@ fn work_item<const RAVG: bool, const W: bool>(
         }
     }
     out
+}
+
+/// The arguments of one work item, for the SIMD dispatch.
+struct Item<'a> {
+    ai: usize,
+    prim: &'a Grid,
+    sec: &'a Grid,
+    frame: &'a Frame,
+    e2: &'a [f64],
+    rmax: f64,
+    auto: bool,
+    full: bool,
+    ravg: bool,
+    w: bool,
+}
+
+/// A work item with its mode fixed at compile time.
+struct TypedItem<'a, const RAVG: bool, const W: bool>(Item<'a>);
+
+impl<'a> Item<'a> {
+    fn typed<const RAVG: bool, const W: bool>(self) -> TypedItem<'a, RAVG, W> {
+        debug_assert!(self.ravg == RAVG && self.w == W);
+        TypedItem(self)
+    }
+}
+
+impl<const RAVG: bool, const W: bool> pulp::WithSimd for TypedItem<'_, RAVG, W> {
+    type Output = Vec<(u32, BinSums)>;
+    // Inlined into pulp's `#[target_feature]` entry points (AVX-512, AVX2+FMA, or none), so
+    // that the kernel is vectorised for the CPU it runs on and `mul_add` is one instruction.
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, simd: S) -> Self::Output {
+        let it = self.0;
+        work_item::<S, RAVG, W>(simd, it.ai, it.prim, it.sec, it.frame, it.e2, it.rmax, it.auto, it.full)
+    }
 }
 
 fn count_pairs_impl(
@@ -605,12 +641,24 @@ fn count_pairs_impl(
     let items: Vec<Vec<(u32, BinSums)>> = (0..g1.runs.len())
         .into_par_iter()
         .map(|ai| {
-            arch.dispatch(|| match (params.ravg, weighted) {
-                (true, true) => work_item::<true, true>(ai, &g1, g2, &frame, &e2, rmax, auto, full),
-                (true, false) => work_item::<true, false>(ai, &g1, g2, &frame, &e2, rmax, auto, full),
-                (false, true) => work_item::<false, true>(ai, &g1, g2, &frame, &e2, rmax, auto, full),
-                (false, false) => work_item::<false, false>(ai, &g1, g2, &frame, &e2, rmax, auto, full),
-            })
+            let item = |ravg, w| Item {
+                ai,
+                prim: &g1,
+                sec: g2,
+                frame: &frame,
+                e2: &e2,
+                rmax,
+                auto,
+                full,
+                ravg,
+                w,
+            };
+            match (params.ravg, weighted) {
+                (true, true) => arch.dispatch(item(true, true).typed::<true, true>()),
+                (true, false) => arch.dispatch(item(true, false).typed::<true, false>()),
+                (false, true) => arch.dispatch(item(false, true).typed::<false, true>()),
+                (false, false) => arch.dispatch(item(false, false).typed::<false, false>()),
+            }
         })
         .collect();
     let mut total = BinSums::zeros(nb);
