@@ -7,6 +7,7 @@ use std::process::ExitCode;
 
 pub mod cells;
 pub mod common;
+pub mod corr;
 pub mod curve;
 pub mod fit;
 pub mod lf;
@@ -45,6 +46,8 @@ enum Command {
     MeijerG(meijer_g::MeijerGArgs),
     /// Fit the paper's one-parameter models to a CSV column (χ², KS d_max).
     Fit(fit::FitArgs),
+    /// Two-point correlation functions with exact pair counts (Corrfunc-compatible columns).
+    Corr(corr::CorrArgs),
 }
 
 /// Parses the command line, runs the sub-command and maps errors to exit code 2.
@@ -60,6 +63,7 @@ pub fn run() -> ExitCode {
         Command::Curve(a) => curve::run(a),
         Command::MeijerG(a) => meijer_g::run(a),
         Command::Fit(a) => fit::run(a),
+        Command::Corr(a) => corr::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -7,15 +7,25 @@
 //! * [`kernel`] — the vectorised pair kernel and its exact arithmetic.
 //! * [`paircount`] — DD/DR/RR on a grid of columns ([`count_pairs_auto`],
 //!   [`count_pairs_cross`]) and the brute-force oracle.
+//! * [`estimators`] — natural and Landy–Szalay ξ, analytic RR, jackknife covariance.
+//! * [`fit`] — the power-law fit (r_G, γ) by generalised least squares.
+//! * [`randoms`] — random catalogues (box, survey footprint, shuffled) and jackknife regions.
 //!
 //! See `docs/clustering.md` for conventions, the Corrfunc comparison and the SDSS result.
 
+pub mod analysis;
 pub mod bins;
+pub mod estimators;
+pub mod fit;
 pub mod kernel;
 pub mod paircount;
 pub mod points;
+pub mod randoms;
 
+pub use analysis::{correlate, Analysis, XiResult};
 pub use bins::Bins;
+pub use estimators::{estimate_xi, Correlation, Estimator, XiInputs};
+pub use fit::{fit_power_law, PowerLawFit};
 pub use paircount::{count_pairs_auto, count_pairs_brute, count_pairs_cross, CountParams, PairCounts};
 pub use points::{Boundary, Points};
 

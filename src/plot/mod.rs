@@ -6,6 +6,7 @@
 pub mod faces;
 pub mod histogram;
 pub mod nz;
+pub mod xi;
 
 use std::sync::Once;
 

@@ -1,0 +1,514 @@
+//! `vorocosm corr`: two-point correlation functions of catalogues (exact pair counts).
+
+use super::common::{parse_number, NumList};
+use anyhow::{bail, Context};
+use std::path::{Path, PathBuf};
+use vorocosm::clustering::randoms::{
+    box_regions, distance_euclid_mpc_h, factor_regions, random_box, random_shuffled, Sky,
+    SkyRegions,
+};
+use vorocosm::clustering::{correlate, Analysis, Bins, Boundary, Estimator, Points, XiResult};
+
+/// Two-point correlation function ξ(r) with exact pair counts.
+#[derive(clap::Args, Debug)]
+#[command(after_help = "Examples:
+  vorocosm corr --data box.csv --periodic --side 100 --rmin 0.5 --rmax 20 --nbins 12 --log --out xi.csv
+  vorocosm corr --data sdss.fits --sky ra,dec,z --weights weight --random-factor 3 \\
+      --rmin 1 --rmax 50 --nbins 15 --log --jackknife 25 --fit 1,20 --out xi.csv --plot xi.png --summary")]
+pub struct CorrArgs {
+    /// Data catalogue: CSV (header row naming the columns) or FITS binary table.
+    #[arg(long, value_name = "FILE")]
+    pub data: PathBuf,
+    /// Second catalogue for a cross-correlation (D1D2/RR − 1).
+    #[arg(long, value_name = "FILE")]
+    pub data2: Option<PathBuf>,
+    /// Random catalogue (same columns as the data).
+    #[arg(long, value_name = "FILE", conflicts_with = "random_factor")]
+    pub randoms: Option<PathBuf>,
+    /// Generate K × N randoms: uniform in the box, or (with --sky) directions and redshifts
+    /// shuffled from the data.
+    #[arg(long, value_name = "K", value_parser = parse_number)]
+    pub random_factor: Option<f64>,
+    /// Smallest separation (length unit of the catalogue).
+    #[arg(long, value_parser = parse_number, allow_hyphen_values = true)]
+    pub rmin: Option<f64>,
+    /// Largest separation.
+    #[arg(long, value_parser = parse_number, allow_hyphen_values = true)]
+    pub rmax: Option<f64>,
+    /// Number of bins.
+    #[arg(long)]
+    pub nbins: Option<usize>,
+    /// Logarithmic bins (default: linear).
+    #[arg(long)]
+    pub log: bool,
+    /// Corrfunc-style bins file (`rlow rhigh` per line) instead of --rmin/--rmax/--nbins.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["rmin", "rmax", "nbins", "log"])]
+    pub bins: Option<PathBuf>,
+    /// Estimator: natural (DD/RR − 1) or ls (Landy–Szalay). Default: ls with randoms, natural
+    /// with the analytic RR of a periodic box.
+    #[arg(long, value_name = "natural|ls")]
+    pub estimator: Option<Estimator>,
+    /// Periodic box (minimum image); needs --side or --box.
+    #[arg(long)]
+    pub periodic: bool,
+    /// Cube [0, L]^3 (the periodic box, or the box of uniform randoms).
+    #[arg(long, value_name = "L", value_parser = parse_number, conflicts_with = "bbox")]
+    pub side: Option<f64>,
+    /// Box x0,y0,z0,x1,y1,z1.
+    #[arg(long = "box", id = "bbox", value_name = "x0,y0,z0,x1,y1,z1", allow_hyphen_values = true)]
+    pub bbox: Option<NumList>,
+    /// Coordinate columns (Cartesian), default x,y,z.
+    #[arg(long, value_name = "X,Y,Z", conflicts_with = "sky")]
+    pub columns: Option<String>,
+    /// Sky columns ra,dec,redshift (degrees, degrees, z): distances D = c z / H0 in Mpc/h
+    /// (the paper's Euclidean relation, H0 = 100 h km/s/Mpc).
+    #[arg(long, value_name = "RA,DEC,Z")]
+    pub sky: Option<String>,
+    /// Weight column (pair weight = product).
+    #[arg(long, value_name = "COL")]
+    pub weights: Option<String>,
+    /// Jackknife regions: box sub-volumes, or equal-count sky regions with --sky.
+    #[arg(long, value_name = "K")]
+    pub jackknife: Option<usize>,
+    /// Power-law fit log ξ = a + b log r over RMIN,RMAX → r_G, γ.
+    #[arg(long, value_name = "RMIN,RMAX")]
+    pub fit: Option<NumList>,
+    /// Output table (CSV): rmin,rmax,ravg,npairs,weightavg,xi,sigma_xi,DD,DR,RR.
+    #[arg(long, value_name = "xi.csv")]
+    pub out: Option<PathBuf>,
+    /// Log–log plot: FILE.png and FILE.svg.
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+    /// Print a JSON summary on stdout.
+    #[arg(long)]
+    pub summary: bool,
+    /// RNG seed of generated randoms.
+    #[arg(long, value_name = "S", default_value_t = vorocosm::config::DEFAULT_RNG_SEED)]
+    pub seed: u64,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "T")]
+    pub threads: Option<usize>,
+}
+
+/// A catalogue as read: points, and its sky coordinates when read with --sky.
+struct Read {
+    points: Points,
+    sky: Option<Sky>,
+}
+
+/// Reads named numeric columns of a CSV or FITS table.
+// Kept in one function so that the io layer's table reader can replace it.
+fn read_columns(path: &Path, names: &[&str]) -> anyhow::Result<Vec<Vec<f64>>> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
+    if ext == "fits" || ext == "fit" || ext == "fz" {
+        let t = vorocosm::io::fits::read_bintable(path)?;
+        return names
+            .iter()
+            .map(|n| t.scalar_column(n).map_err(anyhow::Error::from))
+            .collect();
+    }
+    let file = std::fs::File::open(path).with_context(|| format!("opening {}", path.display()))?;
+    let mut rdr = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .from_reader(file);
+    let headers = rdr
+        .headers()
+        .with_context(|| format!("{}: reading the header row", path.display()))?
+        .clone();
+    let idx: Vec<usize> = names
+        .iter()
+        .map(|n| {
+            headers
+                .iter()
+                .position(|h| h.eq_ignore_ascii_case(n))
+                .ok_or_else(|| {
+                    anyhow::anyhow!(
+                        "{}: missing column '{n}' (found: {})",
+                        path.display(),
+                        headers.iter().collect::<Vec<_>>().join(", ")
+                    )
+                })
+        })
+        .collect::<anyhow::Result<_>>()?;
+    let mut cols = vec![Vec::new(); names.len()];
+    for rec in rdr.records() {
+        let rec = rec.with_context(|| format!("{}: malformed row", path.display()))?;
+        let line = rec.position().map_or(0, |p| p.line());
+        for (k, &j) in idx.iter().enumerate() {
+            let cell = rec.get(j).unwrap_or("");
+            let v: f64 = cell.parse().map_err(|_| {
+                anyhow::anyhow!("{}:{line}: column '{}': '{cell}' is not a number", path.display(), names[k])
+            })?;
+            if !v.is_finite() {
+                bail!("{}:{line}: column '{}': {cell} is not a finite number", path.display(), names[k]);
+            }
+            cols[k].push(v);
+        }
+    }
+    Ok(cols)
+}
+
+fn split3(s: &str, what: &str) -> anyhow::Result<[String; 3]> {
+    let v: Vec<String> = s.split(',').map(|t| t.trim().to_string()).collect();
+    if v.len() != 3 || v.iter().any(|t| t.is_empty()) {
+        bail!("--{what} needs three column names separated by commas, got '{s}'");
+    }
+    Ok([v[0].clone(), v[1].clone(), v[2].clone()])
+}
+
+fn read_catalog(path: &Path, a: &CorrArgs) -> anyhow::Result<Read> {
+    let mut names: Vec<String> = match (&a.sky, &a.columns) {
+        (Some(s), _) => split3(s, "sky")?.to_vec(),
+        (None, Some(c)) => split3(c, "columns")?.to_vec(),
+        (None, None) => vec!["x".into(), "y".into(), "z".into()],
+    };
+    if let Some(w) = &a.weights {
+        names.push(w.clone());
+    }
+    let refs: Vec<&str> = names.iter().map(|s| s.as_str()).collect();
+    let cols = read_columns(path, &refs).with_context(|| format!("reading {}", path.display()))?;
+    if cols[0].is_empty() {
+        bail!("{}: the catalogue is empty", path.display());
+    }
+    for (k, c) in cols.iter().enumerate() {
+        if let Some((i, v)) = c.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            bail!("{}: row {i}: column '{}' is {v}", path.display(), names[k]);
+        }
+    }
+    let w = a.weights.as_ref().map(|_| cols[3].clone());
+    if let (Some(w), Some(name)) = (&w, &a.weights) {
+        if let Some((i, v)) = w.iter().enumerate().find(|(_, v)| **v < 0.0) {
+            bail!("{}: row {i}: weight column '{name}' is negative ({v})", path.display());
+        }
+    }
+    if a.sky.is_some() {
+        let sky = Sky {
+            ra: cols[0].clone(),
+            dec: cols[1].clone(),
+            dist: cols[2].iter().map(|&z| distance_euclid_mpc_h(z)).collect(),
+        };
+        if let Some((i, d)) = sky.dec.iter().enumerate().find(|(_, d)| d.abs() > 90.0) {
+            bail!("{}: row {i}: declination {d} is outside [-90, 90]", path.display());
+        }
+        let points = sky.to_points(w)?;
+        Ok(Read {
+            points,
+            sky: Some(sky),
+        })
+    } else {
+        let points = Points::new(cols[0].clone(), cols[1].clone(), cols[2].clone(), w)?;
+        Ok(Read { points, sky: None })
+    }
+}
+
+fn the_box(a: &CorrArgs) -> anyhow::Result<Option<([f64; 3], [f64; 3])>> {
+    if let Some(NumList(b)) = &a.bbox {
+        if b.len() != 6 {
+            bail!("--box needs 6 numbers x0,y0,z0,x1,y1,z1, got {}", b.len());
+        }
+        for k in 0..3 {
+            if !(b[k + 3] > b[k]) {
+                bail!("--box has zero or negative extent on axis {k}");
+            }
+        }
+        return Ok(Some(([b[0], b[1], b[2]], [b[3], b[4], b[5]])));
+    }
+    if let Some(l) = a.side {
+        if !(l > 0.0) {
+            bail!("--side must be positive, got {l}");
+        }
+        return Ok(Some(([0.0; 3], [l; 3])));
+    }
+    Ok(None)
+}
+
+fn bins_of(a: &CorrArgs) -> anyhow::Result<Bins> {
+    if let Some(p) = &a.bins {
+        return Ok(Bins::read_file(p)?);
+    }
+    let (Some(lo), Some(hi), Some(n)) = (a.rmin, a.rmax, a.nbins) else {
+        bail!("give --rmin R --rmax R --nbins N [--log], or --bins FILE");
+    };
+    Ok(if a.log {
+        Bins::log(lo, hi, n)?
+    } else {
+        Bins::linear(lo, hi, n)?
+    })
+}
+
+/// Writes `text` to `path` through a temporary file in the same folder (no partial file is
+/// left if writing fails).
+// The io layer's AtomicFile will replace this.
+fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let name = path.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
+    let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
+    let res = std::fs::write(&tmp, bytes).and_then(|_| std::fs::rename(&tmp, path));
+    if res.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    res.with_context(|| format!("writing {}", path.display()))
+}
+
+fn table(res: &XiResult, header: &str, data: &Points) -> String {
+    let (s1, s2) = data.weight_sums();
+    let norm = s1 * s1 - s2;
+    let b = &res.dd.bins;
+    let mut s = String::new();
+    s.push_str(header);
+    s.push_str("rmin,rmax,ravg,npairs,weightavg,xi,sigma_xi,DD,DR,RR\n");
+    for i in 0..b.nbins() {
+        let dr = res.dr.as_ref().map_or(String::new(), |d| format!("{}", d.weighted_count(i)));
+        let rr = res.rr.as_ref().map_or(format!("{}", res.xi.rr[i] * norm), |d| format!("{}", d.weighted_count(i)));
+        s.push_str(&format!(
+            "{},{},{},{},{},{},{},{},{},{}\n",
+            b.lo(i),
+            b.hi(i),
+            res.dd.ravg(i),
+            res.dd.npairs[i],
+            res.dd.weightavg(i),
+            res.xi.xi[i],
+            res.xi.sigma[i],
+            res.dd.weighted_count(i),
+            dr,
+            rr
+        ));
+    }
+    s
+}
+
+/// Runs the sub-command.
+pub fn run(a: CorrArgs) -> anyhow::Result<()> {
+    let mut b = rayon::ThreadPoolBuilder::new();
+    if let Some(t) = a.threads {
+        if t == 0 {
+            bail!("--threads must be at least 1");
+        }
+        b = b.num_threads(t);
+    }
+    let pool = b.build().context("creating the thread pool")?;
+    let threads = pool.current_num_threads();
+    pool.install(|| run_in_pool(&a, threads))
+}
+
+fn run_in_pool(a: &CorrArgs, threads: usize) -> anyhow::Result<()> {
+    let bins = bins_of(a)?;
+    let bx = the_box(a)?;
+    if a.periodic && bx.is_none() {
+        bail!("--periodic needs the box: --side L or --box x0,y0,z0,x1,y1,z1");
+    }
+    if a.periodic && a.sky.is_some() {
+        bail!("--periodic does not apply to sky catalogues");
+    }
+    let boundary = match (a.periodic, bx) {
+        (true, Some((lo, hi))) => Boundary::Periodic { lo, hi },
+        _ => Boundary::Open,
+    };
+    if let Boundary::Periodic { lo, hi } = boundary {
+        for k in 0..3 {
+            if bins.rmax() > 0.5 * (hi[k] - lo[k]) {
+                bail!(
+                    "--rmax {} exceeds half the period {} (the minimum image is ambiguous beyond L/2)",
+                    bins.rmax(),
+                    hi[k] - lo[k]
+                );
+            }
+        }
+    }
+    let data = read_catalog(&a.data, a)?;
+    let data2 = a.data2.as_ref().map(|p| read_catalog(p, a)).transpose()?;
+    let mut randoms = match (&a.randoms, a.random_factor) {
+        (Some(p), _) => Some(read_catalog(p, a)?),
+        (None, Some(k)) => {
+            if !(k > 0.0) {
+                bail!("--random-factor must be positive, got {k}");
+            }
+            let n = ((data.points.len() as f64) * k).round().max(1.0) as usize;
+            if let Some(sky) = &data.sky {
+                let (s, w) = random_shuffled(sky, data.points.w.as_deref(), n, a.seed)?;
+                let points = s.to_points(w)?;
+                Some(Read { points, sky: Some(s) })
+            } else {
+                let (lo, hi) = match bx {
+                    Some(b) => b,
+                    None => bail!("--random-factor with Cartesian data needs the box (--side or --box)"),
+                };
+                let mut p = random_box(n, lo, hi, a.seed)?;
+                if a.weights.is_some() {
+                    p.w = Some(vec![1.0; n]);
+                }
+                Some(Read { points: p, sky: None })
+            }
+        }
+        (None, None) => None,
+    };
+    let estimator = a.estimator.unwrap_or(if randoms.is_some() {
+        if data2.is_some() {
+            Estimator::Natural
+        } else {
+            Estimator::LandySzalay
+        }
+    } else {
+        Estimator::Natural
+    });
+    // Jackknife labels.
+    let k = a.jackknife.unwrap_or(1);
+    if k == 0 {
+        bail!("--jackknife needs at least 1 region");
+    }
+    let mut data = data;
+    let mut data2 = data2;
+    if k > 1 {
+        if let Some(sky) = &data.sky {
+            let reference = randoms.as_ref().and_then(|r| r.sky.clone()).unwrap_or_else(|| sky.clone());
+            let nd = (1..=k).filter(|d| k % d == 0 && d * d <= k).max().unwrap_or(1);
+            let regions = SkyRegions::new(&reference, nd, k / nd, footprint_ra0(&reference))?;
+            data.points = data.points.clone().with_regions(regions.labels(sky))?;
+            if let Some(r) = randoms.as_mut() {
+                let l = regions.labels(r.sky.as_ref().unwrap_or(sky));
+                r.points = r.points.clone().with_regions(l)?;
+            }
+            if let Some(d2) = data2.as_mut() {
+                let l = regions.labels(d2.sky.as_ref().unwrap_or(sky));
+                d2.points = d2.points.clone().with_regions(l)?;
+            }
+        } else {
+            let (lo, hi) = match bx {
+                Some(b) => b,
+                None => {
+                    let mut sets = vec![&data.points];
+                    if let Some(r) = &randoms {
+                        sets.push(&r.points);
+                    }
+                    let (mut lo, mut hi) = data.points.bounds().unwrap_or(([0.0; 3], [1.0; 3]));
+                    for s in sets {
+                        if let Some((l, h)) = s.bounds() {
+                            for a in 0..3 {
+                                lo[a] = lo[a].min(l[a]);
+                                hi[a] = hi[a].max(h[a]);
+                            }
+                        }
+                    }
+                    (lo, hi)
+                }
+            };
+            let f = factor_regions(k);
+            let lab = |p: &Points| box_regions(p, lo, hi, f);
+            data.points = data.points.clone().with_regions(lab(&data.points))?;
+            if let Some(r) = randoms.as_mut() {
+                r.points = r.points.clone().with_regions(lab(&r.points))?;
+            }
+            if let Some(d2) = data2.as_mut() {
+                d2.points = d2.points.clone().with_regions(lab(&d2.points))?;
+            }
+        }
+    }
+    let fit = match &a.fit {
+        None => None,
+        Some(NumList(v)) => {
+            if v.len() != 2 || !(v[0] < v[1]) {
+                bail!("--fit needs RMIN,RMAX with RMIN < RMAX");
+            }
+            Some((v[0], v[1]))
+        }
+    };
+    let analysis = Analysis {
+        bins: bins.clone(),
+        estimator,
+        boundary,
+        jackknife: k,
+        fit,
+        refine: vorocosm::clustering::PAIRCOUNT_REFINE,
+    };
+    let res = correlate(
+        &data.points,
+        data2.as_ref().map(|d| &d.points),
+        randoms.as_ref().map(|r| &r.points),
+        &analysis,
+    )?;
+    if let Some(Err(e)) = &res.fit {
+        bail!("power-law fit: {e}");
+    }
+    // Outputs, all computed first; files written atomically.
+    let cmd: Vec<String> = std::env::args().collect();
+    let header = format!(
+        "# vorocosm {} corr\n# command: {}\n# estimator: {:?}; boundary: {:?}; N_data = {}; N_randoms = {}; jackknife regions = {}\n# bins: [rmin, rmax) on r² compared with squared edges (Corrfunc's convention); npairs counts ordered pairs\n# DD, DR, RR: weighted ordered pair counts (RR without randoms: the analytic expectation N(N-1) V_shell / V)\n",
+        env!("CARGO_PKG_VERSION"),
+        cmd.join(" "),
+        estimator,
+        boundary,
+        data.points.len(),
+        randoms.as_ref().map_or(0, |r| r.points.len()),
+        k
+    );
+    if let Some(p) = &a.out {
+        write_atomic(p, table(&res, &header, &data.points).as_bytes())?;
+    }
+    if let Some(p) = &a.plot {
+        let png = p.with_extension("png");
+        let svg = p.with_extension("svg");
+        let series = vec![vorocosm::plot::xi::XiSeries {
+            label: format!("{} ({:?})", a.data.display(), estimator),
+            r: res.r.clone(),
+            xi: res.xi.xi.clone(),
+            sigma: res.xi.sigma.clone(),
+        }];
+        let lines: Vec<_> = match (&res.fit, fit) {
+            (Some(Ok(f)), Some(range)) => vec![vorocosm::plot::xi::PowerLawLine {
+                label: format!("fit: r_G = {:.2} ± {:.2}, γ = {:.2} ± {:.2}", f.r0, f.r0_err, f.gamma, f.gamma_err),
+                r0: f.r0,
+                gamma: f.gamma,
+                range,
+            }],
+            _ => Vec::new(),
+        };
+        let xlabel = if a.sky.is_some() { "s  [Mpc/h]" } else { "r" };
+        vorocosm::plot::xi::plot_xi(&png, &svg, &series, &lines, xlabel)?;
+    }
+    if a.summary {
+        let pairs: u64 = res.dd.npairs.iter().sum();
+        let json = serde_json::json!({
+            "version": env!("CARGO_PKG_VERSION"),
+            "command": cmd.join(" "),
+            "estimator": format!("{estimator:?}"),
+            "boundary": boundary,
+            "n_data": data.points.len(),
+            "n_randoms": randoms.as_ref().map_or(0, |r| r.points.len()),
+            "threads": threads,
+            "seed": a.seed,
+            "jackknife": k,
+            "edges": bins.edges(),
+            "npairs": res.dd.npairs,
+            "xi": res.xi.xi,
+            "sigma_xi": res.xi.sigma,
+            "error_kind": res.xi.error_kind,
+            "seconds": {"DD": res.seconds[0], "DR": res.seconds[1], "RR": res.seconds[2]},
+            "dd_pairs_per_second": pairs as f64 / res.seconds[0].max(1e-12),
+            "fit": res.fit.as_ref().and_then(|f| f.as_ref().ok()),
+        });
+        println!("{}", serde_json::to_string_pretty(&json)?);
+    }
+    Ok(())
+}
+
+/// An ra origin outside the catalogue's ra range (the middle of its largest ra gap), so that
+/// equal-count ra segments do not straddle the wrap.
+fn footprint_ra0(s: &Sky) -> f64 {
+    let mut ra: Vec<f64> = s.ra.iter().map(|a| a.rem_euclid(360.0)).collect();
+    ra.sort_by(f64::total_cmp);
+    if ra.is_empty() {
+        return 0.0;
+    }
+    let mut best = (ra[0] + 360.0 - ra[ra.len() - 1], ra[ra.len() - 1]);
+    for w in ra.windows(2) {
+        if w[1] - w[0] > best.0 {
+            best = (w[1] - w[0], w[0]);
+        }
+    }
+    (best.1 + 0.5 * best.0).rem_euclid(360.0)
+}
