@@ -82,6 +82,13 @@ pub struct CorrArgs {
     /// Print a JSON summary on stdout.
     #[arg(long)]
     pub summary: bool,
+    /// Only count DD (D1D2 with --data2) and write Corrfunc's DD columns
+    /// (rmin,rmax,ravg,npairs,weightavg); no randoms or estimator needed.
+    #[arg(long, conflicts_with_all = ["randoms", "random_factor", "estimator", "fit", "jackknife"])]
+    pub counts_only: bool,
+    /// Do not accumulate the mean separation (ravg = 0, as Corrfunc's output_ravg=False).
+    #[arg(long)]
+    pub no_ravg: bool,
     /// RNG seed of generated randoms.
     #[arg(long, value_name = "S", default_value_t = vorocosm::config::DEFAULT_RNG_SEED)]
     pub seed: u64,
@@ -322,6 +329,9 @@ fn run_in_pool(a: &CorrArgs, threads: usize) -> anyhow::Result<()> {
     }
     let data = read_catalog(&a.data, a)?;
     let data2 = a.data2.as_ref().map(|p| read_catalog(p, a)).transpose()?;
+    if a.counts_only {
+        return counts_only(a, &bins, &boundary, &data.points, data2.as_ref().map(|d| &d.points), threads);
+    }
     let mut randoms = match (&a.randoms, a.random_factor) {
         (Some(p), _) => Some(read_catalog(p, a)?),
         (None, Some(k)) => {
@@ -490,6 +500,64 @@ fn run_in_pool(a: &CorrArgs, threads: usize) -> anyhow::Result<()> {
             "seconds": {"DD": res.seconds[0], "DR": res.seconds[1], "RR": res.seconds[2]},
             "dd_pairs_per_second": pairs as f64 / res.seconds[0].max(1e-12),
             "fit": res.fit.as_ref().and_then(|f| f.as_ref().ok()),
+        });
+        println!("{}", serde_json::to_string_pretty(&json)?);
+    }
+    Ok(())
+}
+
+fn counts_only(
+    a: &CorrArgs,
+    bins: &Bins,
+    boundary: &Boundary,
+    d1: &Points,
+    d2: Option<&Points>,
+    threads: usize,
+) -> anyhow::Result<()> {
+    let params = vorocosm::clustering::CountParams {
+        ravg: !a.no_ravg,
+        ..Default::default()
+    };
+    let t = std::time::Instant::now();
+    let c = match d2 {
+        None => vorocosm::clustering::count_pairs_auto(d1, bins, boundary, &params)?,
+        Some(q) => vorocosm::clustering::count_pairs_cross(d1, q, bins, boundary, &params)?,
+    };
+    let secs = t.elapsed().as_secs_f64();
+    let cmd: Vec<String> = std::env::args().collect();
+    if let Some(p) = &a.out {
+        let mut s = format!(
+            "# vorocosm {} corr --counts-only\n# command: {}\n# npairs: ordered pairs (Corrfunc's convention); bins [rmin, rmax)\nrmin,rmax,ravg,npairs,weightavg\n",
+            env!("CARGO_PKG_VERSION"),
+            cmd.join(" ")
+        );
+        for b in 0..bins.nbins() {
+            s.push_str(&format!(
+                "{},{},{},{},{}\n",
+                bins.lo(b),
+                bins.hi(b),
+                c.ravg(b),
+                c.npairs[b],
+                c.weightavg(b)
+            ));
+        }
+        write_atomic(p, s.as_bytes())?;
+    }
+    if a.summary {
+        let pairs: u64 = c.npairs.iter().sum();
+        let json = serde_json::json!({
+            "version": env!("CARGO_PKG_VERSION"),
+            "command": cmd.join(" "),
+            "boundary": boundary,
+            "n_data": d1.len(),
+            "n_data2": d2.map_or(0, |q| q.len()),
+            "threads": threads,
+            "edges": bins.edges(),
+            "npairs": c.npairs,
+            "ravg": (0..bins.nbins()).map(|b| c.ravg(b)).collect::<Vec<_>>(),
+            "weightavg": (0..bins.nbins()).map(|b| c.weightavg(b)).collect::<Vec<_>>(),
+            "seconds": secs,
+            "pairs_per_second": pairs as f64 / secs.max(1e-12),
         });
         println!("{}", serde_json::to_string_pretty(&json)?);
     }
