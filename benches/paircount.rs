@@ -33,9 +33,15 @@ fn bench(c: &mut Criterion) {
     let bins_small = Bins::log(0.1, side_small / 2.0, 10).unwrap();
     let mut g = c.benchmark_group("paircount/baseline");
     g.sample_size(10);
-    for (name, b) in [("open", Boundary::Open), ("periodic", Boundary::periodic_cube(side_small))] {
+    for (name, b) in [
+        ("open", Boundary::Open),
+        ("periodic", Boundary::periodic_cube(side_small)),
+    ] {
         g.bench_function(format!("grid/{name}_4e3"), |be| {
-            be.iter(|| count_pairs_auto(black_box(&small), &bins_small, &b, &CountParams::default()).unwrap())
+            be.iter(|| {
+                count_pairs_auto(black_box(&small), &bins_small, &b, &CountParams::default())
+                    .unwrap()
+            })
         });
         g.bench_function(format!("brute/{name}_4e3"), |be| {
             be.iter(|| count_pairs_brute(black_box(&small), None, &bins_small, &b).unwrap())
@@ -45,15 +51,19 @@ fn bench(c: &mut Criterion) {
     let big = create_random_points(100_000, 100.0, 2);
     let mut g = c.benchmark_group("paircount/grid");
     g.sample_size(10);
-    for (name, b) in [("periodic", Boundary::periodic_cube(100.0)), ("open", Boundary::Open)] {
+    for (name, b) in [
+        ("periodic", Boundary::periodic_cube(100.0)),
+        ("open", Boundary::Open),
+    ] {
         for ravg in [false, true] {
             let p = CountParams {
                 ravg,
                 ..CountParams::default()
             };
-            g.bench_function(format!("{name}_1e5{}", if ravg { "_ravg" } else { "" }), |be| {
-                be.iter(|| count_pairs_auto(black_box(&big), &bins, &b, &p).unwrap())
-            });
+            g.bench_function(
+                format!("{name}_1e5{}", if ravg { "_ravg" } else { "" }),
+                |be| be.iter(|| count_pairs_auto(black_box(&big), &bins, &b, &p).unwrap()),
+            );
         }
     }
     g.finish();

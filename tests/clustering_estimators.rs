@@ -7,7 +7,9 @@
 
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
-use vorocosm::clustering::randoms::{box_regions, random_box, random_survey, Footprint, SkyRegions};
+use vorocosm::clustering::randoms::{
+    box_regions, random_box, random_survey, Footprint, SkyRegions,
+};
 use vorocosm::clustering::{correlate, fit_power_law, Analysis, Bins, Boundary, Estimator, Points};
 
 /// 99.9 % points of χ²(ν), ν = 1..=12 (standard tables).
@@ -65,7 +67,11 @@ fn poisson_box_is_consistent_with_zero() {
         let rr = correlate(&p, None, Some(&rand), &a).unwrap();
         // The randoms add their own noise: σ² ≈ σ²_DD (1 + N_D²/N_R² ·…); use the DD Poisson
         // error scaled by √(1 + (N_D/N_R)), a conservative bound for these sizes.
-        let s: Vec<f64> = r.xi.sigma.iter().map(|v| v * (1.0f64 + 0.5).sqrt()).collect();
+        let s: Vec<f64> =
+            r.xi.sigma
+                .iter()
+                .map(|v| v * (1.0f64 + 0.5).sqrt())
+                .collect();
         let c2 = chi2_diag(&rr.xi.xi, &[0.0; 10], &s);
         assert!(c2 < CHI2_999[9], "{est:?} with randoms: χ² = {c2}");
     }
@@ -77,8 +83,16 @@ fn landy_szalay_of_survey_randoms_is_zero() {
     let d = random_survey(25_000, &foot, 20.0, 250.0, 11).unwrap();
     let r = random_survey(75_000, &foot, 20.0, 250.0, 12).unwrap();
     let regions = SkyRegions::new(&r, 4, 4, 0.0).unwrap();
-    let dp = d.to_points(None).unwrap().with_regions(regions.labels(&d)).unwrap();
-    let rp = r.to_points(None).unwrap().with_regions(regions.labels(&r)).unwrap();
+    let dp = d
+        .to_points(None)
+        .unwrap()
+        .with_regions(regions.labels(&d))
+        .unwrap();
+    let rp = r
+        .to_points(None)
+        .unwrap()
+        .with_regions(regions.labels(&r))
+        .unwrap();
     let a = Analysis {
         bins: Bins::log(2.0, 40.0, 8).unwrap(),
         estimator: Estimator::LandySzalay,
@@ -89,7 +103,11 @@ fn landy_szalay_of_survey_randoms_is_zero() {
     };
     let res = correlate(&dp, None, Some(&rp), &a).unwrap();
     let c2 = chi2_diag(&res.xi.xi, &[0.0; 8], &res.xi.sigma);
-    assert!(c2 < CHI2_999[7], "LS of survey randoms: χ² = {c2}, ξ = {:?}", res.xi.xi);
+    assert!(
+        c2 < CHI2_999[7],
+        "LS of survey randoms: χ² = {c2}, ξ = {:?}",
+        res.xi.xi
+    );
 }
 
 /// A Thomas (Neyman–Scott) process in a periodic box: `np` parents, Poisson(m) children each,
@@ -100,7 +118,11 @@ fn thomas(np: usize, m: f64, s: f64, side: f64, seed: u64) -> Points {
     let poisson = rand_distr::Poisson::new(m).unwrap();
     let mut p = Vec::new();
     for _ in 0..np {
-        let c = [rng.random::<f64>() * side, rng.random::<f64>() * side, rng.random::<f64>() * side];
+        let c = [
+            rng.random::<f64>() * side,
+            rng.random::<f64>() * side,
+            rng.random::<f64>() * side,
+        ];
         let k: f64 = rand_distr::Distribution::sample(&poisson, &mut rng);
         for _ in 0..k as usize {
             let mut q = [0.0; 3];
@@ -137,24 +159,46 @@ fn thomas_process_matches_its_analytic_xi() {
     let model: Vec<f64> = res
         .r
         .iter()
-        .map(|&r| (-r * r / (4.0 * s * s)).exp() / (npd * (4.0 * std::f64::consts::PI * s * s).powf(1.5)))
+        .map(|&r| {
+            (-r * r / (4.0 * s * s)).exp() / (npd * (4.0 * std::f64::consts::PI * s * s).powf(1.5))
+        })
         .collect();
     let c2 = chi2_diag(&res.xi.xi, &model, &res.xi.sigma);
-    assert!(c2 < CHI2_999[7], "Thomas: χ² = {c2}\nξ = {:?}\nmodel = {model:?}", res.xi.xi);
+    assert!(
+        c2 < CHI2_999[7],
+        "Thomas: χ² = {c2}\nξ = {:?}\nmodel = {model:?}",
+        res.xi.xi
+    );
 }
 
 /// Soneira–Peebles: η points per level in spheres shrinking by λ, L levels.
-fn soneira_peebles(nclusters: usize, eta: usize, lambda: f64, levels: usize, r0: f64, side: f64, seed: u64) -> Points {
+fn soneira_peebles(
+    nclusters: usize,
+    eta: usize,
+    lambda: f64,
+    levels: usize,
+    r0: f64,
+    side: f64,
+    seed: u64,
+) -> Points {
     let mut rng = Pcg64::seed_from_u64(seed);
-    let mut in_ball = |rng: &mut Pcg64, r: f64| loop {
-        let v = [rng.random::<f64>() * 2.0 - 1.0, rng.random::<f64>() * 2.0 - 1.0, rng.random::<f64>() * 2.0 - 1.0];
+    let in_ball = |rng: &mut Pcg64, r: f64| loop {
+        let v = [
+            rng.random::<f64>() * 2.0 - 1.0,
+            rng.random::<f64>() * 2.0 - 1.0,
+            rng.random::<f64>() * 2.0 - 1.0,
+        ];
         if v[0] * v[0] + v[1] * v[1] + v[2] * v[2] <= 1.0 {
             return [v[0] * r, v[1] * r, v[2] * r];
         }
     };
     let mut out = Vec::new();
     for _ in 0..nclusters {
-        let mut level = vec![[rng.random::<f64>() * side, rng.random::<f64>() * side, rng.random::<f64>() * side]];
+        let mut level = vec![[
+            rng.random::<f64>() * side,
+            rng.random::<f64>() * side,
+            rng.random::<f64>() * side,
+        ]];
         let mut r = r0;
         for _ in 0..levels {
             let mut next = Vec::with_capacity(level.len() * eta);
@@ -168,7 +212,14 @@ fn soneira_peebles(nclusters: usize, eta: usize, lambda: f64, levels: usize, r0:
             r /= lambda;
         }
         for q in level {
-            out.push([q[0].rem_euclid(side), q[1].rem_euclid(side), q[2].rem_euclid(side)].map(|v| if v >= side { 0.0 } else { v }));
+            out.push(
+                [
+                    q[0].rem_euclid(side),
+                    q[1].rem_euclid(side),
+                    q[2].rem_euclid(side),
+                ]
+                .map(|v| if v >= side { 0.0 } else { v }),
+            );
         }
     }
     Points::from_xyz(&out).unwrap()
@@ -224,6 +275,10 @@ fn fit_recovers_power_law_parameters_within_errors() {
     for (name, p) in [("γ", &pg), ("r_G", &pr)] {
         let m = p.iter().sum::<f64>() / p.len() as f64;
         let v = p.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (p.len() - 1) as f64;
-        assert!(m.abs() < 0.25 && (0.75..1.3).contains(&v.sqrt()), "{name}: pull mean {m}, sd {}", v.sqrt());
+        assert!(
+            m.abs() < 0.25 && (0.75..1.3).contains(&v.sqrt()),
+            "{name}: pull mean {m}, sd {}",
+            v.sqrt()
+        );
     }
 }

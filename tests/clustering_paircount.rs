@@ -10,7 +10,7 @@ use vorocosm::clustering::{
 
 fn random_points(n: usize, side: f64, seed: u64, weights: bool) -> Points {
     let mut rng = Pcg64::seed_from_u64(seed);
-    let mut c = || (0..n).map(|_| 0.0).collect::<Vec<f64>>();
+    let c = || (0..n).map(|_| 0.0).collect::<Vec<f64>>();
     let (mut x, mut y, mut z) = (c(), c(), c());
     for i in 0..n {
         x[i] = rng.random::<f64>() * side;
@@ -25,7 +25,13 @@ fn random_points(n: usize, side: f64, seed: u64, weights: bool) -> Points {
 fn clustered_points(n: usize, side: f64, seed: u64) -> Points {
     let mut rng = Pcg64::seed_from_u64(seed);
     let centres: Vec<[f64; 3]> = (0..8)
-        .map(|_| [rng.random::<f64>() * side, rng.random::<f64>() * side, rng.random::<f64>() * side])
+        .map(|_| {
+            [
+                rng.random::<f64>() * side,
+                rng.random::<f64>() * side,
+                rng.random::<f64>() * side,
+            ]
+        })
         .collect();
     let mut p = Vec::with_capacity(n);
     for i in 0..n {
@@ -43,9 +49,15 @@ fn assert_same(a: &PairCounts, b: &PairCounts, what: &str) {
     assert_eq!(a.npairs, b.npairs, "{what}: npairs");
     for k in 0..a.npairs.len() {
         let (x, y) = (a.wsum[k], b.wsum[k]);
-        assert!((x - y).abs() <= 1e-12 * x.abs().max(1.0), "{what}: wsum bin {k}: {x} vs {y}");
+        assert!(
+            (x - y).abs() <= 1e-12 * x.abs().max(1.0),
+            "{what}: wsum bin {k}: {x} vs {y}"
+        );
         let (x, y) = (a.rsum[k], b.rsum[k]);
-        assert!((x - y).abs() <= 1e-12 * x.abs().max(1.0), "{what}: rsum bin {k}: {x} vs {y}");
+        assert!(
+            (x - y).abs() <= 1e-12 * x.abs().max(1.0),
+            "{what}: rsum bin {k}: {x} vs {y}"
+        );
     }
 }
 
@@ -54,7 +66,10 @@ fn params() -> CountParams {
 }
 
 fn pool(t: usize) -> rayon::ThreadPool {
-    rayon::ThreadPoolBuilder::new().num_threads(t).build().unwrap()
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(t)
+        .build()
+        .unwrap()
 }
 
 #[test]
@@ -95,7 +110,10 @@ fn clustered_points_every_refinement_and_no_ravg() {
                     nregions: 1,
                 };
                 let fast = count_pairs_auto(&a, &bins, &boundary, &p).unwrap();
-                assert_eq!(fast.npairs, brute.npairs, "{boundary:?} refine {refine} ravg {ravg}");
+                assert_eq!(
+                    fast.npairs, brute.npairs,
+                    "{boundary:?} refine {refine} ravg {ravg}"
+                );
             }
         }
     }
@@ -123,7 +141,11 @@ fn thread_counts_give_identical_bits() {
             let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
             assert_eq!(bits(&one.0.rsum), bits(&other.0.rsum), "rsum, {t} threads");
             assert_eq!(bits(&one.0.wsum), bits(&other.0.wsum), "wsum, {t} threads");
-            assert_eq!(bits(&one.1.wsum), bits(&other.1.wsum), "cross wsum, {t} threads");
+            assert_eq!(
+                bits(&one.1.wsum),
+                bits(&other.1.wsum),
+                "cross wsum, {t} threads"
+            );
         }
     }
 }
@@ -173,7 +195,10 @@ fn points_exactly_at_bin_edges() {
     assert_eq!(c.npairs, expect.to_vec());
     // Pairs at distance exactly 2 (r² = 4) are in bin 1, at exactly 5 (r² = 25) in none.
     // Periodic: side 12 (a 6³ lattice of spacing 2 would do too); edges at exact distances.
-    let q: Vec<[f64; 3]> = p.iter().map(|a| [a[0] * 2.0, a[1] * 2.0, a[2] * 2.0]).collect();
+    let q: Vec<[f64; 3]> = p
+        .iter()
+        .map(|a| [a[0] * 2.0, a[1] * 2.0, a[2] * 2.0])
+        .collect();
     let pts = Points::from_xyz(&q).unwrap();
     let bins = Bins::from_edges(vec![0.0, 2.0, 4.0, 6.0]).unwrap();
     let boundary = Boundary::periodic_cube(12.0);
@@ -209,7 +234,10 @@ fn jackknife_region_counts_add_up() {
             for b in 0..bins.nbins() {
                 let x = c.weighted_count_without(b, k);
                 let y = direct.weighted_count(b);
-                assert!((x - y).abs() <= 1e-9 * y.max(1.0), "region {k} bin {b}: {x} vs {y}");
+                assert!(
+                    (x - y).abs() <= 1e-9 * y.max(1.0),
+                    "region {k} bin {b}: {x} vs {y}"
+                );
             }
         }
     }

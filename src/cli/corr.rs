@@ -55,7 +55,12 @@ pub struct CorrArgs {
     #[arg(long, value_name = "L", value_parser = parse_number, conflicts_with = "bbox")]
     pub side: Option<f64>,
     /// Box x0,y0,z0,x1,y1,z1.
-    #[arg(long = "box", id = "bbox", value_name = "x0,y0,z0,x1,y1,z1", allow_hyphen_values = true)]
+    #[arg(
+        long = "box",
+        id = "bbox",
+        value_name = "x0,y0,z0,x1,y1,z1",
+        allow_hyphen_values = true
+    )]
     pub bbox: Option<NumList>,
     /// Coordinate columns (Cartesian), default x,y,z.
     #[arg(long, value_name = "X,Y,Z", conflicts_with = "sky")]
@@ -103,61 +108,13 @@ struct Read {
     sky: Option<Sky>,
 }
 
-/// Reads named numeric columns of a CSV or FITS table.
-// Kept in one function so that the io layer's table reader can replace it.
+/// Reads named numeric columns of a CSV, ECSV or FITS table (the io layer's reader).
 fn read_columns(path: &Path, names: &[&str]) -> anyhow::Result<Vec<Vec<f64>>> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .unwrap_or("")
-        .to_ascii_lowercase();
-    if ext == "fits" || ext == "fit" || ext == "fz" {
-        let t = vorocosm::io::fits::read_bintable(path)?;
-        return names
-            .iter()
-            .map(|n| t.scalar_column(n).map_err(anyhow::Error::from))
-            .collect();
-    }
-    let file = std::fs::File::open(path).with_context(|| format!("opening {}", path.display()))?;
-    let mut rdr = csv::ReaderBuilder::new()
-        .comment(Some(b'#'))
-        .trim(csv::Trim::All)
-        .from_reader(file);
-    let headers = rdr
-        .headers()
-        .with_context(|| format!("{}: reading the header row", path.display()))?
-        .clone();
-    let idx: Vec<usize> = names
+    let t = vorocosm::io::table::read_table(path, &vorocosm::io::table::ReadOptions::default())?;
+    names
         .iter()
-        .map(|n| {
-            headers
-                .iter()
-                .position(|h| h.eq_ignore_ascii_case(n))
-                .ok_or_else(|| {
-                    anyhow::anyhow!(
-                        "{}: missing column '{n}' (found: {})",
-                        path.display(),
-                        headers.iter().collect::<Vec<_>>().join(", ")
-                    )
-                })
-        })
-        .collect::<anyhow::Result<_>>()?;
-    let mut cols = vec![Vec::new(); names.len()];
-    for rec in rdr.records() {
-        let rec = rec.with_context(|| format!("{}: malformed row", path.display()))?;
-        let line = rec.position().map_or(0, |p| p.line());
-        for (k, &j) in idx.iter().enumerate() {
-            let cell = rec.get(j).unwrap_or("");
-            let v: f64 = cell.parse().map_err(|_| {
-                anyhow::anyhow!("{}:{line}: column '{}': '{cell}' is not a number", path.display(), names[k])
-            })?;
-            if !v.is_finite() {
-                bail!("{}:{line}: column '{}': {cell} is not a finite number", path.display(), names[k]);
-            }
-            cols[k].push(v);
-        }
-    }
-    Ok(cols)
+        .map(|n| t.f64_column(n).map_err(anyhow::Error::from))
+        .collect()
 }
 
 fn split3(s: &str, what: &str) -> anyhow::Result<[String; 3]> {
@@ -190,7 +147,10 @@ fn read_catalog(path: &Path, a: &CorrArgs) -> anyhow::Result<Read> {
     let w = a.weights.as_ref().map(|_| cols[3].clone());
     if let (Some(w), Some(name)) = (&w, &a.weights) {
         if let Some((i, v)) = w.iter().enumerate().find(|(_, v)| **v < 0.0) {
-            bail!("{}: row {i}: weight column '{name}' is negative ({v})", path.display());
+            bail!(
+                "{}: row {i}: weight column '{name}' is negative ({v})",
+                path.display()
+            );
         }
     }
     if a.sky.is_some() {
@@ -200,7 +160,10 @@ fn read_catalog(path: &Path, a: &CorrArgs) -> anyhow::Result<Read> {
             dist: cols[2].iter().map(|&z| distance_euclid_mpc_h(z)).collect(),
         };
         if let Some((i, d)) = sky.dec.iter().enumerate().find(|(_, d)| d.abs() > 90.0) {
-            bail!("{}: row {i}: declination {d} is outside [-90, 90]", path.display());
+            bail!(
+                "{}: row {i}: declination {d} is outside [-90, 90]",
+                path.display()
+            );
         }
         let points = sky.to_points(w)?;
         Ok(Read {
@@ -219,14 +182,14 @@ fn the_box(a: &CorrArgs) -> anyhow::Result<Option<([f64; 3], [f64; 3])>> {
             bail!("--box needs 6 numbers x0,y0,z0,x1,y1,z1, got {}", b.len());
         }
         for k in 0..3 {
-            if !(b[k + 3] > b[k]) {
+            if b[k + 3] <= b[k] || b[k + 3].is_nan() || b[k].is_nan() {
                 bail!("--box has zero or negative extent on axis {k}");
             }
         }
         return Ok(Some(([b[0], b[1], b[2]], [b[3], b[4], b[5]])));
     }
     if let Some(l) = a.side {
-        if !(l > 0.0) {
+        if l <= 0.0 || l.is_nan() {
             bail!("--side must be positive, got {l}");
         }
         return Ok(Some(([0.0; 3], [l; 3])));
@@ -248,18 +211,11 @@ fn bins_of(a: &CorrArgs) -> anyhow::Result<Bins> {
     })
 }
 
-/// Writes `text` to `path` through a temporary file in the same folder (no partial file is
-/// left if writing fails).
-// The io layer's AtomicFile will replace this.
+/// Writes `bytes` to `path` atomically (no partial file is left if writing fails).
 fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
-    let res = std::fs::write(&tmp, bytes).and_then(|_| std::fs::rename(&tmp, path));
-    if res.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    res.with_context(|| format!("writing {}", path.display()))
+    use std::io::Write;
+    vorocosm::io::output::write_atomic(path, |f| f.write_all(bytes).map_err(|e| f.io_error(e)))
+        .with_context(|| format!("writing {}", path.display()))
 }
 
 fn table(res: &XiResult, header: &str, data: &Points) -> String {
@@ -270,8 +226,16 @@ fn table(res: &XiResult, header: &str, data: &Points) -> String {
     s.push_str(header);
     s.push_str("rmin,rmax,ravg,npairs,weightavg,xi,sigma_xi,DD,DR,RR\n");
     for i in 0..b.nbins() {
-        let dr = res.dr.as_ref().map_or(String::new(), |d| format!("{}", d.weighted_count(i)));
-        let rr = res.rr.as_ref().map_or(format!("{}", res.xi.rr[i] * norm), |d| format!("{}", d.weighted_count(i)));
+        let dr = res
+            .dr
+            .as_ref()
+            .map_or(String::new(), |d| format!("{}", d.weighted_count(i)));
+        let rr = res
+            .rr
+            .as_ref()
+            .map_or(format!("{}", res.xi.rr[i] * norm), |d| {
+                format!("{}", d.weighted_count(i))
+            });
         s.push_str(&format!(
             "{},{},{},{},{},{},{},{},{},{}\n",
             b.lo(i),
@@ -330,29 +294,44 @@ fn run_in_pool(a: &CorrArgs, threads: usize) -> anyhow::Result<()> {
     let data = read_catalog(&a.data, a)?;
     let data2 = a.data2.as_ref().map(|p| read_catalog(p, a)).transpose()?;
     if a.counts_only {
-        return counts_only(a, &bins, &boundary, &data.points, data2.as_ref().map(|d| &d.points), threads);
+        return counts_only(
+            a,
+            &bins,
+            &boundary,
+            &data.points,
+            data2.as_ref().map(|d| &d.points),
+            threads,
+        );
     }
     let mut randoms = match (&a.randoms, a.random_factor) {
         (Some(p), _) => Some(read_catalog(p, a)?),
         (None, Some(k)) => {
-            if !(k > 0.0) {
+            if k <= 0.0 || k.is_nan() {
                 bail!("--random-factor must be positive, got {k}");
             }
             let n = ((data.points.len() as f64) * k).round().max(1.0) as usize;
             if let Some(sky) = &data.sky {
                 let (s, w) = random_shuffled(sky, data.points.w.as_deref(), n, a.seed)?;
                 let points = s.to_points(w)?;
-                Some(Read { points, sky: Some(s) })
+                Some(Read {
+                    points,
+                    sky: Some(s),
+                })
             } else {
                 let (lo, hi) = match bx {
                     Some(b) => b,
-                    None => bail!("--random-factor with Cartesian data needs the box (--side or --box)"),
+                    None => {
+                        bail!("--random-factor with Cartesian data needs the box (--side or --box)")
+                    }
                 };
                 let mut p = random_box(n, lo, hi, a.seed)?;
                 if a.weights.is_some() {
                     p.w = Some(vec![1.0; n]);
                 }
-                Some(Read { points: p, sky: None })
+                Some(Read {
+                    points: p,
+                    sky: None,
+                })
             }
         }
         (None, None) => None,
@@ -375,9 +354,20 @@ fn run_in_pool(a: &CorrArgs, threads: usize) -> anyhow::Result<()> {
     let mut data2 = data2;
     if k > 1 {
         if let Some(sky) = &data.sky {
-            let reference = randoms.as_ref().and_then(|r| r.sky.clone()).unwrap_or_else(|| sky.clone());
-            let nd = (1..=k).filter(|d| k % d == 0 && d * d <= k).max().unwrap_or(1);
-            let regions = SkyRegions::new(&reference, nd, k / nd, footprint_ra0(&reference))?;
+            let reference = randoms
+                .as_ref()
+                .and_then(|r| r.sky.clone())
+                .unwrap_or_else(|| sky.clone());
+            let nd = (1..=k)
+                .filter(|d| k.is_multiple_of(*d) && d * d <= k)
+                .max()
+                .unwrap_or(1);
+            let regions = SkyRegions::new(
+                &reference,
+                nd,
+                k / nd,
+                vorocosm::clustering::experiments::ra_origin(&reference),
+            )?;
             data.points = data.points.clone().with_regions(regions.labels(sky))?;
             if let Some(r) = randoms.as_mut() {
                 let l = regions.labels(r.sky.as_ref().unwrap_or(sky));
@@ -421,7 +411,7 @@ fn run_in_pool(a: &CorrArgs, threads: usize) -> anyhow::Result<()> {
     let fit = match &a.fit {
         None => None,
         Some(NumList(v)) => {
-            if v.len() != 2 || !(v[0] < v[1]) {
+            if v.len() != 2 || v[0] >= v[1] {
                 bail!("--fit needs RMIN,RMAX with RMIN < RMAX");
             }
             Some((v[0], v[1]))
@@ -470,7 +460,10 @@ fn run_in_pool(a: &CorrArgs, threads: usize) -> anyhow::Result<()> {
         }];
         let lines: Vec<_> = match (&res.fit, fit) {
             (Some(Ok(f)), Some(range)) => vec![vorocosm::plot::xi::PowerLawLine {
-                label: format!("fit: r_G = {:.2} ± {:.2}, γ = {:.2} ± {:.2}", f.r0, f.r0_err, f.gamma, f.gamma_err),
+                label: format!(
+                    "fit: r_G = {:.2} ± {:.2}, γ = {:.2} ± {:.2}",
+                    f.r0, f.r0_err, f.gamma, f.gamma_err
+                ),
                 r0: f.r0,
                 gamma: f.gamma,
                 range,
@@ -478,7 +471,11 @@ fn run_in_pool(a: &CorrArgs, threads: usize) -> anyhow::Result<()> {
             _ => Vec::new(),
         };
         let xlabel = if a.sky.is_some() { "s  [Mpc/h]" } else { "r" };
-        vorocosm::plot::xi::plot_xi(&png, &svg, &series, &lines, xlabel)?;
+        vorocosm::io::output::write_via_path(&png, |tp| {
+            vorocosm::io::output::write_via_path(&svg, |ts| {
+                vorocosm::plot::xi::plot_xi(tp, ts, &series, &lines, xlabel)
+            })
+        })?;
     }
     if a.summary {
         let pairs: u64 = res.dd.npairs.iter().sum();
@@ -562,21 +559,4 @@ fn counts_only(
         println!("{}", serde_json::to_string_pretty(&json)?);
     }
     Ok(())
-}
-
-/// An ra origin outside the catalogue's ra range (the middle of its largest ra gap), so that
-/// equal-count ra segments do not straddle the wrap.
-fn footprint_ra0(s: &Sky) -> f64 {
-    let mut ra: Vec<f64> = s.ra.iter().map(|a| a.rem_euclid(360.0)).collect();
-    ra.sort_by(f64::total_cmp);
-    if ra.is_empty() {
-        return 0.0;
-    }
-    let mut best = (ra[0] + 360.0 - ra[ra.len() - 1], ra[ra.len() - 1]);
-    for w in ra.windows(2) {
-        if w[1] - w[0] > best.0 {
-            best = (w[1] - w[0], w[0]);
-        }
-    }
-    (best.1 + 0.5 * best.0).rem_euclid(360.0)
 }

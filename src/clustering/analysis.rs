@@ -118,8 +118,16 @@ pub fn correlate(
         })
         .collect();
     let fit = a.fit.map(|(lo, hi)| {
-        fit_power_law(&r, &xi.xi, &xi.sigma, &xi.covariance, xi.samples.len(), lo, hi)
-            .map_err(|e| e.to_string())
+        fit_power_law(
+            &r,
+            &xi.xi,
+            &xi.sigma,
+            &xi.covariance,
+            xi.samples.len(),
+            lo,
+            hi,
+        )
+        .map_err(|e| e.to_string())
     });
     Ok(XiResult {
         dd,
@@ -156,16 +164,15 @@ fn cross_natural(
     let compute = |ex: Option<usize>| -> (Vec<f64>, Vec<f64>, Vec<f64>) {
         let norm = sums(d1, ex).0 * sums(d2, ex).0;
         let ddn: Vec<f64> = (0..nb)
-            .map(|b| {
-                ex.map_or(dd.weighted_count(b), |k| dd.weighted_count_without(b, k)) / norm
-            })
+            .map(|b| ex.map_or(dd.weighted_count(b), |k| dd.weighted_count_without(b, k)) / norm)
             .collect();
         let rrn: Vec<f64> = match randoms {
             Some((r, rr)) => {
                 let (s1, s2) = sums(r, ex);
                 (0..nb)
                     .map(|b| {
-                        let mut v = ex.map_or(rr.weighted_count(b), |k| rr.weighted_count_without(b, k));
+                        let mut v =
+                            ex.map_or(rr.weighted_count(b), |k| rr.weighted_count_without(b, k));
                         if b == 0 && rr.bins.rmin() <= 0.0 {
                             v -= s2;
                         }
@@ -178,7 +185,13 @@ fn cross_natural(
                 .collect(),
         };
         let xi = (0..nb)
-            .map(|b| if rrn[b] > 0.0 { ddn[b] / rrn[b] - 1.0 } else { f64::NAN })
+            .map(|b| {
+                if rrn[b] > 0.0 {
+                    ddn[b] / rrn[b] - 1.0
+                } else {
+                    f64::NAN
+                }
+            })
             .collect();
         (xi, ddn, rrn)
     };

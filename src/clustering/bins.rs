@@ -125,9 +125,7 @@ impl Bins {
         }
         let (a, b) = (rmin.log10(), rmax.log10());
         let d = (b - a) / nbins as f64;
-        let mut e: Vec<f64> = (0..=nbins)
-            .map(|i| 10f64.powf(a + i as f64 * d))
-            .collect();
+        let mut e: Vec<f64> = (0..=nbins).map(|i| 10f64.powf(a + i as f64 * d)).collect();
         e[0] = rmin;
         e[nbins] = rmax;
         let mut bins = Self::from_edges(e)?;

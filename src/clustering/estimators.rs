@@ -77,6 +77,9 @@ pub struct Correlation {
     pub error_kind: String,
 }
 
+/// ξ, DD, DR, RR (normalised) of one sample.
+type Parts = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
+
 /// Σw and Σw² of a catalogue, optionally without the points of one region.
 fn sums(p: &Points, exclude: Option<usize>) -> (f64, f64) {
     match exclude {
@@ -151,7 +154,7 @@ fn xi_of(est: Estimator, dd: &[f64], dr: &[f64], rr: &[f64]) -> Vec<f64> {
 pub fn estimate_xi(inp: &XiInputs<'_>, est: Estimator) -> Result<Correlation> {
     let nb = inp.dd.bins.nbins();
     let jk = inp.dd.nregions;
-    let compute = |exclude: Option<usize>| -> Result<(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)> {
+    let compute = |exclude: Option<usize>| -> Result<Parts> {
         let dd = norm_auto(inp.dd, inp.data, exclude);
         let (dr, rr) = match inp.randoms {
             Some((rand, dr, rr)) => {
@@ -162,7 +165,10 @@ pub fn estimate_xi(inp: &XiInputs<'_>, est: Estimator) -> Result<Correlation> {
                 let drn = match (est, dr) {
                     (Estimator::LandySzalay, Some(dr)) => norm_cross(dr, inp.data, rand, exclude),
                     (Estimator::LandySzalay, None) => {
-                        return Err(Error::param("estimator", "Landy–Szalay needs the DR counts"))
+                        return Err(Error::param(
+                            "estimator",
+                            "Landy–Szalay needs the DR counts",
+                        ))
                     }
                     (Estimator::Natural, _) => vec![0.0; nb],
                 };
@@ -206,7 +212,9 @@ pub fn estimate_xi(inp: &XiInputs<'_>, est: Estimator) -> Result<Correlation> {
             samples.push(compute(Some(k))?.0);
         }
         covariance = jackknife_covariance(&samples);
-        sigma = (0..nb).map(|b| covariance[b * nb + b].max(0.0).sqrt()).collect();
+        sigma = (0..nb)
+            .map(|b| covariance[b * nb + b].max(0.0).sqrt())
+            .collect();
         error_kind = "jackknife".to_string();
     } else {
         sigma = (0..nb)
@@ -224,7 +232,11 @@ pub fn estimate_xi(inp: &XiInputs<'_>, est: Estimator) -> Result<Correlation> {
     Ok(Correlation {
         xi,
         dd,
-        dr: if est == Estimator::LandySzalay { dr } else { Vec::new() },
+        dr: if est == Estimator::LandySzalay {
+            dr
+        } else {
+            Vec::new()
+        },
         rr,
         sigma,
         covariance,

@@ -66,11 +66,8 @@ pub fn fit_power_law(
     rlo: f64,
     rhi: f64,
 ) -> Result<PowerLawFit> {
-    if !(rlo < rhi) {
-        return Err(Error::param(
-            "fit",
-            format!("empty range [{rlo}, {rhi}]"),
-        ));
+    if rlo.partial_cmp(&rhi) != Some(std::cmp::Ordering::Less) {
+        return Err(Error::param("fit", format!("empty range [{rlo}, {rhi}]")));
     }
     let nb = xi.len();
     let full = !cov.is_empty();

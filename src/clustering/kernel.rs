@@ -125,7 +125,11 @@ impl Acc {
         let slots = if full { LANES * (ne + 1) } else { 0 };
         Acc {
             ne,
-            below: if full { Vec::new() } else { vec![[0; LANES]; ne] },
+            below: if full {
+                Vec::new()
+            } else {
+                vec![[0; LANES]; ne]
+            },
             cnt: vec![0; slots],
             rsum: vec![0.0; slots],
             wsum: vec![0.0; slots],
@@ -166,7 +170,12 @@ pub const MAX_FAST_EDGES: usize = 17;
 /// Loads secondaries `j..j + LANES` (padded with far-away points past the end) as
 /// `LANES / S::F64_LANES` vectors per coordinate.
 #[inline(always)]
-fn load_chunk(xs: &[f64], ys: &[f64], zs: &[f64], j: usize) -> ([f64; LANES], [f64; LANES], [f64; LANES]) {
+fn load_chunk(
+    xs: &[f64],
+    ys: &[f64],
+    zs: &[f64],
+    j: usize,
+) -> ([f64; LANES], [f64; LANES], [f64; LANES]) {
     let n = xs.len().min(ys.len()).min(zs.len());
     let mut px = [f64::INFINITY; LANES];
     let mut py = [0.0; LANES];
@@ -225,8 +234,16 @@ fn run_counts<S: Simd, const SHIFT: bool, const NE: usize>(
     let zero = simd.splat_u64s(0);
     let one = simd.splat_u64s(1);
     let mut acc: [[S::u64s; LANES]; NE] = [[zero; LANES]; NE];
-    let pv = [simd.splat_f64s(p[0]), simd.splat_f64s(p[1]), simd.splat_f64s(p[2])];
-    let sv = [simd.splat_f64s(s[0]), simd.splat_f64s(s[1]), simd.splat_f64s(s[2])];
+    let pv = [
+        simd.splat_f64s(p[0]),
+        simd.splat_f64s(p[1]),
+        simd.splat_f64s(p[2]),
+    ];
+    let sv = [
+        simd.splat_f64s(s[0]),
+        simd.splat_f64s(s[1]),
+        simd.splat_f64s(s[2]),
+    ];
     let n = xs.len().min(ys.len()).min(zs.len());
     let mut j = 0;
     while j < n {
@@ -278,8 +295,16 @@ fn run_full<S: Simd, const SHIFT: bool, const RAVG: bool, const W: bool>(
 ) {
     let l = S::F64_LANES;
     let nsub = LANES / l;
-    let pv = [simd.splat_f64s(p[0]), simd.splat_f64s(p[1]), simd.splat_f64s(p[2])];
-    let sv = [simd.splat_f64s(s[0]), simd.splat_f64s(s[1]), simd.splat_f64s(s[2])];
+    let pv = [
+        simd.splat_f64s(p[0]),
+        simd.splat_f64s(p[1]),
+        simd.splat_f64s(p[2]),
+    ];
+    let sv = [
+        simd.splat_f64s(s[0]),
+        simd.splat_f64s(s[1]),
+        simd.splat_f64s(s[2]),
+    ];
     let ne = acc.ne;
     let stride = ne + 1;
     let (zero, one) = (simd.splat_u64s(0), simd.splat_u64s(1));

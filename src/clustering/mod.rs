@@ -9,6 +9,7 @@
 //!   [`count_pairs_cross`]) and the brute-force oracle.
 //! * [`estimators`] — natural and Landy–Szalay ξ, analytic RR, jackknife covariance.
 //! * [`fit`] — the power-law fit (r_G, γ) by generalised least squares.
+//! * [`experiments`] — the SDSS DR7 ξ(s) and γ, r_G over mock realisations.
 //! * [`randoms`] — random catalogues (box, survey footprint, shuffled) and jackknife regions.
 //!
 //! See `docs/clustering.md` for conventions, the Corrfunc comparison and the SDSS result.
@@ -16,6 +17,7 @@
 pub mod analysis;
 pub mod bins;
 pub mod estimators;
+pub mod experiments;
 pub mod fit;
 pub mod kernel;
 pub mod paircount;
@@ -26,7 +28,9 @@ pub use analysis::{correlate, Analysis, XiResult};
 pub use bins::Bins;
 pub use estimators::{estimate_xi, Correlation, Estimator, XiInputs};
 pub use fit::{fit_power_law, PowerLawFit};
-pub use paircount::{count_pairs_auto, count_pairs_brute, count_pairs_cross, CountParams, PairCounts};
+pub use paircount::{
+    count_pairs_auto, count_pairs_brute, count_pairs_cross, CountParams, PairCounts,
+};
 pub use points::{Boundary, Points};
 
 /// Default column refinement of the pair-count grid: columns are `rmax / PAIRCOUNT_REFINE`

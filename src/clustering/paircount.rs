@@ -161,7 +161,12 @@ pub fn count_pairs_cross(
     count_pairs_impl(points1, Some(points2), bins, boundary, params)
 }
 
-fn check_inputs(sets: &[&Points], bins: &Bins, boundary: &Boundary, params: &CountParams) -> Result<()> {
+fn check_inputs(
+    sets: &[&Points],
+    bins: &Bins,
+    boundary: &Boundary,
+    params: &CountParams,
+) -> Result<()> {
     for (k, p) in sets.iter().enumerate() {
         if p.is_empty() {
             return Err(Error::param(
@@ -179,7 +184,10 @@ fn check_inputs(sets: &[&Points], bins: &Bins, boundary: &Boundary, params: &Cou
                 }
                 Some(r) => {
                     if r.len() != p.len() {
-                        return Err(Error::param("jackknife", "one region label per point needed"));
+                        return Err(Error::param(
+                            "jackknife",
+                            "one region label per point needed",
+                        ));
                     }
                     if let Some(&bad) = r.iter().find(|&&v| v as usize >= params.nregions) {
                         return Err(Error::param(
@@ -264,7 +272,8 @@ impl Frame {
         let mut n = [1usize; 2];
         for k in 0..2 {
             if extent[k] > 0.0 && h > 0.0 {
-                n[k] = ((extent[k] / h).floor() as usize).clamp(1, super::PAIRCOUNT_MAX_COLUMNS_PER_AXIS);
+                n[k] = ((extent[k] / h).floor() as usize)
+                    .clamp(1, super::PAIRCOUNT_MAX_COLUMNS_PER_AXIS);
             }
         }
         // No more columns than points (empty columns cost a visit each).
@@ -274,8 +283,16 @@ impl Frame {
             }
         }
         let width = [
-            if extent[0] > 0.0 { extent[0] / n[0] as f64 } else { 1.0 },
-            if extent[1] > 0.0 { extent[1] / n[1] as f64 } else { 1.0 },
+            if extent[0] > 0.0 {
+                extent[0] / n[0] as f64
+            } else {
+                1.0
+            },
+            if extent[1] > 0.0 {
+                extent[1] / n[1] as f64
+            } else {
+                1.0
+            },
         ];
         let reach = [
             ((rmax / width[0]).ceil() as i64 + 1).min(n[0] as i64 + 1),
@@ -292,8 +309,10 @@ impl Frame {
     }
 
     fn column(&self, x: f64, y: f64) -> usize {
-        let cx = (((x - self.origin[0]) / self.width[0]).floor().max(0.0) as usize).min(self.n[0] - 1);
-        let cy = (((y - self.origin[1]) / self.width[1]).floor().max(0.0) as usize).min(self.n[1] - 1);
+        let cx =
+            (((x - self.origin[0]) / self.width[0]).floor().max(0.0) as usize).min(self.n[0] - 1);
+        let cy =
+            (((y - self.origin[1]) / self.width[1]).floor().max(0.0) as usize).min(self.n[1] - 1);
         cx * self.n[1] + cy
     }
 }
@@ -322,7 +341,11 @@ impl Grid {
             .into_par_iter()
             .map(|i| {
                 let c = frame.column(p.x[i], p.y[i]) as u64;
-                (c * nregions as u64 + region(i) as u64, order_key(p.z[i]), i as u32)
+                (
+                    c * nregions as u64 + region(i) as u64,
+                    order_key(p.z[i]),
+                    i as u32,
+                )
             })
             .collect();
         keys.par_sort_unstable();
@@ -508,7 +531,11 @@ fn work_item<S: pulp::Simd, const RAVG: bool, const W: bool>(
             &sec.y[b.start..b.end],
             &sec.z[b.start..b.end],
         );
-        let bw = if W { &sec.w[b.start..b.end] } else { &sec.w[0..0] };
+        let bw = if W {
+            &sec.w[b.start..b.end]
+        } else {
+            &sec.w[0..0]
+        };
         for i in a.start..a.end {
             let p = [prim.x[i], prim.y[i], prim.z[i]];
             let pw = if W { prim.w[i] } else { 1.0 };
@@ -593,7 +620,9 @@ impl<const RAVG: bool, const W: bool> pulp::WithSimd for TypedItem<'_, RAVG, W> 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, simd: S) -> Self::Output {
         let it = self.0;
-        work_item::<S, RAVG, W>(simd, it.ai, it.prim, it.sec, it.frame, it.e2, it.rmax, it.auto, it.full)
+        work_item::<S, RAVG, W>(
+            simd, it.ai, it.prim, it.sec, it.frame, it.e2, it.rmax, it.auto, it.full,
+        )
     }
 }
 
@@ -662,7 +691,11 @@ fn count_pairs_impl(
         })
         .collect();
     let mut total = BinSums::zeros(nb);
-    let mut regions = if kk > 1 { vec![0.0; kk * kk * nb] } else { Vec::new() };
+    let mut regions = if kk > 1 {
+        vec![0.0; kk * kk * nb]
+    } else {
+        Vec::new()
+    };
     let factor = if auto { 2 } else { 1 };
     for (ai, item) in items.iter().enumerate() {
         let ra = g1.runs[ai].region as usize;
@@ -685,7 +718,11 @@ fn count_pairs_impl(
         // Self-pairs (r = 0) go to the first bin, as in Corrfunc.
         total.npairs[0] += p1.len() as u64;
         for i in 0..p1.len() {
-            let w2 = if weighted { p1.weight(i) * p1.weight(i) } else { 1.0 };
+            let w2 = if weighted {
+                p1.weight(i) * p1.weight(i)
+            } else {
+                1.0
+            };
             total.wsum[0] += w2;
             if kk > 1 {
                 let r = p1.region.as_ref().map_or(0, |r| r[i] as usize);
@@ -696,7 +733,11 @@ fn count_pairs_impl(
     Ok(PairCounts {
         bins: bins.clone(),
         npairs: total.npairs,
-        rsum: if params.ravg { total.rsum } else { vec![0.0; nb] },
+        rsum: if params.ravg {
+            total.rsum
+        } else {
+            vec![0.0; nb]
+        },
         wsum: total.wsum,
         weighted,
         has_ravg: params.ravg,

@@ -43,7 +43,11 @@ impl Points {
             }
         }
         if let Some(w) = &w {
-            if let Some((i, &v)) = w.iter().enumerate().find(|(_, v)| !(v.is_finite() && **v >= 0.0)) {
+            if let Some((i, &v)) = w
+                .iter()
+                .enumerate()
+                .find(|(_, v)| !(v.is_finite() && **v >= 0.0))
+            {
                 return Err(Error::param(
                     "weights",
                     format!("weight of object {i} is {v}; weights must be finite and ≥ 0"),

@@ -65,19 +65,22 @@ pub fn random_box(n: usize, lo: [f64; 3], hi: [f64; 3], seed: u64) -> Result<Poi
     if n == 0 {
         return Err(Error::param("randoms", "need at least one random point"));
     }
-    if (0..3).any(|k| !(hi[k] > lo[k])) {
+    if (0..3).any(|k| hi[k].partial_cmp(&lo[k]) != Some(std::cmp::Ordering::Greater)) {
         return Err(Error::param("box", "the box has a non-positive side"));
     }
     let mut rng = Pcg64::seed_from_u64(seed);
-    let mut c = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
-    for i in 0..n {
-        for k in 0..3 {
-            // [lo, hi): u ∈ [0, 1) and the sum rounded down if it reaches hi.
+    let (mut x, mut y, mut z) = (
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+    );
+    for _ in 0..n {
+        for (k, col) in [&mut x, &mut y, &mut z].into_iter().enumerate() {
+            // [lo, hi): u ∈ [0, 1), and a sum rounded up to hi is wrapped to lo.
             let v = lo[k] + rng.random::<f64>() * (hi[k] - lo[k]);
-            c[k][i] = if v >= hi[k] { lo[k] } else { v };
+            col.push(if v >= hi[k] { lo[k] } else { v });
         }
     }
-    let [x, y, z] = c;
     Points::new(x, y, z, None)
 }
 
@@ -96,7 +99,11 @@ pub struct Footprint {
 impl Footprint {
     /// The ra/dec box `[ra0, ra1] × [dec0, dec1]` (degrees).
     pub fn rect(ra: (f64, f64), dec: (f64, f64)) -> Footprint {
-        Footprint { ra, dec, mask: None }
+        Footprint {
+            ra,
+            dec,
+            mask: None,
+        }
     }
 
     fn cell(&self, ra: f64, dec: f64, nra: usize, nsd: usize) -> usize {
@@ -112,9 +119,17 @@ impl Footprint {
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] for an empty catalogue or a zero grid.
-    pub fn from_data(sky: &Sky, n_ra: usize, n_sindec: usize, min_count: usize) -> Result<Footprint> {
+    pub fn from_data(
+        sky: &Sky,
+        n_ra: usize,
+        n_sindec: usize,
+        min_count: usize,
+    ) -> Result<Footprint> {
         if sky.is_empty() || n_ra == 0 || n_sindec == 0 {
-            return Err(Error::param("footprint", "needs objects and a non-empty grid"));
+            return Err(Error::param(
+                "footprint",
+                "needs objects and a non-empty grid",
+            ));
         }
         let (mut d0, mut d1) = (f64::INFINITY, f64::NEG_INFINITY);
         for &d in &sky.dec {
@@ -238,11 +253,11 @@ pub fn factor_regions(k: usize) -> [usize; 3] {
     let mut best = [k, 1, 1];
     let mut score = usize::MAX;
     for a in 1..=k {
-        if k % a != 0 {
+        if !k.is_multiple_of(a) {
             continue;
         }
         for b in 1..=k / a {
-            if (k / a) % b != 0 {
+            if !(k / a).is_multiple_of(b) {
                 continue;
             }
             let c = k / a / b;
@@ -290,7 +305,10 @@ impl SkyRegions {
         if k == 0 || reference.len() < 10 * k {
             return Err(Error::param(
                 "jackknife",
-                format!("{} reference objects are too few for {k} regions", reference.len()),
+                format!(
+                    "{} reference objects are too few for {k} regions",
+                    reference.len()
+                ),
             ));
         }
         let mut order: Vec<usize> = (0..reference.len()).collect();
@@ -339,6 +357,8 @@ impl SkyRegions {
 
     /// Labels of a catalogue.
     pub fn labels(&self, sky: &Sky) -> Vec<u32> {
-        (0..sky.len()).map(|i| self.label(sky.ra[i], sky.dec[i])).collect()
+        (0..sky.len())
+            .map(|i| self.label(sky.ra[i], sky.dec[i]))
+            .collect()
     }
 }

@@ -51,7 +51,11 @@ fn draw<DB: DrawingBackend>(
             if s.xi[i] > 0.0 && s.r[i] > 0.0 {
                 xlo = xlo.min(s.r[i]);
                 xhi = xhi.max(s.r[i]);
-                let e = if s.sigma[i].is_finite() { s.sigma[i] } else { 0.0 };
+                let e = if s.sigma[i].is_finite() {
+                    s.sigma[i]
+                } else {
+                    0.0
+                };
                 yhi = yhi.max(s.xi[i] + e);
                 let lo = s.xi[i] - e;
                 ylo = ylo.min(if lo > 0.0 { lo } else { s.xi[i] * 0.5 });
@@ -92,19 +96,27 @@ fn draw<DB: DrawingBackend>(
             .map(|i| (s.r[i], s.xi[i]))
             .collect();
         chart
-            .draw_series(pts.iter().map(|&(x, y)| Circle::new((x, y), 4, col.filled())))
+            .draw_series(
+                pts.iter()
+                    .map(|&(x, y)| Circle::new((x, y), 4, col.filled())),
+            )
             .map_err(|e| e.to_string())?
             .label(s.label.clone())
             .legend(move |(x, y)| Circle::new((x + 10, y), 4, col.filled()));
         // Error bars (a bar reaching below 0 is drawn down to the bottom of the axis).
         chart
-            .draw_series((0..s.r.len()).filter(|&i| s.xi[i] > 0.0 && s.sigma[i].is_finite()).map(
-                |i| {
-                    let lo = s.xi[i] - s.sigma[i];
-                    let lo = if lo > ylo { lo } else { ylo };
-                    PathElement::new(vec![(s.r[i], lo), (s.r[i], s.xi[i] + s.sigma[i])], col.stroke_width(1))
-                },
-            ))
+            .draw_series(
+                (0..s.r.len())
+                    .filter(|&i| s.xi[i] > 0.0 && s.sigma[i].is_finite())
+                    .map(|i| {
+                        let lo = s.xi[i] - s.sigma[i];
+                        let lo = if lo > ylo { lo } else { ylo };
+                        PathElement::new(
+                            vec![(s.r[i], lo), (s.r[i], s.xi[i] + s.sigma[i])],
+                            col.stroke_width(1),
+                        )
+                    }),
+            )
             .map_err(|e| e.to_string())?;
     }
     for (k, l) in lines.iter().enumerate() {
@@ -148,9 +160,19 @@ pub fn plot_xi(
 ) -> Result<()> {
     super::register_fonts();
     let size = (900, 650);
-    draw(BitMapBackend::new(png, size).into_drawing_area(), series, lines, xlabel)
-        .map_err(|e| plot_err(png, e))?;
-    draw(SVGBackend::new(svg, size).into_drawing_area(), series, lines, xlabel)
-        .map_err(|e| plot_err(svg, e))?;
+    draw(
+        BitMapBackend::new(png, size).into_drawing_area(),
+        series,
+        lines,
+        xlabel,
+    )
+    .map_err(|e| plot_err(png, e))?;
+    draw(
+        SVGBackend::new(svg, size).into_drawing_area(),
+        series,
+        lines,
+        xlabel,
+    )
+    .map_err(|e| plot_err(svg, e))?;
     Ok(())
 }

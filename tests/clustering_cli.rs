@@ -1,0 +1,257 @@
+//! `vorocosm corr`: outputs, the Corrfunc-compatible columns, and bad input (one line, exit 2,
+//! no partial output file).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("vorocosm-corr-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn write_points(p: &Path, n: usize, side: f64, extra: &str) {
+    let mut s = format!("x,y,z{}\n", if extra.is_empty() { "" } else { ",w" });
+    let mut state = 12345u64;
+    let mut next = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for _ in 0..n {
+        let (x, y, z) = (next() * side, next() * side, next() * side);
+        if extra.is_empty() {
+            s.push_str(&format!("{x},{y},{z}\n"));
+        } else {
+            s.push_str(&format!("{x},{y},{z},{extra}\n"));
+        }
+    }
+    std::fs::write(p, s).unwrap();
+}
+
+fn corr(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_vorocosm"))
+        .arg("corr")
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn periodic_box_table_and_plot() {
+    let d = dir("ok");
+    let data = d.join("box.csv");
+    write_points(&data, 3000, 50.0, "");
+    let out = d.join("xi.csv");
+    let plot = d.join("xi.png");
+    let o = corr(&[
+        "--data",
+        data.to_str().unwrap(),
+        "--periodic",
+        "--side",
+        "50",
+        "--rmin",
+        "1",
+        "--rmax",
+        "10",
+        "--nbins",
+        "6",
+        "--log",
+        "--jackknife",
+        "8",
+        "--out",
+        out.to_str().unwrap(),
+        "--plot",
+        plot.to_str().unwrap(),
+        "--summary",
+        "--threads",
+        "2",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let header = text.lines().find(|l| !l.starts_with('#')).unwrap();
+    assert_eq!(
+        header,
+        "rmin,rmax,ravg,npairs,weightavg,xi,sigma_xi,DD,DR,RR"
+    );
+    assert_eq!(text.lines().filter(|l| !l.starts_with('#')).count(), 7);
+    assert!(d.join("xi.svg").exists() && plot.exists());
+    let s: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(s["error_kind"], "jackknife");
+    // counts-only equals the DD column, and threads do not change a digit
+    let c1 = d.join("dd1.csv");
+    let c2 = d.join("dd2.csv");
+    for (f, t) in [(&c1, "1"), (&c2, "3")] {
+        let o = corr(&[
+            "--data",
+            data.to_str().unwrap(),
+            "--periodic",
+            "--side",
+            "50",
+            "--rmin",
+            "1",
+            "--rmax",
+            "10",
+            "--nbins",
+            "6",
+            "--log",
+            "--counts-only",
+            "--out",
+            f.to_str().unwrap(),
+            "--threads",
+            t,
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let body = |p: &Path| {
+        std::fs::read_to_string(p)
+            .unwrap()
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .map(String::from)
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(body(&c1), body(&c2));
+    assert_eq!(body(&c1)[0], "rmin,rmax,ravg,npairs,weightavg");
+}
+
+#[test]
+fn bad_input_is_one_line_exit_2_and_no_file() {
+    let d = dir("bad");
+    let data = d.join("box.csv");
+    write_points(&data, 200, 10.0, "");
+    let weighted_neg = d.join("neg.csv");
+    write_points(&weighted_neg, 50, 10.0, "-1");
+    let nan = d.join("nan.csv");
+    std::fs::write(&nan, "x,y,z\n1,2,3\nnan,1,1\n").unwrap();
+    let empty = d.join("empty.csv");
+    std::fs::write(&empty, "x,y,z\n").unwrap();
+    let out = d.join("xi.csv");
+    let o = out.to_str().unwrap();
+    let dp = data.to_str().unwrap();
+    let cases: Vec<Vec<&str>> = vec![
+        // rmin ≥ rmax
+        vec![
+            "--data",
+            dp,
+            "--periodic",
+            "--side",
+            "10",
+            "--rmin",
+            "3",
+            "--rmax",
+            "2",
+            "--nbins",
+            "4",
+        ],
+        // rmin ≤ 0 with --log
+        vec![
+            "--data",
+            dp,
+            "--periodic",
+            "--side",
+            "10",
+            "--rmin",
+            "0",
+            "--rmax",
+            "2",
+            "--nbins",
+            "4",
+            "--log",
+        ],
+        // rmax beyond half the period
+        vec![
+            "--data",
+            dp,
+            "--periodic",
+            "--side",
+            "10",
+            "--rmin",
+            "1",
+            "--rmax",
+            "6",
+            "--nbins",
+            "4",
+        ],
+        // empty catalogue
+        vec![
+            "--data",
+            empty.to_str().unwrap(),
+            "--periodic",
+            "--side",
+            "10",
+            "--rmin",
+            "1",
+            "--rmax",
+            "2",
+            "--nbins",
+            "4",
+        ],
+        // weights column missing
+        vec![
+            "--data",
+            dp,
+            "--periodic",
+            "--side",
+            "10",
+            "--rmin",
+            "1",
+            "--rmax",
+            "2",
+            "--nbins",
+            "4",
+            "--weights",
+            "w",
+        ],
+        // negative weights
+        vec![
+            "--data",
+            weighted_neg.to_str().unwrap(),
+            "--periodic",
+            "--side",
+            "10",
+            "--rmin",
+            "1",
+            "--rmax",
+            "2",
+            "--nbins",
+            "4",
+            "--weights",
+            "w",
+        ],
+        // NaN coordinate
+        vec![
+            "--data",
+            nan.to_str().unwrap(),
+            "--periodic",
+            "--side",
+            "10",
+            "--rmin",
+            "1",
+            "--rmax",
+            "2",
+            "--nbins",
+            "4",
+        ],
+        // open box without randoms
+        vec!["--data", dp, "--rmin", "1", "--rmax", "2", "--nbins", "4"],
+        // no bins
+        vec!["--data", dp, "--periodic", "--side", "10"],
+    ];
+    for c in cases {
+        let mut args = c.clone();
+        args.extend(["--out", o]);
+        let r = corr(&args);
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{c:?}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{c:?}: {err}");
+        assert!(!out.exists(), "{c:?} left {}", out.display());
+        let leftovers: Vec<_> = std::fs::read_dir(&d)
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .filter(|e| e.file_name().to_string_lossy().contains("xi"))
+            .collect();
+        assert!(leftovers.is_empty(), "{c:?}: {leftovers:?}");
+    }
+}
