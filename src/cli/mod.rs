@@ -15,6 +15,7 @@ use std::sync::OnceLock;
 pub mod catalog;
 pub mod cells;
 pub mod common;
+pub mod corr;
 pub mod curve;
 pub mod fit;
 pub mod lattice;
@@ -95,6 +96,8 @@ enum Command {
     MeijerG(meijer_g::MeijerGArgs),
     /// Fit the paper's one-parameter models to a CSV column (χ², KS, Anderson–Darling).
     Fit(fit::FitArgs),
+    /// Two-point correlation functions with exact pair counts (Corrfunc-compatible columns).
+    Corr(corr::CorrArgs),
 }
 
 /// Prints a clap error as one line (help and version go to stdout, checked).
@@ -223,6 +226,7 @@ pub fn run() -> ExitCode {
         Command::Curve(a) => curve::run(a),
         Command::MeijerG(a) => meijer_g::run(a),
         Command::Fit(a) => fit::run(a),
+        Command::Corr(a) => corr::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

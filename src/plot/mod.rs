@@ -8,6 +8,7 @@ pub mod faces;
 pub mod histogram;
 pub mod lattice;
 pub mod nz;
+pub mod xi;
 
 use std::sync::Once;
 
