@@ -8,7 +8,7 @@ use super::stats::CellNumbers;
 use crate::config::{PROGRESS_MIN_CELLS, STREAM_CHUNK};
 use crate::error::{Error, Result};
 use crate::geom::predicates::{Gen, PlaneSrc, U};
-use crate::geom::{Aabb, Vec3};
+use crate::geom::{Aabb, Similarity, Vec3};
 use crate::seeds::grid::Grid;
 use crate::seeds::SeedSet;
 use rayon::prelude::*;
@@ -58,11 +58,19 @@ pub enum Order {
 /// ```
 #[derive(Debug)]
 pub struct Tessellation {
+    /// The domain in frame coordinates (the engine works in the frame; see `frame`).
     domain: Domain,
     grid: Grid,
     period: Vec3,
-    /// Under an amplify guard: the inner box whose seeds are reported.
+    /// Under an amplify guard: the inner box whose seeds are reported (frame coordinates).
     inner: Option<Aabb>,
+    /// Frame → user coordinates (identity unless built by [`Tessellation::lattice`]): applied
+    /// to every cell and number handed out, and to every user primitive handed in.
+    frame: Similarity,
+    /// The domain and the inner box in user coordinates (what [`Tessellation::domain`] and
+    /// [`Tessellation::inner`] return).
+    user_domain: Domain,
+    user_inner: Option<Aabb>,
     /// Largest absolute coordinate of the domain's bounds (part of every cell's error scale).
     bound_scale: f64,
     n: usize,
@@ -165,9 +173,35 @@ impl Tessellation {
             domain,
             grid,
             inner: None,
+            frame: Similarity::identity(),
+            user_domain: domain,
+            user_inner: None,
             n,
             progress: false,
         })
+    }
+
+    /// Declares the seeds and domain given to [`Tessellation::new`] to be frame coordinates of
+    /// `user_domain` under `frame` (see `cells/frame.rs`).
+    pub(crate) fn set_frame(&mut self, frame: Similarity, user_domain: Domain) {
+        self.frame = frame;
+        self.user_domain = user_domain;
+    }
+
+    /// The similarity from the frame the cells are computed in to the user's coordinates
+    /// (the identity unless the tessellation was built by [`Tessellation::lattice`]).
+    pub fn frame(&self) -> &Similarity {
+        &self.frame
+    }
+
+    /// The domain in frame coordinates.
+    pub fn frame_domain(&self) -> &Domain {
+        &self.domain
+    }
+
+    /// Position of seed `id` in frame coordinates (exact input numbers of the predicates).
+    pub fn seed_in_frame(&self, id: u32) -> Vec3 {
+        self.grid.pts[self.grid.pos_of[id as usize] as usize]
     }
 
     /// Reports only the cells whose seeds lie in `inner` (the paper's amplify guard: seeds were
@@ -176,7 +210,7 @@ impl Tessellation {
     /// # Errors
     /// `inner` not inside the domain.
     pub fn with_inner(mut self, inner: Aabb) -> Result<Self> {
-        let b = &self.domain.bounds;
+        let b = &self.user_domain.bounds;
         if !(0..3)
             .all(|k| inner.lo[k] >= b.lo[k] && inner.hi[k] <= b.hi[k] && inner.lo[k] < inner.hi[k])
         {
@@ -185,7 +219,8 @@ impl Tessellation {
                 "inner box must lie inside the domain",
             ));
         }
-        self.inner = Some(inner);
+        self.user_inner = Some(inner);
+        self.inner = Some(self.frame.box_to_frame(&inner));
         Ok(self)
     }
 
@@ -195,14 +230,14 @@ impl Tessellation {
         self
     }
 
-    /// The domain.
+    /// The domain (user coordinates).
     pub fn domain(&self) -> &Domain {
-        &self.domain
+        &self.user_domain
     }
 
-    /// The inner (reported) box under an amplify guard.
+    /// The inner (reported) box under an amplify guard (user coordinates).
     pub fn inner(&self) -> Option<&Aabb> {
-        self.inner.as_ref()
+        self.user_inner.as_ref()
     }
 
     /// Number of seeds.
@@ -215,9 +250,9 @@ impl Tessellation {
         self.n == 0
     }
 
-    /// Position of seed `id`.
+    /// Position of seed `id` (user coordinates).
     pub fn seed(&self, id: u32) -> Vec3 {
-        self.grid.pts[self.grid.pos_of[id as usize] as usize]
+        self.frame.point_to_user(&self.seed_in_frame(id))
     }
 
     /// Heap bytes held (grid and seeds), for memory reports.
@@ -340,7 +375,8 @@ impl Tessellation {
 
     /// The exact description of vertex `k` of `cell`, translated by `shift` periods: its three
     /// planes in the frame of its key's smallest seed (exact and `f64` forms) and the exact
-    /// absolute position of that frame's origin. Combinatorial questions about the vertex are
+    /// absolute position of that frame's origin, all in the tessellation's frame coordinates
+    /// ([`Tessellation::frame`]). Combinatorial questions about the vertex are
     /// answered from this, never from its `f64` position.
     ///
     /// # Errors
@@ -360,7 +396,7 @@ impl Tessellation {
             .filter(|g| g.0 >= 0)
             .min()
             .unwrap_or((cell.id as i64, [0; 3]));
-        let pm = self.seed(m.0 as u32);
+        let pm = self.seed_in_frame(m.0 as u32);
         let b = &self.domain.bounds;
         let mut srcs: Vec<PlaneSrc> = Vec::with_capacity(3);
         let mut skipped = false;
@@ -371,7 +407,7 @@ impl Tessellation {
             }
             if g.0 >= 0 {
                 srcs.push(PlaneSrc::Bisector {
-                    q: self.seed(g.0 as u32),
+                    q: self.seed_in_frame(g.0 as u32),
                     shift: std::array::from_fn(|a| g.1[a] - m.1[a]),
                 });
             } else {
@@ -432,11 +468,13 @@ impl Tessellation {
     ) -> Result<i8> {
         let vf = self.vertex_frame(cell, k, shift)?;
         let [a, b, c] = &vf.planes;
+        // The user plane in the frame (one correctly rounded offset; identity: unchanged).
+        let (n, d) = self.frame.plane_to_frame(n, d);
         Ok(crate::geom::predicates::vertex_plane_side(
             [a, b, c],
             &vf.hint,
             &vf.origin,
-            n,
+            &n,
             d,
         ))
     }
@@ -462,7 +500,9 @@ impl Tessellation {
 
     fn compute(&self, pos: usize, s: &mut Scratch) -> Result<Cell> {
         self.clip_at(pos, s)?;
-        s.cc.finish()
+        let mut c = s.cc.finish()?;
+        super::frame::cell_to_user(&self.frame, &mut c);
+        Ok(c)
     }
 
     /// The numbers of the cell of seed `id` (volume, area, faces, vertices, edges), without
@@ -488,17 +528,23 @@ impl Tessellation {
         self.clip_at(pos, s)?;
         if s.cc.degenerate {
             let c = s.cc.finish()?;
-            return Ok(CellNumbers::from(&c));
+            return Ok(super::frame::numbers_to_user(
+                &self.frame,
+                CellNumbers::from(&c),
+            ));
         }
         let (volume, area, faces, vertices, edges, touches_wall) = s.cc.fast_numbers()?;
-        Ok(CellNumbers {
-            volume,
-            area,
-            faces,
-            vertices,
-            edges,
-            touches_wall,
-        })
+        Ok(super::frame::numbers_to_user(
+            &self.frame,
+            CellNumbers {
+                volume,
+                area,
+                faces,
+                vertices,
+                edges,
+                touches_wall,
+            },
+        ))
     }
 
     /// Like [`Tessellation::visit`] but hands each cell's [`CellNumbers`] (fast path, no full

@@ -4,6 +4,8 @@
 //! * [`Domain`]: a box with walls, a periodic box; [`Domain::amplified`] for the paper's guard.
 //! * [`Tessellation`]: validated seeds plus the neighbour grid; [`Tessellation::visit`] computes
 //!   cells in parallel and streams them, in a deterministic order, to a sink.
+//!   [`Tessellation::lattice`] computes a generated lattice in exact lattice units and reports
+//!   it in user coordinates ([`frame`]).
 //! * [`Cell`], [`Face`], [`VertexKey`]: a finished cell with ordered face loops and the
 //!   combinatorial identity of its vertices.
 //! * [`validate`]: the invariants a tessellation must satisfy.
@@ -12,6 +14,7 @@ mod build;
 mod cell;
 mod clip;
 mod domain;
+pub mod frame;
 pub mod stats;
 pub mod validate;
 

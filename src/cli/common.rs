@@ -164,6 +164,15 @@ impl SeedDomainArgs {
             }
             None => base,
         };
+        if let Some(kind) = self.lattice {
+            // Generated lattices are tessellated in exact lattice units (see cells::frame).
+            let k = self.per_side.context("--lattice needs --per-side K")?;
+            let mut t = Tessellation::lattice(kind, k, domain)?.with_progress(true);
+            if self.amplify.is_some() {
+                t = t.with_inner(inner)?;
+            }
+            return Ok(t);
+        }
         let seeds = if let Some(p) = &self.seeds {
             vorocosm::io::csv::read_seeds(p)
                 .with_context(|| format!("reading seeds from {}", p.display()))?
@@ -172,9 +181,6 @@ impl SeedDomainArgs {
                 bail!("--poisson needs at least 2 seeds, got {n}");
             }
             SeedSet::poisson(n, &domain.bounds, self.seed)?
-        } else if let Some(kind) = self.lattice {
-            let k = self.per_side.context("--lattice needs --per-side K")?;
-            SeedSet::lattice(kind, k, &domain.bounds)?
         } else {
             bail!(
                 "no seeds: give --seeds FILE.csv, --poisson N or --lattice sc|bcc|fcc --per-side K"

@@ -5,8 +5,10 @@
 
 mod expansion;
 pub mod predicates;
+pub mod similarity;
 
 pub use expansion::Expansion;
+pub use similarity::Similarity;
 
 /// A point or vector in 3D.
 pub type Vec3 = [f64; 3];

@@ -333,9 +333,8 @@ fn lattices(cfg: &ReproduceConfig) -> Result<Vec<(String, String)>> {
         } else {
             Domain::periodic([0.0; 3], [1.0; 3])
         };
-        let s = SeedSet::lattice(kind, k, &d.bounds)?;
-        let n = s.len();
-        let t = Tessellation::new(s, d)?;
+        let t = Tessellation::lattice(kind, k, d)?;
+        let n = t.len();
         validate_tessellation(&t)?;
         let mut bad = 0usize;
         for c in t.cells() {

@@ -5,7 +5,7 @@
 
 use super::SeedSet;
 use crate::error::{Error, Result};
-use crate::geom::{Aabb, Vec3};
+use crate::geom::{Aabb, Expansion, Similarity, Vec3};
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 
@@ -46,6 +46,181 @@ impl Lattice {
             ],
         }
     }
+}
+
+/// A lattice generated in exact lattice units: the seeds are small integers (times an exact
+/// side ratio on each axis) in a *frame* box, and [`ExactLattice::frame`] maps the frame to the
+/// user's box. A Voronoi diagram is similarity-invariant, so tessellating the frame points and
+/// mapping the cells back gives the exact cells of the lattice the user asked for at any `k` and
+/// side (`Tessellation::lattice` does this).
+///
+/// Frame units: SC seeds at `2i + 1` (one lattice cell is 2 units), BCC at `4i + 1` and `4i + 3`,
+/// FCC at `4i + {1, 3}` (4 units per cell), so every Voronoi vertex is an integer too. The frame
+/// box of axis `a` is `[0, m·r_a]` with `m = 2k` (SC) or `4k`, and `r_a = side_a / side_x`; the
+/// similarity is `x_user = lo + (side_x / m)·x_frame`.
+///
+/// A box with unequal sides is exact when every `r_a` and its products with the frame integers
+/// are exact binary numbers (e.g. sides 1 × 2 × 3, or 5 × 5 × 50); otherwise (a box whose side
+/// ratios are not such numbers, e.g. 1 × 1.1 × 1) there is no exact frame: the seeds are then the
+/// rounded user coordinates, the frame is the identity and `exact` is false.
+///
+/// ```
+/// use vorocosm::geom::Aabb;
+/// use vorocosm::seeds::{ExactLattice, Lattice};
+/// let l = ExactLattice::new(Lattice::Fcc, 6, &Aabb::new([0.0; 3], [1.0; 3])).unwrap();
+/// assert!(l.exact && l.seeds.len() == 4 * 216);
+/// assert_eq!(l.seeds.xyz[1], [3.0, 3.0, 1.0]);
+/// assert_eq!(l.bounds.hi, [24.0; 3]);
+/// assert_eq!(l.user_seeds().xyz[0], [1.0 / 24.0; 3]);
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExactLattice {
+    /// The lattice type.
+    pub kind: Lattice,
+    /// Lattice cells per side.
+    pub per_side: usize,
+    /// The seeds in frame coordinates (same order as [`SeedSet::lattice`]).
+    pub seeds: SeedSet,
+    /// The box in frame coordinates.
+    pub bounds: Aabb,
+    /// Frame → user coordinates.
+    pub frame: Similarity,
+    /// Whether the frame points are the exact lattice (false only for a box whose side ratios
+    /// admit no exact frame; see the type's docs).
+    pub exact: bool,
+}
+
+impl Lattice {
+    /// Frame units per lattice cell and the sub-lattice offsets in frame units.
+    fn frame_offsets(&self) -> (u32, &'static [[u32; 3]]) {
+        match self {
+            Lattice::Sc => (2, &[[1, 1, 1]]),
+            Lattice::Bcc => (4, &[[1, 1, 1], [3, 3, 3]]),
+            Lattice::Fcc => (4, &[[1, 1, 1], [3, 3, 1], [3, 1, 3], [1, 3, 3]]),
+        }
+    }
+}
+
+impl ExactLattice {
+    /// The lattice of `kind` with `k` cells per side in `bounds` (see the type's docs).
+    ///
+    /// # Errors
+    /// `k == 0`, more than 2^31 points, or a degenerate box.
+    pub fn new(kind: Lattice, k: usize, bounds: &Aabb) -> Result<ExactLattice> {
+        check_box(bounds)?;
+        if k == 0 {
+            return Err(Error::param("per-side", "must be at least 1"));
+        }
+        let (unit, offs) = kind.frame_offsets();
+        let total = (k as u128).pow(3) * offs.len() as u128;
+        if total > (1u128 << 31) {
+            return Err(Error::param(
+                "per-side",
+                format!("{k} gives {total} points, too many"),
+            ));
+        }
+        let size = bounds.size();
+        let m = (unit as u64 * k as u64) as f64;
+        // Side ratios to the x side; exact when r·side_x == side_a and r has at most
+        // 53 − bitlength(m) significant bits (then every frame integer j ≤ m times r is exact).
+        let ratio: [f64; 3] = std::array::from_fn(|a| size[a] / size[0]);
+        let exact = (0..3).all(|a| {
+            Expansion::product2(ratio[a], size[0])
+                .sub(&Expansion::from_f64(size[a]))
+                .sign()
+                == 0
+                && significant_bits(ratio[a]) + (64 - (unit as u64 * k as u64).leading_zeros())
+                    <= 53
+        });
+        let frame = if exact {
+            Similarity::new(bounds.lo, size[0], m)?
+        } else {
+            Similarity::identity()
+        };
+        let (fbounds, coord): (Aabb, Box<dyn Fn(usize, u64) -> f64>) = if exact {
+            (
+                Aabb::new([0.0; 3], std::array::from_fn(|a| m * ratio[a])),
+                Box::new(move |a, j| j as f64 * ratio[a]),
+            )
+        } else {
+            // No exact frame: the rounded user coordinates, lo + (j / unit)·h.
+            let h: [f64; 3] = std::array::from_fn(|a| size[a] / k as f64);
+            let lo = bounds.lo;
+            let u = unit as f64;
+            (*bounds, Box::new(move |a, j| lo[a] + (j as f64 / u) * h[a]))
+        };
+        let mut xyz = Vec::with_capacity(total as usize);
+        let u = unit as u64;
+        for i in 0..k as u64 {
+            for j in 0..k as u64 {
+                for l in 0..k as u64 {
+                    for o in offs {
+                        xyz.push([
+                            coord(0, u * i + o[0] as u64),
+                            coord(1, u * j + o[1] as u64),
+                            coord(2, u * l + o[2] as u64),
+                        ]);
+                    }
+                }
+            }
+        }
+        Ok(ExactLattice {
+            kind,
+            per_side: k,
+            seeds: SeedSet { xyz },
+            bounds: fbounds,
+            frame,
+            exact,
+        })
+    }
+
+    /// The seeds in user coordinates (each frame point mapped by the frame: rounded).
+    pub fn user_seeds(&self) -> SeedSet {
+        SeedSet {
+            xyz: self
+                .seeds
+                .xyz
+                .iter()
+                .map(|p| self.frame.point_to_user(p))
+                .collect(),
+        }
+    }
+
+    /// The lattice spacing on each axis in frame units.
+    pub fn frame_spacing(&self) -> Vec3 {
+        let s = self.bounds.size();
+        std::array::from_fn(|a| s[a] / self.per_side as f64)
+    }
+
+    /// A perturbed lattice in the same frame: every frame coordinate moved by a uniform amount in
+    /// `[−a·h, a·h)` (`h` the spacing on that axis), as [`SeedSet::perturbed`] does in user
+    /// coordinates. Amplitude 0 gives the exact lattice back; the result is tessellated in the
+    /// same frame and reported in the same user coordinates.
+    ///
+    /// # Errors
+    /// A negative or non-finite amplitude.
+    pub fn perturbed(&self, amplitude: f64, seed: u64) -> Result<ExactLattice> {
+        let seeds = self
+            .seeds
+            .perturbed(amplitude, self.frame_spacing(), &self.bounds, seed)?;
+        Ok(ExactLattice {
+            seeds,
+            exact: false,
+            ..self.clone()
+        })
+    }
+}
+
+/// Number of significant bits of a finite double's significand (0 for zero).
+fn significant_bits(x: f64) -> u32 {
+    if x == 0.0 || !x.is_finite() {
+        return 0;
+    }
+    let bits = x.abs().to_bits();
+    let exp = (bits >> 52) & 0x7ff;
+    let mant = bits & ((1u64 << 52) - 1);
+    let full = if exp == 0 { mant } else { mant | (1u64 << 52) };
+    64 - full.leading_zeros() - full.trailing_zeros()
 }
 
 fn check_box(b: &Aabb) -> Result<()> {
@@ -99,44 +274,22 @@ impl SeedSet {
         Ok(SeedSet { xyz })
     }
 
-    /// A lattice with `k` cells per side (spacing `h_a = side_a / k` on each axis): SC has `k³`
-    /// points at `((i+½)h, (j+½)h, (l+½)h)`, BCC two such sets at offsets ¼h and ¾h, FCC four at
-    /// (¼,¼,¼), (¾,¾,¼), (¾,¼,¾), (¼,¾,¾)·h, so no point lies on a wall. Order: i (x) slowest,
-    /// then j, l, then the sub-lattice.
+    /// A lattice with `k` cells per side (spacing `h_a = side_a / k` on each axis) in user
+    /// coordinates: SC has `k³` points at `((i+½)h, (j+½)h, (l+½)h)`, BCC two such sets at
+    /// offsets ¼h and ¾h, FCC four at (¼,¼,¼), (¾,¾,¼), (¾,¼,¾), (¼,¾,¾)·h, so no point lies on
+    /// a wall. Order: i (x) slowest, then j, l, then the sub-lattice.
+    ///
+    /// These are the *rounded* user coordinates of [`ExactLattice::new`] (its frame points
+    /// mapped by its similarity, the same numbers a tessellation of it reports as seeds). Unless
+    /// they happen to be exact binary numbers (e.g. side 1 and `k` a power of two), a
+    /// tessellation of them is a tessellation of a slightly *perturbed* lattice, with the tiny
+    /// faces that perturbation really creates: for the exact lattice use
+    /// `Tessellation::lattice`, which tessellates the exact frame points.
     ///
     /// # Errors
-    /// `k == 0`, more than 2^31 points, or a degenerate box.
+    /// As [`ExactLattice::new`].
     pub fn lattice(kind: Lattice, k: usize, bounds: &Aabb) -> Result<SeedSet> {
-        check_box(bounds)?;
-        if k == 0 {
-            return Err(Error::param("per-side", "must be at least 1"));
-        }
-        let offs = kind.offsets();
-        let total = (k as u128).pow(3) * offs.len() as u128;
-        if total > (1u128 << 31) {
-            return Err(Error::param(
-                "per-side",
-                format!("{k} gives {total} points, too many"),
-            ));
-        }
-        let size = bounds.size();
-        let h = [size[0] / k as f64, size[1] / k as f64, size[2] / k as f64];
-        let mut xyz = Vec::with_capacity(total as usize);
-        for i in 0..k {
-            for j in 0..k {
-                for l in 0..k {
-                    for o in offs {
-                        let c = [i as f64 + o[0], j as f64 + o[1], l as f64 + o[2]];
-                        xyz.push([
-                            bounds.lo[0] + c[0] * h[0],
-                            bounds.lo[1] + c[1] * h[1],
-                            bounds.lo[2] + c[2] * h[2],
-                        ]);
-                    }
-                }
-            }
-        }
-        Ok(SeedSet { xyz })
+        Ok(ExactLattice::new(kind, k, bounds)?.user_seeds())
     }
 
     /// Moves every coordinate by a uniform amount in `[−a·h, a·h)` where `h` is `spacing` on that

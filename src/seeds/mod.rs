@@ -8,7 +8,7 @@
 pub mod generate;
 pub mod grid;
 
-pub use generate::Lattice;
+pub use generate::{ExactLattice, Lattice};
 
 use crate::error::{Error, Result};
 use crate::geom::{Aabb, Vec3};
