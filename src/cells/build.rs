@@ -468,8 +468,10 @@ impl Tessellation {
     ) -> Result<i8> {
         let vf = self.vertex_frame(cell, k, shift)?;
         let [a, b, c] = &vf.planes;
-        // The user plane in the frame (one correctly rounded offset; identity: unchanged).
-        let (n, d) = self.frame.plane_to_frame(n, d);
+        // The same plane rescaled by a power of two (normals of any magnitude neither overflow
+        // nor underflow), then in the frame (one correctly rounded offset; identity: unchanged).
+        let (n, d) = crate::geom::normalize_plane_pow2(n, d).unwrap_or((*n, d));
+        let (n, d) = self.frame.plane_to_frame(&n, d);
         Ok(crate::geom::predicates::vertex_plane_side(
             [a, b, c],
             &vf.hint,

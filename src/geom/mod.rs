@@ -118,3 +118,55 @@ pub fn polygon_perimeter(pts: &[Vec3]) -> f64 {
     let n = pts.len();
     (0..n).map(|k| norm(&sub(&pts[(k + 1) % n], &pts[k]))).sum()
 }
+
+/// `x·2^k`, exact unless the result overflows or falls below the normal range (applied in
+/// steps, so `2^k` need not be representable).
+pub fn mul_pow2(x: f64, k: i32) -> f64 {
+    let mut x = x;
+    let mut k = k;
+    while k > 1000 {
+        x *= 2f64.powi(1000);
+        k -= 1000;
+    }
+    while k < -1000 {
+        x *= 2f64.powi(-1000);
+        k += 1000;
+    }
+    x * 2f64.powi(k)
+}
+
+/// The exponent `e` with `2^e ≤ |x| < 2^(e+1)` of a finite non-zero `x` (subnormals included).
+pub fn exponent(x: f64) -> i32 {
+    let b = x.abs().to_bits();
+    let e = ((b >> 52) & 0x7ff) as i32;
+    if e == 0 {
+        // Subnormal: 2^-1074 · mantissa.
+        let m = b & ((1u64 << 52) - 1);
+        -1074 + (63 - m.leading_zeros() as i32)
+    } else {
+        e - 1023
+    }
+}
+
+/// The plane `n·x = d` rescaled by a power of two so that `max |n_k|` lies in `[1, 2)`: the
+/// same plane, exactly (a power-of-two scaling rounds only components that fall below the
+/// normal range, i.e. normals whose components differ by more than ~2^1021 in magnitude), so
+/// that norms, dot products and exact predicates of it neither overflow nor underflow for
+/// normals of any magnitude. `None` for a zero or non-finite normal, or when the rescaled
+/// offset is not finite (a plane farther than ~1e308 times its normal's scale from the origin).
+///
+/// ```
+/// use vorocosm::geom::normalize_plane_pow2;
+/// assert_eq!(normalize_plane_pow2(&[1e300, 0.0, 0.0], 5e299).map(|p| p.1 / p.0[0]), Some(0.5));
+/// assert_eq!(normalize_plane_pow2(&[0.0, -3.0, 0.0], 6.0), Some(([0.0, -1.5, 0.0], 3.0)));
+/// ```
+pub fn normalize_plane_pow2(n: &Vec3, d: f64) -> Option<(Vec3, f64)> {
+    let m = n[0].abs().max(n[1].abs()).max(n[2].abs());
+    if !(m.is_finite() && m > 0.0 && d.is_finite()) {
+        return None;
+    }
+    let k = -exponent(m);
+    let ns: Vec3 = std::array::from_fn(|a| mul_pow2(n[a], k));
+    let ds = mul_pow2(d, k);
+    ds.is_finite().then_some((ns, ds))
+}

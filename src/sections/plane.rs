@@ -30,7 +30,9 @@ use crate::geom::{add, dot, norm, polygon_area_vector, polygon_perimeter, scale,
 use rand::{RngExt, SeedableRng};
 
 /// A section plane `n·x = d` (the normal need not be a unit vector; the exact predicates use
-/// `n` and `d` as given).
+/// `n` and `d` as given). [`Plane::new`] stores the plane rescaled by a power of two so that
+/// `max |n_k|` lies in `[1, 2)` — the same plane exactly — so that normals of any magnitude
+/// (1e-300 or 1e300) neither overflow nor underflow in norms, filters and predicates.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Plane {
     /// Normal (non-zero).
@@ -40,10 +42,20 @@ pub struct Plane {
 }
 
 impl Plane {
-    /// The plane `n·x = d`.
+    /// The plane `n·x = d`, stored rescaled by a power of two (exactly the same plane; see the
+    /// type's docs).
+    ///
+    /// ```
+    /// use vorocosm::sections::plane::Plane;
+    /// let p = Plane::new([1e300, 0.0, 0.0], 5e299).unwrap();
+    /// assert_eq!(p.n[0].log2().floor(), 0.0);
+    /// assert_eq!(p.d / p.n[0], 0.5);
+    /// assert_eq!(p.unit_normal(), [1.0, 0.0, 0.0]);
+    /// ```
     ///
     /// # Errors
-    /// A zero or non-finite normal, or a non-finite offset.
+    /// A zero or non-finite normal, a non-finite offset, or an offset so large relative to the
+    /// normal that the rescaled plane is not finite.
     pub fn new(n: Vec3, d: f64) -> Result<Plane> {
         if !(n.iter().all(|x| x.is_finite()) && d.is_finite()) {
             return Err(Error::param(
@@ -54,7 +66,13 @@ impl Plane {
         if n == [0.0; 3] {
             return Err(Error::param("plane", "the normal is the zero vector"));
         }
-        Ok(Plane { n, d })
+        match crate::geom::normalize_plane_pow2(&n, d) {
+            Some((n, d)) => Ok(Plane { n, d }),
+            None => Err(Error::param(
+                "plane",
+                format!("offset {d:e} is too large for the normal {n:?} (the plane lies beyond the f64 range)"),
+            )),
+        }
     }
 
     /// The axis-aligned plane `x_axis = c` (axis 0, 1, 2).
@@ -87,14 +105,21 @@ impl Plane {
         (nz.len() == 1).then(|| nz[0])
     }
 
-    /// Unit normal.
+    /// Unit normal (rescaled before the norm: exact for normals of any magnitude).
     pub fn unit_normal(&self) -> Vec3 {
-        scale(&self.n, 1.0 / norm(&self.n))
+        let (n, _) = self.rescaled();
+        scale(&n, 1.0 / norm(&n))
     }
 
     /// Signed distance of `p` from the plane (positive on the side `n` points to).
     pub fn signed_distance(&self, p: &Vec3) -> f64 {
-        (dot(&self.n, p) - self.d) / norm(&self.n)
+        let (n, d) = self.rescaled();
+        (dot(&n, p) - d) / norm(&n)
+    }
+
+    /// The plane rescaled by a power of two (a no-op for planes made by [`Plane::new`]).
+    fn rescaled(&self) -> (Vec3, f64) {
+        crate::geom::normalize_plane_pow2(&self.n, self.d).unwrap_or((self.n, self.d))
     }
 
     /// Whether the plane cuts the interior of the box (some corner strictly on each side).
@@ -842,6 +867,11 @@ where
     S: FnMut(CellSections) -> Result<()>,
 {
     check_planes(t, planes)?;
+    // Planes built as literals get the rescaling of `Plane::new` (a no-op for the others).
+    let planes = &planes
+        .iter()
+        .map(|p| Plane::new(p.n, p.d))
+        .collect::<Result<Vec<Plane>>>()?;
     t.visit(
         &Selection::All,
         order,
