@@ -231,6 +231,8 @@ impl Tessellation {
     }
 
     /// The domain (user coordinates).
+    // The `domain` field is the frame domain the engine works in; the user's is returned.
+    #[allow(clippy::misnamed_getters)]
     pub fn domain(&self) -> &Domain {
         &self.user_domain
     }

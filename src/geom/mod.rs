@@ -6,6 +6,7 @@
 mod expansion;
 pub mod predicates;
 pub mod similarity;
+pub mod sphere_predicates;
 
 pub use expansion::Expansion;
 pub use similarity::Similarity;

@@ -66,9 +66,8 @@ impl Similarity {
     /// # Errors
     /// `length` or `units` not finite and positive, or a non-finite origin.
     pub fn new(origin: Vec3, length: f64, units: f64) -> crate::Result<Similarity> {
-        if !(length.is_finite() && length > 0.0 && units.is_finite() && units > 0.0)
-            || !origin.iter().all(|x| x.is_finite())
-        {
+        let ok = length.is_finite() && length > 0.0 && units.is_finite() && units > 0.0;
+        if !(ok && origin.iter().all(|x| x.is_finite())) {
             return Err(crate::Error::param(
                 "frame",
                 format!("needs a finite origin and positive length and units, got {origin:?}, {length}, {units}"),

@@ -1,26 +1,45 @@
 //! Sphere sections (V_s(2,3)): the part of a sphere inside each Voronoi cell.
 //!
 //! Each face plane of a cell cuts the sphere in a circle; the part of the sphere inside the cell
-//! is a spherical region bounded by arcs of those circles. For each cell meeting the sphere we
-//! compute the arcs (exact circle–circle intersection points in `f64`), link them into boundary
-//! loops with the region on the left (seen from outside), and the region's solid angle by
-//! Gauss–Bonnet. For one loop `C`, the area to its left is
+//! is a spherical region bounded by arcs of those circles, between the points where the sphere
+//! crosses the cell's edges.
 //!
-//! `A(C) = 2π − Σ_corners ψ − Σ_arcs Δθ · cos β'`
+//! **Topology is exact** ([`crate::geom::sphere_predicates`]), with the same model as the cells
+//! and the plane sections: which cell vertices are inside the sphere, which edges it crosses
+//! (once, or twice for an edge with both ends outside), which faces hold a whole circle and
+//! whether the sphere lies wholly inside a cell are signs of polynomials in the input numbers
+//! (the exact vertices of the tessellation, the sphere's centre and radius), decided by a
+//! certified `f64` filter and an exact expansion fallback. Ties are broken by one symbolic
+//! perturbation of the sphere, **its radius shrunk by an infinitesimal amount** (`R² → R² − ε`):
+//! a vertex exactly on the sphere is outside, an edge or a face plane exactly tangent to it does
+//! not meet it. Every cell sharing a vertex, edge or face gets the same answers, so the arcs of
+//! neighbouring cells are the same arcs (each arc on a face between two cells belongs to both
+//! regions, reversed) and the regions tile the sphere, also for lattices and for spheres through
+//! vertices, tangent to edges or faces, or centred on seeds, vertices or faces. (A cell the
+//! sphere only touches from inside — the ball containing it, its vertices on the sphere — keeps
+//! infinitesimal regions of solid angle 0 there, so that its neighbours' arcs have their twins.)
 //!
-//! where `ψ` is the signed turning angle at a corner, `Δθ` the angular extent of an arc about
-//! its circle's axis and `β'` the angular radius of the circle seen from the side the region is
-//! on (`cos β' = −δ/R`, `δ` the distance from the sphere's centre to the face plane, positive
-//! when the centre is inside the cell's half-space), so that `∫ k_g ds = Δθ cos β'` on the unit
-//! sphere. A region with `m` loops in `c` connected components (convex cells can give annuli or
-//! several caps) has `Ω = Σ A(C_i) − 4π (m − c)`; loops are grouped into components by mutual
-//! containment (each loop's left side contains the other loops of its component), decided by a
-//! winding number in the stereographic projection from the antipode of a point of the other
-//! loop (on sampled polylines: an `f64` topological decision, needed only for regions with
-//! several loops). The area is `R² Ω`.
+//! The arcs of a face lie between its crossings: walking the face loop counter-clockwise (seen
+//! from outside the cell), the sphere's crossings alternate between exits (the loop leaves the
+//! ball) and entries; the region's arc on that face runs from each entry clockwise about the
+//! face's outward normal back to the exit before it (the region on the left seen from outside the
+//! sphere), and continues on the face across that exit's edge. An arc's angular span is the angle
+//! the face loop sweeps about the circle's centre between the two crossings (the arc and that
+//! part of the loop, outside the disk, enclose no point of the disk), a sum of angles each in
+//! (−π, π), robust also for arcs of zero length.
 //!
-//! Numerical contract: these are `f64` constructions (not exact predicates): ΣΩ = 4π holds to
-//! rounding (~1e-13) for spheres in general position.
+//! **The solid angle** needs no loop orientation, components or spans: for any point `c` and
+//! convex cell `C`, `Ω(S ∩ C) = Σ_faces Ω̃_f(face_f ∖ D_f)`, the signed solid angle seen from
+//! the centre of the part of each face outside the disk `D_f` where the face plane cuts the ball
+//! (directions from `c` reach the sphere inside `C` exactly when the ray leaves `C` beyond the
+//! sphere). Each term is a sum over the face's edges of Van Oosterom–Strackee triangle solid
+//! angles from the disk's centre and sectors `sgn(δ)(1 − |δ|/R)·φ`, continuous in all inputs
+//! (also for the centre on a face plane), so ΣΩ = 4π to rounding (~1e-13). The area is `R² Ω`.
+//!
+//! Numerical contract: topology exact for spheres of radius at least [`MIN_RELATIVE_RADIUS`] of
+//! the domain side (given in user units and mapped into the tessellation's frame with one
+//! rounding per number: see [`crate::geom::Similarity`]); positions, spans and solid angles are
+//! `f64` constructions.
 //!
 //! ```
 //! use vorocosm::prelude::*;
@@ -36,7 +55,12 @@
 use super::plane::{basis, cell_radius};
 use crate::cells::{Cell, GenKey, Order, Selection, Tessellation};
 use crate::error::{Error, Result};
-use crate::geom::{add, cross, dot, norm, scale, sub, Vec3};
+use crate::geom::predicates::{PlaneSrc, XPlane, U};
+use crate::geom::sphere_predicates::{
+    centre_inside, centred_vertex, edge_meets, foot_inside, plane_meets, segment_meets_filtered,
+    vertex_inside, vertex_inside_filtered, CPlane, XBall,
+};
+use crate::geom::{add, cross, dot, norm, scale, sub, Expansion, Vec3};
 use std::f64::consts::{PI, TAU};
 
 /// A sphere (centre, radius).
@@ -106,7 +130,8 @@ impl Arc {
     }
 }
 
-/// The part of one sphere inside one cell (image).
+/// The part of one sphere inside one cell (image). `loops` are the boundary loops, each arc
+/// with the region on its left seen from outside the sphere.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SphereRegion {
     /// Index of the sphere.
@@ -170,107 +195,337 @@ pub fn hammer_aitoff(lon: f64, lat: f64) -> (f64, f64) {
     (2.0 * s2 * c * (0.5 * lon).sin() / d, s2 * lat.sin() / d)
 }
 
-/// A face half-space relative to the cell image's seed: `m̂·y ≤ h`.
-struct HalfSpace {
-    face: GenKey,
-    m: Vec3,
-    h: f64,
+/// A sphere prepared for the exact tests of a tessellation: its centre and radius mapped into
+/// the tessellation's frame (one correct rounding each; the identity frame keeps them), the
+/// exact ball in centred, scaled coordinates, and the bounds (user units) on how far the mapped
+/// sphere is from the user's, for the filters.
+struct Prepared {
+    user: Sphere,
+    /// Centre in frame coordinates.
+    cf: Vec3,
+    ball: XBall,
+    err_c: f64,
+    err_r: f64,
 }
 
-fn half_spaces(t: &Tessellation, cell: &Cell) -> Vec<HalfSpace> {
-    let per = t.domain().period();
-    let b = &t.domain().bounds;
-    cell.faces
-        .iter()
-        .map(|f| {
-            if f.neighbor >= 0 {
-                let q = t.seed(f.neighbor as u32);
-                let m: Vec3 =
-                    std::array::from_fn(|k| (q[k] - cell.seed[k]) + f.shift[k] as f64 * per[k]);
-                let l = norm(&m);
-                HalfSpace {
-                    face: (f.neighbor, f.shift),
-                    m: scale(&m, 1.0 / l),
-                    h: 0.5 * l,
+impl Prepared {
+    fn new(t: &Tessellation, s: &Sphere) -> Prepared {
+        let fr = t.frame();
+        let cf = fr.point_to_frame(&s.c);
+        let rf = fr.length_to_frame(s.r);
+        // Power-of-two scale: the predicates' polynomials are homogeneous in lengths, so this
+        // keeps their magnitudes near 1 without changing a sign.
+        let sigma = crate::geom::mul_pow2(1.0, -crate::geom::exponent(rf));
+        let (err_c, err_r) = if fr.is_identity() {
+            (0.0, 0.0)
+        } else {
+            let o = fr.origin();
+            let m = (0..3).fold(0.0f64, |m, k| m.max(s.c[k].abs() + o[k].abs()));
+            (8.0 * U * m, 8.0 * U * s.r)
+        };
+        Prepared {
+            user: *s,
+            cf,
+            ball: XBall::new(rf, sigma),
+            err_c,
+            err_r,
+        }
+    }
+}
+
+/// The exact data of one cell image, computed on demand (filters decide most signs).
+struct ExactCell<'a> {
+    t: &'a Tessellation,
+    cell: &'a Cell,
+    shift: [i32; 3],
+    sp: &'a Prepared,
+    verts: Vec<Option<[Expansion; 4]>>,
+    planes: Vec<Option<CPlane>>,
+}
+
+impl ExactCell<'_> {
+    fn vertex(&mut self, k: usize) -> Result<&[Expansion; 4]> {
+        if self.verts[k].is_none() {
+            let vf = self.t.vertex_frame(self.cell, k, self.shift)?;
+            let o_rel: [Expansion; 3] =
+                std::array::from_fn(|a| vf.origin[a].sub(&Expansion::from_f64(self.sp.cf[a])));
+            let [a, b, c] = &vf.planes;
+            self.verts[k] = Some(centred_vertex([a, b, c], &o_rel, &self.sp.ball));
+        }
+        self.verts[k]
+            .as_ref()
+            .ok_or_else(|| Error::Internal("vertex cache".into()))
+    }
+
+    fn plane(&mut self, f: usize) -> Result<&CPlane> {
+        if self.planes[f].is_none() {
+            let t = self.t;
+            let fd = t.frame_domain();
+            let per = fd.period();
+            let p = t.seed_in_frame(self.cell.id);
+            let face = &self.cell.faces[f];
+            let src = if face.neighbor >= 0 {
+                PlaneSrc::Bisector {
+                    q: t.seed_in_frame(face.neighbor as u32),
+                    shift: face.shift,
                 }
             } else {
-                let w = (-f.neighbor - 1) as usize;
+                let w = (-face.neighbor - 1) as usize;
                 let (axis, upper) = (w / 2, w % 2 == 1);
-                let mut m = [0.0; 3];
-                m[axis] = if upper { 1.0 } else { -1.0 };
-                let x = if upper { b.hi[axis] } else { b.lo[axis] } - cell.seed[axis];
-                HalfSpace {
-                    face: (f.neighbor, [0; 3]),
-                    m,
-                    h: if upper { x } else { -x },
+                PlaneSrc::Wall {
+                    axis,
+                    upper,
+                    w: if upper {
+                        fd.bounds.hi[axis]
+                    } else {
+                        fd.bounds.lo[axis]
+                    },
                 }
-            }
-        })
-        .collect()
+            };
+            let x = XPlane::new(&src, &p, &per);
+            // c − (p + shift∘L), exactly.
+            let c_rel: [Expansion; 3] = std::array::from_fn(|a| {
+                Expansion::diff2(self.sp.cf[a], p[a])
+                    .sub(&Expansion::product2(self.shift[a] as f64, per[a]))
+            });
+            self.planes[f] = Some(CPlane::new(&x, &c_rel, &self.sp.ball));
+        }
+        self.planes[f]
+            .as_ref()
+            .ok_or_else(|| Error::Internal("plane cache".into()))
+    }
 }
 
-/// Identity of a circle–circle intersection point: (circle, circle, which of the two).
-type PointId = (usize, usize, bool);
+/// A crossing of the sphere with a cell edge: the edge's end points (cell vertex indices, the
+/// one with the smaller key first) and which crossing along it (0 or 1, from the first).
+type CrossingId = (u32, u32, u8);
 
-struct Circle {
-    hs: usize,
-    delta: f64,
-    cc: Vec3, // relative to the sphere centre
-    rc: f64,
-    e1: Vec3,
-    e2: Vec3,
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Event {
+    /// The face loop leaves the ball here.
+    Exit,
+    /// The face loop enters the ball here.
+    Entry,
 }
 
-impl Circle {
-    fn theta(&self, z: &Vec3) -> f64 {
-        let w = sub(z, &self.cc);
-        dot(&w, &self.e2).atan2(dot(&w, &self.e1))
-    }
-    fn point(&self, th: f64) -> Vec3 {
-        add(
-            &self.cc,
-            &add(
-                &scale(&self.e1, self.rc * th.cos()),
-                &scale(&self.e2, self.rc * th.sin()),
-            ),
-        )
-    }
+/// An arc of a face circle: from `start` (an entry of the face loop) clockwise about the face's
+/// outward normal to `end` (the exit before it), i.e. with the region on the left seen from
+/// outside the sphere; `chain` are the face vertices from `end` counter-clockwise to `start`.
+struct RawArc {
+    face: usize,
+    start: Option<CrossingId>,
+    end: Option<CrossingId>,
+    chain: Vec<u32>,
 }
 
 /// The region of `sphere` inside the image `cell + shift∘L`, or `None` when they do not meet.
 ///
+/// Topology is exact (see the module docs): which vertices are inside, which edges the sphere
+/// crosses, which faces hold a whole circle and how the arcs link into loops are decided by
+/// exact predicates with the sphere shrunk by an infinitesimal amount; positions, spans and the
+/// solid angle are `f64` constructions.
+///
 /// # Errors
-/// Inconsistent arc linking (only for degenerate configurations, e.g. three face circles
-/// through one point of the sphere).
+/// A malformed cell (never expected).
 pub fn sphere_cell(
     t: &Tessellation,
     cell: &Cell,
     sphere: &Sphere,
     shift: [i32; 3],
 ) -> Result<Option<SphereRegion>> {
+    let sp = Prepared::new(t, sphere);
+    sphere_cell_prepared(t, cell, &sp, shift)
+}
+
+fn sphere_cell_prepared(
+    t: &Tessellation,
+    cell: &Cell,
+    sp: &Prepared,
+    shift: [i32; 3],
+) -> Result<Option<SphereRegion>> {
+    let c = sp.user.c;
+    let rho = sp.user.r;
     let per = t.domain().period();
-    let origin: Vec3 = std::array::from_fn(|k| cell.seed[k] + shift[k] as f64 * per[k]);
-    let c_rel = sub(&sphere.c, &origin);
-    let rho = sphere.r;
-    let hs = half_spaces(t, cell);
-    let mut circles: Vec<Circle> = Vec::new();
-    for (i, h) in hs.iter().enumerate() {
-        let delta = h.h - dot(&h.m, &c_rel);
-        if delta <= -rho {
-            return Ok(None);
+    let sh: Vec3 = std::array::from_fn(|k| shift[k] as f64 * per[k]);
+    let verts: Vec<Vec3> = cell.vertices.iter().map(|v| add(v, &sh)).collect();
+    let nv = verts.len();
+    let nf = cell.n_faces();
+    let mut ex = ExactCell {
+        t,
+        cell,
+        shift,
+        sp,
+        verts: vec![None; nv],
+        planes: vec![None; nf],
+    };
+    // Error bounds of the stored positions (as plane::classify: canonical positions are within
+    // 1024·u·|v − p_m| of the exact vertex, plus the frame origin and the image shift).
+    let lmax = {
+        let b = &t.domain().bounds;
+        per[0].max(per[1]).max(per[2])
+            + b.lo
+                .iter()
+                .chain(b.hi.iter())
+                .fold(0.0f64, |m, x| m.max(x.abs()))
+    };
+    let sm = cell.seed.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let pos_err = |x: &Vec3| {
+        let xm = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        4.0 * (1024.0 * U * 2.0 * (xm + sm + 2.0 * lmax) + 8.0 * U * (xm + lmax))
+    };
+    let errs: Vec<f64> = verts.iter().map(pos_err).collect();
+    // 1. Vertices inside the (shrunk) sphere.
+    let mut inside = vec![false; nv];
+    for k in 0..nv {
+        inside[k] = match vertex_inside_filtered(&verts[k], &c, rho, errs[k], sp.err_c, sp.err_r) {
+            Some(s) => s,
+            None => vertex_inside(ex.vertex(k)?, &sp.ball),
+        };
+    }
+    // Directed edge → face, for the face across an edge.
+    let mut dir: Vec<(u32, u32, u32)> = Vec::with_capacity(cell.face_verts.len());
+    for f in 0..nf {
+        let l = cell.face_vertices(f);
+        for i in 0..l.len() {
+            dir.push((l[i], l[(i + 1) % l.len()], f as u32));
         }
-        if delta >= rho {
+    }
+    dir.sort_unstable();
+    let face_across = |a: u32, b: u32| -> Result<usize> {
+        match dir.binary_search_by(|e| (e.0, e.1).cmp(&(b, a))) {
+            Ok(i) => Ok(dir[i].2 as usize),
+            Err(_) => Err(Error::Internal(format!(
+                "cell {}: edge ({a},{b}) has no twin face",
+                cell.id
+            ))),
+        }
+    };
+    // Canonical order of an edge's end points (by first vertex key, as plane sections do).
+    let ordered = |a: u32, b: u32| {
+        if cell.vertex_keys(a as usize)[0] <= cell.vertex_keys(b as usize)[0] {
+            (a, b)
+        } else {
+            (b, a)
+        }
+    };
+    // 2. Crossings per edge: 1 where the ends differ, 0 or 2 where both are outside.
+    let mut ncross: Vec<((u32, u32), u8)> = Vec::new();
+    let mut count = |ex: &mut ExactCell, a: u32, b: u32, f: usize| -> Result<u8> {
+        let (p, q) = ordered(a, b);
+        if let Some(x) = ncross.iter().find(|x| x.0 == (p, q)) {
+            return Ok(x.1);
+        }
+        let (ia, ib) = (inside[a as usize], inside[b as usize]);
+        let n = if ia != ib {
+            1
+        } else if ia {
+            0
+        } else {
+            let err = errs[a as usize].max(errs[b as usize]);
+            let (va, vb) = (&verts[a as usize], &verts[b as usize]);
+            let meets = match segment_meets_filtered(va, vb, &c, rho, err, sp.err_c, sp.err_r) {
+                Some(m) => m,
+                None => {
+                    let g = face_across(a, b)?;
+                    let pf = ex.plane(f)?.clone();
+                    let pg = ex.plane(g)?.clone();
+                    let ha = ex.vertex(a as usize)?.clone();
+                    let hb = ex.vertex(b as usize)?.clone();
+                    edge_meets(&pf, &pg, &ha, &hb, &sp.ball)
+                }
+            };
+            if meets {
+                2
+            } else {
+                0
+            }
+        };
+        ncross.push(((p, q), n));
+        Ok(n)
+    };
+    // 3. Events of each face loop (counter-clockwise from outside), and its arcs.
+    let mut arcs: Vec<RawArc> = Vec::new();
+    let mut any_event = false;
+    for f in 0..nf {
+        let l = cell.face_vertices(f);
+        let m = l.len();
+        // (event, crossing, index of the edge in the loop)
+        let mut ev: Vec<(Event, CrossingId, usize)> = Vec::new();
+        for i in 0..m {
+            let (a, b) = (l[i], l[(i + 1) % m]);
+            let n = count(&mut ex, a, b, f)?;
+            let (p, q) = ordered(a, b);
+            match n {
+                1 => {
+                    let e = if inside[a as usize] {
+                        Event::Exit
+                    } else {
+                        Event::Entry
+                    };
+                    ev.push((e, (p, q, 0), i));
+                }
+                2 => {
+                    // Entry first along a → b.
+                    let (first, second) = if a == p { (0, 1) } else { (1, 0) };
+                    ev.push((Event::Entry, (p, q, first), i));
+                    ev.push((Event::Exit, (p, q, second), i));
+                }
+                _ => {}
+            }
+        }
+        if ev.is_empty() {
+            // A whole circle of this face inside the polygon (the polygon's boundary misses
+            // the ball): the plane meets the sphere and the circle's centre is inside.
+            if l.iter().any(|&k| inside[k as usize]) {
+                continue;
+            }
+            let pf = ex.plane(f)?.clone();
+            if !plane_meets(&pf, &sp.ball) {
+                continue;
+            }
+            let mut centre_in = true;
+            for i in 0..m {
+                let g = face_across(l[i], l[(i + 1) % m])?;
+                if !foot_inside(&pf, ex.plane(g)?) {
+                    centre_in = false;
+                    break;
+                }
+            }
+            if centre_in {
+                arcs.push(RawArc {
+                    face: f,
+                    start: None,
+                    end: None,
+                    chain: Vec::new(),
+                });
+            }
             continue;
         }
-        let (e1, e2) = basis(&h.m);
-        circles.push(Circle {
-            hs: i,
-            delta,
-            cc: scale(&h.m, delta),
-            rc: (rho * rho - delta * delta).sqrt(),
-            e1,
-            e2,
-        });
+        any_event = true;
+        let k = ev.len();
+        for j in 0..k {
+            if ev[j].0 == ev[(j + 1) % k].0 {
+                return Err(Error::Internal(format!(
+                    "cell {}: face {f}: sphere crossings do not alternate",
+                    cell.id
+                )));
+            }
+        }
+        for j in 0..k {
+            if ev[j].0 != Event::Entry {
+                continue;
+            }
+            let x = ev[(j + k - 1) % k];
+            let (ix, ie) = (x.2, ev[j].2);
+            let nchain = (ie + m - ix - 1) % m + 1;
+            let chain = (0..nchain).map(|s| l[(ix + 1 + s) % m]).collect();
+            arcs.push(RawArc {
+                face: f,
+                start: Some(ev[j].1),
+                end: Some(x.1),
+                chain,
+            });
+        }
     }
     let make = |loops: Vec<Vec<Arc>>, omega: f64| SphereRegion {
         sphere: 0,
@@ -280,243 +535,273 @@ pub fn sphere_cell(
         area: rho * rho * omega,
         loops,
     };
-    if circles.is_empty() {
+    if arcs.is_empty() {
+        if any_event {
+            return Err(Error::Internal(format!(
+                "cell {}: sphere crossings without arcs",
+                cell.id
+            )));
+        }
+        // The sphere misses the boundary: it is wholly inside the cell (the centre inside and
+        // the cell not inside the ball) or wholly outside.
+        if inside.iter().any(|&x| x) {
+            return Ok(None);
+        }
+        for f in 0..nf {
+            if !centre_inside(ex.plane(f)?) {
+                return Ok(None);
+            }
+        }
         return Ok(Some(make(Vec::new(), 4.0 * PI)));
     }
-    let inside = |z: &Vec3, skip: usize| {
-        circles
-            .iter()
-            .enumerate()
-            .all(|(j, c)| j == skip || dot(&hs[c.hs].m, z) <= c.delta)
-    };
-    // Breakpoints: (circle, θ, id) with id = (min, max, ±).
-    let nc = circles.len();
-    let mut bps: Vec<Vec<(f64, PointId)>> = vec![Vec::new(); nc];
-    let mut pts: Vec<((usize, usize, bool), Vec3)> = Vec::new();
-    for f in 0..nc {
-        for g in f + 1..nc {
-            let (mf, mg) = (hs[circles[f].hs].m, hs[circles[g].hs].m);
-            let u = cross(&mf, &mg);
-            let uu = dot(&u, &u);
-            if uu < 1e-28 {
-                continue;
-            }
-            let z0 = scale(
-                &add(
-                    &scale(&cross(&mg, &u), circles[f].delta),
-                    &scale(&cross(&u, &mf), circles[g].delta),
-                ),
-                1.0 / uu,
-            );
-            let t2 = (rho * rho - dot(&z0, &z0)) / uu;
-            if t2 <= 0.0 {
-                continue;
-            }
-            let tt = t2.sqrt();
-            for (sgn, pos) in [(1.0, true), (-1.0, false)] {
-                let z = add(&z0, &scale(&u, sgn * tt));
-                let id = (f, g, pos);
-                bps[f].push((circles[f].theta(&z), id));
-                bps[g].push((circles[g].theta(&z), id));
-                pts.push((id, z));
-            }
-        }
-    }
-    // Arcs (decreasing θ) kept when their midpoint is inside all other half-spaces.
-    struct RawArc {
-        circle: usize,
-        th0: f64,
-        span: f64,
-        start: Option<(usize, usize, bool)>,
-        end: Option<(usize, usize, bool)>,
-    }
-    let mut arcs: Vec<RawArc> = Vec::new();
-    for f in 0..nc {
-        let b = &mut bps[f];
-        b.sort_by(|a, c| a.0.total_cmp(&c.0));
-        if b.is_empty() {
-            if inside(&circles[f].point(0.0), f) {
-                arcs.push(RawArc {
-                    circle: f,
-                    th0: 0.0,
-                    span: TAU,
-                    start: None,
-                    end: None,
-                });
-            }
+    // 4. Crossing points (f64) from the edge's end points in canonical order.
+    let mut points: Vec<(CrossingId, Vec3)> = Vec::new();
+    for &((p, q), n) in &ncross {
+        if n == 0 {
             continue;
         }
-        let m = b.len();
-        for i in 0..m {
-            let (th0, id0) = b[i];
-            let (th1, id1) = b[(i + m - 1) % m];
-            let mut span = th0 - th1;
-            if span <= 0.0 {
-                span += TAU;
-            }
-            let mid = circles[f].point(th0 - 0.5 * span);
-            if inside(&mid, f) {
-                arcs.push(RawArc {
-                    circle: f,
-                    th0,
-                    span,
-                    start: Some(id0),
-                    end: Some(id1),
-                });
-            }
+        let (vp, vq) = (verts[p as usize], verts[q as usize]);
+        let ts = edge_roots(&vp, &vq, &c, rho, n, inside[p as usize]);
+        for (j, tt) in ts.iter().take(n as usize).enumerate() {
+            let d = sub(&vq, &vp);
+            points.push(((p, q, j as u8), add(&vp, &scale(&d, *tt))));
         }
     }
-    if arcs.is_empty() {
-        return Ok(None);
-    }
-    let to_arc = |a: &RawArc| {
-        let c = &circles[a.circle];
-        let h = &hs[c.hs];
-        Arc {
-            face: h.face,
-            axis: h.m,
-            center: add(&sphere.c, &c.cc),
-            radius: c.rc,
-            e1: c.e1,
-            e2: c.e2,
-            theta0: a.th0,
-            span: a.span,
-        }
+    let point = |id: &CrossingId| -> Result<Vec3> {
+        points
+            .iter()
+            .find(|x| x.0 == *id)
+            .map(|x| x.1)
+            .ok_or_else(|| Error::Internal(format!("cell {}: missing crossing", cell.id)))
     };
-    // Link into loops and apply Gauss–Bonnet per loop.
+    // 5. Face circles and arcs.
+    let circle = |f: usize| {
+        let face = &cell.faces[f];
+        let nh = face.normal;
+        let l = cell.face_vertices(f);
+        let delta = l
+            .iter()
+            .map(|&k| dot(&nh, &sub(&verts[k as usize], &c)))
+            .sum::<f64>()
+            / l.len() as f64;
+        let center = add(&c, &scale(&nh, delta));
+        let radius = (rho * rho - delta * delta).max(0.0).sqrt();
+        let (e1, e2) = basis(&nh);
+        (face, nh, center, radius, e1, e2)
+    };
+    let mut out_arcs: Vec<Arc> = Vec::with_capacity(arcs.len());
+    for a in &arcs {
+        let (face, nh, center, radius, e1, e2) = circle(a.face);
+        let (theta0, span) = match (a.start, a.end) {
+            (Some(s), Some(e)) => {
+                let ps = point(&s)?;
+                let pe = point(&e)?;
+                let w = sub(&ps, &center);
+                let theta0 = dot(&w, &e2).atan2(dot(&w, &e1));
+                // The arc's counter-clockwise sweep from `end` to `start` equals the chain's
+                // (the closed curve arc + reversed chain winds zero times about the centre).
+                let mut pts = vec![pe];
+                pts.extend(a.chain.iter().map(|&k| verts[k as usize]));
+                pts.push(ps);
+                let mut sw = 0.0;
+                for wp in pts.windows(2) {
+                    let (u, v) = (sub(&wp[0], &center), sub(&wp[1], &center));
+                    sw += dot(&nh, &cross(&u, &v)).atan2(dot(&u, &v));
+                }
+                (theta0, sw.clamp(0.0, TAU))
+            }
+            _ => (0.0, TAU),
+        };
+        out_arcs.push(Arc {
+            face: (face.neighbor, face.shift),
+            axis: nh,
+            center,
+            radius,
+            e1,
+            e2,
+            theta0,
+            span,
+        });
+    }
+    // 6. Loops: an arc ends at an exit of its face, which is an entry of the face across.
     let mut used = vec![false; arcs.len()];
     let mut loops: Vec<Vec<Arc>> = Vec::new();
-    let mut loop_area: Vec<f64> = Vec::new();
-    let tangent = |ci: usize, z: &Vec3| {
-        let c = &circles[ci];
-        let tv = cross(&sub(z, &c.cc), &hs[c.hs].m);
-        scale(&tv, 1.0 / norm(&tv))
-    };
     for s in 0..arcs.len() {
         if used[s] {
             continue;
         }
-        let mut lp = vec![s];
         used[s] = true;
+        let mut lp = vec![out_arcs[s]];
         let mut cur = s;
         while let Some(end) = arcs[cur].end {
-            let next = (0..arcs.len())
-                .find(|&j| arcs[j].start == Some(end) && arcs[j].circle != arcs[cur].circle)
-                .or_else(|| (0..arcs.len()).find(|&j| arcs[j].start == Some(end)));
+            let next = (0..arcs.len()).find(|&j| arcs[j].start == Some(end));
             match next {
                 Some(j) if j == s => break,
                 Some(j) if !used[j] => {
                     used[j] = true;
-                    lp.push(j);
+                    lp.push(out_arcs[j]);
                     cur = j;
                 }
                 _ => {
-                    return Err(Error::Numerical(format!(
-                        "cell {}: sphere boundary arcs do not close (degenerate configuration)",
+                    return Err(Error::Internal(format!(
+                        "cell {}: sphere boundary arcs do not close",
                         cell.id
                     )))
                 }
             }
         }
-        let mut a = TAU;
-        for (k, &ai) in lp.iter().enumerate() {
-            let arc = &arcs[ai];
-            a -= arc.span * (-circles[arc.circle].delta / rho);
-            if let Some(end) = arc.end {
-                let nx = &arcs[lp[(k + 1) % lp.len()]];
-                let z = pts
-                    .iter()
-                    .find(|p| p.0 == end)
-                    .map(|p| p.1)
-                    .unwrap_or([0.0; 3]);
-                let tin = tangent(arc.circle, &z);
-                let tout = tangent(nx.circle, &z);
-                let nrm = scale(&z, 1.0 / norm(&z));
-                let psi = dot(&nrm, &cross(&tin, &tout)).atan2(dot(&tin, &tout));
-                a -= psi;
-            }
-        }
-        loops.push(lp.iter().map(|&i| to_arc(&arcs[i])).collect());
-        loop_area.push(a);
+        loops.push(lp);
     }
-    let m = loops.len();
-    let comps = if m == 1 {
-        1
-    } else {
-        components(&loops, sphere)
-    };
-    let omega = loop_area.iter().sum::<f64>() - 4.0 * PI * (m - comps) as f64;
-    Ok(Some(make(loops, omega)))
+    // 7. Solid angle: Σ over faces of the signed solid angle of (face ∖ disk) seen from the
+    // centre (continuous, needs no loop components; see the module docs).
+    let mut omega = 0.0;
+    for f in 0..nf {
+        let l = cell.face_vertices(f);
+        let poly: Vec<Vec3> = l.iter().map(|&k| verts[k as usize]).collect();
+        omega += face_term(&poly, &cell.faces[f].normal, &c, rho);
+    }
+    Ok(Some(make(loops, omega.clamp(0.0, 4.0 * PI))))
 }
 
-/// Whether the point `q` (on the sphere) lies to the left of loop `lp`.
-fn left_of(lp: &[Arc], q: &Vec3, sphere: &Sphere) -> bool {
-    let qh = {
-        let z = sub(q, &sphere.c);
-        scale(&z, 1.0 / norm(&z))
-    };
-    let (b1, b2) = basis(&qh);
-    let mut poly: Vec<[f64; 2]> = Vec::new();
-    for a in lp {
-        let n = ((a.span / TAU) * 256.0).ceil().max(8.0) as usize;
-        let pl = a.polyline(n);
-        for p in &pl[..n] {
-            let y = scale(&sub(p, &sphere.c), 1.0 / sphere.r);
-            let yq = dot(&y, &qh);
-            let w = sub(&y, &scale(&qh, yq));
-            let s = 1.0 / (1.0 + yq);
-            poly.push([dot(&w, &b1) * s, dot(&w, &b2) * s]);
-        }
-    }
-    let area = super::polygon::area2d(&poly);
-    let n = poly.len();
-    let mut wind = 0.0;
-    for i in 0..n {
-        let (a, b) = (poly[i], poly[(i + 1) % n]);
-        wind += (a[0] * b[1] - a[1] * b[0]).atan2(a[0] * b[0] + a[1] * b[1]);
-    }
-    let encloses = (wind / TAU).round() != 0.0;
-    if area > 0.0 {
-        encloses
+/// Parameters along `p → q` of the `n` crossings (1 or 2) of the segment with the sphere, in
+/// increasing order; for one crossing the root consistent with `p` being inside or outside.
+fn edge_roots(p: &Vec3, q: &Vec3, c: &Vec3, r: f64, n: u8, p_inside: bool) -> [f64; 2] {
+    let d = sub(q, p);
+    let w = sub(p, c);
+    let a = dot(&d, &d);
+    let b = 2.0 * dot(&d, &w);
+    let cc = dot(&w, &w) - r * r;
+    let disc = (b * b - 4.0 * a * cc).max(0.0).sqrt();
+    // Stable roots: q = −(b + sign(b)·√disc)/2, t = q/a and cc/q.
+    let qq = -0.5 * (b + if b >= 0.0 { disc } else { -disc });
+    let (mut t1, mut t2) = if qq != 0.0 && a > 0.0 {
+        (qq / a, cc / qq)
+    } else if a > 0.0 {
+        (-b / (2.0 * a), -b / (2.0 * a))
     } else {
-        !encloses
+        (0.5, 0.5)
+    };
+    if t1 > t2 {
+        std::mem::swap(&mut t1, &mut t2);
+    }
+    let (t1, t2) = (t1.clamp(0.0, 1.0), t2.clamp(0.0, 1.0));
+    if n == 1 {
+        let t = if p_inside { t2 } else { t1 };
+        [t, t]
+    } else {
+        [t1, t2]
     }
 }
 
-/// Number of connected components of a region with several boundary loops.
-fn components(loops: &[Vec<Arc>], sphere: &Sphere) -> usize {
-    let m = loops.len();
-    let mut parent: Vec<usize> = (0..m).collect();
-    fn find(p: &mut [usize], x: usize) -> usize {
-        let mut r = x;
-        while p[r] != r {
-            r = p[r];
-        }
-        r
-    }
-    let start = |l: &Vec<Arc>| l[0].point(l[0].theta0 - 0.5 * l[0].span);
+/// Signed solid angle, seen from `c`, of the triangle `(f, p, q)` (positive when it is
+/// counter-clockwise seen from the side opposite `c`), by the Van Oosterom–Strackee formula;
+/// `a = f − c` is given (it is `δ·n̂`, known without cancellation).
+fn triangle_solid_angle(a: &Vec3, p: &Vec3, q: &Vec3, c: &Vec3) -> f64 {
+    let b = sub(p, c);
+    let e = sub(q, c);
+    let num = dot(a, &cross(&b, &e));
+    let (la, lb, le) = (norm(a), norm(&b), norm(&e));
+    let den = la * lb * le + dot(a, &b) * le + dot(a, &e) * lb + dot(&b, &e) * la;
+    2.0 * num.atan2(den)
+}
+
+/// The signed solid angle seen from `c` of the part of a face polygon (counter-clockwise seen
+/// along its outward unit normal `nh`) outside the disk where the face plane cuts the ball of
+/// radius `r`: `Σ_edges [Ω(F, P, Q) − sgn(δ)(1 − |δ|/r)·φ(P → Q)]` over the pieces `P → Q` of
+/// the edges outside the disk, with `F` the disk's centre (the foot of `c`), `δ` the signed
+/// distance of `c` from the plane (positive on the cell's side) and `φ` the angle swept about
+/// `F`. Positive from the cell's side.
+fn face_term(poly: &[Vec3], nh: &Vec3, c: &Vec3, r: f64) -> f64 {
+    let m = poly.len();
+    let delta = poly.iter().map(|v| dot(nh, &sub(v, c))).sum::<f64>() / m as f64;
+    let a = scale(nh, delta);
+    let f = add(c, &a);
+    let rc2 = r * r - delta * delta;
+    // sgn(δ)(1 − |δ|/r); 0 in a plane through the centre (then every term vanishes).
+    let w = if delta > 0.0 {
+        1.0 - delta / r
+    } else if delta < 0.0 {
+        -(1.0 + delta / r)
+    } else {
+        0.0
+    };
+    let mut s = 0.0;
+    let sweep = |p: &Vec3, q: &Vec3| {
+        let (u, v) = (sub(p, &f), sub(q, &f));
+        dot(nh, &cross(&u, &v)).atan2(dot(&u, &v))
+    };
     for i in 0..m {
-        for j in i + 1..m {
-            if left_of(&loops[i], &start(&loops[j]), sphere)
-                && left_of(&loops[j], &start(&loops[i]), sphere)
-            {
-                let (a, b) = (find(&mut parent, i), find(&mut parent, j));
-                parent[a.max(b)] = a.min(b);
+        let (p, q) = (poly[i], poly[(i + 1) % m]);
+        if rc2 <= 0.0 {
+            s += triangle_solid_angle(&a, &p, &q, c);
+            continue;
+        }
+        // The edge's pieces outside the disk |x − F| < rc (x in the plane).
+        let d = sub(&q, &p);
+        let g = sub(&p, &f);
+        let aa = dot(&d, &d);
+        let bb = 2.0 * dot(&d, &g);
+        let cc = dot(&g, &g) - rc2;
+        let disc = bb * bb - 4.0 * aa * cc;
+        let mut pieces: [(f64, f64); 2] = [(0.0, 1.0), (1.0, 1.0)];
+        if disc > 0.0 && aa > 0.0 {
+            let sq = disc.sqrt();
+            let qq = -0.5 * (bb + if bb >= 0.0 { sq } else { -sq });
+            let (mut t1, mut t2) = if qq != 0.0 {
+                (qq / aa, cc / qq)
+            } else {
+                (0.0, 0.0)
+            };
+            if t1 > t2 {
+                std::mem::swap(&mut t1, &mut t2);
             }
+            pieces = [(0.0, t1.clamp(0.0, 1.0)), (t2.clamp(0.0, 1.0), 1.0)];
+        }
+        for (t0, t1) in pieces {
+            if t1 <= t0 {
+                continue;
+            }
+            let x0 = if t0 == 0.0 {
+                p
+            } else {
+                add(&p, &scale(&d, t0))
+            };
+            let x1 = if t1 == 1.0 {
+                q
+            } else {
+                add(&p, &scale(&d, t1))
+            };
+            s += triangle_solid_angle(&a, &x0, &x1, c) - w * sweep(&x0, &x1);
         }
     }
-    (0..m).filter(|&i| find(&mut parent, i) == i).count()
+    s
 }
+
+/// Smallest sphere radius relative to the domain's largest side: below it the exact
+/// predicates' polynomials (degree 8 in the scaled lengths) could leave the `f64` exponent range,
+/// and the centre itself is only known to ~1e-16 of the coordinates.
+pub const MIN_RELATIVE_RADIUS: f64 = 1e-12;
 
 /// Checks spheres against the domain: inside the analysis box (walls, amplify guard), or with a
-/// diameter below the smallest period (periodic).
+/// diameter below the smallest period (periodic); a radius of at least
+/// [`MIN_RELATIVE_RADIUS`] times the domain's largest side.
 ///
 /// # Errors
 /// A sphere that does not satisfy the check.
 pub fn check_spheres(t: &Tessellation, spheres: &[Sphere]) -> Result<()> {
     let b = super::plane::analysis_box(t);
+    let side = t.domain().period().iter().fold(0.0f64, |m, x| m.max(*x));
     for (i, s) in spheres.iter().enumerate() {
         Sphere::new(s.c, s.r)?;
+        if s.r < MIN_RELATIVE_RADIUS * side {
+            return Err(Error::param(
+                "sphere",
+                format!(
+                    "sphere {i}: radius {:e} is below {MIN_RELATIVE_RADIUS:e} of the domain side {side:e}",
+                    s.r
+                ),
+            ));
+        }
         if t.domain().periodic {
             let p = t.domain().period();
             if 2.0 * s.r >= p[0].min(p[1]).min(p[2]) {
@@ -550,32 +835,40 @@ pub fn sphere_cell_all(
     cell: &Cell,
     spheres: &[Sphere],
 ) -> Result<Vec<SphereRegion>> {
+    let prepared: Vec<Prepared> = spheres.iter().map(|s| Prepared::new(t, s)).collect();
+    sphere_cell_all_prepared(t, cell, &prepared)
+}
+
+fn sphere_cell_all_prepared(
+    t: &Tessellation,
+    cell: &Cell,
+    spheres: &[Prepared],
+) -> Result<Vec<SphereRegion>> {
     let r = cell_radius(cell);
     let per = t.domain().period();
     let periodic = t.domain().periodic;
     let mut out = Vec::new();
-    for (i, s) in spheres.iter().enumerate() {
-        let mut c = s.c;
-        if periodic {
-            // Wrap the centre into the box.
-            let b = &t.domain().bounds;
-            for k in 0..3 {
-                c[k] = b.lo[k] + (c[k] - b.lo[k]).rem_euclid(per[k]);
-            }
-        }
-        let sp = Sphere { c, r: s.r };
+    for (i, sp) in spheres.iter().enumerate() {
+        let s = &sp.user;
+        // Periodic: the images of the cell around the sphere's centre (the sphere is not
+        // wrapped into the box, which would round its centre).
+        let base: [i32; 3] = if periodic {
+            std::array::from_fn(|k| ((s.c[k] - cell.seed[k]) / per[k]).round() as i32)
+        } else {
+            [0; 3]
+        };
         let range = if periodic { -1..=1 } else { 0..=0 };
         for sx in range.clone() {
             for sy in range.clone() {
                 for sz in range.clone() {
-                    let sh = [sx, sy, sz];
+                    let sh = [base[0] + sx, base[1] + sy, base[2] + sz];
                     let o: Vec3 = std::array::from_fn(|k| cell.seed[k] + sh[k] as f64 * per[k]);
-                    let dcen = norm(&sub(&o, &sp.c));
-                    let slack = 1e-9 * (r + sp.r + dcen);
-                    if dcen > r + sp.r + slack || dcen + r < sp.r - slack {
+                    let dcen = norm(&sub(&o, &s.c));
+                    let slack = 1e-9 * (r + s.r + dcen);
+                    if dcen > r + s.r + slack || dcen + r < s.r - slack {
                         continue;
                     }
-                    if let Some(mut reg) = sphere_cell(t, cell, &sp, sh)? {
+                    if let Some(mut reg) = sphere_cell_prepared(t, cell, sp, sh)? {
                         reg.sphere = i;
                         out.push(reg);
                     }
@@ -601,10 +894,11 @@ where
     S: FnMut(Vec<SphereRegion>) -> Result<()>,
 {
     check_spheres(t, spheres)?;
+    let prepared: Vec<Prepared> = spheres.iter().map(|s| Prepared::new(t, s)).collect();
     t.visit(
         &Selection::SeedsIn(t.domain().bounds),
         order,
-        |c| sphere_cell_all(t, c, spheres),
+        |c| sphere_cell_all_prepared(t, c, &prepared),
         |r| sink(r?),
     )
 }
