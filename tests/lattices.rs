@@ -572,3 +572,38 @@ fn command_line_gives_the_exact_lattice() {
     assert_eq!(v["mean_vertices"], 14.0);
     assert!((v["mean_volume"].as_f64().unwrap() - 1.0 / 864.0).abs() < 1e-17);
 }
+
+#[test]
+fn wedge_along_exact_lattice_faces() {
+    // Quadrant x > 1/2, y > 1/2 of the 6³ cubic lattice of the unit cube (frame unit 1/12, not
+    // a binary number): the wedge planes contain faces, which are outside (points on a plane
+    // are outside). Compared with the same lattice at side 12 (frame = user coordinates):
+    // identical pieces.
+    use vorocosm::sections::plane::Plane;
+    use vorocosm::sections::wedge::{wedge_face_pieces, Wedge};
+    let run = |side: f64| {
+        let d = Domain::cube(side);
+        let t = Tessellation::lattice(Lattice::Sc, 6, d).unwrap();
+        let w = Wedge::new(
+            Plane::axis(0, 0.5 * side).unwrap(),
+            Plane::axis(1, 0.5 * side).unwrap(),
+        );
+        let mut pieces = Vec::new();
+        for c in t.cells() {
+            let c = c.unwrap();
+            for p in wedge_face_pieces(&t, &c, &w).unwrap() {
+                pieces.push((c.id, p.neighbor, p.area / (side * side)));
+            }
+        }
+        pieces
+    };
+    let (a, b) = (run(1.0), run(12.0));
+    assert_eq!(a.len(), b.len());
+    // Cubes with x, y > 1/2: 3 × 3 × 6 = 54, each with its 6 faces minus those on the planes.
+    let on_planes = 2 * 3 * 6; // the faces at x = 1/2 and y = 1/2 of the first row/column
+    assert_eq!(a.len(), 54 * 6 - on_planes);
+    for (p, q) in a.iter().zip(&b) {
+        assert_eq!((p.0, p.1), (q.0, q.1));
+        assert!((p.2 - 1.0 / 36.0).abs() < 1e-15 && (q.2 - 1.0 / 36.0).abs() < 1e-15);
+    }
+}

@@ -274,7 +274,9 @@ pub struct SectionPolygon {
 }
 
 /// The exact position of vertex `k` of `cell` (translated by `shift` periods) in homogeneous
-/// form: `x = N / W` with `N` and `W` exact expansions of the input numbers.
+/// form: `x = N / W` with `N` and `W` exact expansions of the input numbers, in the
+/// tessellation's frame coordinates (the user's, unless it is an exact lattice: then map user
+/// primitives in with [`Tessellation::frame`], as [`Tessellation::vertex_plane_side`] does).
 ///
 /// # Errors
 /// `k` out of range or a malformed vertex key.

@@ -215,7 +215,11 @@ impl Prepared {
         let rf = fr.length_to_frame(s.r);
         // Power-of-two scale: the predicates' polynomials are homogeneous in lengths, so this
         // keeps their magnitudes near 1 without changing a sign.
-        let sigma = crate::geom::mul_pow2(1.0, -crate::geom::exponent(rf));
+        let sigma = if rf > 0.0 && rf.is_finite() {
+            crate::geom::mul_pow2(1.0, -crate::geom::exponent(rf))
+        } else {
+            1.0
+        };
         let (err_c, err_r) = if fr.is_identity() {
             (0.0, 0.0)
         } else {

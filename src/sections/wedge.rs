@@ -115,6 +115,8 @@ struct ExactCache<'a> {
 
 impl ExactCache<'_> {
     /// `(n·N − d·W, W)` for vertex k: the value of the plane's linear form is their ratio.
+    /// The exact vertex is in the tessellation's frame, so the plane is mapped into it the way
+    /// [`Tessellation::vertex_plane_side`] maps it (the same plane for every decision).
     fn form(&mut self, k: u32, pl: &Plane) -> Result<(Expansion, Expansion)> {
         if self.v[k as usize].is_none() {
             self.v[k as usize] = Some(exact_vertex_abs(self.t, self.cell, k as usize, [0; 3])?);
@@ -122,11 +124,13 @@ impl ExactCache<'_> {
         let (n, w) = self.v[k as usize]
             .as_ref()
             .ok_or_else(|| Error::Internal("cache".into()))?;
+        let (pn, pd) = crate::geom::normalize_plane_pow2(&pl.n, pl.d).unwrap_or((pl.n, pl.d));
+        let (pn, pd) = self.t.frame().plane_to_frame(&pn, pd);
         let val = n[0]
-            .scale(pl.n[0])
-            .add(&n[1].scale(pl.n[1]))
-            .add(&n[2].scale(pl.n[2]))
-            .sub(&w.scale(pl.d));
+            .scale(pn[0])
+            .add(&n[1].scale(pn[1]))
+            .add(&n[2].scale(pn[2]))
+            .sub(&w.scale(pd));
         Ok((val, w.clone()))
     }
 }
