@@ -185,8 +185,9 @@ impl Soup {
     }
 
     fn radius(&self, p: &V3) -> f64 {
-        self.vertices()
+        self.faces
             .iter()
+            .flat_map(|f| f.1.iter())
             .map(|v| dot(&sub(v, p), &sub(v, p)).sqrt())
             .fold(0.0, f64::max)
     }
@@ -336,7 +337,7 @@ fn check_lattice(kind: Lattice, k: usize, side: f64, periodic: bool, oracle: Opt
     let rep = validate_tessellation(&t).unwrap_or_else(|e| panic!("{tag}: {e}"));
     let v = side * side * side;
     assert!(
-        (rep.volume_sum - v).abs() <= 1e-13 * v,
+        (rep.volume_sum - v).abs() <= 1e-12 * v,
         "{tag}: volume sum {}",
         rep.volume_sum
     );

@@ -19,7 +19,8 @@
 //!
 //! # Evaluation
 //! Each predicate has an `f64` filter with a certified error bound ([`vertex_inside_filtered`],
-//! [`segment_meets_filtered`]) fed from constructed positions with a bound on their error, and
+//! [`segment_meets_filtered`], [`plane_meets_filtered`] and [`centre_inside_filtered`] with
+//! [`bisector_distance`]) fed from constructed positions with a bound on their error, and
 //! an exact evaluation ([`vertex_inside`], [`edge_meets`], [`plane_meets`], [`foot_inside`],
 //! [`centre_inside`]).
 
@@ -244,6 +245,48 @@ pub fn segment_meets_filtered(
     }
 }
 
+/// The signed distance `δ = |n|/2 − n·w/|n|` from the centre to a bisector plane `n·x ≤ |n|²/2`
+/// (`n` the neighbour's offset from the cell's seed, `w = c − seed`), positive on the cell's
+/// side, with a certified bound on its error when every component of `n` is within `e_n` and of
+/// `w` within `e_w` of the exact values; `None` when `n` is too uncertain for a bound.
+pub fn bisector_distance(n: &Vec3, w: &Vec3, e_n: f64, e_w: f64) -> Option<(f64, f64)> {
+    let ln = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+    let lw = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
+    let dn = 1.75 * e_n;
+    if !(ln > 0.0 && dn <= 0.01 * ln) {
+        return None;
+    }
+    let delta = 0.5 * ln - (n[0] * w[0] + n[1] * w[1] + n[2] * w[2]) / ln;
+    // |∂δ/∂n| ≤ 1/2 + 2|w|/|n|, |∂δ/∂w| = 1; the second-order terms are covered by the factor
+    // 1.1 (|Δn| ≤ |n|/100); the evaluation's rounding by 8u(|n| + |w|).
+    let bound = 2.0 * (1.1 * ((0.5 + 2.0 * lw / ln) * dn + 1.75 * e_w) + 8.0 * U * (ln + lw));
+    Some((delta, bound))
+}
+
+/// Filter of [`plane_meets`] from a distance `delta` known to within `bound` and a radius known
+/// to within `err_r`.
+pub fn plane_meets_filtered(delta: f64, bound: f64, r: f64, err_r: f64) -> Option<bool> {
+    let a = delta.abs();
+    if a - bound > r + err_r {
+        Some(false)
+    } else if a + bound < r - err_r {
+        Some(true)
+    } else {
+        None
+    }
+}
+
+/// Filter of [`centre_inside`] from a distance known to within `bound`.
+pub fn centre_inside_filtered(delta: f64, bound: f64) -> Option<bool> {
+    if delta > bound {
+        Some(true)
+    } else if delta < -bound {
+        Some(false)
+    } else {
+        None
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -310,6 +353,40 @@ mod tests {
         let cf = |x: &XPlane| CPlane::new(x, &rel(&c, &p), &ball);
         assert!(!foot_inside(&cf(&fx), &cf(&fy)));
         assert!(!centre_inside(&cf(&fy)));
+    }
+
+    #[test]
+    fn plane_filters_agree_with_the_exact_signs() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(8);
+        let mut decided = 0;
+        for _ in 0..5_000 {
+            let p: Vec3 = std::array::from_fn(|_| rng.random::<f64>());
+            let q: Vec3 = std::array::from_fn(|_| rng.random::<f64>());
+            let c: Vec3 = std::array::from_fn(|_| rng.random::<f64>());
+            let x = xp(PlaneSrc::Bisector { q, shift: [0; 3] }, &p);
+            let n: Vec3 = std::array::from_fn(|k| q[k] - p[k]);
+            let w: Vec3 = std::array::from_fn(|k| c[k] - p[k]);
+            let e = 2.0 * U * 2.0;
+            let (delta, bound) = bisector_distance(&n, &w, e, e).unwrap();
+            for r in [
+                delta.abs(),
+                delta.abs() * (1.0 + 1e-14),
+                0.5 * delta.abs(),
+                0.3,
+            ] {
+                let ball = XBall::new(r, 1.0);
+                let cp = CPlane::new(&x, &rel(&c, &p), &ball);
+                if let Some(m) = plane_meets_filtered(delta, bound, r, 0.0) {
+                    assert_eq!(m, plane_meets(&cp, &ball));
+                    decided += 1;
+                }
+                if let Some(m) = centre_inside_filtered(delta, bound) {
+                    assert_eq!(m, centre_inside(&cp));
+                }
+            }
+        }
+        assert!(decided > 9_000);
     }
 
     #[test]

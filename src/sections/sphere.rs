@@ -57,8 +57,9 @@ use crate::cells::{Cell, GenKey, Order, Selection, Tessellation};
 use crate::error::{Error, Result};
 use crate::geom::predicates::{PlaneSrc, XPlane, U};
 use crate::geom::sphere_predicates::{
-    centre_inside, centred_vertex, edge_meets, foot_inside, plane_meets, segment_meets_filtered,
-    vertex_inside, vertex_inside_filtered, CPlane, XBall,
+    bisector_distance, centre_inside, centre_inside_filtered, centred_vertex, edge_meets,
+    foot_inside, plane_meets, plane_meets_filtered, segment_meets_filtered, vertex_inside,
+    vertex_inside_filtered, CPlane, XBall,
 };
 use crate::geom::{add, cross, dot, norm, scale, sub, Expansion, Vec3};
 use std::f64::consts::{PI, TAU};
@@ -206,6 +207,8 @@ struct Prepared {
     ball: XBall,
     err_c: f64,
     err_r: f64,
+    /// Skip every filter (tests: the filtered and the exact-only answers must agree).
+    exact_only: bool,
 }
 
 impl Prepared {
@@ -233,6 +236,7 @@ impl Prepared {
             ball: XBall::new(rf, sigma),
             err_c,
             err_r,
+            exact_only: false,
         }
     }
 }
@@ -378,10 +382,60 @@ fn sphere_cell_prepared(
         4.0 * (1024.0 * U * 2.0 * (xm + sm + 2.0 * lmax) + 8.0 * U * (xm + lmax))
     };
     let errs: Vec<f64> = verts.iter().map(pos_err).collect();
+    // The signed distance (user units) from a point `x` (known to within `e_x` per coordinate)
+    // to face f's plane, positive on the cell's side, with a certified bound, and the face's
+    // unit normal with a bound on its error: from the seeds (bisectors) or the wall. User seeds
+    // are within 4u(|x| + lmax) of the exact frame seeds mapped back; images add the rounding of
+    // the shift.
+    let p_img = add(&cell.seed, &sh);
+    let e_of = |x: &Vec3| 8.0 * U * (x.iter().fold(0.0f64, |m, v| m.max(v.abs())) + 3.0 * lmax);
+    let e_p = e_of(&p_img);
+    let dist_to = |f: usize, x: &Vec3, e_x: f64| -> Option<(f64, f64, Vec3, f64)> {
+        let face = &cell.faces[f];
+        if face.neighbor >= 0 {
+            let q = t.seed(face.neighbor as u32);
+            let q_img: Vec3 =
+                std::array::from_fn(|k| q[k] + (shift[k] + face.shift[k]) as f64 * per[k]);
+            let n = sub(&q_img, &p_img);
+            let w = sub(x, &p_img);
+            let nm = n.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let wm = w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let e_n = e_p + e_of(&q_img) + U * nm;
+            let (d, b) = bisector_distance(&n, &w, e_n, e_x + e_p + U * wm)?;
+            let ln = norm(&n);
+            Some((d, b, scale(&n, 1.0 / ln), 4.0 * e_n / ln + 4.0 * U))
+        } else {
+            let wi = (-face.neighbor - 1) as usize;
+            let (axis, upper) = (wi / 2, wi % 2 == 1);
+            let bx = &t.domain().bounds;
+            let mut nh = [0.0; 3];
+            let (wall, delta) = if upper {
+                nh[axis] = 1.0;
+                (bx.hi[axis], bx.hi[axis] - x[axis])
+            } else {
+                nh[axis] = -1.0;
+                (bx.lo[axis], x[axis] - bx.lo[axis])
+            };
+            let bound = 2.0 * (4.0 * U * lmax + e_x + 2.0 * U * (wall.abs() + x[axis].abs()));
+            Some((delta, bound, nh, 0.0))
+        }
+    };
+    let face_delta = |f: usize| dist_to(f, &c, sp.err_c).map(|x| (x.0, x.1));
+    // Filter of `foot_inside(f, g)`: the foot F = c + δ_f n̂_f of the centre on face f's plane,
+    // strictly inside face g's half-space.
+    let foot_in = |f: usize, g: usize| -> Option<bool> {
+        let (d, b, nh, e_nh) = dist_to(f, &c, sp.err_c)?;
+        let foot = add(&c, &scale(&nh, d));
+        let fm = foot.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let e_f = sp.err_c + b + d.abs() * e_nh + 4.0 * U * fm;
+        let (dg, bg, _, _) = dist_to(g, &foot, e_f)?;
+        centre_inside_filtered(dg, bg)
+    };
     // 1. Vertices inside the (shrunk) sphere.
     let mut inside = vec![false; nv];
     for k in 0..nv {
-        inside[k] = match vertex_inside_filtered(&verts[k], &c, rho, errs[k], sp.err_c, sp.err_r) {
+        let filtered = vertex_inside_filtered(&verts[k], &c, rho, errs[k], sp.err_c, sp.err_r);
+        inside[k] = match filtered.filter(|_| !sp.exact_only) {
             Some(s) => s,
             None => vertex_inside(ex.vertex(k)?, &sp.ball),
         };
@@ -427,7 +481,8 @@ fn sphere_cell_prepared(
         } else {
             let err = errs[a as usize].max(errs[b as usize]);
             let (va, vb) = (&verts[a as usize], &verts[b as usize]);
-            let meets = match segment_meets_filtered(va, vb, &c, rho, err, sp.err_c, sp.err_r) {
+            let filtered = segment_meets_filtered(va, vb, &c, rho, err, sp.err_c, sp.err_r);
+            let meets = match filtered.filter(|_| !sp.exact_only) {
                 Some(m) => m,
                 None => {
                     let g = face_across(a, b)?;
@@ -483,14 +538,27 @@ fn sphere_cell_prepared(
             if l.iter().any(|&k| inside[k as usize]) {
                 continue;
             }
-            let pf = ex.plane(f)?.clone();
-            if !plane_meets(&pf, &sp.ball) {
+            let meets = match face_delta(f)
+                .and_then(|(d, b)| plane_meets_filtered(d, b, rho, sp.err_r))
+                .filter(|_| !sp.exact_only)
+            {
+                Some(m) => m,
+                None => plane_meets(ex.plane(f)?, &sp.ball),
+            };
+            if !meets {
                 continue;
             }
             let mut centre_in = true;
             for i in 0..m {
                 let g = face_across(l[i], l[(i + 1) % m])?;
-                if !foot_inside(&pf, ex.plane(g)?) {
+                let inside_g = match foot_in(f, g).filter(|_| !sp.exact_only) {
+                    Some(x) => x,
+                    None => {
+                        let pf = ex.plane(f)?.clone();
+                        foot_inside(&pf, ex.plane(g)?)
+                    }
+                };
+                if !inside_g {
                     centre_in = false;
                     break;
                 }
@@ -552,7 +620,14 @@ fn sphere_cell_prepared(
             return Ok(None);
         }
         for f in 0..nf {
-            if !centre_inside(ex.plane(f)?) {
+            let inside_f = match face_delta(f)
+                .and_then(|(d, b)| centre_inside_filtered(d, b))
+                .filter(|_| !sp.exact_only)
+            {
+                Some(x) => x,
+                None => centre_inside(ex.plane(f)?),
+            };
+            if !inside_f {
                 return Ok(None);
             }
         }
@@ -918,4 +993,71 @@ pub fn section_spheres(t: &Tessellation, spheres: &[Sphere]) -> Result<Vec<Spher
         Ok(())
     })?;
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::prelude::*;
+    use rand::{RngExt, SeedableRng};
+
+    /// The certified filters never change an answer: every region (cell, image, loops, arcs,
+    /// solid angle) is the same with all filters skipped, on Poisson seeds (walls, periodic)
+    /// with spheres in general position and through cell vertices (computed in `f64`, so within
+    /// rounding of them: the filters must step aside there), and on an exact lattice.
+    #[test]
+    fn filters_agree_with_exact_only() {
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(4);
+        let mut cases: Vec<(Tessellation, Vec<Sphere>)> = Vec::new();
+        for periodic in [false, true] {
+            let d = if periodic {
+                Domain::periodic([0.0; 3], [1.0; 3])
+            } else {
+                Domain::cube(1.0)
+            };
+            let t = Tessellation::new(SeedSet::poisson(150, &d.bounds, 11).unwrap(), d).unwrap();
+            let mut sph = Vec::new();
+            for i in 0..6 {
+                let r = 0.05 + 0.2 * rng.random::<f64>();
+                let c: Vec3 = std::array::from_fn(|_| r + (1.0 - 2.0 * r) * rng.random::<f64>());
+                sph.push(Sphere::new(c, r).unwrap());
+                // Through a vertex of some cell.
+                let cell = t.cell(i * 7).unwrap();
+                let v = cell.vertices[0];
+                let c2 = [0.5, 0.5, 0.5];
+                let r2 = norm(&sub(&v, &c2));
+                if r2 < 0.45 {
+                    sph.push(Sphere::new(c2, r2).unwrap());
+                }
+            }
+            cases.push((t, sph));
+        }
+        let t = Tessellation::lattice(Lattice::Fcc, 6, Domain::cube(1.0)).unwrap();
+        cases.push((
+            t,
+            vec![
+                Sphere::new([0.5; 3], 1.0 / 12.0).unwrap(),
+                Sphere::new([0.5, 0.5, 0.5 - 1.0 / 24.0], 0.2).unwrap(),
+            ],
+        ));
+        let mut n = 0;
+        for (t, sph) in &cases {
+            for s in sph {
+                let a = Prepared::new(t, s);
+                let mut b = Prepared::new(t, s);
+                b.exact_only = true;
+                for c in t.cells() {
+                    let c = c.unwrap();
+                    let ra = sphere_cell_all_prepared(t, &c, std::slice::from_ref(&a)).unwrap();
+                    let rb = sphere_cell_all_prepared(t, &c, std::slice::from_ref(&b)).unwrap();
+                    assert_eq!(ra.len(), rb.len(), "cell {}", c.id);
+                    for (x, y) in ra.iter().zip(&rb) {
+                        assert_eq!(x, y, "cell {}", c.id);
+                    }
+                    n += ra.len();
+                }
+            }
+        }
+        assert!(n > 300, "{n}");
+    }
 }
