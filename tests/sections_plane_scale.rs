@@ -62,10 +62,14 @@ fn oblique_and_degenerate_planes_at_every_scale() {
 
 #[test]
 fn rescaling_is_exact_and_refuses_impossible_planes() {
-    for s in [1e300, 1e-300, 1e-320, 3.0, 0.1] {
+    for s in [1e300, 1e-300, 1e-320, 1e160, 1e-160, 3.0, 0.1] {
         let p = Plane::new([s, -2.0 * s, 0.5 * s], 0.25 * s).unwrap();
         let m = p.n.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        assert!((1.0..2.0).contains(&m), "{s:e}: {m}");
+        if s == 3.0 || s == 0.1 {
+            assert_eq!(p.n, [s, -2.0 * s, 0.5 * s], "ordinary normals are kept");
+        } else {
+            assert!((1.0..2.0).contains(&m), "{s:e}: {m}");
+        }
         // The plane through (0.25, 0, 0) stays through it.
         assert_eq!(p.signed_distance(&[0.25, 0.0, 0.0]), 0.0);
         let u = p.unit_normal();
@@ -80,4 +84,30 @@ fn rescaling_is_exact_and_refuses_impossible_planes() {
     assert_eq!(lit.signed_distance(&[0.75, 0.0, 0.0]), 0.25);
     assert!(Plane::new([1e-300, 0.0, 0.0], 1e300).is_err());
     assert!(Plane::new([0.0; 3], 1.0).is_err());
+}
+
+#[test]
+fn wedge_directions_of_any_magnitude() {
+    use vorocosm::sections::wedge::Wedge;
+    let o = [0.5, 0.5, 0.5];
+    let h = std::f64::consts::FRAC_PI_2;
+    let base = Wedge::about_axis(o, [0.0, 0.0, 1.0], [1.0, 0.0, 0.0], 0.1, h).unwrap();
+    for (sa, sr) in [(1e300, 1e-300), (1e-300, 1e300), (1e-160, 1e160)] {
+        let w = Wedge::about_axis(o, [0.0, 0.0, sa], [sr, 0.0, 0.0], 0.1, h).unwrap();
+        for (p, q) in w.planes.iter().zip(&base.planes) {
+            let (u, v) = (p.unit_normal(), q.unit_normal());
+            assert!(
+                (0..3).all(|k| (u[k] - v[k]).abs() < 1e-15),
+                "{sa:e}: {u:?} vs {v:?}"
+            );
+        }
+        for x in [
+            [0.9, 0.6, 0.1],
+            [0.6, 0.9, 0.5],
+            [0.2, 0.6, 0.5],
+            [0.9, 0.4, 0.5],
+        ] {
+            assert_eq!(w.contains(&x), base.contains(&x));
+        }
+    }
 }

@@ -30,9 +30,10 @@ use crate::geom::{add, dot, norm, polygon_area_vector, polygon_perimeter, scale,
 use rand::{RngExt, SeedableRng};
 
 /// A section plane `n·x = d` (the normal need not be a unit vector; the exact predicates use
-/// `n` and `d` as given). [`Plane::new`] stores the plane rescaled by a power of two so that
-/// `max |n_k|` lies in `[1, 2)` — the same plane exactly — so that normals of any magnitude
-/// (1e-300 or 1e300) neither overflow nor underflow in norms, filters and predicates.
+/// `n` and `d` as given). [`Plane::new`] stores a plane whose normal is of extreme magnitude
+/// (`max |n_k|` outside `[2^-400, 2^400]`, e.g. 1e-300 or 1e±160) rescaled by a power of two so
+/// that `max |n_k|` lies in `[1, 2)` — the same plane exactly — so that normals of any magnitude
+/// neither overflow nor underflow in norms, filters and predicates; other normals are kept.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Plane {
     /// Normal (non-zero).
@@ -42,8 +43,8 @@ pub struct Plane {
 }
 
 impl Plane {
-    /// The plane `n·x = d`, stored rescaled by a power of two (exactly the same plane; see the
-    /// type's docs).
+    /// The plane `n·x = d` (a normal of extreme magnitude stored rescaled by a power of two:
+    /// exactly the same plane; see the type's docs).
     ///
     /// ```
     /// use vorocosm::sections::plane::Plane;
@@ -65,6 +66,12 @@ impl Plane {
         }
         if n == [0.0; 3] {
             return Err(Error::param("plane", "the normal is the zero vector"));
+        }
+        // Normals of ordinary magnitude are kept as given (their squares and products with any
+        // supported coordinate are far inside the f64 range); the others are rescaled.
+        let m = n[0].abs().max(n[1].abs()).max(n[2].abs());
+        if (2f64.powi(-400)..=2f64.powi(400)).contains(&m) {
+            return Ok(Plane { n, d });
         }
         match crate::geom::normalize_plane_pow2(&n, d) {
             Some((n, d)) => Ok(Plane { n, d }),

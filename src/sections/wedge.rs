@@ -36,6 +36,9 @@ impl Wedge {
         phi_min: f64,
         phi_max: f64,
     ) -> Result<Wedge> {
+        // Directions of any magnitude: rescaled by a power of two before any norm.
+        let pow2 = |v: Vec3| crate::geom::normalize_plane_pow2(&v, 0.0).map_or(v, |x| x.0);
+        let (axis, ref_dir) = (pow2(axis), pow2(ref_dir));
         let la = norm(&axis);
         if !(la > 0.0 && la.is_finite()) {
             return Err(Error::param("wedge", "the axis is zero or not finite"));
