@@ -111,3 +111,23 @@ fn wedge_directions_of_any_magnitude() {
         }
     }
 }
+
+#[test]
+fn command_line_planes_of_any_magnitude() {
+    // The commands: total area 1 for the plane x = 1/2 however its numbers are scaled.
+    for p in [
+        "1,0,0,0.5",
+        "1e300,0,0,5e299",
+        "1e-300,0,0,5e-301",
+        "1e-160,0,0,5e-161",
+    ] {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_vorocosm"))
+            .args(["section", "--poisson", "300", "--side", "1", "--plane", p, "--summary"])
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{p}");
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let a = v["total_area_all"].as_f64().unwrap();
+        assert!((a - 1.0).abs() < 1e-14, "{p}: {a}");
+    }
+}
