@@ -122,7 +122,16 @@ fn command_line_planes_of_any_magnitude() {
         "1e-160,0,0,5e-161",
     ] {
         let out = std::process::Command::new(env!("CARGO_BIN_EXE_vorocosm"))
-            .args(["section", "--poisson", "300", "--side", "1", "--plane", p, "--summary"])
+            .args([
+                "section",
+                "--poisson",
+                "300",
+                "--side",
+                "1",
+                "--plane",
+                p,
+                "--summary",
+            ])
             .output()
             .unwrap();
         assert!(out.status.success(), "{p}");

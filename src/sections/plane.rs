@@ -334,7 +334,7 @@ pub(crate) fn classify(
         .max(cell.seed[1].abs())
         .max(cell.seed[2].abs());
     // Position error bound (absolute, per coordinate).
-    let pos_err = 4.0 * (1024.0 * U * 2.0 * (xm + sm + 2.0 * lmax) + 8.0 * U * (xm + lmax));
+    let pos_err = stored_position_error(xm, sm, lmax);
     let bound = l1 * pos_err + 8.0 * U * (l1 * xm + pl.d.abs());
     if val > bound {
         return Ok((1, false));
@@ -350,6 +350,27 @@ pub(crate) fn classify(
     let s2 = t.vertex_plane_side_shifted(cell, k, &neg, -pl.d, shift)?;
     // n·v ≤ d and −n·v ≤ −d: exactly on.
     Ok((-1, s2 < 0))
+}
+
+/// The largest period plus the largest absolute coordinate of the domain's bounds (user
+/// units): the scale, with a vertex's own coordinates, of the error of stored positions.
+pub(crate) fn coordinate_reach(t: &Tessellation) -> f64 {
+    let per = t.domain().period();
+    let b = &t.domain().bounds;
+    per[0].max(per[1]).max(per[2])
+        + b.lo
+            .iter()
+            .chain(b.hi.iter())
+            .fold(0.0f64, |m, x| m.max(x.abs()))
+}
+
+/// A bound on the error (per coordinate, user units) of a stored cell vertex position `x`
+/// (periodic image included) from the exact vertex, given `xm = max |x_k|`, `sm = max |seed_k|`
+/// and `lmax` ([`coordinate_reach`]): the engine's canonical positions are within
+/// `1024·u·|v − p_m|` of the exact vertex (`p_m` the frame seed), plus the rounding of the frame
+/// origin, of an exact lattice's similarity and of the image shift; four times that.
+pub(crate) fn stored_position_error(xm: f64, sm: f64, lmax: f64) -> f64 {
+    4.0 * (1024.0 * U * 2.0 * (xm + sm + 2.0 * lmax) + 8.0 * U * (xm + lmax))
 }
 
 fn face_key(cell: &Cell, f: usize) -> GenKey {
@@ -405,14 +426,7 @@ pub fn section_cell(
     s: &mut PlaneScratch,
 ) -> Result<Option<SectionPolygon>> {
     let per = t.domain().period();
-    let lmax = {
-        let b = &t.domain().bounds;
-        per[0].max(per[1]).max(per[2])
-            + b.lo
-                .iter()
-                .chain(b.hi.iter())
-                .fold(0.0f64, |m, x| m.max(x.abs()))
-    };
+    let lmax = coordinate_reach(t);
     s.side.clear();
     s.on.clear();
     // One filter bound for the whole cell (as in `classify`, with the largest vertex
@@ -433,7 +447,7 @@ pub fn section_cell(
         .max(cell.seed[1].abs())
         .max(cell.seed[2].abs());
     let l1 = pl.n[0].abs() + pl.n[1].abs() + pl.n[2].abs();
-    let pos_err = 4.0 * (1024.0 * U * 2.0 * (xm + sm + 2.0 * lmax) + 8.0 * U * (xm + lmax));
+    let pos_err = stored_position_error(xm, sm, lmax);
     let bound = l1 * pos_err + 8.0 * U * (l1 * xm + pl.d.abs());
     let dsh = pl.d - dot(&pl.n, &sh);
     let (mut n_above, mut n_below) = (0usize, 0usize);

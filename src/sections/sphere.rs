@@ -52,7 +52,7 @@
 //! assert!((omega - 4.0 * std::f64::consts::PI).abs() < 1e-10);
 //! ```
 
-use super::plane::{basis, cell_radius};
+use super::plane::{basis, cell_radius, coordinate_reach, stored_position_error};
 use crate::cells::{Cell, GenKey, Order, Selection, Tessellation};
 use crate::error::{Error, Result};
 use crate::geom::predicates::{PlaneSrc, XPlane, U};
@@ -366,20 +366,12 @@ fn sphere_cell_prepared(
         verts: vec![None; nv],
         planes: vec![None; nf],
     };
-    // Error bounds of the stored positions (as plane::classify: canonical positions are within
-    // 1024·u·|v − p_m| of the exact vertex, plus the frame origin and the image shift).
-    let lmax = {
-        let b = &t.domain().bounds;
-        per[0].max(per[1]).max(per[2])
-            + b.lo
-                .iter()
-                .chain(b.hi.iter())
-                .fold(0.0f64, |m, x| m.max(x.abs()))
-    };
+    // Error bounds of the stored positions (the plane sections' bound).
+    let lmax = coordinate_reach(t);
     let sm = cell.seed.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let pos_err = |x: &Vec3| {
         let xm = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        4.0 * (1024.0 * U * 2.0 * (xm + sm + 2.0 * lmax) + 8.0 * U * (xm + lmax))
+        stored_position_error(xm, sm, lmax)
     };
     let errs: Vec<f64> = verts.iter().map(pos_err).collect();
     // The signed distance (user units) from a point `x` (known to within `e_x` per coordinate)

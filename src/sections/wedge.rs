@@ -171,15 +171,7 @@ fn crossing(va: &Vec3, vb: &Vec3, pl: &Plane) -> Vec3 {
 /// Errors of the exact predicates (malformed vertex keys; never expected).
 pub fn wedge_face_pieces(t: &Tessellation, cell: &Cell, w: &Wedge) -> Result<Vec<FacePiece>> {
     let nv = cell.n_vertices();
-    let lmax = {
-        let p = t.domain().period();
-        let b = &t.domain().bounds;
-        p[0].max(p[1]).max(p[2])
-            + b.lo
-                .iter()
-                .chain(b.hi.iter())
-                .fold(0.0f64, |m, x| m.max(x.abs()))
-    };
+    let lmax = super::plane::coordinate_reach(t);
     let mut side = [vec![0i8; nv], vec![0i8; nv]];
     for (j, pl) in w.planes.iter().enumerate() {
         for (k, sk) in side[j].iter_mut().enumerate() {
