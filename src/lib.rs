@@ -30,6 +30,9 @@
 //!   polynomial in the input coordinates, and exact ties are broken by a symbolic perturbation
 //!   keyed by global generator ids, so neighbouring cells agree.
 //! * **Positions, areas and volumes are constructions** in `f64`, accurate to O(ε·scale).
+//! * **Generated lattices are exact** at any `K` and side: `Tessellation::lattice` computes them
+//!   in integer lattice units and maps every output to user coordinates
+//!   ([`cells::frame`], [`geom::Similarity`]); seeds read from a file keep their own exact answer.
 //!
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]

@@ -33,7 +33,7 @@ use super::{Aabb, Vec3};
 /// assert_eq!(s.plane_to_frame(&[1.0, 0.0, 0.0], 2.0), ([1.0, 0.0, 0.0], 4.0));
 /// assert_eq!(s.coord_to_frame(2, 2.0), 8.0);
 /// ```
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Similarity {
     origin: Vec3,
     length: f64,
