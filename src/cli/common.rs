@@ -339,6 +339,13 @@ impl SeedDomainArgs {
             }
             None => base,
         };
+        if let Some(kind) = self.lattice {
+            // Generated lattices are tessellated in exact lattice units (see cells::frame); a
+            // guarded domain's inner box is mapped into that frame by `Tessellation::lattice`.
+            let k = self.per_side.context("--lattice needs --per-side K")?;
+            progress.phase("generating the lattice", None);
+            return Ok(Tessellation::lattice(kind, k, domain)?);
+        }
         let generated = self.seeds.is_none();
         let seeds = if let Some(pts) = table_pts {
             SeedSet::new(pts)
@@ -349,10 +356,6 @@ impl SeedDomainArgs {
         } else if let Some(n) = self.poisson {
             progress.phase("generating seeds", None);
             SeedSet::poisson(n, &domain.bounds, self.seed)?
-        } else if let Some(kind) = self.lattice {
-            let k = self.per_side.context("--lattice needs --per-side K")?;
-            progress.phase("generating the lattice", None);
-            SeedSet::lattice(kind, k, &domain.bounds)?
         } else {
             bail!(
                 "no seeds: give --seeds FILE.csv, --poisson N or --lattice sc|bcc|fcc --per-side K"

@@ -36,6 +36,9 @@ impl Wedge {
         phi_min: f64,
         phi_max: f64,
     ) -> Result<Wedge> {
+        // Directions of any magnitude: rescaled by a power of two before any norm.
+        let pow2 = |v: Vec3| crate::geom::normalize_plane_pow2(&v, 0.0).map_or(v, |x| x.0);
+        let (axis, ref_dir) = (pow2(axis), pow2(ref_dir));
         let la = norm(&axis);
         if !(la > 0.0 && la.is_finite()) {
             return Err(Error::param("wedge", "the axis is zero or not finite"));
@@ -115,6 +118,8 @@ struct ExactCache<'a> {
 
 impl ExactCache<'_> {
     /// `(n·N − d·W, W)` for vertex k: the value of the plane's linear form is their ratio.
+    /// The exact vertex is in the tessellation's frame, so the plane is mapped into it the way
+    /// [`Tessellation::vertex_plane_side`] maps it (the same plane for every decision).
     fn form(&mut self, k: u32, pl: &Plane) -> Result<(Expansion, Expansion)> {
         if self.v[k as usize].is_none() {
             self.v[k as usize] = Some(exact_vertex_abs(self.t, self.cell, k as usize, [0; 3])?);
@@ -122,11 +127,13 @@ impl ExactCache<'_> {
         let (n, w) = self.v[k as usize]
             .as_ref()
             .ok_or_else(|| Error::Internal("cache".into()))?;
+        let (pn, pd) = crate::geom::normalize_plane_pow2(&pl.n, pl.d).unwrap_or((pl.n, pl.d));
+        let (pn, pd) = self.t.frame().plane_to_frame(&pn, pd);
         let val = n[0]
-            .scale(pl.n[0])
-            .add(&n[1].scale(pl.n[1]))
-            .add(&n[2].scale(pl.n[2]))
-            .sub(&w.scale(pl.d));
+            .scale(pn[0])
+            .add(&n[1].scale(pn[1]))
+            .add(&n[2].scale(pn[2]))
+            .sub(&w.scale(pd));
         Ok((val, w.clone()))
     }
 }
@@ -164,15 +171,7 @@ fn crossing(va: &Vec3, vb: &Vec3, pl: &Plane) -> Vec3 {
 /// Errors of the exact predicates (malformed vertex keys; never expected).
 pub fn wedge_face_pieces(t: &Tessellation, cell: &Cell, w: &Wedge) -> Result<Vec<FacePiece>> {
     let nv = cell.n_vertices();
-    let lmax = {
-        let p = t.domain().period();
-        let b = &t.domain().bounds;
-        p[0].max(p[1]).max(p[2])
-            + b.lo
-                .iter()
-                .chain(b.hi.iter())
-                .fold(0.0f64, |m, x| m.max(x.abs()))
-    };
+    let lmax = super::plane::coordinate_reach(t);
     let mut side = [vec![0i8; nv], vec![0i8; nv]];
     for (j, pl) in w.planes.iter().enumerate() {
         for (k, sk) in side[j].iter_mut().enumerate() {
