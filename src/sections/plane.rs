@@ -29,8 +29,15 @@ use crate::geom::Expansion;
 use crate::geom::{add, dot, norm, polygon_area_vector, polygon_perimeter, scale, sub, Aabb, Vec3};
 use rand::{RngExt, SeedableRng};
 
+// The polygon types live with the polygon helpers (no plane ↔ polygon import circle); the old
+// paths stay valid.
+pub use super::polygon::{PointTag, SectionPolygon};
+
 /// A section plane `n·x = d` (the normal need not be a unit vector; the exact predicates use
-/// `n` and `d` as given).
+/// `n` and `d` as given). [`Plane::new`] stores a plane whose normal is of extreme magnitude
+/// (`max |n_k|` outside `[2^-400, 2^400]`, e.g. 1e-300 or 1e±160) rescaled by a power of two so
+/// that `max |n_k|` lies in `[1, 2)` — the same plane exactly — so that normals of any magnitude
+/// neither overflow nor underflow in norms, filters and predicates; other normals are kept.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Plane {
     /// Normal (non-zero).
@@ -40,10 +47,20 @@ pub struct Plane {
 }
 
 impl Plane {
-    /// The plane `n·x = d`.
+    /// The plane `n·x = d` (a normal of extreme magnitude stored rescaled by a power of two:
+    /// exactly the same plane; see the type's docs).
+    ///
+    /// ```
+    /// use vorocosm::sections::plane::Plane;
+    /// let p = Plane::new([1e300, 0.0, 0.0], 5e299).unwrap();
+    /// assert_eq!(p.n[0].log2().floor(), 0.0);
+    /// assert_eq!(p.d / p.n[0], 0.5);
+    /// assert_eq!(p.unit_normal(), [1.0, 0.0, 0.0]);
+    /// ```
     ///
     /// # Errors
-    /// A zero or non-finite normal, or a non-finite offset.
+    /// A zero or non-finite normal, a non-finite offset, or an offset so large relative to the
+    /// normal that the rescaled plane is not finite.
     pub fn new(n: Vec3, d: f64) -> Result<Plane> {
         if !(n.iter().all(|x| x.is_finite()) && d.is_finite()) {
             return Err(Error::param(
@@ -54,7 +71,19 @@ impl Plane {
         if n == [0.0; 3] {
             return Err(Error::param("plane", "the normal is the zero vector"));
         }
-        Ok(Plane { n, d })
+        // Normals of ordinary magnitude are kept as given (their squares and products with any
+        // supported coordinate are far inside the f64 range); the others are rescaled.
+        let m = n[0].abs().max(n[1].abs()).max(n[2].abs());
+        if (2f64.powi(-400)..=2f64.powi(400)).contains(&m) {
+            return Ok(Plane { n, d });
+        }
+        match crate::geom::normalize_plane_pow2(&n, d) {
+            Some((n, d)) => Ok(Plane { n, d }),
+            None => Err(Error::param(
+                "plane",
+                format!("offset {d:e} is too large for the normal {n:?} (the plane lies beyond the f64 range)"),
+            )),
+        }
     }
 
     /// The axis-aligned plane `x_axis = c` (axis 0, 1, 2).
@@ -87,14 +116,21 @@ impl Plane {
         (nz.len() == 1).then(|| nz[0])
     }
 
-    /// Unit normal.
+    /// Unit normal (rescaled before the norm: exact for normals of any magnitude).
     pub fn unit_normal(&self) -> Vec3 {
-        scale(&self.n, 1.0 / norm(&self.n))
+        let (n, _) = self.rescaled();
+        scale(&n, 1.0 / norm(&n))
     }
 
     /// Signed distance of `p` from the plane (positive on the side `n` points to).
     pub fn signed_distance(&self, p: &Vec3) -> f64 {
-        (dot(&self.n, p) - self.d) / norm(&self.n)
+        let (n, d) = self.rescaled();
+        (dot(&n, p) - d) / norm(&n)
+    }
+
+    /// The plane rescaled by a power of two (a no-op for planes made by [`Plane::new`]).
+    fn rescaled(&self) -> (Vec3, f64) {
+        crate::geom::normalize_plane_pow2(&self.n, self.d).unwrap_or((self.n, self.d))
     }
 
     /// Whether the plane cuts the interior of the box (some corner strictly on each side).
@@ -212,44 +248,10 @@ pub fn random_triples(k: usize, bounds: &Aabb, rng_seed: u64) -> Result<Vec<Plan
     Ok(out)
 }
 
-/// Where a vertex of a section polygon comes from.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum PointTag {
-    /// The crossing of the cell edge between the faces with these two generators (neighbour
-    /// seed id ≥ 0 with its periodic shift, or wall id < 0), in the cell's frame.
-    Edge(GenKey, GenKey),
-    /// A cell vertex lying exactly on the plane (its index in the cell; its global identity is
-    /// `cell.vertex_keys(k)`).
-    Vertex(u32),
-    /// A corner created by clipping to the box (periodic oblique planes) or the inner box.
-    Clip,
-}
-
-/// One polygon of a plane section: plane ∩ cell (or ∩ a periodic image of the cell).
-#[derive(Clone, Debug, PartialEq)]
-pub struct SectionPolygon {
-    /// Index of the plane in the list given.
-    pub plane: usize,
-    /// Cell (seed id).
-    pub cell: u32,
-    /// Periodic image of the cell the polygon belongs to (zero outside periodic domains).
-    pub shift: [i32; 3],
-    /// Vertices in 3D, counter-clockwise seen from the side the plane normal points to.
-    pub vertices: Vec<Vec3>,
-    /// Origin of each vertex.
-    pub tags: Vec<PointTag>,
-    /// Area.
-    pub area: f64,
-    /// Perimeter.
-    pub perimeter: f64,
-    /// Number of sides (distinct vertices).
-    pub n_sides: usize,
-    /// Cut by the domain boundary, cell touching a wall, or in the amplify guard.
-    pub boundary: bool,
-}
-
 /// The exact position of vertex `k` of `cell` (translated by `shift` periods) in homogeneous
-/// form: `x = N / W` with `N` and `W` exact expansions of the input numbers.
+/// form: `x = N / W` with `N` and `W` exact expansions of the input numbers, in the
+/// tessellation's frame coordinates (the user's, unless it is an exact lattice: then map user
+/// primitives in with [`Tessellation::frame`], as [`Tessellation::vertex_plane_side`] does).
 ///
 /// # Errors
 /// `k` out of range or a malformed vertex key.
@@ -300,7 +302,7 @@ pub(crate) fn classify(
         .max(cell.seed[1].abs())
         .max(cell.seed[2].abs());
     // Position error bound (absolute, per coordinate).
-    let pos_err = 4.0 * (1024.0 * U * 2.0 * (xm + sm + 2.0 * lmax) + 8.0 * U * (xm + lmax));
+    let pos_err = stored_position_error(xm, sm, lmax);
     let bound = l1 * pos_err + 8.0 * U * (l1 * xm + pl.d.abs());
     if val > bound {
         return Ok((1, false));
@@ -316,6 +318,27 @@ pub(crate) fn classify(
     let s2 = t.vertex_plane_side_shifted(cell, k, &neg, -pl.d, shift)?;
     // n·v ≤ d and −n·v ≤ −d: exactly on.
     Ok((-1, s2 < 0))
+}
+
+/// The largest period plus the largest absolute coordinate of the domain's bounds (user
+/// units): the scale, with a vertex's own coordinates, of the error of stored positions.
+pub(crate) fn coordinate_reach(t: &Tessellation) -> f64 {
+    let per = t.domain().period();
+    let b = &t.domain().bounds;
+    per[0].max(per[1]).max(per[2])
+        + b.lo
+            .iter()
+            .chain(b.hi.iter())
+            .fold(0.0f64, |m, x| m.max(x.abs()))
+}
+
+/// A bound on the error (per coordinate, user units) of a stored cell vertex position `x`
+/// (periodic image included) from the exact vertex, given `xm = max |x_k|`, `sm = max |seed_k|`
+/// and `lmax` ([`coordinate_reach`]): the engine's canonical positions are within
+/// `1024·u·|v − p_m|` of the exact vertex (`p_m` the frame seed), plus the rounding of the frame
+/// origin, of an exact lattice's similarity and of the image shift; four times that.
+pub(crate) fn stored_position_error(xm: f64, sm: f64, lmax: f64) -> f64 {
+    4.0 * (1024.0 * U * 2.0 * (xm + sm + 2.0 * lmax) + 8.0 * U * (xm + lmax))
 }
 
 fn face_key(cell: &Cell, f: usize) -> GenKey {
@@ -371,14 +394,7 @@ pub fn section_cell(
     s: &mut PlaneScratch,
 ) -> Result<Option<SectionPolygon>> {
     let per = t.domain().period();
-    let lmax = {
-        let b = &t.domain().bounds;
-        per[0].max(per[1]).max(per[2])
-            + b.lo
-                .iter()
-                .chain(b.hi.iter())
-                .fold(0.0f64, |m, x| m.max(x.abs()))
-    };
+    let lmax = coordinate_reach(t);
     s.side.clear();
     s.on.clear();
     // One filter bound for the whole cell (as in `classify`, with the largest vertex
@@ -399,7 +415,7 @@ pub fn section_cell(
         .max(cell.seed[1].abs())
         .max(cell.seed[2].abs());
     let l1 = pl.n[0].abs() + pl.n[1].abs() + pl.n[2].abs();
-    let pos_err = 4.0 * (1024.0 * U * 2.0 * (xm + sm + 2.0 * lmax) + 8.0 * U * (xm + lmax));
+    let pos_err = stored_position_error(xm, sm, lmax);
     let bound = l1 * pos_err + 8.0 * U * (l1 * xm + pl.d.abs());
     let dsh = pl.d - dot(&pl.n, &sh);
     let (mut n_above, mut n_below) = (0usize, 0usize);
@@ -816,6 +832,11 @@ where
     S: FnMut(CellSections) -> Result<()>,
 {
     check_planes(t, planes)?;
+    // Planes built as literals get the rescaling of `Plane::new` (a no-op for the others).
+    let planes = &planes
+        .iter()
+        .map(|p| Plane::new(p.n, p.d))
+        .collect::<Result<Vec<Plane>>>()?;
     // Cells whose certified ball misses every plane (image) are not finished: they would give
     // no polygon (see `planes_may_cut`).
     t.visit_where(
