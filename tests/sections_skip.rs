@@ -32,6 +32,19 @@ fn tessellations() -> Vec<Tessellation> {
     let d = Domain::periodic([0.0; 3], [4.0; 3]);
     let s = SeedSet::lattice(Lattice::Bcc, 4, &d.bounds).unwrap();
     v.push(Tessellation::new(s, d).unwrap());
+    // Exact lattices computed in their integer frame (filters and cells in user units), with
+    // walls and periodic, at a side that is not a binary number; and a guarded Poisson domain.
+    for d in [
+        Domain::walls([10.0; 3], [13.0; 3]),
+        Domain::periodic([-7.0; 3], [-4.0; 3]),
+    ] {
+        v.push(Tessellation::lattice(Lattice::Fcc, 5, d).unwrap());
+    }
+    let g = Domain::walls([0.0; 3], [3.0; 3])
+        .with_amplify(vorocosm::cells::Amplify::volume(1.3))
+        .unwrap();
+    let s = SeedSet::poisson(700, &g.bounds, 23).unwrap();
+    v.push(Tessellation::new(s, g).unwrap());
     v
 }
 
@@ -59,10 +72,16 @@ fn record_bits(c: &CellSections) -> Vec<u64> {
 #[test]
 fn plane_sections_skip_is_bitwise_identical() {
     for t in tessellations() {
+        // Fixed planes placed relative to the box (the lattices' boxes are elsewhere); on the
+        // lattices the axis planes at a quarter and half the side pass through faces/vertices.
+        let b = t.domain().bounds;
+        let at = |k: usize, f: f64| b.lo[k] + f * (b.hi[k] - b.lo[k]);
+        let n = [0.3, -0.5, 0.8];
+        let c: [f64; 3] = std::array::from_fn(|k| at(k, 0.45));
         let mut planes = vec![
-            Plane::axis(2, 1.3).unwrap(),
-            Plane::axis(0, 2.0).unwrap(),
-            Plane::new([0.3, -0.5, 0.8], 0.7).unwrap(),
+            Plane::axis(2, at(2, 0.325)).unwrap(),
+            Plane::axis(0, at(0, 0.5)).unwrap(),
+            Plane::new(n, n[0] * c[0] + n[1] * c[1] + n[2] * c[2]).unwrap(),
         ];
         planes.extend(random_triples(2, &vorocosm::sections::plane::analysis_box(&t), 5).unwrap());
         let mut fast: Vec<Vec<u64>> = Vec::new();
@@ -119,8 +138,7 @@ fn sphere_bits(v: &[vorocosm::sections::sphere::SphereRegion]) -> Vec<u64> {
 
 #[test]
 fn sphere_sections_skip_is_bitwise_identical() {
-    // Poisson seeds only (the lattice case is the degenerate sphere sections of another branch).
-    for t in tessellations().into_iter().take(3) {
+    for t in tessellations() {
         let b = vorocosm::sections::plane::analysis_box(&t);
         let c: [f64; 3] = std::array::from_fn(|k| 0.5 * (b.lo[k] + b.hi[k]));
         let spheres = vec![
