@@ -76,6 +76,8 @@ pub struct Tessellation {
     bound_scale: f64,
     n: usize,
     progress: bool,
+    /// The pre-clip radius bounds of `visit_where` (built on its first use).
+    reach: std::sync::OnceLock<super::reach::Reach>,
 }
 
 /// Per-thread scratch buffers.
@@ -208,17 +210,16 @@ where
 {
     type Out = Option<T>;
     fn produce(&self, t: &Tessellation, pos: usize, s: &mut Scratch) -> Result<Option<T>> {
+        // A cell certified (before clipping) to miss the region is neither clipped nor built.
+        if let Some(rho) = t.pre_clip_bound(pos) {
+            let (p, r) = t.filter_ball(&t.grid.pts[pos], rho);
+            if !(self.keep)(&p, r) {
+                return Ok(None);
+            }
+        }
         t.clip_at(pos, s)?;
-        // The filter works in user units: the seed and the certified radius mapped through the
-        // frame, enlarged to cover the similarity's rounding (identity frame: unchanged).
-        let r = t.extent_bound(&s.cc);
-        let (p, r) = if t.frame.is_identity() {
-            (s.cc.p, r)
-        } else {
-            let p = t.frame.point_to_user(&s.cc.p);
-            let pm = p[0].abs().max(p[1].abs()).max(p[2].abs());
-            (p, t.frame.length_to_user(r) * (1.0 + 1e-9) + 1e-9 * pm)
-        };
+        // The filter works in user units: the seed and the clipping's certified radius.
+        let (p, r) = t.filter_ball(&s.cc.p, s.cc.radius_bound());
         if !(self.keep)(&p, r) {
             return Ok(None);
         }
@@ -269,6 +270,7 @@ impl Tessellation {
             user_inner: domain.guard.map(|g| g.inner),
             n,
             progress: false,
+            reach: std::sync::OnceLock::new(),
         }
     }
 
@@ -497,14 +499,48 @@ impl Tessellation {
         self.run(sel, order, &KeptCells { keep, map }, sink)
     }
 
-    /// The certified extent bound handed to a `visit_where` filter: the clipping's radius bound
-    /// (exact vertices), enlarged to cover the output positions' rounding.
-    fn extent_bound(&self, cc: &ClipCell) -> f64 {
-        let p = cc.p;
+    /// The pre-clip bound on the radius of the cell at grid position `pos` (frame units), or
+    /// `None` (k-d tree searches, or a neighbourhood that certifies none): see `cells/reach.rs`.
+    fn pre_clip_bound(&self, pos: usize) -> Option<f64> {
+        if self.grid.tree.is_some() {
+            return None;
+        }
+        let reach = self.reach.get_or_init(|| {
+            super::reach::Reach::new(&self.grid, self.domain.periodic, &self.period)
+        });
+        reach.cell_bound(&self.grid, &self.grid.pts[pos])
+    }
+
+    /// A seed (frame units) and a bound `rho` on its cell's exact radius as the user-unit ball
+    /// handed to a `visit_where` filter: enlarged by 10⁻⁹ of the cell's scale to cover the output
+    /// positions' rounding, then mapped through the frame (with the similarity's rounding).
+    fn filter_ball(&self, p: &Vec3, rho: f64) -> (Vec3, f64) {
         let pm = p[0].abs().max(p[1].abs()).max(p[2].abs());
         let per = self.period;
         let lm = per[0].abs().max(per[1].abs()).max(per[2].abs());
-        cc.radius_bound() * (1.0 + 1e-9) + 1e-9 * (pm + self.bound_scale + lm)
+        let r = rho * (1.0 + 1e-9) + 1e-9 * (pm + self.bound_scale + lm);
+        if self.frame.is_identity() {
+            (*p, r)
+        } else {
+            let p = self.frame.point_to_user(p);
+            let pm = p[0].abs().max(p[1].abs()).max(p[2].abs());
+            (p, self.frame.length_to_user(r) * (1.0 + 1e-9) + 1e-9 * pm)
+        }
+    }
+
+    /// Test support: the pre-clip bound of seed `id`'s cell and the largest distance from its
+    /// seed to one of its vertices (frame units).
+    #[cfg(test)]
+    pub(crate) fn pre_and_clip_radius(&self, id: u32) -> Result<(Option<f64>, f64)> {
+        let pos = self.grid.pos_of[id as usize] as usize;
+        let pre = self.pre_clip_bound(pos);
+        let c = with_scratch(|s| self.compute(pos, s))?;
+        let r = c
+            .vertices
+            .iter()
+            .map(|v| crate::geom::norm(&crate::geom::sub(v, &c.seed)))
+            .fold(0.0f64, f64::max);
+        Ok((pre, r))
     }
 
     /// Grid positions of the selected seeds, in the visit order (in spatial order of all cells

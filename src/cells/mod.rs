@@ -17,6 +17,7 @@ mod clip;
 mod domain;
 mod finish;
 pub mod frame;
+mod reach;
 pub mod stats;
 pub mod validate;
 
