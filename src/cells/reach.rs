@@ -5,7 +5,7 @@
 //! Let `D(x)` be the distance from `x` to the nearest seed (periodic images included). A point
 //! `x` of the cell of seed `p` has `|x − p| = D(x)`. For each grid block `b`, `M(b)` bounds `D`
 //! on the block: `M(b) = min_q max_{x ∈ b} |x − q|` over the seeds `q` of the blocks around `b`
-//! (the distance from `q` to `b`'s farthest corner). For a seed `p` in block `B`, let `m_c` be
+//! (the distance from `q` to `b`'s farthest corner; the seeds of `b` itself when it has any). For a seed `p` in block `B`, let `m_c` be
 //! the largest `M` over the blocks within Chebyshev distance `c` of `B` and `d_c` the distance
 //! from `p` to the boundary of that union of blocks (a side that is a wall counts as infinitely
 //! far: the cell does not cross it). If `m_c ≤ d_c`, the cell lies within `m_c` of `p`: the cell
@@ -95,8 +95,8 @@ impl Reach {
     }
 }
 
-/// `M(b)`: the smallest distance from a seed near block `lin` to the block's farthest corner
-/// (infinite when no seed is within two blocks).
+/// `M(b)`: the smallest distance from a seed of block `lin` (of its neighbours within two
+/// blocks when it has none) to the block's farthest corner; infinite when there is none.
 fn block_bound(grid: &Grid, periodic: bool, period: &Vec3, lin: usize) -> f64 {
     let nb = grid.nb;
     let b = [lin / (nb[1] * nb[2]), (lin / nb[2]) % nb[1], lin % nb[2]];
@@ -110,7 +110,24 @@ fn block_bound(grid: &Grid, periodic: bool, period: &Vec3, lin: usize) -> f64 {
     };
     let lo: Vec3 = std::array::from_fn(|k| corner(k, b[k]));
     let hi: Vec3 = std::array::from_fn(|k| corner(k, b[k] + 1));
-    let mut best = f64::INFINITY;
+    let far2 = |q: &Vec3, shift: &[f64; 3]| -> f64 {
+        let mut s = 0.0;
+        for k in 0..3 {
+            let qk = q[k] + shift[k];
+            let e = (qk - lo[k]).abs().max((hi[k] - qk).abs());
+            s += e * e;
+        }
+        s
+    };
+    // A seed of the block itself bounds it (within the block's diagonal); a neighbour's seed is
+    // seldom better, and only empty blocks (e^-2 of them at two seeds per block) look farther.
+    let mut best = grid.pts[grid.block_range(lin)]
+        .iter()
+        .map(|q| far2(q, &[0.0; 3]))
+        .fold(f64::INFINITY, f64::min);
+    if best.is_finite() {
+        return best.sqrt() * (1.0 + 1e-12);
+    }
     for reach in 1..=2i64 {
         for dx in -reach..=reach {
             for dy in -reach..=reach {
@@ -140,13 +157,7 @@ fn block_bound(grid: &Grid, periodic: bool, period: &Vec3, lin: usize) -> f64 {
                         continue;
                     }
                     for q in &grid.pts[grid.block_range(grid.block_index(&nbk))] {
-                        let mut s = 0.0;
-                        for k in 0..3 {
-                            let qk = q[k] + shift[k];
-                            let e = (qk - lo[k]).abs().max((hi[k] - qk).abs());
-                            s += e * e;
-                        }
-                        best = best.min(s);
+                        best = best.min(far2(q, &shift));
                     }
                 }
             }
