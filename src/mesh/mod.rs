@@ -596,7 +596,8 @@ pub fn cell_cut_by_plane(t: &Tessellation, cell: &Cell, n: &Vec3, d: f64) -> Res
 ///
 /// # Errors
 /// Invalid parameters (non-positive radius, zero or non-finite normal, id out of range), or a
-/// failure computing the cells (plane selection computes every cell once).
+/// failure computing the cells (plane selection builds the cells whose certified ball meets
+/// the plane, see [`Tessellation::visit_where`]).
 pub fn selection_ids(t: &Tessellation, sel: &MeshSelection) -> Result<Vec<u32>> {
     let n = t.len() as u32;
     Ok(match sel {
@@ -633,15 +634,25 @@ pub fn selection_ids(t: &Tessellation, sel: &MeshSelection) -> Result<Vec<u32>> 
                     "plane needs a finite, non-zero normal and a finite offset",
                 ));
             }
+            // Only the cells whose certified ball meets the plane are built: the exact vertices
+            // of any other cell lie strictly on one side (the seed's own image: cells and the
+            // plane are in unwrapped coordinates, see `cell_cut_by_plane`).
+            let un = norm(normal);
             let mut ids = Vec::new();
-            t.visit(
+            t.visit_where(
                 &Selection::All,
                 Order::Id,
+                |seed, r| {
+                    let dist = (crate::geom::dot(normal, seed) - offset) / un;
+                    dist.abs() <= r + 1e-9 * (r + norm(seed) + offset.abs() / un)
+                },
                 |c| cell_cut_by_plane(t, c, normal, *offset).map(|cut| (c.id, cut)),
                 |r| {
-                    let (id, cut) = r?;
-                    if cut {
-                        ids.push(id);
+                    if let Some(r) = r {
+                        let (id, cut) = r?;
+                        if cut {
+                            ids.push(id);
+                        }
                     }
                     Ok(())
                 },
@@ -688,6 +699,48 @@ pub fn build_mesh(t: &Tessellation, sel: &MeshSelection, faces_only: bool) -> Re
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The plane selection builds only the cells near the plane and selects exactly the cells
+    /// that building every cell selects (Poisson seeds with walls and periodic, and an exact
+    /// lattice whose vertices and faces lie on the planes).
+    #[test]
+    fn plane_selection_equals_testing_every_cell() {
+        use crate::cells::Domain;
+        use crate::seeds::{Lattice, SeedSet};
+        let mut ts = Vec::new();
+        for d in [
+            Domain::walls([0.0; 3], [3.0; 3]),
+            Domain::periodic([0.0; 3], [3.0; 3]),
+        ] {
+            let s = SeedSet::poisson(800, &d.bounds, 5).unwrap();
+            ts.push(Tessellation::new(s, d).unwrap());
+            ts.push(Tessellation::lattice(Lattice::Bcc, 3, d).unwrap());
+        }
+        for t in &ts {
+            for (normal, offset) in [
+                ([0.0, 0.0, 1.0], 1.5),
+                ([1.0, 1.0, 0.0], 2.0),
+                ([0.3, -0.2, 0.9], 1.1),
+            ] {
+                let fast = selection_ids(t, &MeshSelection::Plane { normal, offset }).unwrap();
+                let mut all = Vec::new();
+                t.visit(
+                    &Selection::All,
+                    Order::Id,
+                    |c| (c.id, cell_cut_by_plane(t, c, &normal, offset).unwrap()),
+                    |(id, cut)| {
+                        if cut {
+                            all.push(id);
+                        }
+                        Ok(())
+                    },
+                )
+                .unwrap();
+                assert!(!all.is_empty());
+                assert_eq!(fast, all);
+            }
+        }
+    }
 
     fn node(g: [(i64, [i32; 3]); 4], frame: [i32; 3]) -> (VertexKey, [i32; 3]) {
         (VertexKey(g), frame)
