@@ -609,9 +609,12 @@ impl ClipCell {
                 gap(self.pz[k], lo[2], hi[2]),
             );
             // dist(v_exact, box) ≥ |gap| − e_max − √3·slack (rounding of the norm covered).
-            let d =
-                (gx * gx + gy * gy + gz * gz).sqrt() * (1.0 - 4.0 * U) - self.e_max - 1.75 * slack;
-            if d <= 0.0 || d * d * (1.0 - 4.0 * U) <= self.vr2[k] {
+            if crate::geom::predicates::vertex_ball_may_meet_box(
+                [gx, gy, gz],
+                self.e_max,
+                slack,
+                self.vr2[k],
+            ) {
                 return true;
             }
         }
@@ -649,13 +652,9 @@ impl ClipCell {
     ) -> Result<bool> {
         let l1 = r[0].abs() + r[1].abs() + r[2].abs();
         let rb = self.rmax + self.e_max;
-        // With n_e = r + δ (|δ|∞ ≤ tol) and exact vertices v_e (|v_e| ≤ rmax, |pos| ≤ rb):
-        // |n_e·v_e − fl(r·pos)| ≤ √3·tol·rb + |r|₁·e_max + γ₃|r|₁·rb, and
-        // ||n_e|²/2 − d2/2| ≤ |r|₁·tol + 1.5·tol² + 1.01u·d2. The slack below exceeds the sum
-        // term by term (√3 ≤ 1.75) and is doubled to cover the rounding of its own evaluation
-        // and of `lo`.
-        let slack =
-            2.0 * (1.75 * tol * (rb + l1 + tol) + l1 * (self.e_max + 8.0 * U * rb) + 4.0 * U * d2);
+        // With n_e = r + δ (|δ|∞ ≤ tol) and exact vertices v_e (|v_e| ≤ rmax, |pos| ≤ rb): the
+        // certified slack of the predicates (its derivation is at the function).
+        let slack = crate::geom::predicates::bisector_rejection_slack(tol, rb, l1, self.e_max, d2);
         let lo = 0.5 * d2 - slack;
         let [nx, ny, nz] = *r;
         let n = self.px.len();

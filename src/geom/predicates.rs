@@ -67,6 +67,69 @@ pub const BISECTOR_RHO: f64 = 6.0 * U;
 /// tests) rely on this bound.
 pub const CANONICAL_POSITION_BOUND: f64 = 1024.0 * U;
 
+/// A bound on the error (per coordinate) of a stored output vertex position `x` (a periodic
+/// image included) from the exact vertex, given `xm = max |x_k|`, `sm = max |seed_k|` of its
+/// cell's seed and `lmax`, the largest period plus the largest absolute coordinate of the
+/// domain's bounds: [`CANONICAL_POSITION_BOUND`] of the vertex's offset from its frame seed
+/// (at most `2(xm + sm + 2·lmax)`), plus the rounding of the frame origin, of an exact lattice's
+/// similarity and of the image shift (`8u(xm + lmax)`); four times that. What every certified
+/// filter on output positions (plane and sphere sections) allows.
+#[inline]
+pub fn stored_position_error(xm: f64, sm: f64, lmax: f64) -> f64 {
+    4.0 * (CANONICAL_POSITION_BOUND * 2.0 * (xm + sm + 2.0 * lmax) + 8.0 * U * (xm + lmax))
+}
+
+/// Certified filter of the side of an output vertex `x` against the plane `n·x = d`:
+/// `Some(±1)` when `n·x − d` is certainly of that sign for the exact vertex, given
+/// `pos_err` ([`stored_position_error`]); `None` when the exact predicate must decide.
+#[inline]
+pub fn stored_vertex_plane_side(x: &[f64; 3], pos_err: f64, n: &[f64; 3], d: f64) -> Option<i8> {
+    let val = n[0] * x[0] + n[1] * x[1] + n[2] * x[2] - d;
+    let l1 = n[0].abs() + n[1].abs() + n[2].abs();
+    let xm = x[0].abs().max(x[1].abs()).max(x[2].abs());
+    let bound = stored_plane_filter_bound(l1, pos_err, xm, d);
+    if val > bound {
+        Some(1)
+    } else if val < -bound {
+        Some(-1)
+    } else {
+        None
+    }
+}
+
+/// The bound on the error of `fl(n·x − d)` for an output vertex `x` (`xm = max |x_k|`, or a
+/// bound on it), from its position error `pos_err` ([`stored_position_error`]) and the rounding
+/// of the evaluation, with `l1 = |n|₁`.
+#[inline]
+pub fn stored_plane_filter_bound(l1: f64, pos_err: f64, xm: f64, d: f64) -> f64 {
+    l1 * pos_err + 8.0 * U * (l1 * xm + d.abs())
+}
+
+/// The slack of the clipping's bisector rejection pass (see `ClipCell::clip_bisector`): with
+/// the plane's normal `r` (`l1 = |r|₁`, each component within `tol` of the exact offset),
+/// `d2 = fl(|r|²)`, vertices within `rb` of the seed and within `e_max` of their exact
+/// positions, `fl(r·pos)` is certainly below (above) the exact `n_e·v_e` comparison value
+/// `d2/2` minus (plus) this slack only if the exact vertex is inside (beyond) the plane:
+/// `|n_e·v_e − fl(r·pos)| ≤ √3·tol·rb + |r|₁·e_max + γ₃|r|₁·rb` and
+/// `||n_e|²/2 − d2/2| ≤ |r|₁·tol + 1.5·tol² + 1.01u·d2`; the slack exceeds the sum term by
+/// term (√3 ≤ 1.75) and is doubled to cover the rounding of its own evaluation.
+#[inline(always)]
+pub fn bisector_rejection_slack(tol: f64, rb: f64, l1: f64, e_max: f64, d2: f64) -> f64 {
+    2.0 * (1.75 * tol * (rb + l1 + tol) + l1 * (e_max + 8.0 * U * rb) + 4.0 * U * d2)
+}
+
+/// Whether an exact vertex may lie in the closed ball of squared radius `vr2` around the
+/// point whose `f64` position is `gap` away from a box per axis (`gap_k ≥ 0`): the certified
+/// lower bound `|gap| − e_max − 1.75·slack` of the distance (rounding of the norm covered)
+/// against `vr2`. `false` certifies that the vertex's ball misses the box.
+#[inline(always)]
+pub fn vertex_ball_may_meet_box(gap: [f64; 3], e_max: f64, slack: f64, vr2: f64) -> bool {
+    let d = (gap[0] * gap[0] + gap[1] * gap[1] + gap[2] * gap[2]).sqrt() * (1.0 - 4.0 * U)
+        - e_max
+        - 1.75 * slack;
+    d <= 0.0 || d * d * (1.0 - 4.0 * U) <= vr2
+}
+
 /// `γ_k = k u / (1 − k u)`, the classic bound on k chained roundings; slightly enlarged.
 #[inline]
 const fn gamma(k: f64) -> f64 {

@@ -24,7 +24,7 @@
 
 use crate::cells::{Cell, GenKey, Order, Selection, Tessellation};
 use crate::error::{Error, Result};
-use crate::geom::predicates::U;
+use crate::geom::predicates;
 use crate::geom::Expansion;
 use crate::geom::{add, dot, norm, polygon_area_vector, polygon_perimeter, scale, sub, Aabb, Vec3};
 use rand::{RngExt, SeedableRng};
@@ -294,21 +294,15 @@ pub(crate) fn classify(
         let per = t.domain().period();
         std::array::from_fn(|a| v[a] + shift[a] as f64 * per[a])
     };
-    let val = dot(&pl.n, &x) - pl.d;
-    let l1 = pl.n[0].abs() + pl.n[1].abs() + pl.n[2].abs();
     let xm = x[0].abs().max(x[1].abs()).max(x[2].abs());
     let sm = cell.seed[0]
         .abs()
         .max(cell.seed[1].abs())
         .max(cell.seed[2].abs());
-    // Position error bound (absolute, per coordinate).
+    // Position error bound (absolute, per coordinate), then the certified filter.
     let pos_err = stored_position_error(xm, sm, lmax);
-    let bound = l1 * pos_err + 8.0 * U * (l1 * xm + pl.d.abs());
-    if val > bound {
-        return Ok((1, false));
-    }
-    if val < -bound {
-        return Ok((-1, false));
+    if let Some(side) = predicates::stored_vertex_plane_side(&x, pos_err, &pl.n, pl.d) {
+        return Ok((side, false));
     }
     let s = t.vertex_plane_side_shifted(cell, k, &pl.n, pl.d, shift)?;
     if s > 0 {
@@ -332,14 +326,9 @@ pub(crate) fn coordinate_reach(t: &Tessellation) -> f64 {
             .fold(0.0f64, |m, x| m.max(x.abs()))
 }
 
-/// A bound on the error (per coordinate, user units) of a stored cell vertex position `x`
-/// (periodic image included) from the exact vertex, given `xm = max |x_k|`, `sm = max |seed_k|`
-/// and `lmax` ([`coordinate_reach`]): the engine's canonical positions are within
-/// `1024·u·|v − p_m|` of the exact vertex (`p_m` the frame seed), plus the rounding of the frame
-/// origin, of an exact lattice's similarity and of the image shift; four times that.
-pub(crate) fn stored_position_error(xm: f64, sm: f64, lmax: f64) -> f64 {
-    4.0 * (1024.0 * U * 2.0 * (xm + sm + 2.0 * lmax) + 8.0 * U * (xm + lmax))
-}
+/// The bound of [`predicates::stored_position_error`] (user units), re-exported for the
+/// section modules.
+pub(crate) use crate::geom::predicates::stored_position_error;
 
 fn face_key(cell: &Cell, f: usize) -> GenKey {
     (cell.faces[f].neighbor, cell.faces[f].shift)
@@ -416,7 +405,7 @@ pub fn section_cell(
         .max(cell.seed[2].abs());
     let l1 = pl.n[0].abs() + pl.n[1].abs() + pl.n[2].abs();
     let pos_err = stored_position_error(xm, sm, lmax);
-    let bound = l1 * pos_err + 8.0 * U * (l1 * xm + pl.d.abs());
+    let bound = predicates::stored_plane_filter_bound(l1, pos_err, xm, pl.d);
     let dsh = pl.d - dot(&pl.n, &sh);
     let (mut n_above, mut n_below) = (0usize, 0usize);
     for (k, v) in cell.vertices.iter().enumerate() {
