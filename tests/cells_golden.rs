@@ -6,8 +6,10 @@
 //! `tests/golden/dump.rs`); a deliberate change of the engine's output regenerates it, and the
 //! diff is reviewed. It was checked for the tessellation invariants (volume sums equal to the
 //! box volume, twin faces with identical areas, Euler's formula: `tests/cells_invariants.rs`,
-//! `tests/lattices.rs` on the same generators); an independent cross-check of its volumes
-//! against voro++ or scipy has not been made yet.
+//! `tests/lattices.rs` on the same generators), and its volumes and face counts against an
+//! independent engine, voro++ 0.4 (`scripts/golden_crosscheck.py`, with
+//! `scripts/voropp_volumes.cc`): every cell's volume agrees to a relative 6.7·10⁻¹⁶ (Poisson)
+//! and exactly (lattices), tolerance 10⁻¹²; every face count agrees.
 
 use vorocosm::prelude::*;
 
