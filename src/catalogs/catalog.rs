@@ -126,6 +126,23 @@ impl CatalogParams {
     }
 }
 
+/// [`Survey::may_meet`] for an element whose galaxies are wrapped into a periodic box by
+/// [`wrap`]: the element's ball may stick out of the period (faces crossing the box's faces), so
+/// every periodic image of its (wrapped) centre is tried. With walls, the ball itself.
+fn may_meet_periodic(survey: &Survey, t: &Tessellation, c: &Vec3, r: f64) -> bool {
+    let d = t.domain();
+    if !d.periodic {
+        return survey.may_meet(c, r);
+    }
+    let w = wrap(c, t);
+    let l = d.bounds.size();
+    (0..27).any(|k| {
+        let s = [k % 3, (k / 3) % 3, k / 9];
+        let img: Vec3 = std::array::from_fn(|a| w[a] + (s[a] as f64 - 1.0) * l[a]);
+        survey.may_meet(&img, r)
+    })
+}
+
 fn wrap(p: &Vec3, t: &Tessellation) -> Vec3 {
     let d = t.domain();
     if !d.periodic {
@@ -218,7 +235,7 @@ where
         t,
         sel,
         &cp.sample,
-        |c, r| survey.may_meet(c, r),
+        |c, r| may_meet_periodic(survey, t, c, r),
         |gals: &[Galaxy]| -> Result<(u64, Vec<CatalogRow>, T)> {
             let mut rows = Vec::new();
             let mut inside = 0u64;
