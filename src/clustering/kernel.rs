@@ -22,12 +22,16 @@
 //!
 //! # Vectorisation
 //! The loops work on fixed chunks of [`LANES`] secondaries with straight-line lane-wise code
-//! (subtractions, fused multiply–adds, comparisons turned into 0/1 integers), which LLVM
-//! vectorises for whatever SIMD width the caller was compiled for (the pair counter dispatches
-//! to AVX-512 / AVX2+FMA builds at run time through `pulp`). Counts without averages are
-//! accumulated per edge as "pairs with r² below this edge" (no scatter, no branch); with `ravg`
-//! or weights each lane scatters into its own bin array, so floating-point sums run in a fixed
-//! order per lane.
+//! (subtractions, fused multiply–adds, comparisons), which LLVM vectorises for whatever SIMD
+//! width the caller was compiled for (the pair counter dispatches to AVX-512 / AVX2+FMA builds
+//! at run time through `pulp`). Both kernels first test each vector against the outer edge
+//! (`r² < rmax²`) and skip it when no lane is inside, then walk the edges **downwards with an
+//! early exit** (Corrfunc's backward bin search): with log bins most pairs lie in the outer one
+//! or two bins, so a vector typically needs two or three edge comparisons, not `nbins + 1`.
+//! Counts without averages are accumulated per edge as "pairs with r² below this edge"
+//! (vector counters in registers, no scatter); with `ravg` or weights each bin keeps one vector
+//! of counts, Σ r and Σ w_i w_j, added under the bin's lane mask, so every floating-point sum
+//! runs per lane in a fixed order.
 
 use pulp::Simd;
 
@@ -60,15 +64,13 @@ pub struct Acc {
     ne: usize,
     /// Counts-only mode: for each edge `e`, per lane, the number of candidates with `r² < e²`.
     below: Vec<[u64; LANES]>,
-    /// Full mode: per lane (lane-major, `ne + 1` slots each), counts by slot, where slot `k`
-    /// holds the candidates with exactly `k` squared edges `≤ r²` (bin `k − 1` for
-    /// `1 ≤ k ≤ nbins`).
-    cnt: Vec<u64>,
-    /// Full mode: Σ r by slot.
-    rsum: Vec<f64>,
-    /// Full mode: Σ w_i w_j by slot.
-    wsum: Vec<f64>,
-    /// Whether the full (scatter) mode is in use.
+    /// Full mode: per bin, per lane, the pair count.
+    cnt: Vec<[u64; LANES]>,
+    /// Full mode: per bin, per lane, Σ r.
+    rsum: Vec<[f64; LANES]>,
+    /// Full mode: per bin, per lane, Σ w_i w_j.
+    wsum: Vec<[f64; LANES]>,
+    /// Whether the full (per-bin masked sums) mode is in use.
     pub full: bool,
 }
 
@@ -118,11 +120,11 @@ impl BinSums {
 }
 
 impl Acc {
-    /// Accumulators for `ne` edges; `full` selects the scatter mode (needed for `ravg` and
-    /// weights).
+    /// Accumulators for `ne` edges; `full` selects the per-bin sums mode (needed for `ravg`
+    /// and weights).
     pub fn new(ne: usize, full: bool) -> Acc {
         let full = full || ne > MAX_FAST_EDGES;
-        let slots = if full { LANES * (ne + 1) } else { 0 };
+        let nb = if full { ne - 1 } else { 0 };
         Acc {
             ne,
             below: if full {
@@ -130,9 +132,9 @@ impl Acc {
             } else {
                 vec![[0; LANES]; ne]
             },
-            cnt: vec![0; slots],
-            rsum: vec![0.0; slots],
-            wsum: vec![0.0; slots],
+            cnt: vec![[0; LANES]; nb],
+            rsum: vec![[0.0; LANES]; nb],
+            wsum: vec![[0.0; LANES]; nb],
             full,
         }
     }
@@ -141,18 +143,16 @@ impl Acc {
     pub fn flush(&mut self, out: &mut BinSums) {
         let nb = self.ne - 1;
         if self.full {
-            let stride = self.ne + 1;
-            for l in 0..LANES {
-                for b in 0..nb {
-                    let k = l * stride + b + 1;
-                    out.npairs[b] += self.cnt[k];
-                    out.rsum[b] += self.rsum[k];
-                    out.wsum[b] += self.wsum[k];
+            for b in 0..nb {
+                for l in 0..LANES {
+                    out.npairs[b] += self.cnt[b][l];
+                    out.rsum[b] += self.rsum[b][l];
+                    out.wsum[b] += self.wsum[b][l];
                 }
             }
-            self.cnt.iter_mut().for_each(|c| *c = 0);
-            self.rsum.iter_mut().for_each(|c| *c = 0.0);
-            self.wsum.iter_mut().for_each(|c| *c = 0.0);
+            self.cnt.iter_mut().for_each(|c| *c = [0; LANES]);
+            self.rsum.iter_mut().for_each(|c| *c = [0.0; LANES]);
+            self.wsum.iter_mut().for_each(|c| *c = [0.0; LANES]);
         } else {
             for b in 0..nb {
                 let (lo, hi) = (&self.below[b], &self.below[b + 1]);
@@ -161,6 +161,22 @@ impl Acc {
             }
             self.below.iter_mut().for_each(|c| *c = [0; LANES]);
         }
+    }
+}
+
+/// `true` when some lane of the mask is set (a bit mask on AVX-512, a lane vector on AVX2,
+/// a `bool` on the scalar path).
+#[inline(always)]
+fn any_lane<S: Simd>(m: S::m64s) -> bool {
+    let b = bytemuck::bytes_of(&m);
+    if b.len() == 1 {
+        b[0] != 0
+    } else if b.len() % 8 == 0 {
+        b.chunks_exact(8).fold(0u64, |a, c| {
+            a | u64::from_ne_bytes(c.try_into().unwrap_or([0; 8]))
+        }) != 0
+    } else {
+        b.iter().any(|&v| v != 0)
     }
 }
 
@@ -230,7 +246,12 @@ fn run_counts<S: Simd, const SHIFT: bool, const NE: usize>(
 ) {
     let l = S::F64_LANES;
     let nsub = LANES / l;
-    let t: [S::f64s; NE] = std::array::from_fn(|e| simd.splat_f64s(e2[e]));
+    // A loop, not `array::from_fn`: a closure would not inherit the caller's target features
+    // (callgrind showed the splats as out-of-line calls).
+    let mut t = [simd.splat_f64s(0.0); NE];
+    for e in 0..NE {
+        t[e] = simd.splat_f64s(e2[e]);
+    }
     let zero = simd.splat_u64s(0);
     let one = simd.splat_u64s(1);
     let mut acc: [[S::u64s; LANES]; NE] = [[zero; LANES]; NE];
@@ -260,8 +281,12 @@ fn run_counts<S: Simd, const SHIFT: bool, const NE: usize>(
         let (vz, _) = S::as_simd_f64s(cz);
         for k in 0..nsub {
             let r2 = vec_r2::<S, SHIFT>(simd, pv, sv, vx[k], vy[k], vz[k]);
-            for e in 0..NE {
+            // Edges downwards; once no lane is below an edge, none is below the lower ones.
+            for e in (0..NE).rev() {
                 let m = simd.less_than_f64s(r2, t[e]);
+                if !any_lane::<S>(m) {
+                    break;
+                }
                 acc[e][k] = simd.add_u64s(acc[e][k], simd.select_u64s(m, one, zero));
             }
         }
@@ -277,8 +302,8 @@ fn run_counts<S: Simd, const SHIFT: bool, const NE: usize>(
     }
 }
 
-/// Scatter kernel: per lane, the slot of each candidate (number of squared edges ≤ r²), and
-/// counts, Σ r and Σ w_i w_j by slot.
+/// Full kernel: per bin, lane-wise counts, Σ r and Σ w_i w_j added under the bin's mask,
+/// bins found by the backward search with early exit.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn run_full<S: Simd, const SHIFT: bool, const RAVG: bool, const W: bool>(
@@ -305,9 +330,11 @@ fn run_full<S: Simd, const SHIFT: bool, const RAVG: bool, const W: bool>(
         simd.splat_f64s(s[1]),
         simd.splat_f64s(s[2]),
     ];
-    let ne = acc.ne;
-    let stride = ne + 1;
+    let nb = acc.ne - 1;
+    let top = simd.splat_f64s(e2[nb]);
+    let pwv = simd.splat_f64s(pw);
     let (zero, one) = (simd.splat_u64s(0), simd.splat_u64s(1));
+    let zf = simd.splat_f64s(0.0);
     let n = xs.len().min(ys.len()).min(zs.len());
     let mut j = 0;
     while j < n {
@@ -319,30 +346,48 @@ fn run_full<S: Simd, const SHIFT: bool, const RAVG: bool, const W: bool>(
             pad = load_chunk(xs, ys, zs, j);
             (&pad.0[..], &pad.1[..], &pad.2[..])
         };
+        let wpad;
+        let cw: &[f64] = if !W {
+            &[0.0; LANES]
+        } else if full_chunk && j + LANES <= ws.len() {
+            &ws[j..j + LANES]
+        } else {
+            let mut t = [0.0; LANES];
+            let m = ws.len().min(n).saturating_sub(j).min(LANES);
+            t[..m].copy_from_slice(&ws[j..j + m]);
+            wpad = t;
+            &wpad[..]
+        };
         let (vx, _) = S::as_simd_f64s(cx);
         let (vy, _) = S::as_simd_f64s(cy);
         let (vz, _) = S::as_simd_f64s(cz);
+        let (vw, _) = S::as_simd_f64s(cw);
         for k in 0..nsub {
             let r2 = vec_r2::<S, SHIFT>(simd, pv, sv, vx[k], vy[k], vz[k]);
-            let mut idx = simd.splat_u64s(0);
-            for &t in &e2[..ne] {
-                let m = simd.greater_than_or_equal_f64s(r2, simd.splat_f64s(t));
-                idx = simd.add_u64s(idx, simd.select_u64s(m, one, zero));
+            let mut rem = simd.less_than_f64s(r2, top);
+            if !any_lane::<S>(rem) {
+                continue;
             }
-            let rv = if RAVG { simd.sqrt_f64s(r2) } else { r2 };
-            let iv: &[u64] = bytemuck::cast_slice(std::slice::from_ref(&idx));
-            let rs: &[f64] = bytemuck::cast_slice(std::slice::from_ref(&rv));
-            for i in 0..l {
-                let lane = k * l + i;
-                let slot = lane * stride + (iv[i] as usize).min(ne);
-                acc.cnt[slot] += 1;
+            let rv = if RAVG { simd.sqrt_f64s(r2) } else { zf };
+            let wv = if W { simd.mul_f64s(pwv, vw[k]) } else { zf };
+            for b in (0..nb).rev() {
+                let ge = simd.greater_than_or_equal_f64s(r2, simd.splat_f64s(e2[b]));
+                let inb = simd.and_m64s(rem, ge);
+                {
+                    let c = &mut S::as_mut_simd_u64s(&mut acc.cnt[b]).0[k];
+                    *c = simd.add_u64s(*c, simd.select_u64s(inb, one, zero));
+                }
                 if RAVG {
-                    acc.rsum[slot] += rs[i];
+                    let c = &mut S::as_mut_simd_f64s(&mut acc.rsum[b]).0[k];
+                    *c = simd.add_f64s(*c, simd.select_f64s(inb, rv, zf));
                 }
                 if W {
-                    let jj = j + lane;
-                    let wj = if jj < n && jj < ws.len() { ws[jj] } else { 0.0 };
-                    acc.wsum[slot] += pw * wj;
+                    let c = &mut S::as_mut_simd_f64s(&mut acc.wsum[b]).0[k];
+                    *c = simd.add_f64s(*c, simd.select_f64s(inb, wv, zf));
+                }
+                rem = simd.xor_m64s(rem, inb);
+                if !any_lane::<S>(rem) {
+                    break;
                 }
             }
         }
