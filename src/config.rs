@@ -32,3 +32,25 @@ pub const PAPER_AMPLIFY: f64 = 1.2;
 
 /// Minimum number of cells of a run before a progress bar is shown (cells).
 pub const PROGRESS_MIN_CELLS: usize = 200_000;
+
+/// Default column refinement of the pair-count grid: columns are `rmax / PAIRCOUNT_REFINE`
+/// wide in x and y (dimensionless). 3 examines ~1.55 candidates per pair found.
+pub const PAIRCOUNT_REFINE: usize = 3;
+
+/// Maximum number of grid columns per axis of the pair counter (columns).
+pub const PAIRCOUNT_MAX_COLUMNS_PER_AXIS: usize = 4096;
+
+/// Seeds of the paper's thick-face correlation experiment (Fig. "correlation": N_s = 12).
+pub const CLUSTERING_PAPER_SEEDS: usize = 12;
+
+/// Side of the paper's thick-face correlation box (Mpc; 96.24 Mpc with h = 0.623).
+pub const CLUSTERING_PAPER_SIDE_MPC: f64 = 96.24;
+
+/// Gaussian thickness σ of the paper's thick faces (Mpc).
+pub const CLUSTERING_PAPER_SIGMA_MPC: f64 = 0.8;
+
+/// The paper's fitted slope γ of ξ on thick faces (dimensionless).
+pub const CLUSTERING_PAPER_GAMMA: f64 = 2.04;
+
+/// The paper's fitted correlation length r_G on thick faces (Mpc).
+pub const CLUSTERING_PAPER_R_G_MPC: f64 = 5.08;

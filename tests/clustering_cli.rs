@@ -39,6 +39,31 @@ fn corr(args: &[&str]) -> std::process::Output {
 }
 
 #[test]
+fn old_plot_option_is_an_alias_of_figure() {
+    let d = dir("alias");
+    let data = d.join("box.csv");
+    write_points(&data, 300, 20.0, "");
+    let plot = d.join("old.png");
+    let o = corr(&[
+        "--data",
+        data.to_str().unwrap(),
+        "--periodic",
+        "--side",
+        "20",
+        "--rmin",
+        "1",
+        "--rmax",
+        "5",
+        "--nbins",
+        "4",
+        "--plot",
+        plot.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(plot.exists() && d.join("old.svg").exists());
+}
+
+#[test]
 fn periodic_box_table_and_plot() {
     let d = dir("ok");
     let data = d.join("box.csv");
@@ -62,7 +87,7 @@ fn periodic_box_table_and_plot() {
         "8",
         "--out",
         out.to_str().unwrap(),
-        "--plot",
+        "--figure",
         plot.to_str().unwrap(),
         "--summary",
         "--threads",

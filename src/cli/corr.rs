@@ -14,7 +14,7 @@ use vorocosm::clustering::{correlate, Analysis, Bins, Boundary, Estimator, Point
 #[command(after_help = "Examples:
   vorocosm corr --data box.csv --periodic --side 100 --rmin 0.5 --rmax 20 --nbins 12 --log --out xi.csv
   vorocosm corr --data sdss.fits --sky ra,dec,z --weights weight --random-factor 3 \\
-      --rmin 1 --rmax 50 --nbins 15 --log --jackknife 25 --fit 1,20 --out xi.csv --plot xi.png --summary")]
+      --rmin 1 --rmax 50 --nbins 15 --log --jackknife 25 --fit 1,20 --out xi.csv --figure xi.png --summary")]
 pub struct CorrArgs {
     /// Data catalogue: CSV (header row naming the columns) or FITS binary table.
     #[arg(long, value_name = "FILE")]
@@ -81,8 +81,8 @@ pub struct CorrArgs {
     /// Output table (CSV): rmin,rmax,ravg,npairs,weightavg,xi,sigma_xi,DD,DR,RR.
     #[arg(long, value_name = "xi.csv")]
     pub out: Option<PathBuf>,
-    /// Log–log plot: FILE.png and FILE.svg.
-    #[arg(long, value_name = "FILE")]
+    /// Log–log figure: FILE.png and FILE.svg beside it (`--plot` is an old alias).
+    #[arg(long = "figure", alias = "plot", value_name = "FILE.png")]
     pub plot: Option<PathBuf>,
     /// Print a JSON summary on stdout.
     #[arg(long)]

@@ -162,19 +162,37 @@ pub fn power_law_over_realisations<F>(
 where
     F: Fn(u64) -> Result<(Points, Option<Points>)>,
 {
+    power_law_over_realisations_with(make, seeds, analysis).map(|(s, _)| s)
+}
+
+/// As [`power_law_over_realisations`], also returning every realisation's [`XiResult`] (for
+/// mean curves and figures).
+///
+/// # Errors
+/// As [`power_law_over_realisations`].
+pub fn power_law_over_realisations_with<F>(
+    make: F,
+    seeds: &[u64],
+    analysis: &Analysis,
+) -> Result<(RealisationStats, Vec<XiResult>)>
+where
+    F: Fn(u64) -> Result<(Points, Option<Points>)>,
+{
     if analysis.fit.is_none() {
         return Err(Error::param("fit", "the analysis needs a fit range"));
     }
     let mut fits = Vec::new();
     let mut failed = Vec::new();
+    let mut results = Vec::new();
     for &s in seeds {
         let (data, randoms) = make(s)?;
         let r = correlate(&data, None, randoms.as_ref(), analysis)?;
-        match r.fit {
+        match &r.fit {
             Some(Ok(f)) => fits.push((s, f.gamma, f.r0)),
-            Some(Err(e)) => failed.push((s, e)),
+            Some(Err(e)) => failed.push((s, e.clone())),
             None => failed.push((s, "no fit".into())),
         }
+        results.push(r);
     }
     if fits.is_empty() {
         return Err(Error::param("fit", "no realisation could be fitted"));
@@ -194,12 +212,15 @@ where
     };
     let (gm, gs) = stat(0);
     let (rm, rs) = stat(1);
-    Ok(RealisationStats {
-        gamma_mean: gm,
-        gamma_sd: gs,
-        r0_mean: rm,
-        r0_sd: rs,
-        fits,
-        failed,
-    })
+    Ok((
+        RealisationStats {
+            gamma_mean: gm,
+            gamma_sd: gs,
+            r0_mean: rm,
+            r0_sd: rs,
+            fits,
+            failed,
+        },
+        results,
+    ))
 }

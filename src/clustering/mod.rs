@@ -11,6 +11,8 @@
 //! * [`fit`] — the power-law fit (r_G, γ) by generalised least squares.
 //! * [`experiments`] — the SDSS DR7 ξ(s) and γ, r_G over mock realisations.
 //! * [`randoms`] — random catalogues (box, survey footprint, shuffled) and jackknife regions.
+//! * [`voronoi`] — ξ of galaxies on the exact Voronoi faces, edges and vertices (the paper's
+//!   thick-face experiment over realisations; the vertex pair correlation).
 //!
 //! See `docs/clustering.md` for conventions, the Corrfunc comparison and the SDSS result.
 
@@ -23,6 +25,7 @@ pub mod kernel;
 pub mod paircount;
 pub mod points;
 pub mod randoms;
+pub mod voronoi;
 
 pub use analysis::{correlate, Analysis, XiResult};
 pub use bins::Bins;
@@ -33,9 +36,4 @@ pub use paircount::{
 };
 pub use points::{Boundary, Points};
 
-/// Default column refinement of the pair-count grid: columns are `rmax / PAIRCOUNT_REFINE`
-/// wide in x and y (dimensionless). 3 examines ~1.55 candidates per pair found.
-pub const PAIRCOUNT_REFINE: usize = 3;
-
-/// Maximum number of grid columns per axis of the pair counter (columns).
-pub const PAIRCOUNT_MAX_COLUMNS_PER_AXIS: usize = 4096;
+pub use crate::config::{PAIRCOUNT_MAX_COLUMNS_PER_AXIS, PAIRCOUNT_REFINE};

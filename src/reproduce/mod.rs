@@ -10,6 +10,8 @@
 
 pub mod catalogs;
 
+pub mod clustering;
+
 pub mod lattice;
 
 use crate::cells::stats::CellStats;
@@ -50,6 +52,8 @@ pub struct ReproduceConfig {
     pub section_triples: usize,
     /// The lattice-method experiments (`reproduce::lattice`).
     pub lattice: lattice::LatticeConfig,
+    /// The correlation-function experiments (`reproduce::clustering`).
+    pub clustering: clustering::ClusteringConfig,
 }
 
 /// A sample statistic beside the model's.
@@ -171,6 +175,7 @@ impl ReproduceConfig {
             100_000,
             "random triples of planes",
         )?;
+        self.clustering.validate()?;
         Ok(())
     }
 
@@ -204,6 +209,7 @@ impl Default for ReproduceConfig {
             section_seeds: 30_000,
             section_triples: 41,
             lattice: Default::default(),
+            clustering: Default::default(),
         }
     }
 }
@@ -449,6 +455,8 @@ pub struct ReproduceReport {
     pub catalogs: Option<catalogs::CatalogsOutcome>,
     /// The paper's lattice method against the exact engine.
     pub lattice: Option<lattice::LatticeOutcome>,
+    /// Correlation functions of face/edge/vertex galaxies and of the SDSS sample.
+    pub clustering: Option<clustering::ClusteringOutcome>,
     /// Experiments of the paper not yet available in this build.
     pub not_yet: Vec<String>,
 }
@@ -652,8 +660,15 @@ pub fn run_reproduce(
     )?;
     on_phase("the paper's lattice method");
     let lattice_outcome = lattice::run_lattice(&cfg.lattice, cfg.seed, out_dir)?;
+    on_phase("correlation functions");
+    let clustering_outcome = clustering::run_clustering(
+        &cfg.clustering,
+        cfg.seed,
+        out_dir,
+        Some(Path::new("../shared/data/sdss-dr7-vollim.fits")),
+    )?;
     on_phase("writing the report");
-    let not_yet = vec!["correlation function".to_string()];
+    let not_yet: Vec<String> = Vec::new();
     let rep = ReproduceReport {
         format: "vorocosm-reproduce-summary".into(),
         format_version: SUMMARY_FORMAT_VERSION,
@@ -669,6 +684,7 @@ pub fn run_reproduce(
         stereology: Some(stereo),
         catalogs: Some(cats),
         lattice: Some(lattice_outcome),
+        clustering: Some(clustering_outcome),
         not_yet,
     };
     let mut md = String::new();
@@ -796,9 +812,14 @@ pub fn run_reproduce(
     if let Some(l) = &rep.lattice {
         let _ = writeln!(md, "{}", lattice::report_md(l));
     }
-    let _ = writeln!(md, "## Not yet available\n");
-    for s in &rep.not_yet {
-        let _ = writeln!(md, "- {s}");
+    if let Some(c) = &rep.clustering {
+        let _ = writeln!(md, "{}", clustering::report_md(c));
+    }
+    if !rep.not_yet.is_empty() {
+        let _ = writeln!(md, "## Not yet available\n");
+        for s in &rep.not_yet {
+            let _ = writeln!(md, "- {s}");
+        }
     }
     let write = |name: &str, text: &str| {
         let p = out_dir.join(name);
