@@ -15,6 +15,7 @@ mod build;
 mod cell;
 mod clip;
 mod domain;
+mod finish;
 pub mod frame;
 pub mod stats;
 pub mod validate;

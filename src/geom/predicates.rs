@@ -46,7 +46,7 @@
 //! assert_eq!(orient3d_sign([0.,0.,0.], [1.,0.,0.], [0.,1.,0.], [0.2,0.2,1.0]), -1);
 //! ```
 
-use super::expansion::{det3, two_diff, two_product, two_sum, Expansion};
+use super::expansion::{det3, two_diff, two_product, two_sum, Dd, Expansion};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Unit roundoff of binary64, 2^-53.
@@ -57,9 +57,15 @@ pub const U: f64 = f64::EPSILON / 2.0;
 const BOUND_INFLATION: f64 = 1.0 + 64.0 * U;
 
 /// Bound on `rho` of every unshifted bisector (see [`FPlane::bisector_unshifted`]):
-/// `max(c, (c(6 + 3c)/(1 − 3u) + γ₃)·inflation)·(1 + 2u)` with `c = u(1+4u)`, rounded up
-/// generously (the second term is about `9u`; this is `10u`).
-pub const BISECTOR_RHO: f64 = 10.0 * U;
+/// `max(c, ((1+√3)c + 3c²)/(1 − 3u) + γ₃)·inflation·(1 + 2u)` with `c = u(1+4u)`, about
+/// `5.74u`, rounded up to `6u`.
+pub const BISECTOR_RHO: f64 = 6.0 * U;
+
+/// Relative accuracy of canonical vertex positions: every position the engine outputs
+/// ([`canonical_vertex_position`]) is within `CANONICAL_POSITION_BOUND·|v|` of the exact vertex
+/// `v` (in its frame). Certified filters on output positions (e.g. the plane sections' extent
+/// tests) rely on this bound.
+pub const CANONICAL_POSITION_BOUND: f64 = 1024.0 * U;
 
 /// `γ_k = k u / (1 − k u)`, the classic bound on k chained roundings; slightly enlarged.
 #[inline]
@@ -233,10 +239,12 @@ impl FPlane {
     /// `s = fl(r₀² + r₁² + r₂²)` as the caller already computed them: the same `n`, `d`, `mn`,
     /// `en`, `md` and `ed`, and instead of the two divisions of `rho` a constant bound on it.
     ///
-    /// With `c = u(1+4u)`: `en = c·mn`, so `en/mn = c`; and `ed/|d| ≤ c(6 + 3c)/(1 − 3u) + γ₃`
-    /// (inflated) because `|n|₁ ≤ 3 mn` and `d ≥ mn²(1 − 3u)/2`. [`BISECTOR_RHO`] exceeds both
-    /// with the rounding of `ratio` and of its own evaluation.
-    #[inline]
+    /// With `c = u(1+4u)`: `en = c·mn`, so `en/mn = c`; and, as
+    /// `ed = (c·mn·|n|₁ + 1.5c²mn² + γ₃d)·inflation` and `d ≥ |n|²(1 − 3u)/2`,
+    /// `ed/|d| ≤ (2c·mn|n|₁/|n|² + 3c²)/(1 − 3u) + γ₃` (inflated), where `mn|n|₁/|n|² ≤ (1+√3)/2`
+    /// (the maximum of `(1+a+b)/(1+a²+b²)` over `a, b ∈ [0, 1]`, at `a = b = (√3−1)/2`).
+    /// [`BISECTOR_RHO`] exceeds both with the rounding of `ratio` and of its own evaluation.
+    #[inline(always)]
     pub fn bisector_unshifted(r: &[f64; 3], s: f64) -> FPlane {
         let mn = r[0].abs().max(r[1].abs()).max(r[2].abs());
         bisector_plane(*r, U * (1.0 + 4.0 * U) * mn, s, Some(BISECTOR_RHO))
@@ -414,6 +422,48 @@ pub fn homogeneous(a: &FPlane, b: &FPlane, c: &FPlane) -> ([f64; 4], f64, f64) {
     (h, e_hxyz, e_hw)
 }
 
+/// [`homogeneous`] with error bounds from the actual magnitudes of the cofactor terms instead of
+/// `6·mn³` and `2Σ md·mn·mn`: the same `H`, bounds that are usually several times smaller
+/// (used where a bound decides between a cheap and an expensive construction, not in the
+/// clipping's hot loop).
+///
+/// Every cofactor is a signed sum of products of one entry per row (the permanent of the
+/// absolute values sums their magnitudes). With `|n_k| ≤ A_k = |n_k| + en` and
+/// `|d| ≤ D = md + ed` for the exact coefficients too, the data error of a sum is at most
+/// `perm(A, D) − perm(|n|, |d|)` (each term's `Π(x + e) − Πx`, summed), and the rounding error of
+/// its evaluation (five roundings per term) at most `γ₆·perm(|n|, |d|)`; the permanents
+/// themselves are evaluated with at most five roundings each, covered by the factors `1 ± 8u`.
+#[inline]
+pub fn homogeneous_tight(a: &FPlane, b: &FPlane, c: &FPlane) -> ([f64; 4], f64, f64) {
+    let (h, _, _) = homogeneous(a, b, c);
+    let abs3 = |n: &[f64; 3], e: f64| [n[0].abs() + e, n[1].abs() + e, n[2].abs() + e];
+    let acr = |x: &[f64; 3], y: &[f64; 3]| {
+        [
+            x[1] * y[2] + x[2] * y[1],
+            x[2] * y[0] + x[0] * y[2],
+            x[0] * y[1] + x[1] * y[0],
+        ]
+    };
+    // (perm of the w column, max over k of perm of the k column) for entries |n| + e, |d| + e'.
+    let perms = |ea: f64, eb: f64, ec: f64, da: f64, db: f64, dc: f64| {
+        let (na, nb, nc) = (abs3(&a.n, ea), abs3(&b.n, eb), abs3(&c.n, ec));
+        let (abc, aca, aab) = (acr(&nb, &nc), acr(&nc, &na), acr(&na, &nb));
+        let pw = na[0] * abc[0] + na[1] * abc[1] + na[2] * abc[2];
+        let px: [f64; 3] = std::array::from_fn(|k| da * abc[k] + db * aca[k] + dc * aab[k]);
+        (pw, px)
+    };
+    let (pw0, px0) = perms(0.0, 0.0, 0.0, a.md, b.md, c.md);
+    let (pw1, px1) = perms(a.en, b.en, c.en, a.md + a.ed, b.md + b.ed, c.md + c.ed);
+    let (lo, hi) = (1.0 - 8.0 * U, 1.0 + 8.0 * U);
+    let g6 = gamma(6.0) * hi;
+    let e_hw = (pw1 * hi - pw0 * lo + g6 * pw0) * BOUND_INFLATION;
+    let mut e_hxyz = 0.0f64;
+    for k in 0..3 {
+        e_hxyz = e_hxyz.max((px1[k] * hi - px0[k] * lo + g6 * px0[k]) * BOUND_INFLATION);
+    }
+    (h, e_hxyz, e_hw)
+}
+
 /// The position of the vertex of planes `a, b, c` with a certified bound on its error and a
 /// certified upper bound on its exact squared distance from the origin: `Some((pos, err, r2))`,
 /// or `None` when `H_w` is too uncertain (a nearly degenerate vertex: use the exact form).
@@ -452,6 +502,155 @@ pub fn vertex_position(a: &FPlane, b: &FPlane, c: &FPlane) -> Option<([f64; 3], 
     Some((v, err, r2))
 }
 
+/// The canonical position of the vertex of planes `srcs` (in this order) in the frame of the
+/// seed at `origin`, within [`CANONICAL_POSITION_BOUND`]`·|v|` of the exact vertex `v`: the `f64`
+/// construction when its certified error is within that bound; otherwise the double-double
+/// evaluation of the same formula from the planes' exact coefficients, when its error bound
+/// (below) is; otherwise the exact homogeneous coordinates. A function of its arguments only, so
+/// every cell that computes a vertex from the same key (same planes, same order, same frame)
+/// gets the same bits.
+///
+/// The `f64` construction is [`homogeneous`] times `1/H_w`; unshifted bisectors are built as
+/// [`FPlane::bisector_unshifted`] (the bits of [`FPlane::new`]).
+///
+/// Double-double bound: the planes' coefficients are within `32u²` (relative) of the exact ones
+/// and each of the at most five chained operations of a cofactor term adds at most `7u²`, so the
+/// `g` of [`homogeneous`] becomes at most `256u²`; since the `f64` bounds use `g ≥ γ₆ ≥ 6u`, the
+/// double-double bounds are at most `43u` times the `f64` ones (`64u` is used), and the final roundings
+/// (of `hi + lo` and the division) add `4u|v|`.
+pub fn canonical_vertex_position(
+    srcs: &[PlaneSrc; 3],
+    origin: &[f64; 3],
+    period: &[f64; 3],
+) -> [f64; 3] {
+    let f = [
+        canonical_plane(&srcs[0], origin, period),
+        canonical_plane(&srcs[1], origin, period),
+        canonical_plane(&srcs[2], origin, period),
+    ];
+    // The quick bounds first, the tight ones only when those do not suffice (about one vertex
+    // in six of a Poisson tessellation), then double-double, then exact.
+    let (h, e_hxyz, e_hw) = homogeneous(&f[0], &f[1], &f[2]);
+    let w = h[3];
+    // (Written so that a NaN `w` also takes the exact route.)
+    let decided = w.abs() > 2.0 * e_hw;
+    if !decided {
+        return exact_position(srcs, origin, period);
+    }
+    let inv = 1.0 / w;
+    let v = [h[0] * inv, h[1] * inv, h[2] * inv];
+    let vn = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    // As `FVertex::position_error`, with 1/(|w| − e_hw) ≤ (1 + 2e_hw/|w|)/|w| (e_hw ≤ |w|/2) and
+    // the roundings of 1/w, the products and the square root in the last two factors.
+    let ia = inv.abs();
+    let err_of = |e_hxyz: f64, e_hw: f64| {
+        ((1.7321 * e_hxyz + vn * e_hw) * ia * (1.0 + 2.0 * e_hw * ia) * (1.0 + 8.0 * U)
+            + 6.0 * U * vn)
+            * BOUND_INFLATION
+    };
+    if err_of(e_hxyz, e_hw) <= CANONICAL_POSITION_BOUND * vn {
+        return v;
+    }
+    let (_, e_hxyz, e_hw) = homogeneous_tight(&f[0], &f[1], &f[2]);
+    let err = err_of(e_hxyz, e_hw);
+    if err <= CANONICAL_POSITION_BOUND * vn {
+        return v;
+    }
+    // Ill-conditioned (condition ≳ 10³): double-double, so volumes stay accurate for clustered
+    // seeds. With `err ≤ |v|/2` the exact `|v_e| ≥ |v|/2`, and the bound `64u·err + 4u|v_dd|` is
+    // below `70u|v_e|`.
+    if err <= 0.5 * vn {
+        let x: [DdPlane; 3] = std::array::from_fn(|i| DdPlane::new(&srcs[i], origin, period));
+        let h = dd_homogeneous(&x[0], &x[1], &x[2]);
+        let w = h[3].to_f64();
+        return [h[0].to_f64() / w, h[1].to_f64() / w, h[2].to_f64() / w];
+    }
+    exact_position(srcs, origin, period)
+}
+
+/// [`FPlane::new`] of `src`; unshifted bisectors through [`FPlane::bisector_unshifted`] (the
+/// same bits of `n` and `d`, without the divisions).
+#[inline(always)]
+fn canonical_plane(src: &PlaneSrc, origin: &[f64; 3], period: &[f64; 3]) -> FPlane {
+    if let PlaneSrc::Bisector {
+        q,
+        shift: [0, 0, 0],
+    } = *src
+    {
+        let r = [q[0] - origin[0], q[1] - origin[1], q[2] - origin[2]];
+        FPlane::bisector_unshifted(&r, r[0] * r[0] + r[1] * r[1] + r[2] * r[2])
+    } else {
+        FPlane::new(src, origin, period)
+    }
+}
+
+/// The position from the exact homogeneous coordinates (nearly degenerate vertices).
+#[cold]
+#[inline(never)]
+fn exact_position(srcs: &[PlaneSrc; 3], origin: &[f64; 3], period: &[f64; 3]) -> [f64; 3] {
+    let x: [XPlane; 3] = std::array::from_fn(|i| XPlane::new(&srcs[i], origin, period));
+    let h = exact_vertex(&x[0], &x[1], &x[2]);
+    let w = h[3].estimate();
+    [
+        h[0].estimate() / w,
+        h[1].estimate() / w,
+        h[2].estimate() / w,
+    ]
+}
+
+/// A plane in double-double: coefficients within `32u²` (relative) of the exact ones.
+#[derive(Clone, Copy, Debug)]
+pub struct DdPlane {
+    n: [Dd; 3],
+    d: Dd,
+}
+
+impl DdPlane {
+    /// The plane of `src` for a cell with seed `p`.
+    pub fn new(src: &PlaneSrc, p: &[f64; 3], period: &[f64; 3]) -> DdPlane {
+        match *src {
+            PlaneSrc::Bisector { q, shift } => {
+                let n: [Dd; 3] = std::array::from_fn(|k| {
+                    let base = Dd::pair(two_diff(q[k], p[k]));
+                    if shift[k] == 0 {
+                        base
+                    } else {
+                        base.add(Dd::pair(two_product(shift[k] as f64, period[k])))
+                    }
+                });
+                let s = n[0].mul(n[0]).add(n[1].mul(n[1])).add(n[2].mul(n[2]));
+                DdPlane { n, d: s.half() }
+            }
+            PlaneSrc::Wall { axis, upper, w } => {
+                let x = Dd::pair(two_diff(w, p[axis]));
+                let (nk, d) = if upper { (1.0, x) } else { (-1.0, x.neg()) };
+                let n = std::array::from_fn(|k| Dd::from_f64(if k == axis { nk } else { 0.0 }));
+                DdPlane { n, d }
+            }
+        }
+    }
+}
+
+/// [`homogeneous`] in double-double (same formula, same order of operations).
+fn dd_homogeneous(a: &DdPlane, b: &DdPlane, c: &DdPlane) -> [Dd; 4] {
+    let (na, nb, nc) = (&a.n, &b.n, &c.n);
+    let cr = |x: &[Dd; 3], y: &[Dd; 3]| -> [Dd; 3] {
+        [
+            x[1].mul(y[2]).sub(x[2].mul(y[1])),
+            x[2].mul(y[0]).sub(x[0].mul(y[2])),
+            x[0].mul(y[1]).sub(x[1].mul(y[0])),
+        ]
+    };
+    let (cbc, cca, cab) = (cr(nb, nc), cr(nc, na), cr(na, nb));
+    let hw = na[0]
+        .mul(cbc[0])
+        .add(na[1].mul(cbc[1]))
+        .add(na[2].mul(cbc[2]));
+    let h: [Dd; 3] =
+        std::array::from_fn(|k| a.d.mul(cbc[k]).add(b.d.mul(cca[k])).add(c.d.mul(cab[k])));
+    [h[0], h[1], h[2], hw]
+}
+
 /// Result of a side test: the sign of `n_e·v − d_e` (+1: clipped, −1: kept).
 pub type SideSign = i8;
 
@@ -467,6 +666,76 @@ pub fn side_filtered(v: &FVertex, e: &FPlane) -> Option<SideSign> {
     } else {
         None
     }
+}
+
+/// The second stage of the side test, between the `f64` filter and the exact evaluation: the
+/// sign of `(n_e·H_xyz − d_e H_w)·sign(H_w)` for the vertex of planes `a, b, c` against plane
+/// `e` (`srcs = [a, b, c, e]`, cell seed `p`), evaluated in double-double from the planes' exact
+/// coefficients, when certified; `None` otherwise (then the exact evaluation decides; an exact
+/// zero can never be certified here).
+///
+/// Bound: each term of the polynomial is a product of one coefficient of each of the four
+/// planes; the double-double coefficients are within `32u²` (relative) of the exact ones, so a
+/// term's data error is below `129u²` of its magnitude, and its evaluation passes through at most
+/// eight double-word operations of relative error `≤ 7u²` (Joldes–Muller–Popescu), together
+/// below `256u²·P` with `P` the sum of the terms' magnitudes (computed in `f64` from the leading
+/// parts, inflated for their rounding). The same for `H_w`, whose sign is needed too. Used for
+/// nearly degenerate inputs (near-cospherical seeds, tight clusters), where it replaces most exact
+/// evaluations at a few percent of their cost.
+pub fn side_dd(srcs: [&PlaneSrc; 4], p: &[f64; 3], period: &[f64; 3]) -> Option<SideSign> {
+    let x: [DdPlane; 4] = std::array::from_fn(|i| DdPlane::new(srcs[i], p, period));
+    side_dd_vertex(&DdVertex::new(&x[0], &x[1], &x[2]), &x[3])
+}
+
+/// A vertex in double-double for [`side_dd_vertex`]: its homogeneous coordinates and the
+/// magnitude sums of their terms (cached by the clipping code per vertex).
+#[derive(Clone, Copy, Debug)]
+pub struct DdVertex {
+    h: [Dd; 4],
+    pw: f64,
+    pxyz: [f64; 3],
+}
+
+impl DdVertex {
+    /// The vertex of planes `a, b, c`.
+    pub fn new(a: &DdPlane, b: &DdPlane, c: &DdPlane) -> DdVertex {
+        let h = dd_homogeneous(a, b, c);
+        let ab = |n: &[Dd; 3]| [n[0].hi.abs(), n[1].hi.abs(), n[2].hi.abs()];
+        let (na, nb, nc) = (ab(&a.n), ab(&b.n), ab(&c.n));
+        let (da, db, dc) = (a.d.hi.abs(), b.d.hi.abs(), c.d.hi.abs());
+        let acr = |x: &[f64; 3], y: &[f64; 3]| {
+            [
+                x[1] * y[2] + x[2] * y[1],
+                x[2] * y[0] + x[0] * y[2],
+                x[0] * y[1] + x[1] * y[0],
+            ]
+        };
+        let (abc, aca, aab) = (acr(&nb, &nc), acr(&nc, &na), acr(&na, &nb));
+        let pw = na[0] * abc[0] + na[1] * abc[1] + na[2] * abc[2];
+        let pxyz: [f64; 3] = std::array::from_fn(|k| da * abc[k] + db * aca[k] + dc * aab[k]);
+        DdVertex { h, pw, pxyz }
+    }
+}
+
+/// [`side_dd`] for a cached vertex and plane.
+pub fn side_dd_vertex(v: &DdVertex, e: &DdPlane) -> Option<SideSign> {
+    let h = &v.h;
+    let val = e.n[0]
+        .mul(h[0])
+        .add(e.n[1].mul(h[1]))
+        .add(e.n[2].mul(h[2]))
+        .sub(e.d.mul(h[3]));
+    let ne = [e.n[0].hi.abs(), e.n[1].hi.abs(), e.n[2].hi.abs()];
+    let pv = ne[0] * v.pxyz[0] + ne[1] * v.pxyz[1] + ne[2] * v.pxyz[2] + e.d.hi.abs() * v.pw;
+    let k = 256.0 * U * U * (1.0 + 64.0 * U);
+    let (bw, bv) = (k * v.pw, k * pv);
+    let (w, x) = (h[3].to_f64(), val.to_f64());
+    // (Written so that NaN or an underflowing bound is never certified.)
+    if !(w.abs() > 2.0 * bw && x.abs() > 2.0 * bv && bv > 1e-290) {
+        return None;
+    }
+    let sg = |x: f64| if x > 0.0 { 1 } else { -1 };
+    Some(sg(x) * sg(w))
 }
 
 /// Exact homogeneous vertex of three exact planes (cofactors; see module docs).
@@ -853,6 +1122,55 @@ mod tests {
             }
         }
         assert!(zeros >= 1 && pos > 0 && neg > 0, "{zeros} {pos} {neg}");
+    }
+
+    /// The double-double stage never certifies a wrong sign, and decides nearly degenerate
+    /// configurations that the `f64` filter cannot (offsets of a few ulps from cospherical).
+    #[test]
+    fn dd_stage_agrees_with_exact() {
+        let per = [1.0; 3];
+        let p = [0.5, 0.5, 0.5];
+        let (a, b, c) = ([1.5, 0.5, 0.5], [0.5, 1.5, 0.5], [0.5, 0.5, 1.5]);
+        let src = [bis(a), bis(b), bis(c)];
+        let x: Vec<XPlane> = src.iter().map(|s| XPlane::new(s, &p, &per)).collect();
+        let f: Vec<FPlane> = src.iter().map(|s| FPlane::new(s, &p, &per)).collect();
+        let v = FVertex::new(&f[0], &f[1], &f[2]);
+        let (mut dd_only, mut zeros) = (0, 0);
+        for i in -30i32..=30 {
+            for j in -30i32..=30 {
+                let e = [
+                    1.5 + i as f64 * f64::EPSILON,
+                    1.5 + j as f64 * f64::EPSILON,
+                    1.5,
+                ];
+                let es = bis(e);
+                let exact = side_exact(&x[0], &x[1], &x[2], &XPlane::new(&es, &p, &per));
+                let dd = side_dd([&src[0], &src[1], &src[2], &es], &p, &per);
+                if exact == 0 {
+                    zeros += 1;
+                    assert_eq!(dd, None, "dd certified a sign on an exact zero");
+                } else if let Some(s) = dd {
+                    assert_eq!(s, exact);
+                    if side_filtered(&v, &FPlane::new(&es, &p, &per)).is_none() {
+                        dd_only += 1;
+                    }
+                }
+            }
+        }
+        assert!(zeros > 0 && dd_only > 100, "{zeros} {dd_only}");
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(8);
+        for _ in 0..5000 {
+            let pt = |rng: &mut rand_pcg::Pcg64| -> [f64; 3] {
+                std::array::from_fn(|_| rng.random::<f64>())
+            };
+            let p = pt(&mut rng);
+            let s: Vec<PlaneSrc> = (0..4).map(|_| bis(pt(&mut rng))).collect();
+            let x: Vec<XPlane> = s.iter().map(|q| XPlane::new(q, &p, &per)).collect();
+            let exact = side_exact(&x[0], &x[1], &x[2], &x[3]);
+            if let Some(d) = side_dd([&s[0], &s[1], &s[2], &s[3]], &p, &per) {
+                assert_eq!(d, exact);
+            }
+        }
     }
 
     #[test]
