@@ -39,8 +39,9 @@ pub struct StructureXiConfig {
     pub bins: (f64, f64, usize),
     /// Power-law fit range (Mpc).
     pub fit: (f64, f64),
-    /// A second fit range around ξ ≈ 1 (Mpc), refitted on the same counts.
-    pub fit_near_r_g: (f64, f64),
+    /// A second fit range (Mpc), refitted on the same counts: by default [5, 16], from where
+    /// ξ ≈ 1 to the upper end of the paper's local analysis.
+    pub fit_outer: (f64, f64),
     /// Jackknife sub-cubes per axis (k³ regions).
     pub jackknife_per_axis: usize,
     /// RNG seed of the first realisation (then +1, +2, …).
@@ -57,7 +58,7 @@ impl Default for StructureXiConfig {
             realisations: 20,
             bins: (0.5, 20.0, 12),
             fit: (1.0, 16.0),
-            fit_near_r_g: (3.0, 12.0),
+            fit_outer: (5.0, 16.0),
             jackknife_per_axis: 3,
             seed: crate::config::DEFAULT_RNG_SEED,
         }
@@ -71,9 +72,9 @@ pub struct StructureXi {
     pub label: String,
     /// γ and r_G statistics and the individual fits.
     pub stats: RealisationStats,
-    /// The same over the second fit range ([`StructureXiConfig::fit_near_r_g`]): mean and sd
+    /// The same over the second fit range ([`StructureXiConfig::fit_outer`]): mean and sd
     /// of γ, mean and sd of r_G, fits made.
-    pub near_r_g: FitSummary,
+    pub outer: FitSummary,
     /// Bin separations (mean ravg over the realisations).
     pub r: Vec<f64>,
     /// Mean ξ over the realisations.
@@ -177,7 +178,7 @@ pub fn structure_xi(
     Ok(StructureXi {
         label: label.to_string(),
         stats,
-        near_r_g: refit(&results, cfg.fit_near_r_g),
+        outer: refit(&results, cfg.fit_outer),
         r,
         xi_mean,
         xi_sd,
@@ -328,10 +329,10 @@ pub struct LatticeXiRow {
     pub lattice: FitSummary,
     /// Fits of the exact thin-face galaxies (same seeds, same number) over the main range.
     pub exact: FitSummary,
-    /// The same two over the range near r_G.
-    pub lattice_near_r_g: FitSummary,
-    /// Exact, range near r_G.
-    pub exact_near_r_g: FitSummary,
+    /// The same two over the second range ([`StructureXiConfig::fit_outer`]).
+    pub lattice_outer: FitSummary,
+    /// Exact, second range.
+    pub exact_outer: FitSummary,
     /// Bin separations (Mpc).
     pub r: Vec<f64>,
     /// Mean ξ of the face-pixel galaxies.
@@ -426,8 +427,8 @@ pub fn lattice_vs_exact_xi(cfg: &StructureXiConfig, pixels: &[usize]) -> Result<
             face_pixels: nface / n,
             lattice: fits(&lat_res),
             exact: fits(&ex_res),
-            lattice_near_r_g: refit(&lat_res, cfg.fit_near_r_g),
-            exact_near_r_g: refit(&ex_res, cfg.fit_near_r_g),
+            lattice_outer: refit(&lat_res, cfg.fit_outer),
+            exact_outer: refit(&ex_res, cfg.fit_outer),
             r,
             xi_lattice: xl,
             xi_exact: xe,

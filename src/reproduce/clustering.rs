@@ -165,8 +165,8 @@ pub struct StructureRow {
     pub r_g: (f64, f64),
     /// Realisations fitted / run.
     pub fitted: (usize, usize),
-    /// γ (mean, sd), r_G (mean, sd) over the range near r_G.
-    pub near_r_g: ((f64, f64), (f64, f64)),
+    /// γ (mean, sd), r_G (mean, sd) over the second fit range.
+    pub outer: ((f64, f64), (f64, f64)),
     /// Mean bin separations (Mpc).
     pub r: Vec<f64>,
     /// Mean ξ over the realisations.
@@ -262,9 +262,9 @@ pub fn run_clustering(
             gamma: (s.stats.gamma_mean, s.stats.gamma_sd),
             r_g: (s.stats.r0_mean, s.stats.r0_sd),
             fitted: (s.stats.fits.len(), sc.realisations),
-            near_r_g: (
-                (s.near_r_g.gamma_mean, s.near_r_g.gamma_sd),
-                (s.near_r_g.r0_mean, s.near_r_g.r0_sd),
+            outer: (
+                (s.outer.gamma_mean, s.outer.gamma_sd),
+                (s.outer.r0_mean, s.outer.r0_sd),
             ),
             r: s.r,
             xi_mean: s.xi_mean,
@@ -290,8 +290,14 @@ pub fn run_clustering(
         .iter()
         .map(|r| XiSeries {
             label: format!(
-                "{}: γ = {:.2} ± {:.2}, r_G = {:.2} ± {:.2} Mpc",
-                r.structure, r.gamma.0, r.gamma.1, r.r_g.0, r.r_g.1
+                "{}: over [{}, {}] Mpc γ = {:.2} ± {:.2}, r_G = {:.2} ± {:.2} Mpc",
+                r.structure,
+                sc.fit_outer.0,
+                sc.fit_outer.1,
+                r.outer.0 .0,
+                r.outer.0 .1,
+                r.outer.1 .0,
+                r.outer.1 .1
             ),
             r: r.r.clone(),
             xi: r.xi_mean.clone(),
@@ -306,7 +312,7 @@ pub fn run_clustering(
         label: format!("paper, thick faces: γ = {}, r_G = {} Mpc", paper.0, paper.1),
         r0: paper.1,
         gamma: paper.0,
-        range: sc.fit,
+        range: sc.fit_outer,
     }];
     plot_xi(
         &dir.join("structures_xi.png"),
@@ -420,7 +426,7 @@ pub fn report_md(o: &ClusteringOutcome) -> String {
     let c = &o.config.structures;
     let _ = writeln!(
         md,
-        "## Correlation functions\n\n{} Poisson seeds in a periodic box of side {} Mpc, {} galaxies per realisation, {} realisations; natural estimator with the analytic RR, {}³ jackknife regions, GLS power-law fits over [{}, {}] Mpc and [{}, {}] Mpc. The paper (thick faces, σ = 0.8 Mpc): γ = {}, r_G = {} Mpc. Figure `clustering/structures_xi.png`, table `clustering/structures_xi.csv`. {:.1} s.\n\n| galaxies on | γ (mean ± sd) | r_G Mpc (mean ± sd) | fitted | γ near r_G | r_G near r_G (Mpc) |\n|---|---|---|---|---|---|",
+        "## Correlation functions\n\n{} Poisson seeds in a periodic box of side {} Mpc, {} galaxies per realisation, {} realisations; natural estimator with the analytic RR, {}³ jackknife regions, GLS power-law fits over [{}, {}] Mpc and [{}, {}] Mpc. The paper (thick faces, σ = 0.8 Mpc): γ = {}, r_G = {} Mpc. Figure `clustering/structures_xi.png`, table `clustering/structures_xi.csv`. {:.1} s.\n\n| galaxies on | γ (mean ± sd), first range | r_G Mpc (mean ± sd) | fitted | γ, second range | r_G Mpc, second range |\n|---|---|---|---|---|---|",
         c.seeds,
         c.side,
         c.galaxies,
@@ -428,8 +434,8 @@ pub fn report_md(o: &ClusteringOutcome) -> String {
         c.jackknife_per_axis,
         c.fit.0,
         c.fit.1,
-        c.fit_near_r_g.0,
-        c.fit_near_r_g.1,
+        c.fit_outer.0,
+        c.fit_outer.1,
         o.paper.0,
         o.paper.1,
         o.seconds
@@ -445,16 +451,16 @@ pub fn report_md(o: &ClusteringOutcome) -> String {
             r.r_g.1,
             r.fitted.0,
             r.fitted.1,
-            r.near_r_g.0 .0,
-            r.near_r_g.0 .1,
-            r.near_r_g.1 .0,
-            r.near_r_g.1 .1
+            r.outer.0 .0,
+            r.outer.0 .1,
+            r.outer.1 .0,
+            r.outer.1 .1
         );
     }
     if !o.lattice.is_empty() {
         let _ = writeln!(
             md,
-            "\nThe lattice method's galaxies (face pixels, 6-neighbourhood, voxel centres; {} of them drawn per realisation) against the same number on the exact faces, same seeds (table `clustering/lattice_xi.csv`):\n\n| pixels | δ (Mpc) | face pixels | γ lattice | γ exact | r_G lattice | r_G exact | ξ_lat/ξ_exact − 1, first bin | same, at r ≈ r_G |\n|---|---|---|---|---|---|---|---|---|",
+            "\nThe lattice method's galaxies (face pixels, 6-neighbourhood, voxel centres; {} of them drawn per realisation) against the same number on the exact faces, same seeds (table `clustering/lattice_xi.csv`):\n\n| pixels | δ (Mpc) | face pixels | γ lattice (second range) | γ exact | r_G lattice (Mpc) | r_G exact | ξ_lat/ξ_exact − 1, first bin | same, at r ≈ r_G |\n|---|---|---|---|---|---|---|---|---|",
             c.galaxies
         );
         for l in &o.lattice {
@@ -473,14 +479,14 @@ pub fn report_md(o: &ClusteringOutcome) -> String {
                 l.pixels,
                 l.delta,
                 l.face_pixels,
-                l.lattice.gamma_mean,
-                l.lattice.gamma_sd,
-                l.exact.gamma_mean,
-                l.exact.gamma_sd,
-                l.lattice.r0_mean,
-                l.lattice.r0_sd,
-                l.exact.r0_mean,
-                l.exact.r0_sd,
+                l.lattice_outer.gamma_mean,
+                l.lattice_outer.gamma_sd,
+                l.exact_outer.gamma_mean,
+                l.exact_outer.gamma_sd,
+                l.lattice_outer.r0_mean,
+                l.lattice_outer.r0_sd,
+                l.exact_outer.r0_mean,
+                l.exact_outer.r0_sd,
                 l.rel_diff.first().copied().unwrap_or(f64::NAN),
                 l.rel_diff_sd.first().copied().unwrap_or(f64::NAN),
                 l.rel_diff[near],
