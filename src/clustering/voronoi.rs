@@ -147,7 +147,7 @@ pub fn structure_points(
             amount: Amount::Total(cfg.galaxies),
             thick,
             walls: false,
-            seed: seed ^ 0x5eed_0f_6a1a,
+            seed: seed ^ 0x005e_ed0f_6a1a,
         },
     )?;
     let p = wrapped_points(&g, cfg.side)?;
@@ -269,10 +269,13 @@ pub fn mean_curve(results: &[XiResult]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     (r, m, sd)
 }
 
+/// r (bin ravg), ξ, Poisson σ per bin, and the number of points.
+pub type PairCorrelation = (Vec<f64>, Vec<f64>, Vec<f64>, usize);
+
 /// The pair correlation ξ(r) of the vertices of one Poisson–Voronoi tessellation of `seeds`
 /// seeds at unit density (periodic cube of side `seeds^(1/3)`, so r is in units of the mean
-/// seed spacing λ^{−1/3}), on `nbins` linear bins over `(0, rmax]`; each vertex counted once.
-/// Returns (r, ξ, Poisson σ, number of vertices).
+/// seed spacing λ^{−1/3}), on `nbins` linear bins from half a bin width to `rmax`; each vertex
+/// counted once. Returns (r, ξ, Poisson σ, number of vertices).
 ///
 /// # Errors
 /// From the engine, the sampler and the pair counts.
@@ -281,7 +284,7 @@ pub fn vertex_pair_correlation(
     rmax: f64,
     nbins: usize,
     seed: u64,
-) -> Result<(Vec<f64>, Vec<f64>, Vec<f64>, usize)> {
+) -> Result<PairCorrelation> {
     let side = (seeds as f64).cbrt();
     let t = periodic_tessellation(seeds, side, seed)?;
     // Poisson(20) galaxies per vertex (P(no galaxy) = 2e-9), then one per vertex: the
