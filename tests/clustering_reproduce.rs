@@ -31,19 +31,35 @@ fn small_run_writes_its_files_and_skips_absent_sdss() {
     cfg.validate().unwrap();
     let missing = out.join("no-such-sdss.fits");
     let o = run_clustering(&cfg, 7, &out, Some(&missing)).unwrap();
-    for f in ["structures_xi.csv", "structures_xi.png", "structures_xi.svg", "vertex_xi.csv"] {
+    for f in [
+        "structures_xi.csv",
+        "structures_xi.png",
+        "structures_xi.svg",
+        "vertex_xi.csv",
+    ] {
         assert!(out.join("clustering").join(f).is_file(), "{f} missing");
     }
     assert!(out.join("clustering/lattice_xi.csv").is_file());
     let why = o.sdss.as_ref().unwrap_err();
-    assert!(why.starts_with("skipped") && why.contains("no-such-sdss.fits"), "{why}");
+    assert!(
+        why.starts_with("skipped") && why.contains("no-such-sdss.fits"),
+        "{why}"
+    );
     assert!(report_md(&o).contains("skipped"));
     // Sheets and lines well below the cell size (seed spacing 42 Mpc).
     let thin = &o.structures[0];
     let edges = &o.structures[2];
     assert_eq!(thin.fitted, (2, 2));
-    assert!((0.8..1.3).contains(&thin.gamma.0), "thin faces γ = {:?}", thin.gamma);
-    assert!((1.6..2.2).contains(&edges.gamma.0), "edges γ = {:?}", edges.gamma);
+    assert!(
+        (0.8..1.3).contains(&thin.gamma.0),
+        "thin faces γ = {:?}",
+        thin.gamma
+    );
+    assert!(
+        (1.6..2.2).contains(&edges.gamma.0),
+        "edges γ = {:?}",
+        edges.gamma
+    );
     // The vertex pair correlation: a damped oscillation.
     let (r, xi, _) = &o.vertex_xi;
     let at = |lo: f64, hi: f64| -> Vec<f64> {
@@ -54,8 +70,16 @@ fn small_run_writes_its_files_and_skips_absent_sdss() {
             .collect()
     };
     assert!(at(0.0, 0.3).iter().all(|&x| x > 0.5));
-    assert!(at(0.7, 0.95).iter().all(|&x| x < -0.05), "{:?}", at(0.7, 0.95));
-    assert!(at(1.45, 1.7).iter().all(|&x| x > 0.02), "{:?}", at(1.45, 1.7));
+    assert!(
+        at(0.7, 0.95).iter().all(|&x| x < -0.05),
+        "{:?}",
+        at(0.7, 0.95)
+    );
+    assert!(
+        at(1.45, 1.7).iter().all(|&x| x > 0.02),
+        "{:?}",
+        at(1.45, 1.7)
+    );
     // The lattice comparison ran and found face pixels.
     assert_eq!(o.lattice.len(), 1);
     assert!(o.lattice[0].face_pixels > 1000.0);
