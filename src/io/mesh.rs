@@ -48,8 +48,9 @@ pub fn write_mesh(path: &Path, mesh: &Mesh, format: MeshFormat) -> Result<()> {
 }
 
 /// Writes `mesh` to `path` in `format` through an [`AtomicFile`](super::output::AtomicFile):
-/// the file appears complete or not at all. `meta` goes into the VTK XML FieldData (and the
-/// comment lines of the other formats carry the version).
+/// the file appears complete or not at all. `meta` goes into the VTK XML FieldData, the PLY
+/// `comment` lines, the OBJ `#` lines and (as much as its 256 characters hold) the legacy VTK
+/// header line.
 ///
 /// # Errors
 /// [`Error::Io`] naming `path` (a full disk included); [`Error::param`] if ids exceed the 32-bit
@@ -72,16 +73,16 @@ pub fn write_mesh_with(
     use super::vtkxml::{write_vtk_xml, VtkEncoding as E, VtkXmlKind as K};
     super::output::write_atomic(path, |w| {
         match format {
-            MeshFormat::Vtk => super::vtk::write_vtk_legacy(w, mesh),
+            MeshFormat::Vtk => super::vtk::write_vtk_legacy_with(w, mesh, meta),
             MeshFormat::Vtu => write_vtk_xml(w, mesh, K::UnstructuredGrid, E::Binary, meta),
             MeshFormat::VtuAscii => write_vtk_xml(w, mesh, K::UnstructuredGrid, E::Ascii, meta),
             MeshFormat::VtuZlib => write_vtk_xml(w, mesh, K::UnstructuredGrid, E::Zlib, meta),
             MeshFormat::Vtp => write_vtk_xml(w, mesh, K::PolyData, E::Binary, meta),
             MeshFormat::VtpAscii => write_vtk_xml(w, mesh, K::PolyData, E::Ascii, meta),
             MeshFormat::VtpZlib => write_vtk_xml(w, mesh, K::PolyData, E::Zlib, meta),
-            MeshFormat::PlyBinary => super::ply::write_ply(w, mesh, false),
-            MeshFormat::PlyAscii => super::ply::write_ply(w, mesh, true),
-            MeshFormat::Obj => super::obj::write_obj(w, mesh),
+            MeshFormat::PlyBinary => super::ply::write_ply_with(w, mesh, false, meta),
+            MeshFormat::PlyAscii => super::ply::write_ply_with(w, mesh, true, meta),
+            MeshFormat::Obj => super::obj::write_obj_with(w, mesh, meta),
         }
         .map_err(|e| w.io_error(e))
     })

@@ -9,6 +9,7 @@
 //! * [`points`] — the one entry point for seed files: [`points::read_points`] (named
 //!   coordinate columns, an id column carried to outputs).
 //! * [`cell_table`] — the columns of the cells and faces tables of `vorocosm cells`.
+//! * [`section_table`] — the columns of the plane/sphere section and polygon tables.
 //! * [`csv`], [`ecsv`], [`fits`] — the formats themselves.
 //! * [`mesh`] (writing; the mesh model is [`crate::mesh`]), [`vtk`] (legacy and ASCII VTU),
 //!   [`vtkxml`] (binary/zlib VTU and VTP with FieldData), [`ply`], [`obj`] — face meshes.
@@ -22,6 +23,7 @@ pub mod obj;
 pub mod output;
 pub mod ply;
 pub mod points;
+pub mod section_table;
 pub mod table;
 pub mod vtk;
 pub mod vtkxml;

@@ -4,6 +4,7 @@
 //! In face mode a group holds the faces written from that cell (see [`super::mesh`]).
 
 use super::mesh::Mesh;
+use super::table::Metadata;
 use std::io::{Result, Write};
 
 /// Writes the OBJ file.
@@ -11,6 +12,15 @@ use std::io::{Result, Write};
 /// # Errors
 /// Write failures.
 pub fn write_obj<W: Write>(w: &mut W, m: &Mesh) -> Result<()> {
+    write_obj_with(w, m, &Metadata::default())
+}
+
+/// Writes the OBJ file (see [`write_obj`]) with `meta` as `# key: value` comment lines, one per
+/// entry, after the first line.
+///
+/// # Errors
+/// Write failures.
+pub fn write_obj_with<W: Write>(w: &mut W, m: &Mesh, meta: &Metadata) -> Result<()> {
     writeln!(
         w,
         "# vorocosm {} exact Voronoi {} of {} cells{}",
@@ -23,6 +33,9 @@ pub fn write_obj<W: Write>(w: &mut W, m: &Mesh) -> Result<()> {
         m.cells.len(),
         if m.periodic { ", periodic" } else { "" }
     )?;
+    for (k, v) in meta.entries() {
+        writeln!(w, "# {k}: {}", v.to_text())?;
+    }
     writeln!(w, "# {} vertices, {} faces", m.points.len(), m.n_faces())?;
     for p in &m.points {
         writeln!(w, "v {:e} {:e} {:e}", p[0], p[1], p[2])?;

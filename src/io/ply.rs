@@ -12,14 +12,24 @@
 //! twice, once per cell, each outward); in face mode each face once (see [`super::mesh`]).
 
 use super::mesh::Mesh;
+use super::table::Metadata;
 use std::io::{Result, Write};
 
 /// Writes the PLY file; `ascii` selects `format ascii 1.0`, otherwise
-/// `format binary_little_endian 1.0`.
+/// `format binary_little_endian 1.0`. The default [`Metadata`] is in the comments.
 ///
 /// # Errors
 /// Write failures.
 pub fn write_ply<W: Write>(w: &mut W, m: &Mesh, ascii: bool) -> Result<()> {
+    write_ply_with(w, m, ascii, &Metadata::default())
+}
+
+/// Writes the PLY file (see [`write_ply`]) with `meta` as `comment key: value` header lines,
+/// one per entry (plyfile: `PlyData.comments`).
+///
+/// # Errors
+/// Write failures.
+pub fn write_ply_with<W: Write>(w: &mut W, m: &Mesh, ascii: bool, meta: &Metadata) -> Result<()> {
     let wide = m.max_face_len() > 255;
     writeln!(w, "ply")?;
     writeln!(
@@ -43,6 +53,9 @@ pub fn write_ply<W: Write>(w: &mut W, m: &Mesh, ascii: bool) -> Result<()> {
         m.cells.len(),
         if m.periodic { ", periodic" } else { "" }
     )?;
+    for (k, v) in meta.entries() {
+        writeln!(w, "comment {k}: {}", v.to_text())?;
+    }
     writeln!(w, "element vertex {}", m.points.len())?;
     for c in ["x", "y", "z"] {
         writeln!(w, "property double {c}")?;

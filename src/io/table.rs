@@ -202,6 +202,23 @@ impl From<[f64; 3]> for MetaValue {
 }
 
 impl MetaValue {
+    /// The value as one line of text (for comment lines of formats without typed metadata:
+    /// PLY, OBJ, legacy VTK): strings as they are (line breaks replaced by spaces), numbers in
+    /// shortest round-trip form, points as `[x, y, z]`.
+    pub fn to_text(&self) -> String {
+        match self {
+            MetaValue::Str(s) => s.replace(['\n', '\r'], " "),
+            MetaValue::Float(x) => float_token(*x),
+            MetaValue::Vec3(v) => format!(
+                "[{}, {}, {}]",
+                float_token(v[0]),
+                float_token(v[1]),
+                float_token(v[2])
+            ),
+            other => other.to_json().to_string(),
+        }
+    }
+
     /// The value as JSON.
     pub fn to_json(&self) -> serde_json::Value {
         use serde_json::Value as J;
@@ -337,17 +354,31 @@ impl Metadata {
         self
     }
 
-    /// The unit of lengths.
+    /// Whether a length unit was declared (not the placeholder [`DEFAULT_LENGTH_UNIT`]).
+    pub fn has_length_unit(&self) -> bool {
+        self.length_unit != DEFAULT_LENGTH_UNIT
+    }
+    /// The unit of length columns: the declared length unit, or `""` (no column unit) for the
+    /// placeholder `"unit"` — astropy then reads the columns as plain numbers instead of warning
+    /// about an unknown unit; the metadata's `length_unit` still says `"unit"`.
     pub fn unit_length(&self) -> String {
-        self.length_unit.clone()
+        self.unit_power_or_none(1)
     }
-    /// The unit of areas: the length unit squared (`"Mpc2 / h2"` for `Mpc/h`, `"unit2"`).
+    /// The unit of area columns: the length unit squared (`"Mpc2 / h2"` for `Mpc/h`; `""` when
+    /// no unit was declared).
     pub fn unit_area(&self) -> String {
-        unit_power(&self.length_unit, 2)
+        self.unit_power_or_none(2)
     }
-    /// The unit of volumes: the length unit cubed.
+    /// The unit of volume columns: the length unit cubed (`""` when no unit was declared).
     pub fn unit_volume(&self) -> String {
-        unit_power(&self.length_unit, 3)
+        self.unit_power_or_none(3)
+    }
+    fn unit_power_or_none(&self, p: i32) -> String {
+        match (self.has_length_unit(), p) {
+            (false, _) => String::new(),
+            (true, 1) => self.length_unit.clone(),
+            (true, p) => unit_power(&self.length_unit, p),
+        }
     }
 
     /// All entries in the documented order (absent ones omitted).
@@ -810,6 +841,8 @@ pub struct TableWriter {
     rows: u64,
     /// FITS: byte offset of the NAXIS2 card's value and the row width.
     fits: Option<super::fits::FitsStream>,
+    /// [`TableWriter::complete`] has run: nothing more may be written.
+    completed: bool,
 }
 
 impl TableWriter {
@@ -911,6 +944,7 @@ impl TableWriter {
             enc,
             rows: 0,
             fits,
+            completed: false,
         })
     }
 
@@ -947,6 +981,9 @@ impl TableWriter {
     }
 
     fn flush_pending(&mut self) -> Result<()> {
+        if self.completed && !self.enc.buf.is_empty() {
+            return Err(Error::Internal("table: rows after complete()".into()));
+        }
         if let Some(e) = self.enc.err.take() {
             return Err(e.into_error());
         }
@@ -966,6 +1003,9 @@ impl TableWriter {
     /// # Errors
     /// [`Error::Io`] naming the file; the error of a bad row in `enc`.
     pub fn write_encoded(&mut self, enc: &mut RowEncoder) -> Result<()> {
+        if self.completed {
+            return Err(Error::Internal("table: rows after complete()".into()));
+        }
         if let Some(e) = enc.err.take() {
             return Err(e.into_error());
         }
@@ -992,13 +1032,30 @@ impl TableWriter {
     /// # Errors
     /// [`Error::Io`] naming the file; the file is then removed.
     pub fn finish(mut self) -> Result<u64> {
+        self.complete()?;
+        let rows = self.rows;
+        self.out.commit()?;
+        Ok(rows)
+    }
+
+    /// Writes pending rows, finishes the format (FITS: padding and the row count) and flushes
+    /// the file, without committing it: for runs writing several tables, which complete all
+    /// of them (so that a failing one — a full disk — is found) before committing any with
+    /// [`TableWriter::finish`]. Rows written after this are an [`Error::Internal`].
+    ///
+    /// # Errors
+    /// [`Error::Io`] naming the file.
+    pub fn complete(&mut self) -> Result<()> {
+        if self.completed {
+            return Ok(());
+        }
         self.flush_pending()?;
         if let (Some(s), Output::File(f)) = (&self.fits, &mut self.out) {
             s.finish(f, self.rows).map_err(|e| f.io_error(e))?;
         }
-        let rows = self.rows;
-        self.out.commit()?;
-        Ok(rows)
+        self.out.flush().map_err(|e| self.out.io_error(e))?;
+        self.completed = true;
+        Ok(())
     }
 }
 

@@ -14,6 +14,7 @@
 //! gives the written `f64` values bit for bit.
 
 use super::mesh::Mesh;
+use super::table::Metadata;
 use std::io::{Result, Write};
 
 /// VTK cell type of a polyhedron.
@@ -47,20 +48,66 @@ fn write_lines<W: Write, T: std::fmt::Display>(
     Ok(())
 }
 
-/// Writes the legacy VTK file (`# vtk DataFile Version 4.2`, ASCII).
+/// Writes the legacy VTK file (`# vtk DataFile Version 4.2`, ASCII) with the default
+/// [`Metadata`].
 ///
 /// # Errors
 /// Write failures.
 pub fn write_vtk_legacy<W: Write>(w: &mut W, m: &Mesh) -> Result<()> {
-    writeln!(w, "# vtk DataFile Version 4.2")?;
-    writeln!(
-        w,
-        "vorocosm {} exact Voronoi {} ({} cells{})",
-        env!("CARGO_PKG_VERSION"),
+    write_vtk_legacy_with(w, m, &Metadata::default())
+}
+
+/// The longest header line of a legacy VTK file, in bytes (the format's limit is 256).
+pub const VTK_HEADER_MAX: usize = 255;
+
+/// The legacy VTK header line: what the file holds, then as many `key=value` entries of `meta`
+/// as fit in [`VTK_HEADER_MAX`] bytes (the format has one title line and no other place
+/// for free text; the VTK XML formats carry the whole metadata as FieldData).
+pub fn vtk_header_line(m: &Mesh, meta: &Metadata) -> String {
+    let mut line = format!(
+        "{} exact Voronoi {} ({} cells{})",
+        meta.version,
         if m.faces_only { "faces" } else { "cells" },
         m.cells.len(),
         if m.periodic { ", periodic" } else { "" }
-    )?;
+    );
+    // The command line last: it is the longest and the least needed to read the numbers.
+    let mut entries: Vec<(String, String)> = meta
+        .entries()
+        .into_iter()
+        .filter(|(k, _)| k != "version" && k != "command")
+        .map(|(k, v)| (k, v.to_text()))
+        .collect();
+    if let Some(c) = &meta.command {
+        entries.push(("command".into(), c.replace(['\n', '\r'], " ")));
+    }
+    for (k, v) in entries {
+        let item = format!("; {k}={v}");
+        // Bytes, not characters: VTK reads at most 256 bytes of the line.
+        let room = VTK_HEADER_MAX.saturating_sub(line.len());
+        if item.len() <= room {
+            line.push_str(&item);
+        } else if k == "command" && room > 12 {
+            let mut cut = room - 3;
+            while !item.is_char_boundary(cut) {
+                cut -= 1;
+            }
+            line.push_str(&item[..cut]);
+            line.push_str("...");
+            break;
+        }
+    }
+    line
+}
+
+/// Writes the legacy VTK file (`# vtk DataFile Version 4.2`, ASCII) with `meta` in its header
+/// line ([`vtk_header_line`]).
+///
+/// # Errors
+/// Write failures.
+pub fn write_vtk_legacy_with<W: Write>(w: &mut W, m: &Mesh, meta: &Metadata) -> Result<()> {
+    writeln!(w, "# vtk DataFile Version 4.2")?;
+    writeln!(w, "{}", vtk_header_line(m, meta))?;
     writeln!(w, "ASCII")?;
     if m.faces_only {
         writeln!(w, "DATASET POLYDATA")?;
