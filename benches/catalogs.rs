@@ -1,5 +1,5 @@
 //! Criterion bench of the mock-catalog path (`vorocosm catalog`: galaxies on the exact faces,
-//! sky coordinates, CSV rows) against the cells-only baseline doing the face work of
+//! sky coordinates, CSV rows through `io::table::TableWriter` to /dev/null) against the cells-only baseline doing the face work of
 //! `vorocosm cells --faces` (every cell built, its face rows formatted), on the same seeds in
 //! the same run. Output bytes go to `std::io::sink()` (no disk).
 //!
@@ -10,11 +10,11 @@ use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use std::hint::black_box;
 use std::io::Write;
 use vorocosm::catalogs::catalog::{
-    catalog_columns, catalog_values, visit_catalog_with, CatalogParams,
+    catalog_columns, encode_catalog_row, visit_catalog_with, CatalogParams,
 };
-use vorocosm::catalogs::output::{Format, TableWriter, Value};
 use vorocosm::catalogs::sample::{Amount, SampleParams, Structure};
 use vorocosm::catalogs::{SkyCosmology, Survey, SurveyKind};
+use vorocosm::io::table::{Metadata, TableFormat, TableWriter};
 use vorocosm::prelude::*;
 
 fn tess(n: usize) -> Tessellation {
@@ -59,27 +59,30 @@ fn catalog(t: &Tessellation, amount: Amount) -> u64 {
         photometry: None,
         radio: None,
     };
-    let _cols = catalog_columns("Mpc/h", Structure::Faces);
-    let mut sink = std::io::sink();
+    let cols = catalog_columns("Mpc/h", Structure::Faces);
+    // The CLI's writer (io::table), on /dev/null (a device is written in place).
+    let meta = Metadata::default();
+    let mut w = TableWriter::create("/dev/null", Some(TableFormat::Csv), &cols, &meta).unwrap();
+    let proto = w.encoder();
     let mut n = 0u64;
     visit_catalog_with(
         t,
         &Selection::All,
         &cp,
         |rows| {
-            let vals: Vec<Vec<Value>> = rows
-                .iter()
-                .map(|r| catalog_values(r, Structure::Faces))
-                .collect();
-            TableWriter::encode_rows(Format::Csv, vals.iter().map(|v| v.as_slice()))
+            let mut e = proto.clone();
+            for r in rows {
+                encode_catalog_row(&mut e, r, Structure::Faces, None);
+            }
+            e
         },
-        |rows, bytes| {
+        |rows, mut e| {
             n += rows.len() as u64;
-            sink.write_all(&bytes)
-                .map_err(|e| Error::Internal(e.to_string()))
+            w.write_encoded(&mut e)
         },
     )
     .unwrap();
+    w.finish().unwrap();
     n
 }
 

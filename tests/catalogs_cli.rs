@@ -3,7 +3,7 @@
 mod cli_common;
 use cli_common::{bin, fails, run_json, tmp};
 use std::path::Path;
-use vorocosm::catalogs::output::{ColType, Column, TableWriter, Value};
+use vorocosm::io::table::{read_table, Column, Dtype, Metadata, TableWriter};
 
 fn run_ok(args: &[&str]) {
     let out = bin().args(args).output().unwrap();
@@ -81,18 +81,24 @@ fn write_seed_tables(n: usize) -> (std::path::PathBuf, std::path::PathBuf, std::
     pts.sort_by(|a, b| a.partial_cmp(b).unwrap());
     pts.dedup();
     let cols = vec![
-        Column::new("px", "Mpc/h", ColType::F64, ""),
-        Column::new("py", "Mpc/h", ColType::F64, ""),
-        Column::new("pz", "Mpc/h", ColType::F64, ""),
-        Column::new("w", "", ColType::I64, ""),
+        Column::new("px", Dtype::F64).unit("Mpc/h".to_string()),
+        Column::new("py", Dtype::F64).unit("Mpc/h".to_string()),
+        Column::new("pz", Dtype::F64).unit("Mpc/h".to_string()),
+        Column::new("w", Dtype::I64),
     ];
+    let meta = Metadata::default().with("origin", "test");
     let mut out = Vec::new();
     for name in ["seeds.csv", "seeds.ecsv", "seeds.fits"] {
         let p = tmp(name);
-        let mut w = TableWriter::create(&p, &cols, &[("origin".into(), "test".into())]).unwrap();
+        let mut w = TableWriter::create(&p, None, &cols, &meta).unwrap();
         for q in &pts {
-            w.write_row(&[Value::F(q[0]), Value::F(q[1]), Value::F(q[2]), Value::I(1)])
-                .unwrap();
+            w.row()
+                .unwrap()
+                .f64(q[0])
+                .f64(q[1])
+                .f64(q[2])
+                .i64(1)
+                .end_row();
         }
         w.finish().unwrap();
         out.push(p);
@@ -193,15 +199,25 @@ fn ecsv_and_fits_outputs_read_back() {
     }
     let t = vorocosm::io::fits::read_bintable(&fits).unwrap();
     assert_eq!(t.nrows, 700);
-    let e = vorocosm::catalogs::real::read_table(&ecsv).unwrap();
-    let c = vorocosm::catalogs::real::read_table(&csv).unwrap();
+    let e = read_table(&ecsv, &Default::default()).unwrap();
+    let c = read_table(&csv, &Default::default()).unwrap();
     for name in ["x", "ra", "redshift", "cell", "neighbor"] {
         let fc = t.scalar_column(name).unwrap();
-        assert_eq!(fc.as_slice(), c.column(name).unwrap(), "{name}");
-        assert_eq!(e.column(name).unwrap(), c.column(name).unwrap(), "{name}");
+        assert_eq!(fc, c.f64_column(name).unwrap(), "{name}");
+        assert_eq!(
+            e.f64_column(name).unwrap(),
+            c.f64_column(name).unwrap(),
+            "{name}"
+        );
     }
+    // The metadata of the run is in the ECSV and FITS headers.
+    assert!(e.meta.iter().any(|(k, v)| k == "survey" && v == "box"));
+    assert!(e
+        .meta
+        .iter()
+        .any(|(k, v)| k == "length_unit" && v == "Mpc/h"));
     let head = std::fs::read_to_string(&ecsv).unwrap();
-    assert!(head.starts_with("# %ECSV 1.0") && head.contains("unit: \"deg\""));
+    assert!(head.starts_with("# %ECSV 1.0") && head.contains("unit: deg"));
     // astropy, when installed (scripts and CI's venv), reads both with units.
     let py = std::env::var("VOROCOSM_PYTHON").unwrap_or_else(|_| "python3".into());
     let probe = std::process::Command::new(&py)
@@ -283,8 +299,13 @@ fn bad_input_exits_2_without_output() {
         ],
         "junk.fits",
     );
+    // A broken ECSV header (the io reader detects ECSV by its `# %ECSV` line).
     let e = tmp("bad.ecsv");
-    std::fs::write(&e, "x,y,z\n1,2,3\n").unwrap();
+    std::fs::write(
+        &e,
+        "# %ECSV 1.0\n# ---\n# datatype:\n# - {name: x, datatype: float64\nx y z\n1 2 3\n4 5 6\n",
+    )
+    .unwrap();
     fails(
         &[
             "catalog",

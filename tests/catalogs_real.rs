@@ -4,7 +4,7 @@
 //! the whole sample: `cargo test --release --test catalogs_real -- --ignored`.
 
 use std::path::Path;
-use vorocosm::catalogs::real::{cell_on_boundary, padded_bounds, read_table};
+use vorocosm::catalogs::real::{cell_on_boundary, padded_bounds, read_columns};
 use vorocosm::catalogs::sky::{cartesian_from_redshifts, SkyCosmology};
 use vorocosm::catalogs::Survey;
 use vorocosm::cells::{Domain, Tessellation};
@@ -22,12 +22,8 @@ fn data() -> Option<std::path::PathBuf> {
 
 fn run(patch: Option<((f64, f64), (f64, f64))>) {
     let Some(p) = data() else { return };
-    let t = read_table(&p).unwrap();
-    let (ra, dec, z) = (
-        t.column("ra").unwrap(),
-        t.column("dec").unwrap(),
-        t.column("z").unwrap(),
-    );
+    let t = read_columns(&p, &["ra", "dec", "z"]).unwrap();
+    let (ra, dec, z) = (&t[0][..], &t[1][..], &t[2][..]);
     let keep: Vec<usize> = (0..ra.len())
         .filter(|&i| match patch {
             Some(((a0, a1), (d0, d1))) => ra[i] >= a0 && ra[i] < a1 && dec[i] >= d0 && dec[i] < d1,
@@ -36,7 +32,7 @@ fn run(patch: Option<((f64, f64), (f64, f64))>) {
         .collect();
     let pick = |c: &[f64]| -> Vec<f64> { keep.iter().map(|&i| c[i]).collect() };
     let (ra, dec, z) = (pick(ra), pick(dec), pick(z));
-    assert_eq!(t.len(), 120_606);
+    assert_eq!(t[0].len(), 120_606);
     let c = SkyCosmology::euclidean(1.0).unwrap();
     let pts = cartesian_from_redshifts(&ra, &dec, &z, &c, &[0.0; 3]).unwrap();
     let b = padded_bounds(&pts);

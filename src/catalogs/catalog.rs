@@ -2,13 +2,13 @@
 //! footprint and a photometric selection, as rows of a table.
 
 use super::mags::{paper_magnitude, select_paper, select_physical, MagSampler, Photometry, Route};
-use super::output::{ColType, Column, Value};
 use super::sample::{visit_galaxies_with, Galaxy, SampleParams, SampleStats, Structure, NO_GEN};
 use super::sky::{galactic_from_icrs, sky_from_cartesian, SkyCosmology};
 use super::survey::{latitude_band, select_per_band, Survey, SurveyKind};
 use crate::cells::{Selection, Tessellation};
 use crate::error::{Error, Result};
 use crate::geom::Vec3;
+use crate::io::table::{Column, Dtype, RowEncoder};
 use rand::RngExt;
 use serde::Serialize;
 
@@ -453,117 +453,110 @@ pub fn apply_latitude_bands(rows: &[CatalogRow], db: f64, zoa_deg: f64) -> Resul
 /// The catalog table's columns for a run on `on` (edges add `gen3`, vertices `gen3`, `gen4`;
 /// both add `ngens`), with the length unit.
 pub fn catalog_columns(unit: &str, on: Structure) -> Vec<Column> {
-    use ColType::{F64, I64};
     let mut c = vec![
-        Column::new("x", unit, F64, "Cartesian x (box frame = equatorial frame)"),
-        Column::new("y", unit, F64, "Cartesian y"),
-        Column::new(
-            "z",
-            unit,
-            F64,
-            "Cartesian z (towards the north celestial pole)",
-        ),
-        Column::new("ra", "deg", F64, "right ascension seen from the observer"),
-        Column::new("dec", "deg", F64, "declination seen from the observer"),
-        Column::new("distance", unit, F64, "comoving distance from the observer"),
-        Column::new("redshift", "", F64, "cosmological redshift of the distance"),
-        Column::new(
-            "l",
-            "deg",
-            F64,
-            "galactic longitude (Hipparcos ICRS->galactic)",
-        ),
-        Column::new("b", "deg", F64, "galactic latitude"),
-        Column::new("mag", "mag", F64, "apparent magnitude (NaN without --lf)"),
-        Column::new(
-            "abs_mag",
-            "mag",
-            F64,
-            "absolute magnitude M - 5 log10 h (NaN without --lf)",
-        ),
-        Column::new(
-            "cell",
-            "",
-            I64,
-            "owner cell (seed id) that sampled the element",
-        ),
-        Column::new(
-            "neighbor",
-            "",
-            I64,
-            "faces: cell across the face (< 0: wall); edges, vertices: 2nd generator",
-        ),
-        Column::new(
-            "measure",
-            "",
-            F64,
-            "face area [unit^2] or edge length [unit]; 0 for vertices",
-        ),
-        Column::new(
-            "offset",
-            unit,
-            F64,
-            "offset from the structure (thick sampling)",
-        ),
+        Column::new("x", Dtype::F64)
+            .unit(unit.to_string())
+            .description("Cartesian x (box frame = equatorial frame)"),
+        Column::new("y", Dtype::F64)
+            .unit(unit.to_string())
+            .description("Cartesian y"),
+        Column::new("z", Dtype::F64)
+            .unit(unit.to_string())
+            .description("Cartesian z (towards the north celestial pole)"),
+        Column::new("ra", Dtype::F64)
+            .unit("deg".to_string())
+            .description("right ascension seen from the observer"),
+        Column::new("dec", Dtype::F64)
+            .unit("deg".to_string())
+            .description("declination seen from the observer"),
+        Column::new("distance", Dtype::F64)
+            .unit(unit.to_string())
+            .description("comoving distance from the observer"),
+        Column::new("redshift", Dtype::F64).description("cosmological redshift of the distance"),
+        Column::new("l", Dtype::F64)
+            .unit("deg".to_string())
+            .description("galactic longitude (Hipparcos ICRS->galactic)"),
+        Column::new("b", Dtype::F64)
+            .unit("deg".to_string())
+            .description("galactic latitude"),
+        Column::new("mag", Dtype::F64)
+            .unit("mag".to_string())
+            .description("apparent magnitude (NaN without --lf)"),
+        Column::new("abs_mag", Dtype::F64)
+            .unit("mag".to_string())
+            .description("absolute magnitude M - 5 log10 h (NaN without --lf)"),
+        Column::new("cell", Dtype::I64)
+            .description("owner cell (seed id) that sampled the element"),
+        Column::new("neighbor", Dtype::I64)
+            .description("faces: cell across the face (< 0: wall); edges, vertices: 2nd generator"),
+        Column::new("measure", Dtype::F64)
+            .description("face area [unit^2] or edge length [unit]; 0 for vertices"),
+        Column::new("offset", Dtype::F64)
+            .unit(unit.to_string())
+            .description("offset from the structure (thick sampling)"),
     ];
     if on != Structure::Faces {
-        c.push(Column::new(
-            "gen3",
-            "",
-            I64,
-            "3rd generator (sorted seed ids, walls < 0)",
-        ));
+        c.push(
+            Column::new("gen3", Dtype::I64)
+                .description("3rd generator (sorted seed ids, walls < 0)"),
+        );
     }
     if on == Structure::Vertices {
-        c.push(Column::new("gen4", "", I64, "4th generator"));
+        c.push(Column::new("gen4", Dtype::I64).description("4th generator"));
     }
     if on != Structure::Faces {
-        c.push(Column::new(
-            "ngens",
-            "",
-            I64,
-            "number of generators (degenerate elements: > 3 or 4)",
-        ));
+        c.push(
+            Column::new("ngens", Dtype::I64)
+                .description("number of generators (degenerate elements: > 3 or 4)"),
+        );
     }
     c
 }
 
-/// The row's values in [`catalog_columns`] order.
-pub fn catalog_values(r: &CatalogRow, on: Structure) -> Vec<Value> {
-    let g = |k: usize| {
-        if r.gens[k] == NO_GEN {
-            Value::I(i64::MIN)
+/// Appends the row of `r` in [`catalog_columns`] order (`ids`: the input's id of each seed, for
+/// the cell and generator columns; `None`: seed rows). Walls stay −1 … −6, a missing generator
+/// is `i64::MIN`.
+pub fn encode_catalog_row(
+    enc: &mut RowEncoder,
+    r: &CatalogRow,
+    on: Structure,
+    ids: Option<&[i64]>,
+) {
+    let id = |g: i64| -> i64 {
+        if g == NO_GEN {
+            i64::MIN
         } else {
-            Value::I(r.gens[k])
+            match (ids, usize::try_from(g)) {
+                (Some(v), Ok(i)) => v.get(i).copied().unwrap_or(g),
+                _ => g,
+            }
         }
     };
-    let mut v = vec![
-        Value::F(r.pos[0]),
-        Value::F(r.pos[1]),
-        Value::F(r.pos[2]),
-        Value::F(r.ra),
-        Value::F(r.dec),
-        Value::F(r.distance),
-        Value::F(r.redshift),
-        Value::F(r.l),
-        Value::F(r.b),
-        Value::F(r.mag),
-        Value::F(r.abs_mag),
-        Value::I(r.cell as i64),
-        g(1),
-        Value::F(r.measure),
-        Value::F(r.offset),
-    ];
+    enc.f64(r.pos[0])
+        .f64(r.pos[1])
+        .f64(r.pos[2])
+        .f64(r.ra)
+        .f64(r.dec)
+        .f64(r.distance)
+        .f64(r.redshift)
+        .f64(r.l)
+        .f64(r.b)
+        .f64(r.mag)
+        .f64(r.abs_mag)
+        .i64(id(r.cell as i64))
+        .i64(id(r.gens[1]))
+        .f64(r.measure)
+        .f64(r.offset);
     if on != Structure::Faces {
-        v.push(g(2));
+        enc.i64(id(r.gens[2]));
     }
     if on == Structure::Vertices {
-        v.push(g(3));
+        enc.i64(id(r.gens[3]));
     }
     if on != Structure::Faces {
-        v.push(Value::I(r.n_gens as i64));
+        enc.i64(r.n_gens as i64);
     }
-    v
+    enc.end_row();
 }
 
 /// Summary numbers of a catalog's redshifts, as in the paper's tables zvalori and rc3catalog:

@@ -10,13 +10,13 @@
 //! * [`survey`] — 2dFGRS, CfA2, RC3 (Zone of Avoidance, latitude weighting), SDSS DR7 footprint
 //!   from the data, box.
 //! * [`mags`] — luminosities from an LF and the flux band: the physical route and the paper's.
-//! * [`catalog`] — the pipeline from a tessellation to catalog rows; [`output`] — CSV, ECSV and
-//!   FITS tables written atomically; [`real`] — real catalogs in (FITS/ECSV/CSV, sky columns)
-//!   and the survey-boundary flags of their Voronoi cells.
+//! * [`catalog`] — the pipeline from a tessellation to catalog rows and their table columns
+//!   (written by [`crate::io::table::TableWriter`]: CSV, ECSV, FITS); [`real`] — sky columns of
+//!   real catalogs (read by [`crate::io::table::read_table`]) and the survey-boundary flags of
+//!   their Voronoi cells.
 
 pub mod catalog;
 pub mod mags;
-pub mod output;
 pub mod real;
 pub mod sample;
 pub mod sky;

@@ -1,224 +1,108 @@
-//! Real catalogs in: tables from FITS BINTABLE, ECSV or CSV files with named columns, sky
-//! coordinates (ra, dec, z) converted to comoving Cartesian positions, and the survey-boundary
-//! flags of the Voronoi cells of real galaxies.
-//!
-//! The readers here are the catalogs' stop-gap until the io layer's shared table reader lands:
-//! FITS goes through [`crate::io::fits::read_bintable`]; CSV through the `csv` crate (a header
-//! row, `#` comment lines, comma, tab or whitespace separated); ECSV (astropy's format) by
-//! skipping its `#` YAML header and reading the body with its declared delimiter (space by
-//! default).
+//! Real catalogs in: sky coordinates (ra, dec, z) of a table (read by the io layer's
+//! [`crate::io::table::read_table`]: FITS BINTABLE, ECSV or CSV) converted to comoving Cartesian
+//! positions, and the survey-boundary flags of the Voronoi cells of real galaxies. Cartesian
+//! seed files go through [`crate::io::points::read_points`].
 
 use super::sky::{cartesian_from_redshifts, SkyCosmology};
 use super::survey::Survey;
 use crate::cells::Cell;
 use crate::error::{Error, Result};
 use crate::geom::{Aabb, Vec3};
-use std::path::{Path, PathBuf};
+use crate::io::table::{read_table, ReadOptions, Table};
+use std::path::Path;
 
-/// A numeric table: named columns of equal length.
-#[derive(Clone, Debug)]
-pub struct Table {
-    /// Source file.
-    pub path: PathBuf,
-    /// Column names.
-    pub names: Vec<String>,
-    /// Columns (NaN where a field is empty or not a number).
-    pub cols: Vec<Vec<f64>>,
-}
-
-impl Table {
-    /// Rows.
-    pub fn len(&self) -> usize {
-        self.cols.first().map_or(0, |c| c.len())
-    }
-
-    /// Whether the table has no rows.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
-    /// A column by case-insensitive name.
-    ///
-    /// # Errors
-    /// [`Error::MissingColumn`] listing the columns present.
-    pub fn column(&self, name: &str) -> Result<&[f64]> {
-        self.names
-            .iter()
-            .position(|n| n.eq_ignore_ascii_case(name.trim()))
-            .map(|j| self.cols[j].as_slice())
-            .ok_or_else(|| Error::MissingColumn {
-                path: self.path.clone(),
-                name: name.to_string(),
-                found: self.names.join(", "),
-            })
-    }
-}
-
-fn fmt_err(p: &Path, line: usize, msg: impl Into<String>) -> Error {
-    Error::Format {
-        path: p.to_path_buf(),
-        line,
-        msg: msg.into(),
-    }
-}
-
-/// Reads a table by extension: `.fits`/`.fit`/`.fts` (first BINTABLE extension), `.ecsv`, or
-/// anything else as CSV.
+/// Reads the named numeric columns of a table file (only those are loaded). Every value must
+/// be finite.
 ///
 /// # Errors
-/// [`Error::Io`] for an unreadable file, [`Error::Format`] for malformed content.
-pub fn read_table(path: &Path) -> Result<Table> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .unwrap_or("")
-        .to_ascii_lowercase();
-    match ext.as_str() {
-        "fits" | "fit" | "fts" => {
-            let t = crate::io::fits::read_bintable(path)?;
-            let mut names = Vec::new();
-            let mut cols = Vec::new();
-            for (j, n) in t.names.iter().enumerate() {
-                if t.repeats[j] == 1 {
-                    if let Ok(c) = t.scalar_column(n) {
-                        names.push(n.clone());
-                        cols.push(c);
-                    }
-                }
-            }
-            Ok(Table {
-                path: path.to_path_buf(),
-                names,
-                cols,
-            })
-        }
-        "ecsv" => read_text(path, true),
-        _ => read_text(path, false),
-    }
+/// As [`read_table`]; [`Error::MissingColumn`]; [`Error::Format`] for a table without rows, a
+/// string column or a non-finite value (naming the row and column).
+pub fn read_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>> {
+    let t = read_selected(path, names.iter().map(|s| s.to_string()).collect())?;
+    names.iter().map(|n| finite_column(&t, n)).collect()
 }
 
-fn read_text(path: &Path, ecsv: bool) -> Result<Table> {
-    let bytes = std::fs::read(path).map_err(|e| Error::Io {
-        path: path.to_path_buf(),
-        source: e,
-    })?;
-    let text = String::from_utf8(bytes).map_err(|_| {
-        fmt_err(
-            path,
-            0,
-            "not a text table (binary content; FITS files need a .fits name)",
-        )
-    })?;
-    let mut delim: Option<u8> = None;
-    if ecsv {
-        if !text.trim_start().starts_with("# %ECSV") {
-            return Err(fmt_err(
-                path,
-                1,
-                "not an ECSV file (no '# %ECSV' first line)",
-            ));
-        }
-        for l in text.lines().take_while(|l| l.starts_with('#')) {
-            if let Some(rest) = l.trim_start_matches('#').trim().strip_prefix("delimiter:") {
-                let d = rest.trim().trim_matches(|c| c == '\'' || c == '"');
-                delim = d.bytes().next();
-            }
-        }
-        delim = Some(delim.unwrap_or(b' '));
+fn read_selected(path: &Path, select: Vec<String>) -> Result<Table> {
+    let t = read_table(
+        path,
+        &ReadOptions {
+            select: Some(select),
+            ..ReadOptions::default()
+        },
+    )?;
+    if t.nrows == 0 {
+        return Err(Error::Format {
+            path: path.to_path_buf(),
+            line: 0,
+            msg: "the table has no rows".into(),
+        });
     }
-    let body: Vec<(usize, &str)> = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
-        .collect();
-    let Some(&(hl, header)) = body.first() else {
-        return Err(fmt_err(path, 0, "no header row"));
-    };
-    let d = delim.unwrap_or(if header.contains(',') {
-        b','
-    } else if header.contains('\t') {
-        b'\t'
-    } else {
-        b' '
-    });
-    let split = |l: &str| -> Vec<String> {
-        if d == b' ' {
-            l.split_whitespace()
-                .map(|s| s.trim_matches('"').to_string())
-                .collect()
-        } else {
-            l.split(d as char)
-                .map(|s| s.trim().trim_matches('"').to_string())
-                .collect()
-        }
-    };
-    let names = split(header);
-    if names.iter().all(|n| n.parse::<f64>().is_ok()) {
-        return Err(fmt_err(
-            path,
-            hl + 1,
-            "the first row is numeric: a header row naming the columns is needed",
-        ));
-    }
-    let mut cols = vec![Vec::with_capacity(body.len()); names.len()];
-    for &(i, l) in &body[1..] {
-        let f = split(l);
-        if f.len() != names.len() {
-            return Err(fmt_err(
-                path,
+    Ok(t)
+}
+
+fn finite_column(t: &Table, name: &str) -> Result<Vec<f64>> {
+    let v = t.f64_column(name)?;
+    if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+        return Err(Error::Format {
+            path: t.path.clone(),
+            line: 0,
+            msg: format!(
+                "row {}: column '{}' is {} (values must be finite)",
                 i + 1,
-                format!("{} fields, the header has {}", f.len(), names.len()),
-            ));
-        }
-        for (c, s) in cols.iter_mut().zip(&f) {
-            c.push(s.parse::<f64>().unwrap_or(f64::NAN));
-        }
+                crate::io::clip(name),
+                v[i]
+            ),
+        });
     }
-    Ok(Table {
-        path: path.to_path_buf(),
-        names,
-        cols,
-    })
+    Ok(v)
 }
 
-/// How to turn a table into points.
-#[derive(Clone, Debug, PartialEq)]
-pub enum PointColumns {
-    /// Cartesian coordinates from these three columns.
-    Cartesian([String; 3]),
-    /// Sky coordinates ra, dec (degrees) and redshift from these three columns, converted with
-    /// a cosmology about an observer at the origin.
-    Sky([String; 3]),
-}
-
-/// Reads points from a table. Non-finite values are errors naming the row.
+/// Reads sky coordinates (`names` = the ra, dec [degrees] and redshift columns) and converts
+/// them to comoving Cartesian positions about an observer at the origin with `cosmo`; with
+/// `id_column`, also the ids of that column (distinct non-negative integers).
 ///
 /// # Errors
-/// As [`read_table`]; missing columns; non-finite values; bad sky values.
-pub fn read_points(path: &Path, cols: &PointColumns, c: &SkyCosmology) -> Result<Vec<Vec3>> {
-    let t = read_table(path)?;
-    if t.is_empty() {
-        return Err(fmt_err(path, 0, "the table has no rows"));
+/// As [`read_columns`]; bad sky values; ids that are not distinct non-negative integers.
+pub fn read_sky_points(
+    path: &Path,
+    names: &[String; 3],
+    id_column: Option<&str>,
+    cosmo: &SkyCosmology,
+) -> Result<(Vec<Vec3>, Option<Vec<i64>>)> {
+    let mut sel: Vec<String> = names.to_vec();
+    if let Some(c) = id_column {
+        sel.push(c.to_string());
     }
-    match cols {
-        PointColumns::Cartesian(n) => {
-            let (x, y, z) = (t.column(&n[0])?, t.column(&n[1])?, t.column(&n[2])?);
-            let mut out = Vec::with_capacity(t.len());
-            for i in 0..t.len() {
-                for v in [x[i], y[i], z[i]] {
-                    if !v.is_finite() {
-                        return Err(Error::InvalidCoordinate { index: i, value: v });
-                    }
+    let t = read_selected(path, sel)?;
+    let (ra, dec, z) = (
+        finite_column(&t, &names[0])?,
+        finite_column(&t, &names[1])?,
+        finite_column(&t, &names[2])?,
+    );
+    let pts = cartesian_from_redshifts(&ra, &dec, &z, cosmo, &[0.0; 3])?;
+    let ids = match id_column {
+        Some(c) => {
+            let v = t.i64_column(c)?;
+            let mut seen = std::collections::HashSet::with_capacity(v.len());
+            for (i, &x) in v.iter().enumerate() {
+                if x < 0 || !seen.insert(x) {
+                    return Err(Error::Format {
+                        path: t.path.clone(),
+                        line: 0,
+                        msg: format!(
+                            "row {}: id {x} in column '{}' is {} (ids must be distinct non-negative integers)",
+                            i + 1,
+                            crate::io::clip(c),
+                            if x < 0 { "negative" } else { "repeated" }
+                        ),
+                    });
                 }
-                out.push([x[i], y[i], z[i]]);
             }
-            Ok(out)
+            Some(v)
         }
-        PointColumns::Sky(n) => {
-            let (ra, dec, z) = (t.column(&n[0])?, t.column(&n[1])?, t.column(&n[2])?);
-            cartesian_from_redshifts(ra, dec, z, c, &[0.0; 3])
-        }
-    }
+        None => None,
+    };
+    Ok((pts, ids))
 }
 
 /// The box holding `pts` and the origin (the observer of sky catalogs), enlarged by 5 % of its
@@ -252,28 +136,35 @@ mod tests {
     use super::*;
 
     #[test]
-    fn ecsv_and_csv_read_the_same() {
+    fn ecsv_and_csv_read_the_same_sky_points() {
         let dir = std::env::temp_dir().join(format!("vc-real-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let a = dir.join("a.csv");
-        std::fs::write(&a, "# comment\nx,y,z\n1,2,3\n4.5,5,6e-1\n").unwrap();
+        std::fs::write(
+            &a,
+            "# comment\nra,dec,z,id\n10,20,0.01,7\n200.5,-5,6e-2,3\n",
+        )
+        .unwrap();
         let b = dir.join("b.ecsv");
         std::fs::write(
             &b,
-            "# %ECSV 1.0\n# ---\n# datatype:\n# - {name: x, datatype: float64}\n# - {name: y, datatype: float64}\n# - {name: z, datatype: float64}\nx y z\n1 2 3\n4.5 5 6e-1\n",
+            "# %ECSV 1.0\n# ---\n# datatype:\n# - {name: ra, datatype: float64}\n# - {name: dec, datatype: float64}\n# - {name: z, datatype: float64}\n# - {name: id, datatype: int64}\nra dec z id\n10 20 0.01 7\n200.5 -5 6e-2 3\n",
         )
         .unwrap();
         let c = SkyCosmology::euclidean(1.0).unwrap();
-        let cols = PointColumns::Cartesian(["x".into(), "y".into(), "z".into()]);
-        assert_eq!(
-            read_points(&a, &cols, &c).unwrap(),
-            read_points(&b, &cols, &c).unwrap()
-        );
-        let bad = PointColumns::Cartesian(["x".into(), "q".into(), "z".into()]);
+        let n = ["ra".to_string(), "dec".into(), "z".into()];
+        let pa = read_sky_points(&a, &n, Some("id"), &c).unwrap();
+        assert_eq!(pa, read_sky_points(&b, &n, Some("id"), &c).unwrap());
+        assert_eq!(pa.1, Some(vec![7, 3]));
+        let r = (pa.0[0][0].powi(2) + pa.0[0][1].powi(2) + pa.0[0][2].powi(2)).sqrt();
+        assert!((r - c.comoving_distance(0.01)).abs() < 1e-9 * r);
+        let bad = ["ra".to_string(), "q".into(), "z".into()];
         assert!(matches!(
-            read_points(&a, &bad, &c),
+            read_sky_points(&a, &bad, None, &c),
             Err(Error::MissingColumn { .. })
         ));
+        std::fs::write(&a, "ra,dec,z\n10,nan,0.1\n").unwrap();
+        assert!(read_columns(&a, &["ra", "dec"]).is_err());
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -6,16 +6,16 @@ use anyhow::{bail, Context};
 use std::path::PathBuf;
 use std::time::Instant;
 use vorocosm::catalogs::catalog::{
-    catalog_columns, catalog_values, collect_catalog, visit_catalog_with, CatalogParams,
+    catalog_columns, collect_catalog, encode_catalog_row, visit_catalog_with, CatalogParams,
     CatalogRow, RedshiftAcc,
 };
 use vorocosm::catalogs::mags::{Photometry, Route, DEFAULT_ABS_MAX, DEFAULT_ABS_MIN};
-use vorocosm::catalogs::output::{ColType, Column, TableWriter, Value};
-use vorocosm::catalogs::real::{cell_on_boundary, read_table};
+use vorocosm::catalogs::real::{cell_on_boundary, read_columns};
 use vorocosm::catalogs::sample::{mix, Amount, SampleParams, Structure};
 use vorocosm::catalogs::survey::{Survey, SurveyKind};
 use vorocosm::cells::{Order, Selection};
 use vorocosm::cosmo::LuminosityFunction;
+use vorocosm::io::table::{Column, Dtype, Metadata, TableFormat, TableWriter};
 
 /// Mock galaxy catalogs on the Voronoi structure.
 #[derive(clap::Args, Debug)]
@@ -110,9 +110,12 @@ pub struct CatalogArgs {
     /// RNG seed of the sampling (default: derived from --seed).
     #[arg(long, value_name = "S")]
     pub sample_seed: Option<u64>,
-    /// Catalog table (.csv, .ecsv or .fits).
+    /// Catalog table (.csv, .ecsv or .fits; see --format).
     #[arg(long, value_name = "catalog.csv")]
     pub out: Option<PathBuf>,
+    /// Table format of --out and --volumes: csv, ecsv or fits [default: from the extension].
+    #[arg(long, value_name = "csv|ecsv|fits")]
+    pub format: Option<TableFormat>,
     /// Per-cell table of the seeds (real galaxies): id, x, y, z, volume, boundary flag
     /// (.csv, .ecsv or .fits).
     #[arg(long, value_name = "cells.csv")]
@@ -141,41 +144,38 @@ pub fn run(a: CatalogArgs) -> anyhow::Result<()> {
     pool.install(|| run_in_pool(a, threads))
 }
 
-fn meta_pairs(a: &CatalogArgs, cp: &CatalogParams, unit: &str) -> Vec<(String, String)> {
-    let cmd: Vec<String> = std::env::args().collect();
-    vec![
-        (
-            "version".into(),
-            format!("vorocosm {}", env!("CARGO_PKG_VERSION")),
-        ),
-        ("command".into(), cmd.join(" ")),
-        ("seeds".into(), seeds_desc(&a.sd)),
-        ("seed".into(), a.sd.seed.to_string()),
-        ("sample_seed".into(), cp.sample.seed.to_string()),
-        ("cosmology".into(), cp.cosmology.describe()),
-        ("survey".into(), cp.survey.kind.name().into()),
-        (
-            "observer".into(),
-            format!(
-                "{},{},{}",
-                cp.survey.observer[0], cp.survey.observer[1], cp.survey.observer[2]
-            ),
-        ),
-        ("structure".into(), cp.sample.on.name().into()),
-        ("amount".into(), format!("{:?}", cp.sample.amount)),
-        ("thick".into(), cp.sample.thick.to_string()),
-        (
-            "photometry".into(),
+/// The run's metadata (io Metadata: version, command, RNG seed, domain, amplify, length unit)
+/// with the catalog's own keys, for the table headers and the summary.
+fn catalog_meta(
+    a: &CatalogArgs,
+    t: &vorocosm::cells::Tessellation,
+    cp: &CatalogParams,
+    id_column: Option<&str>,
+) -> Metadata {
+    let mut m = super::common::metadata(&a.sd, t)
+        .rng_seed(a.sd.seed)
+        .with("seeds", seeds_desc(&a.sd))
+        .with("sample_seed", cp.sample.seed)
+        .with("cosmology", cp.cosmology.describe())
+        .with("survey", cp.survey.kind.name())
+        .with("observer", cp.survey.observer)
+        .with("structure", cp.sample.on.name())
+        .with("amount", format!("{:?}", cp.sample.amount))
+        .with("thick", cp.sample.thick)
+        .with(
+            "photometry",
             cp.photometry
                 .map(|p| serde_json::to_string(&p).unwrap_or_default())
                 .unwrap_or_else(|| "none".into()),
-        ),
-        ("length_unit".into(), unit.into()),
-        (
-            "frame".into(),
-            "box axes = equatorial (ICRS): +x ra=0 dec=0, +z north celestial pole".into(),
-        ),
-    ]
+        )
+        .with(
+            "frame",
+            "box axes = equatorial (ICRS): +x ra=0 dec=0, +z north celestial pole",
+        );
+    if let Some(c) = id_column {
+        m = m.with("id_column", c);
+    }
+    m
 }
 
 fn seeds_desc(sd: &SeedDomainArgs) -> String {
@@ -207,7 +207,7 @@ fn run_in_pool(a: CatalogArgs, threads: usize) -> anyhow::Result<()> {
         bail!("nothing to do: give --out, --volumes, --plot-dir or --summary");
     }
     for p in [&a.out, &a.volumes].into_iter().flatten() {
-        vorocosm::catalogs::output::Format::from_path(p)?;
+        TableFormat::resolve(p, super::output::table_format(p, a.format))?;
     }
     if !(a.thick.is_finite() && a.thick >= 0.0) {
         bail!("--thick must be ≥ 0, got {}", a.thick);
@@ -259,7 +259,8 @@ fn run_in_pool(a: CatalogArgs, threads: usize) -> anyhow::Result<()> {
         bail!("--lat-bands applies to --survey rc3");
     }
     let progress = super::progress::Progress::start();
-    let t = a.sd.tessellation(&progress)?;
+    let (t, ids, id_column) = a.sd.tessellation_with_ids(&progress)?;
+    let ids = ids.as_deref();
     let bounds = t.inner().copied().unwrap_or(t.domain().bounds);
     let observer = match &a.observer {
         Some(NumList(v)) if v.len() == 3 => [v[0], v[1], v[2]],
@@ -268,17 +269,10 @@ fn run_in_pool(a: CatalogArgs, threads: usize) -> anyhow::Result<()> {
         None => bounds.center(),
     };
     let survey = if kind == SurveyKind::Sdss {
-        let ft = read_table(&a.footprint).with_context(|| {
+        let ft = read_columns(&a.footprint, &["ra", "dec", "z"]).with_context(|| {
             format!("reading the sdss footprint from {}", a.footprint.display())
         })?;
-        Survey::sdss(
-            observer,
-            bounds,
-            ft.column("ra")?,
-            ft.column("dec")?,
-            ft.column("z")?,
-            &cosmology,
-        )?
+        Survey::sdss(observer, bounds, &ft[0], &ft[1], &ft[2], &cosmology)?
     } else {
         Survey::preset(kind, observer, bounds, a.zmax, a.zoa, &cosmology)?
     };
@@ -299,10 +293,21 @@ fn run_in_pool(a: CatalogArgs, threads: usize) -> anyhow::Result<()> {
         radio: a.radio,
     };
     cp.validate()?;
-    let meta = meta_pairs(&a, &cp, unit);
-    let cols = catalog_columns(unit, cp.sample.on);
+    // Lengths: the --length-unit the user declared, else the cosmology's (Mpc/h for h = 1).
+    let meta = catalog_meta(&a, &t, &cp, id_column.as_deref());
+    let meta = if a.sd.length_unit == vorocosm::io::table::DEFAULT_LENGTH_UNIT {
+        meta.length_unit(unit)
+    } else {
+        meta
+    };
+    let cols = catalog_columns(&meta.unit_length(), cp.sample.on);
     let mut writer = match &a.out {
-        Some(p) => Some(TableWriter::create(p, &cols, &meta)?),
+        Some(p) => Some(TableWriter::create(
+            p,
+            super::output::table_format(p, a.format),
+            &cols,
+            &meta,
+        )?),
         None => None,
     };
     let mut kept: Vec<CatalogRow> = Vec::new();
@@ -328,7 +333,7 @@ fn run_in_pool(a: CatalogArgs, threads: usize) -> anyhow::Result<()> {
         let (rows, st) = collect_catalog(&t, &cp, a.target, a.lat_bands)?;
         if let Some(w) = writer.as_mut() {
             for r in &rows {
-                w.write_row(&catalog_values(r, on))?;
+                encode_catalog_row(w.row()?, r, on, ids);
             }
         }
         kept = rows;
@@ -337,21 +342,23 @@ fn run_in_pool(a: CatalogArgs, threads: usize) -> anyhow::Result<()> {
         // Streaming: memory independent of the number of galaxies unless figures need them.
         // Rows are formatted in parallel (post step), written in seed-id order.
         let keep_rows = a.plot_dir.is_some();
-        let fmt = writer.as_ref().map(|w| w.format());
+        let proto = writer.as_ref().map(|w| w.encoder());
         visit_catalog_with(
             &t,
             &Selection::All,
             &cp,
             |rows| {
-                fmt.map(|f| {
-                    let vals: Vec<Vec<Value>> =
-                        rows.iter().map(|r| catalog_values(r, on)).collect();
-                    TableWriter::encode_rows(f, vals.iter().map(|v| v.as_slice()))
+                proto.as_ref().map(|p| {
+                    let mut e = p.clone();
+                    for r in rows {
+                        encode_catalog_row(&mut e, r, on, ids);
+                    }
+                    e
                 })
             },
-            |rows, bytes| {
-                if let (Some(w), Some(b)) = (writer.as_mut(), bytes) {
-                    w.write_encoded(&b, rows.len() as u64)?;
+            |rows, enc| {
+                if let (Some(w), Some(mut e)) = (writer.as_mut(), enc) {
+                    w.write_encoded(&mut e)?;
                 }
                 for r in rows {
                     zacc.add(r.redshift);
@@ -368,21 +375,27 @@ fn run_in_pool(a: CatalogArgs, threads: usize) -> anyhow::Result<()> {
     let mut n_cells = 0u64;
     let mut vol_writer = match &a.volumes {
         Some(p) => {
+            let l = meta.unit_length();
             let vcols = vec![
-                Column::new("id", "", ColType::I64, "seed (galaxy) row in the input"),
-                Column::new("x", unit, ColType::F64, "seed x"),
-                Column::new("y", unit, ColType::F64, "seed y"),
-                Column::new("z", unit, ColType::F64, "seed z"),
-                Column::new("volume", &format!("({unit})^3"), ColType::F64, "Voronoi volume"),
-                Column::new("faces", "", ColType::I64, "number of faces"),
-                Column::new(
-                    "boundary",
-                    "",
-                    ColType::I64,
+                Column::new("id", Dtype::I64)
+                    .description("seed (galaxy) id: input row, or the input's id column"),
+                Column::new("x", Dtype::F64).unit(l.clone()).description("seed x"),
+                Column::new("y", Dtype::F64).unit(l.clone()).description("seed y"),
+                Column::new("z", Dtype::F64).unit(l).description("seed z"),
+                Column::new("volume", Dtype::F64)
+                    .unit(meta.unit_volume())
+                    .description("Voronoi volume"),
+                Column::new("faces", Dtype::I64).description("number of faces"),
+                Column::new("boundary", Dtype::I64).description(
                     "1: the cell touches a wall or has a vertex outside the survey footprint or distance range",
                 ),
             ];
-            Some(TableWriter::create(p, &vcols, &meta)?)
+            Some(TableWriter::create(
+                p,
+                super::output::table_format(p, a.format),
+                &vcols,
+                &meta,
+            )?)
         }
         None => None,
     };
@@ -391,24 +404,21 @@ fn run_in_pool(a: CatalogArgs, threads: usize) -> anyhow::Result<()> {
         t.visit(
             &Selection::All,
             Order::Id,
-            |c| {
-                (
-                    [
-                        Value::I(c.id as i64),
-                        Value::F(c.seed[0]),
-                        Value::F(c.seed[1]),
-                        Value::F(c.seed[2]),
-                        Value::F(c.volume),
-                        Value::I(c.n_faces() as i64),
-                        Value::I(cell_on_boundary(c, sv) as i64),
-                    ],
-                    cell_on_boundary(c, sv),
-                )
-            },
-            |(row, b)| {
+            |c| (c.id, c.seed, c.volume, c.n_faces(), cell_on_boundary(c, sv)),
+            |(id, seed, volume, faces, b)| {
                 n_cells += 1;
                 flagged += b as u64;
-                w.write_row(&row)
+                let id = ids.map_or(i64::from(id), |v| v[id as usize]);
+                w.row()?
+                    .i64(id)
+                    .f64(seed[0])
+                    .f64(seed[1])
+                    .f64(seed[2])
+                    .f64(volume)
+                    .i64(faces as i64)
+                    .i64(i64::from(b))
+                    .end_row();
+                Ok(())
             },
         )?;
     }
@@ -450,8 +460,9 @@ fn run_in_pool(a: CatalogArgs, threads: usize) -> anyhow::Result<()> {
             "threads": threads,
             "seconds": start.elapsed().as_secs_f64(),
             "version": env!("CARGO_PKG_VERSION"),
+            "meta": meta.to_json(),
         });
-        println!("{}", serde_json::to_string_pretty(&j)?);
+        super::output::print_json(&j)?;
     }
     Ok(())
 }

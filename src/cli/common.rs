@@ -153,6 +153,11 @@ pub struct SeedDomainArgs {
     /// Names of the x,y,z columns of --seeds (CSV, ECSV or FITS).
     #[arg(long, value_name = "X,Y,Z", conflicts_with = "sky")]
     pub columns: Option<String>,
+    /// The column of --seeds holding seed ids, carried to every output table (default: a
+    /// column named `id`, or voro++'s first column; else row numbers). Ids must be distinct
+    /// non-negative integers.
+    #[arg(long, value_name = "NAME")]
+    pub id_column: Option<String>,
     /// Seeds given as sky coordinates: the ra,dec,redshift columns of --seeds (degrees,
     /// degrees, z), converted to comoving Cartesian (observer at the origin) with --cosmology.
     /// Without --side/--box the domain is the points' bounding box (with the origin), padded 5 %.
@@ -164,14 +169,16 @@ pub struct SeedDomainArgs {
     pub cosmology: String,
 }
 
-fn is_plain_csv(p: &std::path::Path) -> bool {
-    !matches!(
-        p.extension()
-            .and_then(|e| e.to_str())
-            .map(|e| e.to_ascii_lowercase())
-            .as_deref(),
-        Some("fits" | "fit" | "fts" | "ecsv")
-    )
+/// Seeds read from `--seeds`: the points and, when the file has them, the ids to carry to the
+/// outputs (`--id-column`, or a column named `id`, or voro++'s first column).
+#[derive(Clone, Debug)]
+pub struct SeedPoints {
+    /// The coordinates (Cartesian, after the sky conversion of `--sky`).
+    pub pts: Vec<[f64; 3]>,
+    /// The input's id of each seed (`None`: row numbers).
+    pub ids: Option<Vec<i64>>,
+    /// The column the ids came from.
+    pub id_column: Option<String>,
 }
 
 impl SeedDomainArgs {
@@ -180,22 +187,43 @@ impl SeedDomainArgs {
         Ok(vorocosm::catalogs::SkyCosmology::parse(&self.cosmology)?)
     }
 
-    /// Points of --seeds read as a table (--columns / --sky; CSV, ECSV or FITS).
-    pub fn read_table_points(&self, p: &std::path::Path) -> anyhow::Result<Vec<[f64; 3]>> {
-        use vorocosm::catalogs::real::{read_points, PointColumns};
-        let three = |s: &str, what: &str| -> anyhow::Result<[String; 3]> {
+    /// Reads --seeds through the io layer (`io::points`: CSV/TSV/voro++/ECSV/FITS, --columns,
+    /// --id-column) or, with --sky, `io::table` plus the catalogs' sky conversion.
+    pub fn read_seed_points(&self, p: &std::path::Path) -> anyhow::Result<SeedPoints> {
+        use vorocosm::io::points::{read_points, PointColumns};
+        if let Some(s) = &self.sky {
             let v: Vec<String> = s.split(',').map(|t| t.trim().to_string()).collect();
             if v.len() != 3 || v.iter().any(|t| t.is_empty()) {
-                bail!("{what} needs three column names a,b,c, got '{s}'");
+                bail!(
+                    "--sky needs three column names ra,dec,z, got '{}'",
+                    limits::clip(s)
+                );
             }
-            Ok([v[0].clone(), v[1].clone(), v[2].clone()])
-        };
-        let cols = match (&self.sky, &self.columns) {
-            (Some(s), _) => PointColumns::Sky(three(s, "--sky")?),
-            (None, Some(c)) => PointColumns::Cartesian(three(c, "--columns")?),
-            (None, None) => PointColumns::Cartesian(["x".into(), "y".into(), "z".into()]),
-        };
-        Ok(read_points(p, &cols, &self.sky_cosmology()?)?)
+            let (pts, ids) = vorocosm::catalogs::real::read_sky_points(
+                p,
+                &[v[0].clone(), v[1].clone(), v[2].clone()],
+                self.id_column.as_deref(),
+                &self.sky_cosmology()?,
+            )?;
+            return Ok(SeedPoints {
+                pts,
+                id_column: ids.as_ref().and(self.id_column.clone()),
+                ids,
+            });
+        }
+        let mut spec = PointColumns::default();
+        if let Some(c) = &self.columns {
+            spec = spec.with_columns(c)?;
+        }
+        if let Some(c) = &self.id_column {
+            spec = spec.with_id_column(c);
+        }
+        let pts = read_points(p, &spec)?;
+        Ok(SeedPoints {
+            pts: pts.seeds.xyz,
+            ids: pts.ids,
+            id_column: pts.id_column,
+        })
     }
 
     /// The analysis box.
@@ -294,21 +322,40 @@ impl SeedDomainArgs {
     /// # Errors
     /// Bad options or bad seeds, one line each.
     pub fn tessellation(&self, progress: &Progress) -> anyhow::Result<Tessellation> {
-        // Named columns, sky coordinates, ECSV and FITS go through the catalogs' table reader.
-        let table_pts = match &self.seeds {
-            Some(p) if self.columns.is_some() || self.sky.is_some() || !is_plain_csv(p) => {
-                progress.phase(&format!("reading {}", p.display()), None);
-                Some(
-                    self.read_table_points(p)
-                        .with_context(|| format!("reading seeds from {}", p.display()))?,
-                )
-            }
-            _ => None,
-        };
+        Ok(self.tessellation_with_ids(progress)?.0)
+    }
+
+    /// As [`SeedDomainArgs::tessellation`], with the ids of `--seeds` (see [`SeedPoints`]) for
+    /// the output tables: `(tessellation, ids, id column)`.
+    ///
+    /// # Errors
+    /// As [`SeedDomainArgs::tessellation`].
+    pub fn tessellation_with_ids(
+        &self,
+        progress: &Progress,
+    ) -> anyhow::Result<(Tessellation, Option<Vec<i64>>, Option<String>)> {
+        if self.id_column.is_some() && self.seeds.is_none() {
+            bail!("--id-column applies to --seeds");
+        }
         let auto_box = self.sky.is_some() && self.side.is_none() && self.bbox.is_none();
         if self.seeds.is_some() && self.side.is_none() && self.bbox.is_none() && !auto_box {
             bail!("--seeds needs the domain: give --side L or --box x0,y0,z0,x1,y1,z1");
         }
+        // Every seed file goes through the io layer's reader (io::points / io::table).
+        let read = match &self.seeds {
+            Some(p) => {
+                progress.phase(&format!("reading {}", p.display()), None);
+                Some(
+                    self.read_seed_points(p)
+                        .with_context(|| format!("reading seeds from {}", p.display()))?,
+                )
+            }
+            None => None,
+        };
+        let (table_pts, ids, id_column) = match read {
+            Some(r) => (Some(r.pts), r.ids, r.id_column),
+            None => (None, None, None),
+        };
         if self.per_side.is_some() && self.lattice.is_none() {
             bail!("--per-side only applies to --lattice");
         }
@@ -344,15 +391,11 @@ impl SeedDomainArgs {
             // guarded domain's inner box is mapped into that frame by `Tessellation::lattice`.
             let k = self.per_side.context("--lattice needs --per-side K")?;
             progress.phase("generating the lattice", None);
-            return Ok(Tessellation::lattice(kind, k, domain)?);
+            return Ok((Tessellation::lattice(kind, k, domain)?, None, None));
         }
         let generated = self.seeds.is_none();
         let seeds = if let Some(pts) = table_pts {
             SeedSet::new(pts)
-        } else if let Some(p) = &self.seeds {
-            progress.phase(&format!("reading {}", p.display()), None);
-            vorocosm::io::csv::read_seeds(p)
-                .with_context(|| format!("reading seeds from {}", p.display()))?
         } else if let Some(n) = self.poisson {
             progress.phase("generating seeds", None);
             SeedSet::poisson(n, &domain.bounds, self.seed)?
@@ -363,13 +406,14 @@ impl SeedDomainArgs {
         };
         progress.phase("building the neighbour grid", None);
         // A guarded domain carries its inner box: the tessellation reports those cells only.
-        match Tessellation::new(seeds, domain) {
+        let t = match Tessellation::new(seeds, domain) {
             Err(vorocosm::Error::CoordinateRange { value, .. }) if generated => bail!(
                 "{}: the box is too small (or too large) for exact predicates: a generated seed has the coordinate {value:e}, and coordinates must be 0 or within [1e-40, 1e50]; choose a length unit in which the box is larger",
                 self.domain_flag()
             ),
-            r => Ok(r?),
-        }
+            r => r?,
+        };
+        Ok((t, ids, id_column))
     }
 }
 

@@ -7,7 +7,7 @@ use crate::catalogs::catalog::{
     collect_catalog_in, redshift_summary, CatalogParams, CatalogRow, RedshiftSummary,
 };
 use crate::catalogs::mags::{Photometry, Route};
-use crate::catalogs::real::read_table;
+use crate::catalogs::real::read_columns;
 use crate::catalogs::sample::{mix, visit_galaxies, Amount, SampleParams, Structure};
 use crate::catalogs::sky::{sky_from_cartesian, SkyCosmology};
 use crate::catalogs::survey::{
@@ -419,8 +419,8 @@ pub fn run_catalogs(
 }
 
 fn sdss_vs_mock(path: &Path, seed: u64, dir: &Path) -> Result<Vec<ZRow>> {
-    let tab = read_table(path)?;
-    let (ra, dec, z) = (tab.column("ra")?, tab.column("dec")?, tab.column("z")?);
+    let cols = read_columns(path, &["ra", "dec", "z"])?;
+    let (ra, dec, z) = (&cols[0][..], &cols[1][..], &cols[2][..]);
     let euclid = SkyCosmology::euclidean(1.0)?;
     // A box around the observer holding the sample's sphere.
     let zmax = z.iter().copied().fold(0.0, f64::max);
