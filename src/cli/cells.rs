@@ -1,21 +1,26 @@
 //! `vorocosm cells`: compute the Voronoi cells, write tables, print a summary.
 
 use super::common::{self, SeedDomainArgs};
-use super::output::{self, OutFile};
+use super::output;
 use super::progress::Progress;
 use anyhow::bail;
-use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 use vorocosm::cells::stats::{CellNumbers, CellStats};
 use vorocosm::cells::{Order, Selection, Tessellation};
+use vorocosm::io::cell_table::{cell_columns, encode_cell, encode_faces, face_columns};
+use vorocosm::io::table::{TableFormat, TableWriter};
 
 const EXAMPLES: &str = "\
 Examples:
   vorocosm cells --poisson 1e5 --side 100 --length-unit Mpc/h --summary
   vorocosm cells --seeds seeds.csv --box 0,0,0,50,50,50 --periodic --out cells.csv --faces faces.csv
   vorocosm cells --lattice bcc --per-side 16 --periodic --out - | head
+  vorocosm cells --seeds gals.fits --columns px,py,pz --id-column objid --side 500 --out cells.ecsv
 
+Tables: CSV (one header row), ECSV (astropy: units, dtypes and the run's metadata in a YAML
+header) or FITS BINTABLE, by extension or --format. Ids are the input's (--id-column, a column
+named id, or voro++'s first column), else seed rows.
 Units: x,y,z in the length unit L; volume L³; area L². Tables are written complete or not at all.";
 
 /// Compute exact Voronoi cells.
@@ -24,13 +29,17 @@ Units: x,y,z in the length unit L; volume L³; area L². Tables are written comp
 pub struct CellsArgs {
     #[command(flatten)]
     pub sd: SeedDomainArgs,
-    /// Cells table (id,x,y,z,volume,area,faces,vertices,edges), `-` for stdout.
+    /// Cells table (id,x,y,z,volume,area,faces,vertices,edges): .csv, .ecsv or .fits; `-` for
+    /// stdout (CSV).
     #[arg(long, value_name = "cells.csv")]
     pub out: Option<PathBuf>,
-    /// Faces table (cell,neighbor,area,vertices,nx,ny,nz; neighbor < 0 is a wall), `-` for
-    /// stdout.
+    /// Faces table (cell,neighbor,area,vertices,nx,ny,nz; neighbor < 0 is a wall): .csv, .ecsv
+    /// or .fits; `-` for stdout (CSV).
     #[arg(long, value_name = "faces.csv")]
     pub faces: Option<PathBuf>,
+    /// Table format of --out and --faces: csv, ecsv or fits [default: from the extension].
+    #[arg(long, value_name = "csv|ecsv|fits")]
+    pub format: Option<TableFormat>,
     /// Print a JSON summary (statistics and run metadata) on stdout.
     #[arg(long)]
     pub summary: bool,
@@ -89,19 +98,40 @@ pub fn run(a: CellsArgs) -> anyhow::Result<()> {
     let threads = pool.current_num_threads();
     let progress = Progress::start();
     pool.install(|| -> anyhow::Result<()> {
-        let t = a.sd.tessellation(&progress)?;
+        let (t, ids, id_column) = a.sd.tessellation_with_ids(&progress)?;
+        let ids = ids.as_deref();
         let n_cells = reported_cells(&t);
         require_cells(&t, n_cells)?;
+        let mut meta = common::metadata(&a.sd, &t);
+        if let Some(c) = &id_column {
+            meta = meta.with("id_column", c.as_str());
+        }
         let start = Instant::now();
         let mut stats = CellStats::default();
-        let mut cw = a.out.as_deref().map(OutFile::create).transpose()?;
-        let mut fw = a.faces.as_deref().map(OutFile::create).transpose()?;
-        if let Some(w) = cw.as_mut() {
-            writeln!(w, "{}", vorocosm::io::csv::CELLS_HEADER)?;
-        }
-        if let Some(w) = fw.as_mut() {
-            writeln!(w, "{}", vorocosm::io::csv::FACES_HEADER)?;
-        }
+        let mut cw = a
+            .out
+            .as_deref()
+            .map(|p| {
+                TableWriter::create(
+                    p,
+                    super::output::table_format(p, a.format),
+                    &cell_columns(&meta),
+                    &meta,
+                )
+            })
+            .transpose()?;
+        let mut fw = a
+            .faces
+            .as_deref()
+            .map(|p| {
+                TableWriter::create(
+                    p,
+                    super::output::table_format(p, a.format),
+                    &face_columns(&meta),
+                    &meta,
+                )
+            })
+            .transpose()?;
         progress.phase("cells", Some(n_cells));
         if cw.is_none() && fw.is_none() {
             t.visit_numbers(&Selection::All, Order::Spatial, |n| {
@@ -110,52 +140,39 @@ pub fn run(a: CellsArgs) -> anyhow::Result<()> {
                 Ok(())
             })?;
         } else {
-            // Rows are formatted in parallel (in the map), written in id order (in the sink).
-            let (want_c, want_f) = (cw.is_some(), fw.is_some());
-            let mut io_err: Option<std::io::Error> = None;
+            // Rows are encoded in parallel (in the map), written in id order (in the sink).
+            let cproto = cw.as_ref().map(|w| w.encoder());
+            let fproto = fw.as_ref().map(|w| w.encoder());
             t.visit(
                 &Selection::All,
                 Order::Id,
                 |c| {
-                    let mut row = Vec::new();
-                    let mut frows = Vec::new();
-                    if want_c {
-                        let _ = vorocosm::io::csv::write_cell_row(&mut row, c);
-                    }
-                    if want_f {
-                        let _ = vorocosm::io::csv::write_face_rows(&mut frows, c);
-                    }
-                    (CellNumbers::from(c), row, frows)
+                    let ce = cproto.as_ref().map(|p| {
+                        let mut e = p.clone();
+                        encode_cell(&mut e, c, ids);
+                        e
+                    });
+                    let fe = fproto.as_ref().map(|p| {
+                        let mut e = p.clone();
+                        encode_faces(&mut e, c, ids);
+                        e
+                    });
+                    (CellNumbers::from(c), ce, fe)
                 },
-                |(n, row, frows)| {
+                |(n, ce, fe)| {
                     stats.add(&n);
                     progress.inc(1);
-                    if io_err.is_some() {
-                        return Ok(());
+                    if let (Some(w), Some(mut e)) = (cw.as_mut(), ce) {
+                        w.write_encoded(&mut e)?;
                     }
-                    let r = (|| -> std::io::Result<()> {
-                        if let Some(w) = cw.as_mut() {
-                            w.write_all(&row)?;
-                        }
-                        if let Some(w) = fw.as_mut() {
-                            w.write_all(&frows)?;
-                        }
-                        Ok(())
-                    })();
-                    if let Err(e) = r {
-                        io_err = Some(e);
-                        // Stop the visit: nothing more can be written.
-                        return Err(vorocosm::Error::Internal("write failed".into()));
+                    if let (Some(w), Some(mut e)) = (fw.as_mut(), fe) {
+                        w.write_encoded(&mut e)?;
                     }
                     Ok(())
                 },
-            )
-            .or_else(|e| if io_err.is_some() { Ok(()) } else { Err(e) })?;
-            if let Some(e) = io_err {
-                return Err(e.into());
-            }
+            )?;
             progress.phase("writing the tables", None);
-            output::finish_all(cw.into_iter().chain(fw).collect())?;
+            output::finish_tables(cw.into_iter().chain(fw).collect())?;
         }
         let seconds = start.elapsed().as_secs_f64();
         if a.summary {
@@ -195,7 +212,7 @@ pub fn run(a: CellsArgs) -> anyhow::Result<()> {
                     "mean_volume": format!("{u}^3"), "var_volume": format!("{u}^6"),
                     "mean_area": format!("{u}^2"), "seconds": "s",
                 },
-                "meta": common::metadata(&a.sd, &t).to_json(),
+                "meta": meta.to_json(),
             });
             progress.finish();
             output::print_json(&j)?;

@@ -4,18 +4,18 @@
 //! Magnitude flags form one family: `--mag-*` are apparent magnitudes (`--mag-bright`,
 //! `--mag-faint`, `--mag-limit`), `--abs-mag-*` absolute magnitudes M − 5 log10 h
 //! (`--abs-mag-bright`, `--abs-mag-faint`, `--abs-mag-star`, `--abs-mag-sun`). Φ*, Ψ* are in
-//! h³ Mpc⁻³; fluxes in L_sun/Mpc².
+//! h³ Mpc⁻³; fluxes in L☉/Mpc².
 
 use super::common::{self, parse_number};
 use super::limits::{self, MAX_CURVE_POINTS};
-use super::output::{self, OutFile};
+use super::output;
 use anyhow::{bail, Context, Result};
 use clap::{Args, Subcommand, ValueEnum};
 use serde_json::json;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use vorocosm::cosmo::lf::{LfShape, LuminosityFunction};
 use vorocosm::cosmo::{malmquist, nz, sample, Cosmology};
+use vorocosm::io::table::{Column, Dtype, Metadata, RowEncoder, TableFormat, TableWriter};
 
 /// Largest magnitude (apparent or absolute) accepted: |m| ≤ 100 (the Sun is −26.7, the
 /// faintest detected galaxies ≈ 31).
@@ -112,7 +112,7 @@ Examples:
   vorocosm lf nz --lf ml --mag-bright 16.77 --mag-faint 18.40 --shape-c 0.1 --out nz.csv
   vorocosm lf nz --lf gengamma --mag-bright 15 --mag-faint 16 --out - | head
 
-Units: z dimensionless; n in galaxies sr⁻¹ per unit z; fluxes L_sun/Mpc²; M* as M* − 5 log10 h;
+Units: z dimensionless; n in galaxies sr⁻¹ per unit z; fluxes L☉ Mpc⁻²; M* as M* − 5 log10 h;
 Φ*, Ψ* in h³ Mpc⁻³.";
 
 #[derive(Args, Debug)]
@@ -130,7 +130,7 @@ struct NzArgs {
     /// Dimensionless Hubble parameter h (H0 = 100 h); N(z) and z_pos-max do not depend on it.
     #[arg(long, default_value_t = 1.0, value_parser = positive, allow_hyphen_values = true)]
     hubble_h: f64,
-    /// Absolute magnitude of the sun in the band.
+    /// Absolute magnitude of the Sun in the band, M☉ (luminosities are in L☉).
     #[arg(long, default_value_t = 5.33, value_parser = magnitude, allow_hyphen_values = true)]
     abs_mag_sun: f64,
     /// M* − 5 log10 h [default: the preset's].
@@ -160,9 +160,12 @@ struct NzArgs {
     /// Number of grid points in (0, zmax] (at most 100000).
     #[arg(long, default_value_t = 300, value_parser = limits::count::<3>, allow_hyphen_values = true)]
     points: usize,
-    /// CSV file for the curve (columns z,n); `-` for stdout.
+    /// Table of the curve (columns z,n): .csv, .ecsv or .fits; `-` for stdout.
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Table format of --out: csv, ecsv or fits [default: from the extension; `-`: csv].
+    #[arg(long, value_name = "csv|ecsv|fits")]
+    format: Option<TableFormat>,
     /// Print a JSON summary (photometric maxima, fluxes, run metadata) on stdout.
     #[arg(long)]
     summary: bool,
@@ -200,9 +203,13 @@ struct CompletenessArgs {
     /// Number of points of the curve (at most 100000).
     #[arg(long, default_value_t = 300, value_parser = limits::count::<3>, allow_hyphen_values = true)]
     points: usize,
-    /// CSV file for the curve (columns z,epsilon; epsilon in percent); `-` for stdout.
+    /// Table of the curve (columns z,epsilon; epsilon in percent): .csv, .ecsv or .fits; `-`
+    /// for stdout.
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Table format of --out: csv, ecsv or fits [default: from the extension; `-`: csv].
+    #[arg(long, value_name = "csv|ecsv|fits")]
+    format: Option<TableFormat>,
     /// Print a JSON summary (z_complete, z_empty, run metadata) on stdout.
     #[arg(long)]
     summary: bool,
@@ -233,10 +240,13 @@ struct SampleArgs {
     /// The figure: FILE.png, with FILE.svg written beside it.
     #[arg(long, value_name = "FILE.png")]
     figure: Option<PathBuf>,
-    /// CSV of the histogram and models (z_lo,z_hi,count,volume_model,flux_model); `-` for
-    /// stdout.
+    /// Table of the histogram and models (z_lo,z_hi,count,volume_model,flux_model): .csv,
+    /// .ecsv or .fits; `-` for stdout.
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Table format of --out: csv, ecsv or fits [default: from the extension; `-`: csv].
+    #[arg(long, value_name = "csv|ecsv|fits")]
+    format: Option<TableFormat>,
     /// Print a JSON summary (sample statistics, peaks, run metadata) on stdout.
     #[arg(long)]
     summary: bool,
@@ -271,19 +281,38 @@ fn require_output(outs: &[(&str, &Path)], what: &str) -> Result<()> {
     Ok(())
 }
 
-/// Writes a CSV table of f64 columns (rows in `format`) to `path` (`-` = stdout), staged.
-/// The one place the lf tables are written: to be replaced by the io table writer.
+/// Writes a table of `n` rows (`row(enc, i)` encodes row `i`) to `path` (`-` = stdout) through
+/// the io layer's [`TableWriter`] (CSV, ECSV or FITS, staged, the run's metadata in the header).
 fn write_table(
     path: &Path,
-    header: &[&str],
-    rows: impl Iterator<Item = Vec<String>>,
+    format: Option<TableFormat>,
+    cols: &[Column],
+    meta: &Metadata,
+    n: usize,
+    mut row: impl FnMut(&mut RowEncoder, usize),
 ) -> Result<()> {
-    let mut w = OutFile::create(path)?;
-    writeln!(w, "{}", header.join(","))?;
-    for r in rows {
-        writeln!(w, "{}", r.join(","))?;
+    let mut w = TableWriter::create(path, super::output::table_format(path, format), cols, meta)?;
+    for i in 0..n {
+        row(w.row()?, i);
     }
-    w.finish()
+    w.finish()?;
+    Ok(())
+}
+
+/// The metadata of an lf run: version, command line and the run's parameters.
+fn lf_meta(params: &[(&str, serde_json::Value)]) -> Metadata {
+    let mut m = Metadata::new();
+    for (k, v) in params {
+        m = match v {
+            serde_json::Value::Number(x) if x.is_i64() => m.with(*k, x.as_i64().unwrap_or(0)),
+            serde_json::Value::Number(x) => m.with(*k, x.as_f64().unwrap_or(f64::NAN)),
+            serde_json::Value::String(t) => m.with(*k, t.as_str()),
+            serde_json::Value::Bool(b) => m.with(*k, *b),
+            serde_json::Value::Null => m,
+            other => m.with(*k, other.to_string()),
+        };
+    }
+    m
 }
 
 fn run_figure(a: FigureArgs) -> Result<()> {
@@ -462,14 +491,22 @@ fn run_nz(a: NzArgs) -> Result<()> {
         points: a.points,
     };
     let r = nz::compute_nz(&p)?;
+    let meta = lf_meta(&[
+        ("lf", json!(serde_json::to_string(&lf)?)),
+        ("hubble_h", json!(a.hubble_h)),
+        ("mag_bright", json!(a.mag_bright)),
+        ("mag_faint", json!(a.mag_faint)),
+    ]);
     if let Some(path) = &a.out {
-        write_table(
-            path,
-            &["z", "n"],
-            r.z.iter()
-                .zip(&r.n)
-                .map(|(z, n)| vec![format!("{z:.10e}"), format!("{n:.10e}")]),
-        )?;
+        let cols = [
+            Column::new("z", Dtype::F64).description("redshift"),
+            Column::new("n", Dtype::F64)
+                .unit("sr-1".to_string())
+                .description("galaxies per steradian per unit redshift, dN/dz/dOmega"),
+        ];
+        write_table(path, a.format, &cols, &meta, r.z.len(), |e, i| {
+            e.f64(r.z[i]).f64(r.n[i]).end_row();
+        })?;
     }
     if a.summary {
         output::print_json(&json!({
@@ -485,11 +522,11 @@ fn run_nz(a: NzArgs) -> Result<()> {
             "z_pos_max_analytic_at_flux_min": r.z_pos_max_analytic_at_flux_min,
             "z_pos_max_numeric": r.z_pos_max_numeric,
             "n_max": r.n_max,
-            "units": {"flux": "L_sun/Mpc^2", "n": "galaxies per steradian per unit z", "mstar": "M* - 5 log10 h", "norm": "h^3 Mpc^-3"},
+            "units": {"flux": "L☉ Mpc⁻²", "n": "galaxies per steradian per unit z", "mstar": "M* - 5 log10 h", "norm": "h^3 Mpc^-3"},
             "zmax": a.zmax,
             "points": a.points,
             "out": a.out,
-            "meta": common::run_meta(),
+            "meta": meta.to_json(),
         }))?;
     }
     Ok(())
@@ -522,14 +559,23 @@ fn run_completeness(a: CompletenessArgs) -> Result<()> {
     if r.epsilon.iter().any(|e| !e.is_finite()) {
         bail!("the completeness is not finite on the grid (check --zmax and the magnitudes)");
     }
+    let meta = lf_meta(&[
+        ("mag_limit", json!(a.mag_limit)),
+        ("abs_mag_bright", json!(a.abs_mag_bright)),
+        ("abs_mag_faint", json!(a.abs_mag_faint)),
+        ("hubble_h", json!(a.hubble_h)),
+        ("q0", json!(a.q0)),
+    ]);
     if let Some(path) = &a.out {
-        write_table(
-            path,
-            &["z", "epsilon"],
-            r.z.iter()
-                .zip(&r.epsilon)
-                .map(|(z, e)| vec![format!("{z:.10e}"), format!("{e:.10e}")]),
-        )?;
+        let cols = [
+            Column::new("z", Dtype::F64).description("redshift"),
+            Column::new("epsilon", Dtype::F64)
+                .unit("percent".to_string())
+                .description("completeness: percentage of the LF range brighter than the limit"),
+        ];
+        write_table(path, a.format, &cols, &meta, r.z.len(), |e, i| {
+            e.f64(r.z[i]).f64(r.epsilon[i]).end_row();
+        })?;
     }
     if a.summary {
         output::print_json(&json!({
@@ -542,7 +588,7 @@ fn run_completeness(a: CompletenessArgs) -> Result<()> {
             "z_empty": r.z_empty,
             "units": {"abs_mag_bright": "M - 5 log10 h", "epsilon": "percent"},
             "out": a.out,
-            "meta": common::run_meta(),
+            "meta": meta.to_json(),
         }))?;
     }
     Ok(())
@@ -599,20 +645,30 @@ fn run_sample(a: SampleArgs) -> Result<()> {
             })
         })?;
     }
+    let meta = lf_meta(&[
+        ("data", json!(a.data.display().to_string())),
+        ("bins", json!(a.bins)),
+        ("mag_bright", json!(a.mag_bright)),
+        ("mag_faint", json!(a.mag_faint)),
+    ]);
     if let Some(path) = &a.out {
-        write_table(
-            path,
-            &["z_lo", "z_hi", "count", "volume_model", "flux_model"],
-            (0..s.counts.len()).map(|i| {
-                vec![
-                    format!("{:.6}", s.edges[i]),
-                    format!("{:.6}", s.edges[i + 1]),
-                    s.counts[i].to_string(),
-                    format!("{:.3}", s.volume_model[i]),
-                    format!("{:.3}", s.flux_model[i]),
-                ]
-            }),
-        )?;
+        let cols = [
+            Column::new("z_lo", Dtype::F64).description("bin lower edge (redshift)"),
+            Column::new("z_hi", Dtype::F64).description("bin upper edge (redshift)"),
+            Column::new("count", Dtype::I64).description("galaxies of --data in the bin"),
+            Column::new("volume_model", Dtype::F64)
+                .description("expected count of a volume-limited (uniform) sample"),
+            Column::new("flux_model", Dtype::F64)
+                .description("expected count of the flux-limited model"),
+        ];
+        write_table(path, a.format, &cols, &meta, s.counts.len(), |e, i| {
+            e.f64(s.edges[i])
+                .f64(s.edges[i + 1])
+                .i64(s.counts[i] as i64)
+                .f64(s.volume_model[i])
+                .f64(s.flux_model[i])
+                .end_row();
+        })?;
     }
     if a.summary {
         output::print_json(&json!({
@@ -626,7 +682,7 @@ fn run_sample(a: SampleArgs) -> Result<()> {
             "z_peak_flux_model": s.z_peak_flux_model,
             "flux_model_lf": lf,
             "note": "a volume-limited sample is not flux-limited: the comparison with the flux-limited model is qualitative",
-            "meta": common::run_meta(),
+            "meta": meta.to_json(),
         }))?;
     }
     Ok(())

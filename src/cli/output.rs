@@ -17,7 +17,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
-use vorocosm::io::output::{AtomicFile, Output};
+use vorocosm::io::output::AtomicFile;
 
 /// Staging folders (and parent folders created for them) not yet committed.
 static UNFINISHED_DIRS: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
@@ -132,81 +132,34 @@ pub fn is_stdout(p: &Path) -> bool {
     vorocosm::io::output::is_stdio(p)
 }
 
-/// A buffered output (a staged file, or stdout for `-`) whose write errors name it; call
-/// [`OutFile::finish`] when complete. A wrapper of [`Output`].
-pub struct OutFile {
-    out: Output,
-    name: String,
+/// The table format of an output path for [`vorocosm::io::table::TableWriter::create`]: the
+/// `--format` given, else CSV for a path without an extension (a device such as `/dev/null`, a
+/// FIFO, a bare name — as earlier versions wrote), else `None` (the writer decides by the
+/// extension and refuses an unknown one).
+pub fn table_format(
+    path: &Path,
+    explicit: Option<vorocosm::io::table::TableFormat>,
+) -> Option<vorocosm::io::table::TableFormat> {
+    explicit.or_else(|| {
+        path.extension()
+            .is_none()
+            .then_some(vorocosm::io::table::TableFormat::Csv)
+    })
 }
 
-impl OutFile {
-    /// Creates the output `path` (`-` = stdout).
-    ///
-    /// # Errors
-    /// The file cannot be created.
-    pub fn create(path: &Path) -> anyhow::Result<OutFile> {
-        let name = if is_stdout(path) {
-            "stdout".to_string()
-        } else {
-            path.display().to_string()
-        };
-        Ok(OutFile {
-            out: Output::create(path)?,
-            name,
-        })
-    }
-
-    fn err(&self, e: std::io::Error) -> std::io::Error {
-        if self.out.is_stdout() {
-            stdout_error(e)
-        } else {
-            std::io::Error::new(e.kind(), format!("writing {}: {e}", self.name))
-        }
-    }
-
-    /// Flushes and commits the output.
-    ///
-    /// # Errors
-    /// The last writes or the rename fail.
-    pub fn finish(self) -> anyhow::Result<()> {
-        let stdout = self.out.is_stdout();
-        self.out.commit().map_err(|e| {
-            let e = anyhow::Error::from(e);
-            if stdout {
-                note_broken_pipe(&e);
-            }
-            e
-        })
-    }
-}
-
-impl Write for OutFile {
-    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        let r = self.out.write(buf);
-        r.map_err(|e| self.err(e))
-    }
-    fn write_all(&mut self, buf: &[u8]) -> std::io::Result<()> {
-        let r = self.out.write_all(buf);
-        r.map_err(|e| self.err(e))
-    }
-    fn flush(&mut self) -> std::io::Result<()> {
-        let r = self.out.flush();
-        r.map_err(|e| self.err(e))
-    }
-}
-
-/// Finishes several outputs of one run: every buffer is flushed first (so that a failing
-/// output — a full disk — is found before any other is committed), then each is committed.
+/// Finishes several tables of one run ([`vorocosm::io::table::TableWriter`]): each is completed
+/// first (pending rows, FITS row count, flush — so that a failing one is found before any is
+/// committed), then each is committed.
 ///
 /// # Errors
-/// The first failing flush or commit (the outputs not yet committed are removed).
-pub fn finish_all(files: Vec<OutFile>) -> anyhow::Result<()> {
-    let mut files = files;
-    for f in files.iter_mut() {
-        f.flush()?;
+/// The first failing table (the tables not yet committed are removed).
+pub fn finish_tables(tables: Vec<vorocosm::io::table::TableWriter>) -> anyhow::Result<()> {
+    let mut tables = tables;
+    for t in tables.iter_mut() {
+        t.complete()?;
     }
-    for f in files {
-        f.finish()?;
+    for t in tables {
+        t.finish()?;
     }
     Ok(())
 }
@@ -403,25 +356,32 @@ mod tests {
     }
 
     #[test]
-    fn a_staged_file_appears_only_on_finish() {
+    fn tables_appear_only_when_all_are_finished() {
+        use vorocosm::io::table::{Column, Dtype, Metadata, TableWriter};
         let _g = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
         let d = dir("commit");
-        let p = d.join("a.csv");
-        let mut f = OutFile::create(&p).unwrap();
-        f.write_all(b"x\n1\n").unwrap();
-        assert!(!p.exists());
-        f.finish().unwrap();
+        let (p, q) = (d.join("a.csv"), d.join("b.fits"));
+        let cols = [Column::new("x", Dtype::F64)];
+        let meta = Metadata::default();
+        let mut a = TableWriter::create(&p, None, &cols, &meta).unwrap();
+        let mut b = TableWriter::create(&q, None, &cols, &meta).unwrap();
+        a.row().unwrap().f64(1.0).end_row();
+        b.row().unwrap().f64(2.0).end_row();
+        assert!(!p.exists() && !q.exists());
+        finish_tables(vec![a, b]).unwrap();
         assert_eq!(std::fs::read_to_string(&p).unwrap(), "x\n1\n");
+        assert!(std::fs::read(&q).unwrap().starts_with(b"SIMPLE"));
         assert_eq!(
             std::fs::read_dir(&d).unwrap().count(),
-            1,
-            "staging file renamed"
+            2,
+            "staging files renamed"
         );
-        let mut f = OutFile::create(&p).unwrap();
-        f.write_all(b"partial").unwrap();
-        drop(f);
+        // A table dropped unfinished (an error) leaves the old file and no staging file.
+        let mut a = TableWriter::create(&p, None, &cols, &meta).unwrap();
+        a.row().unwrap().f64(5.0).end_row();
+        drop(a);
         assert_eq!(std::fs::read_to_string(&p).unwrap(), "x\n1\n");
-        assert_eq!(std::fs::read_dir(&d).unwrap().count(), 1);
+        assert_eq!(std::fs::read_dir(&d).unwrap().count(), 2);
     }
 
     #[test]

@@ -3,12 +3,16 @@
 use super::cells::{reported_cells, require_cells};
 use super::common::{self, NumList, SeedDomainArgs};
 use super::limits::{self, MemoryNeed};
-use super::output::{self, OutFile};
+use super::output;
 use super::progress::Progress;
 use anyhow::{bail, Context};
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use vorocosm::cells::Order;
+use vorocosm::io::section_table::{
+    encode_plane_section, encode_polygon, encode_sphere_section, plane_section_columns,
+    polygon_columns, sphere_section_columns,
+};
+use vorocosm::io::table::{TableFormat, TableWriter};
 use vorocosm::sections::plane::{random_triples, visit_sections_flat, Plane, SummaryAcc};
 use vorocosm::sections::sphere::{visit_sphere_sections, Sphere};
 
@@ -17,6 +21,10 @@ Examples:
   vorocosm section --poisson 1e5 --side 10 --triples 5 --out sections.csv --summary
   vorocosm section --seeds seeds.csv --side 1 --plane 0,0,1,0.5 --polygons polygons.csv
   vorocosm section --poisson 1e4 --periodic --sphere 0.5,0.5,0.5,0.3 --summary
+  vorocosm section --seeds gals.ecsv --id-column objid --side 100 --triples 3 --out sections.fits
+
+Tables: CSV, ECSV (units and the run's metadata) or FITS, by extension or --format; cell ids are
+the input's (--id-column, a column named id, voro++'s first column), else seed rows.
 
 Units: areas L², perimeters L, solid angles sr (L = --length-unit). A plane is n·x = d.";
 
@@ -41,12 +49,15 @@ pub struct SectionArgs {
     #[arg(long, value_name = "cx,cy,cz,R", allow_hyphen_values = true)]
     pub sphere: Vec<NumList>,
     /// Sections table: plane,cell,area,perimeter,vertices,boundary (planes) or
-    /// sphere,cell,solid_angle,area,arcs (spheres); `-` for stdout.
+    /// sphere,cell,solid_angle,area,arcs (spheres): .csv, .ecsv or .fits; `-` for stdout.
     #[arg(long, value_name = "sections.csv")]
     pub out: Option<PathBuf>,
-    /// Polygon vertices: plane,cell,k,x,y,z; `-` for stdout.
+    /// Polygon vertices: plane,cell,k,x,y,z: .csv, .ecsv or .fits; `-` for stdout.
     #[arg(long, value_name = "polygons.csv")]
     pub polygons: Option<PathBuf>,
+    /// Table format of --out and --polygons: csv, ecsv or fits [default: from the extension].
+    #[arg(long, value_name = "csv|ecsv|fits")]
+    pub format: Option<TableFormat>,
     /// Print a JSON summary (statistics and run metadata) on stdout.
     #[arg(long)]
     pub summary: bool,
@@ -98,11 +109,16 @@ pub fn run(a: SectionArgs) -> anyhow::Result<()> {
     let progress = Progress::start();
     let unit = a.sd.length_unit.clone();
     pool.install(|| -> anyhow::Result<()> {
-        let t = a.sd.tessellation(&progress)?;
+        let (t, ids, id_column) = a.sd.tessellation_with_ids(&progress)?;
+        let ids = ids.as_deref();
         let n_cells = reported_cells(&t);
         require_cells(&t, n_cells)?;
         let start = std::time::Instant::now();
-        let meta = common::metadata(&a.sd, &t).to_json();
+        let mut tmeta = common::metadata(&a.sd, &t);
+        if let Some(c) = &id_column {
+            tmeta = tmeta.with("id_column", c.as_str());
+        }
+        let meta = tmeta.to_json();
         if !a.sphere.is_empty() {
             if a.polygons.is_some() {
                 bail!("--polygons applies to plane sections only");
@@ -114,42 +130,25 @@ pub fn run(a: SectionArgs) -> anyhow::Result<()> {
                 }
                 spheres.push(Sphere::new([v[0], v[1], v[2]], v[3])?);
             }
-            let mut w = a.out.as_deref().map(OutFile::create).transpose()?;
-            if let Some(w) = w.as_mut() {
-                writeln!(w, "sphere,cell,solid_angle,area,arcs")?;
-            }
+            let mut w = a
+                .out
+                .as_deref()
+                .map(|p| TableWriter::create(p, super::output::table_format(p, a.format), &sphere_section_columns(&tmeta), &tmeta))
+                .transpose()?;
             progress.phase("sphere sections", Some(n_cells));
             let mut omega = vec![0.0; spheres.len()];
             let mut regions = 0usize;
-            let mut io_err: Option<std::io::Error> = None;
             visit_sphere_sections(&t, &spheres, Order::Id, |regs| {
                 progress.inc(1);
-                if io_err.is_some() {
-                    return Err(vorocosm::Error::Internal("write failed".into()));
-                }
                 for r in regs {
                     omega[r.sphere] += r.solid_angle;
                     regions += 1;
                     if let Some(w) = w.as_mut() {
-                        if let Err(e) = writeln!(
-                            w,
-                            "{},{},{},{},{}",
-                            r.sphere,
-                            r.cell,
-                            r.solid_angle,
-                            r.area,
-                            r.n_arcs()
-                        ) {
-                            io_err.get_or_insert(e);
-                        }
+                        encode_sphere_section(w.row()?, &r, ids);
                     }
                 }
                 Ok(())
-            })
-            .or_else(|e| if io_err.is_some() { Ok(()) } else { Err(e) })?;
-            if let Some(e) = io_err {
-                return Err(e.into());
-            }
+            })?;
             if let Some(w) = w {
                 w.finish().context("the sections table")?;
             }
@@ -186,16 +185,17 @@ pub fn run(a: SectionArgs) -> anyhow::Result<()> {
             }
             v
         };
-        let mut w = a.out.as_deref().map(OutFile::create).transpose()?;
-        let mut pw = a.polygons.as_deref().map(OutFile::create).transpose()?;
-        if let Some(w) = w.as_mut() {
-            writeln!(w, "plane,cell,area,perimeter,vertices,boundary")?;
-        }
-        if let Some(w) = pw.as_mut() {
-            writeln!(w, "plane,cell,k,x,y,z")?;
-        }
+        let mut w = a
+            .out
+            .as_deref()
+            .map(|p| TableWriter::create(p, super::output::table_format(p, a.format), &plane_section_columns(&tmeta), &tmeta))
+            .transpose()?;
+        let mut pw = a
+            .polygons
+            .as_deref()
+            .map(|p| TableWriter::create(p, super::output::table_format(p, a.format), &polygon_columns(&tmeta), &tmeta))
+            .transpose()?;
         let mut acc = SummaryAcc::default();
-        let mut io_err: Option<std::io::Error> = None;
         let order = if w.is_none() && pw.is_none() {
             Order::Spatial
         } else {
@@ -204,43 +204,19 @@ pub fn run(a: SectionArgs) -> anyhow::Result<()> {
         progress.phase(&format!("sections by {} planes", planes.len()), Some(n_cells));
         visit_sections_flat(&t, &planes, order, |cs| {
             progress.inc(1);
-            if io_err.is_some() {
-                return Err(vorocosm::Error::Internal("write failed".into()));
-            }
             for (p, verts, _) in cs.iter() {
                 acc.add_meta(p);
-                let r = (|| -> std::io::Result<()> {
-                    if let Some(w) = w.as_mut() {
-                        writeln!(
-                            w,
-                            "{},{},{},{},{},{}",
-                            p.plane,
-                            p.cell,
-                            p.area,
-                            p.perimeter,
-                            p.n_sides,
-                            u8::from(p.boundary)
-                        )?;
-                    }
-                    if let Some(w) = pw.as_mut() {
-                        for (k, v) in verts.iter().enumerate() {
-                            writeln!(w, "{},{},{},{},{},{}", p.plane, p.cell, k, v[0], v[1], v[2])?;
-                        }
-                    }
-                    Ok(())
-                })();
-                if let Err(e) = r {
-                    io_err.get_or_insert(e);
+                if let Some(w) = w.as_mut() {
+                    encode_plane_section(w.row()?, p, ids);
+                }
+                if let Some(w) = pw.as_mut() {
+                    encode_polygon(w.row()?, p, verts, ids);
                 }
             }
             Ok(())
-        })
-        .or_else(|e| if io_err.is_some() { Ok(()) } else { Err(e) })?;
-        if let Some(e) = io_err {
-            return Err(e.into());
-        }
+        })?;
         progress.phase("writing the tables", None);
-        output::finish_all(w.into_iter().chain(pw).collect())?;
+        output::finish_tables(w.into_iter().chain(pw).collect())?;
         if a.summary {
             let s = acc.summary();
             let j = serde_json::json!({
