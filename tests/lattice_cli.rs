@@ -159,10 +159,10 @@ fn bad_input_exits_2_with_one_line_and_no_files() {
         ),
         (vec!["--pixels", "50,60"], "several --pixels"),
         (
-            vec!["--pixels", "2000", "--thick", "0.1", "--memory-limit", "1"],
+            vec!["--pixels", "2000", "--thick", "0.1", "--max-memory", "1G"],
             "GB",
         ),
-        (vec!["--pixels", "100000", "--memory-limit", "0.5"], "GB"),
+        (vec!["--pixels", "100000", "--max-memory", "512M"], "GB"),
         (vec!["--pixels", "50", "--thick", "-1"], "sigma"),
         (vec!["--pixels", "50", "--galaxies", "5"], "--slice"),
     ];

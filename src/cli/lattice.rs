@@ -1,11 +1,14 @@
 //! `vorocosm lattice`: the paper's pixel-lattice method on the same seeds as the exact engine,
 //! and (with `--compare`) its error against the exact cells.
 
-use super::common::{NumList, SeedDomainArgs};
+use super::common::{self, NumList, SeedDomainArgs};
+use super::output::{self, StagedDir};
 use anyhow::{bail, Context};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+use vorocosm::io::section_table::seed_id;
+use vorocosm::io::table::{Column, Dtype, Metadata, RowEncoder, TableFormat, TableWriter};
 use vorocosm::lattice::compare::{
     compare_cuts, compare_spheres, exact_sections, fit_power, lattice_cuts, SampleStats,
 };
@@ -25,6 +28,8 @@ const AFTER_HELP: &str = "Examples:
   vorocosm lattice --poisson 20000 --amplify 1.2 --pixels 100,200,400,800 --plane 0,0,1,0.5 --compare --summary
   # the 3D lattice: face pixels with their exact displacement, streamed to a CSV:
   vorocosm lattice --poisson 2000 --pixels 200 --compare --faces-out faces.csv --summary
+  # the per-cell table and summary.json in a folder (the table as FITS):
+  vorocosm lattice --poisson 3000 --pixels 100 --triples 2 --compare --out-dir lat --format fits
   # the paper's 2dFGRS-like slice (75 x 3 degrees, observer at the box centre), 5000 galaxies:
   vorocosm lattice --poisson 20000 --amplify 1.2 --pixels 400 --slice 0,75,3 --galaxies 5000 --summary
   # thick faces P(i,j,k), sigma = 0.01 box units, the paper's way and exactly:
@@ -32,7 +37,9 @@ const AFTER_HELP: &str = "Examples:
 
 Units: lengths in the box's units; areas in those units squared (the summary's distribution
 block uses lambda^(-2/3), lambda = seeds / domain volume). Memory is checked before any lattice
-array is allocated (--memory-limit, default 80% of the available memory).";
+array is allocated (global --max-memory, default: the available memory). Tables (--faces-out,
+the per-cell table of --out-dir) are CSV, ECSV or FITS by extension or --format, with the run's
+metadata; the JSON summary goes to stdout with --summary and to DIR/summary.json.";
 
 /// The paper's pixel-lattice method, and its error against the exact engine.
 #[derive(clap::Args, Debug)]
@@ -56,10 +63,10 @@ pub struct LatticeArgs {
     #[arg(long, value_name = "nx,ny,nz,d", allow_hyphen_values = true)]
     pub plane: Vec<NumList>,
     /// K random triples of mutually perpendicular planes (the paper's stereology protocol).
-    #[arg(long, value_name = "K", conflicts_with = "plane")]
+    #[arg(long, value_name = "K", conflicts_with = "plane", value_parser = super::limits::count::<1>, allow_hyphen_values = true)]
     pub triples: Option<usize>,
     /// RNG seed of the random triples and of the galaxy choice.
-    #[arg(long, value_name = "S", default_value_t = vorocosm::config::DEFAULT_RNG_SEED)]
+    #[arg(long, value_name = "S", default_value_t = vorocosm::config::DEFAULT_RNG_SEED, value_parser = super::limits::rng_seed, allow_hyphen_values = true)]
     pub plane_seed: u64,
     /// A spherical cut (repeatable): solid angles by pixel counting on the sphere.
     #[arg(long, value_name = "cx,cy,cz,R", allow_hyphen_values = true)]
@@ -74,7 +81,7 @@ pub struct LatticeArgs {
     )]
     pub slice: Option<NumList>,
     /// Galaxies drawn at random from the slice's face pixels.
-    #[arg(long, value_name = "N", default_value_t = 0)]
+    #[arg(long, value_name = "N", default_value_t = 0, value_parser = super::limits::count::<0>, allow_hyphen_values = true)]
     pub galaxies: usize,
     /// Thick faces: the probability grid P(i,j,k) with Gaussian σ (box units), the paper's way
     /// (distance to the nearest face pixel) and exactly (to the nearest exact face).
@@ -83,18 +90,21 @@ pub struct LatticeArgs {
     /// Compare with the exact engine on the same seeds and cuts.
     #[arg(long)]
     pub compare: bool,
-    /// Face pixels (3D mode, or the chosen galaxies of a slice): x,y,z,i,j,k,cell[,distance].
+    /// Face pixels (3D mode, or the chosen galaxies of a slice): x,y,z,i,j,k,cell[,distance]
+    /// (.csv, .ecsv or .fits; `-` for stdout).
     #[arg(long, value_name = "FILE.csv")]
     pub faces_out: Option<PathBuf>,
-    /// Directory for per-cell tables (cells.csv) and summary.json.
+    /// Folder for the per-cell table (cells.csv, or cells.ecsv / cells.fits with --format) and
+    /// summary.json.
     #[arg(long, value_name = "DIR")]
     pub out_dir: Option<PathBuf>,
-    /// Print the JSON summary on stdout (also the default when no file output is asked for).
+    /// Table format of --faces-out and of the --out-dir table: csv, ecsv or fits [default: from
+    /// the extension; the --out-dir table: csv].
+    #[arg(long, value_name = "csv|ecsv|fits")]
+    pub format: Option<TableFormat>,
+    /// Print the JSON summary on stdout.
     #[arg(long)]
     pub summary: bool,
-    /// Memory limit in GB (default: 80% of the available memory).
-    #[arg(long, value_name = "GB", allow_hyphen_values = true, value_parser = super::common::parse_number)]
-    pub memory_limit: Option<f64>,
 }
 
 fn parse_pixels(s: &str) -> anyhow::Result<Vec<usize>> {
@@ -116,19 +126,87 @@ fn parse_pixels(s: &str) -> anyhow::Result<Vec<usize>> {
     Ok(v)
 }
 
-/// An output file that appears complete or not at all (`io::output::AtomicFile`).
-struct OutFile(vorocosm::io::output::AtomicFile);
+/// The per-cell table of a mode: columns and a row writer, written into the staged --out-dir.
+struct CellsTable {
+    w: Option<TableWriter>,
+}
 
-impl OutFile {
-    fn create(path: &Path) -> anyhow::Result<OutFile> {
-        Ok(OutFile(vorocosm::io::output::AtomicFile::create(path)?))
+impl CellsTable {
+    fn create(
+        path: Option<&Path>,
+        format: Option<TableFormat>,
+        cols: &[Column],
+        meta: &Metadata,
+    ) -> anyhow::Result<CellsTable> {
+        Ok(CellsTable {
+            w: path
+                .map(|p| TableWriter::create(p, format, cols, meta))
+                .transpose()?,
+        })
     }
-    fn w(&mut self) -> &mut vorocosm::io::output::AtomicFile {
-        &mut self.0
+    fn row(&mut self, f: impl FnOnce(&mut RowEncoder)) -> anyhow::Result<()> {
+        if let Some(w) = self.w.as_mut() {
+            f(w.row()?);
+        }
+        Ok(())
     }
-    fn commit(self) -> anyhow::Result<()> {
-        Ok(self.0.commit()?)
+    fn finish(self) -> anyhow::Result<()> {
+        if let Some(w) = self.w {
+            w.finish()?;
+        }
+        Ok(())
     }
+}
+
+fn col(name: &str, dtype: Dtype, unit: Option<String>, desc: &str) -> Column {
+    Column::new(name, dtype).unit(unit).description(desc)
+}
+
+/// The face-pixel columns (x,y,z,i,j,k,cell[,distance]).
+fn face_pixel_columns(meta: &Metadata, distance: bool) -> Vec<Column> {
+    let l = Some(meta.unit_length());
+    let mut c = vec![
+        col("x", Dtype::F64, l.clone(), "lattice point x"),
+        col("y", Dtype::F64, l.clone(), "lattice point y"),
+        col("z", Dtype::F64, l.clone(), "lattice point z"),
+        col("i", Dtype::I64, None, "lattice index along x"),
+        col("j", Dtype::I64, None, "lattice index along y"),
+        col("k", Dtype::I64, None, "lattice index along z"),
+        col(
+            "cell",
+            Dtype::I64,
+            None,
+            "label: seed id of the nearest seed",
+        ),
+    ];
+    if distance {
+        c.push(col(
+            "distance",
+            Dtype::F64,
+            l,
+            "distance of the point to the nearest exact face of its cell",
+        ));
+    }
+    c
+}
+
+fn encode_face_pixel(
+    e: &mut RowEncoder,
+    fp: &vorocosm::lattice::cut::FacePixel,
+    d: Option<f64>,
+    ids: Option<&[i64]>,
+) {
+    e.f64(fp.pos[0])
+        .f64(fp.pos[1])
+        .f64(fp.pos[2])
+        .i64(fp.index[0] as i64)
+        .i64(fp.index[1] as i64)
+        .i64(fp.index[2] as i64)
+        .i64(seed_id(ids, fp.label));
+    if let Some(d) = d {
+        e.f64(d);
+    }
+    e.end_row();
 }
 
 /// Runs the sub-command.
@@ -156,16 +234,50 @@ pub fn run(a: LatticeArgs) -> anyhow::Result<()> {
     if a.faces_out.is_some() && (planes_mode || !a.sphere.is_empty() || a.thick.is_some()) {
         bail!("--faces-out applies to the 3D mode (no cut) and to --slice");
     }
-    let limit = match a.memory_limit {
-        Some(g) if g > 0.0 => (g * 1e9) as u64,
-        Some(g) => bail!("--memory-limit must be positive, got {g}"),
-        None => memory::default_limit(),
-    };
-    let pool = super::common::pool()?;
-    pool.install(|| -> anyhow::Result<()> {
+    // Outputs: files and folders distinct from each other and from the inputs.
+    let mut outs: Vec<(&str, &Path)> = Vec::new();
+    if let Some(p) = &a.faces_out {
+        outs.push(("--faces-out", p.as_path()));
+    }
+    if let Some(p) = &a.out_dir {
+        outs.push(("--out-dir", p.as_path()));
+    }
+    if a.summary {
+        outs.push(("--summary", Path::new("-")));
+    }
+    if outs.is_empty() {
+        bail!("nothing to write: give --summary, --out-dir DIR or --faces-out FILE");
+    }
+    let ins: Vec<(&str, &Path)> =
+        a.sd.seeds
+            .iter()
+            .map(|p| ("--seeds", p.as_path()))
+            .collect();
+    output::check_distinct(&outs, &ins)?;
+    if let Some(p) = &a.faces_out {
+        TableFormat::resolve(p, super::output::table_format(p, a.format))?;
+    }
+    common::check_memory(&a.sd.memory_need()?)?;
+    // The global --max-memory (else the detected available memory) bounds every lattice array.
+    let limit = super::limits::memory_limit(super::global().max_memory)
+        .map(|l| l.bytes)
+        .unwrap_or_else(memory::default_limit);
+    let pool = common::pool()?;
+    let staged = a.out_dir.as_deref().map(StagedDir::new).transpose()?;
+    let table_name = format!("cells.{}", a.format.unwrap_or(TableFormat::Csv).extension());
+    let cells_path = staged.as_ref().map(|d| d.path().join(&table_name));
+    let text = pool.install(|| -> anyhow::Result<String> {
         let t_start = Instant::now();
         let progress = super::progress::Progress::start();
-        let t = a.sd.tessellation(&progress)?;
+        let (t, ids, id_column) = a.sd.tessellation_with_ids(&progress)?;
+        let ids = ids.as_deref();
+        let mut meta = common::metadata(&a.sd, &t)
+            .with("pixels", pixels[pixels.len() - 1])
+            .with("pixel_grid", format!("{:?}", a.pixel_grid).to_lowercase())
+            .with("plane_seed", a.plane_seed);
+        if let Some(c) = &id_column {
+            meta = meta.with("id_column", c.as_str());
+        }
         let bounds = analysis_box(&t);
         let specs: Vec<LatticeSpec> = pixels
             .iter()
@@ -190,14 +302,13 @@ pub fn run(a: LatticeArgs) -> anyhow::Result<()> {
             "neighbourhood": a.neighbourhood.count(),
             "threads": rayon::current_num_threads(),
             "memory_limit_bytes": limit,
+            "length_unit": meta.length_unit,
         });
-        let mut cells_rows: Option<(String, Vec<String>)> = None;
-        let mut faces_file: Option<OutFile> = None;
+        let cells_path = cells_path.as_deref();
+        let l2 = Some(meta.unit_area());
+        let mut faces_file: Option<TableWriter> = None;
         if planes_mode {
             let planes: Vec<Plane> = if let Some(k) = a.triples {
-                if k == 0 {
-                    bail!("--triples K needs K >= 1, got 0");
-                }
                 random_triples(k, &bounds, a.plane_seed)?
             } else {
                 let mut v = Vec::new();
@@ -250,23 +361,39 @@ pub fn run(a: LatticeArgs) -> anyhow::Result<()> {
                     });
                 }
                 summary["compare"] = serde_json::to_value(&c)?;
-                let mut rows = Vec::with_capacity(c.pairs.len());
+                let cols = [
+                    col("plane", Dtype::U32, None, "plane index"),
+                    col("cell", Dtype::I64, None, "seed id"),
+                    col("exact_area", Dtype::F64, l2.clone(), "exact section area"),
+                    col(
+                        "lattice_area",
+                        Dtype::F64,
+                        l2.clone(),
+                        "pixel-counted section area",
+                    ),
+                    col(
+                        "pixels",
+                        Dtype::U32,
+                        None,
+                        "pixels of the cell on the plane",
+                    ),
+                    col("components", Dtype::U32, None, "connected pixel components"),
+                    col("rel_error", Dtype::F64, None, "(lattice - exact) / exact"),
+                ];
+                let mut tab = CellsTable::create(cells_path, a.format, &cols, &meta)?;
                 for p in &c.pairs {
-                    rows.push(format!(
-                        "{},{},{:.10e},{:.10e},{},{},{:.6e}",
-                        p.cut,
-                        p.cell,
-                        p.exact,
-                        p.lattice,
-                        p.pixels,
-                        p.components,
-                        (p.lattice - p.exact) / p.exact
-                    ));
+                    tab.row(|e| {
+                        e.u32(p.cut as u32)
+                            .i64(seed_id(ids, p.cell))
+                            .f64(p.exact)
+                            .f64(p.lattice)
+                            .u32(p.pixels)
+                            .u32(p.components)
+                            .f64((p.lattice - p.exact) / p.exact)
+                            .end_row();
+                    })?;
                 }
-                cells_rows = Some((
-                    "plane,cell,exact_area,lattice_area,pixels,components,rel_error".into(),
-                    rows,
-                ));
+                tab.finish()?;
             } else {
                 let lc = lattice_cuts(&labeller, &spec, &planes)?;
                 let unit = vorocosm::lattice::compare::area_unit(&t);
@@ -283,16 +410,39 @@ pub fn run(a: LatticeArgs) -> anyhow::Result<()> {
                     "memory_bytes": lc.memory_bytes,
                     "pixels_labelled": lc.pixels_labelled,
                 });
-                let mut rows = Vec::new();
+                let cols = [
+                    col("plane", Dtype::U32, None, "plane index"),
+                    col("cell", Dtype::I64, None, "seed id"),
+                    col(
+                        "pixels",
+                        Dtype::U32,
+                        None,
+                        "pixels of the cell on the plane",
+                    ),
+                    col("area", Dtype::F64, l2.clone(), "pixel-counted section area"),
+                    col("components", Dtype::U32, None, "connected pixel components"),
+                    col(
+                        "boundary",
+                        Dtype::U32,
+                        None,
+                        "1: the section touches the box boundary",
+                    ),
+                ];
+                let mut tab = CellsTable::create(cells_path, a.format, &cols, &meta)?;
                 for (ip, cells) in lc.planes.iter().enumerate() {
                     for c in cells {
-                        rows.push(format!(
-                            "{},{},{},{:.10e},{},{}",
-                            ip, c.cell, c.pixels, c.area, c.components, c.boundary as u8
-                        ));
+                        tab.row(|e| {
+                            e.u32(ip as u32)
+                                .i64(seed_id(ids, c.cell))
+                                .u32(c.pixels)
+                                .f64(c.area)
+                                .u32(c.components)
+                                .u32(u32::from(c.boundary))
+                                .end_row();
+                        })?;
                     }
                 }
-                cells_rows = Some(("plane,cell,pixels,area,components,boundary".into(), rows));
+                tab.finish()?;
             }
         } else if !a.sphere.is_empty() {
             let mut spheres = Vec::new();
@@ -311,24 +461,36 @@ pub fn run(a: LatticeArgs) -> anyhow::Result<()> {
             let c = compare_spheres(&t, &labeller, &spec, &spheres)?;
             summary["spheres"] = spheres.len().into();
             summary["compare"] = serde_json::to_value(&c)?;
-            let rows = c
-                .pairs
-                .iter()
-                .map(|p| {
-                    format!(
-                        "{},{},{:.10e},{:.10e},{:.6e}",
-                        p.cut,
-                        p.cell,
-                        p.exact,
-                        p.lattice,
-                        (p.lattice - p.exact) / p.exact
-                    )
-                })
-                .collect();
-            cells_rows = Some((
-                "sphere,cell,exact_solid_angle,lattice_solid_angle,rel_error".into(),
-                rows,
-            ));
+            let sr = Some("sr".to_string());
+            let cols = [
+                col("sphere", Dtype::U32, None, "sphere index"),
+                col("cell", Dtype::I64, None, "seed id"),
+                col(
+                    "exact_solid_angle",
+                    Dtype::F64,
+                    sr.clone(),
+                    "exact solid angle",
+                ),
+                col(
+                    "lattice_solid_angle",
+                    Dtype::F64,
+                    sr,
+                    "pixel-counted solid angle",
+                ),
+                col("rel_error", Dtype::F64, None, "(lattice - exact) / exact"),
+            ];
+            let mut tab = CellsTable::create(cells_path, a.format, &cols, &meta)?;
+            for p in &c.pairs {
+                tab.row(|e| {
+                    e.u32(p.cut as u32)
+                        .i64(seed_id(ids, p.cell))
+                        .f64(p.exact)
+                        .f64(p.lattice)
+                        .f64((p.lattice - p.exact) / p.exact)
+                        .end_row();
+                })?;
+            }
+            tab.finish()?;
         } else if let Some(NumList(v)) = &a.slice {
             if !(3..=4).contains(&v.len()) {
                 bail!(
@@ -360,21 +522,14 @@ pub fn run(a: LatticeArgs) -> anyhow::Result<()> {
             )?;
             summary["slice"] = serde_json::to_value(&rep)?;
             if let Some(p) = &a.faces_out {
-                let mut f = OutFile::create(p)?;
-                writeln!(f.w(), "x,y,z,i,j,k,cell,distance")?;
+                let mut f = TableWriter::create(
+                    p,
+                    super::output::table_format(p, a.format),
+                    &face_pixel_columns(&meta, true),
+                    &meta,
+                )?;
                 for (g, d) in &gal {
-                    writeln!(
-                        f.w(),
-                        "{},{},{},{},{},{},{},{:.6e}",
-                        g.pos[0],
-                        g.pos[1],
-                        g.pos[2],
-                        g.index[0],
-                        g.index[1],
-                        g.index[2],
-                        g.label,
-                        d
-                    )?;
+                    encode_face_pixel(f.row()?, g, Some(*d), ids);
                 }
                 faces_file = Some(f);
             }
@@ -393,17 +548,38 @@ pub fn run(a: LatticeArgs) -> anyhow::Result<()> {
             )?;
             summary["thick"] = serde_json::to_value(&rep)?;
             if let Some(m) = &rep.mid_cut {
-                let mut rows = Vec::with_capacity(m.paper.len());
+                let cols = [
+                    col("k", Dtype::I64, None, "lattice index along z of the cut"),
+                    col("i", Dtype::I64, None, "lattice index along x"),
+                    col("j", Dtype::I64, None, "lattice index along y"),
+                    col(
+                        "p_paper",
+                        Dtype::F64,
+                        None,
+                        "P(i,j,k), distance to the nearest face pixel",
+                    ),
+                    col(
+                        "p_exact",
+                        Dtype::F64,
+                        None,
+                        "P(i,j,k), distance to the nearest exact face",
+                    ),
+                ];
+                let mut tab = CellsTable::create(cells_path, a.format, &cols, &meta)?;
                 for i in 0..m.nx {
                     for j in 0..m.ny {
                         let k = i * m.ny + j;
-                        rows.push(format!(
-                            "{},{i},{j},{:.6e},{:.6e}",
-                            m.z, m.paper[k], m.exact[k]
-                        ));
+                        tab.row(|e| {
+                            e.i64(m.z as i64)
+                                .i64(i as i64)
+                                .i64(j as i64)
+                                .f64(f64::from(m.paper[k]))
+                                .f64(f64::from(m.exact[k]))
+                                .end_row();
+                        })?;
                     }
                 }
-                cells_rows = Some(("k,i,j,p_paper,p_exact".into(), rows));
+                tab.finish()?;
             }
         } else {
             let need = VolumeScan::memory_bytes(&IndexBox::all(&spec))
@@ -412,46 +588,18 @@ pub fn run(a: LatticeArgs) -> anyhow::Result<()> {
             let mut f = a
                 .faces_out
                 .as_ref()
-                .map(|p| OutFile::create(p))
+                .map(|p| {
+                    TableWriter::create(
+                        p,
+                        super::output::table_format(p, a.format),
+                        &face_pixel_columns(&meta, a.compare),
+                        &meta,
+                    )
+                })
                 .transpose()?;
-            if let Some(f) = f.as_mut() {
-                writeln!(
-                    f.w(),
-                    "x,y,z,i,j,k,cell{}",
-                    if a.compare { ",distance" } else { "" }
-                )?;
-            }
             let mut sink = |fp: &vorocosm::lattice::cut::FacePixel, d: Option<f64>| {
                 if let Some(f) = f.as_mut() {
-                    let r = match d {
-                        Some(d) => writeln!(
-                            f.w(),
-                            "{},{},{},{},{},{},{},{:.6e}",
-                            fp.pos[0],
-                            fp.pos[1],
-                            fp.pos[2],
-                            fp.index[0],
-                            fp.index[1],
-                            fp.index[2],
-                            fp.label,
-                            d
-                        ),
-                        None => writeln!(
-                            f.w(),
-                            "{},{},{},{},{},{},{}",
-                            fp.pos[0],
-                            fp.pos[1],
-                            fp.pos[2],
-                            fp.index[0],
-                            fp.index[1],
-                            fp.index[2],
-                            fp.label
-                        ),
-                    };
-                    r.map_err(|e| vorocosm::Error::Io {
-                        path: a.faces_out.clone().unwrap_or_default(),
-                        source: e,
-                    })?;
+                    encode_face_pixel(f.row()?, fp, d, ids);
                 }
                 Ok(())
             };
@@ -468,28 +616,31 @@ pub fn run(a: LatticeArgs) -> anyhow::Result<()> {
         }
         summary["seconds_tessellation_setup"] = seconds_tess.into();
         summary["seconds_total"] = t_start.elapsed().as_secs_f64().into();
+        summary["meta"] = meta.to_json();
         let text = serde_json::to_string_pretty(&summary)?;
-        // Outputs only once everything succeeded.
-        if let Some(dir) = &a.out_dir {
-            std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-            if let Some((hdr, rows)) = &cells_rows {
-                let mut f = OutFile::create(&dir.join("cells.csv"))?;
-                writeln!(f.w(), "{hdr}")?;
-                for r in rows {
-                    writeln!(f.w(), "{r}")?;
-                }
-                f.commit()?;
+        // Outputs only once everything succeeded: the face table, then the folder.
+        if let Some(mut f) = faces_file {
+            f.complete()?;
+            if let Some(d) = &staged {
+                let mut j =
+                    vorocosm::io::output::AtomicFile::create(d.path().join("summary.json"))?;
+                writeln!(j, "{text}").map_err(|e| j.io_error(e))?;
+                j.commit()?;
             }
-            let mut f = OutFile::create(&dir.join("summary.json"))?;
-            writeln!(f.w(), "{text}")?;
-            f.commit()?;
+            f.finish()?;
+        } else if let Some(d) = &staged {
+            let mut j = vorocosm::io::output::AtomicFile::create(d.path().join("summary.json"))?;
+            writeln!(j, "{text}").map_err(|e| j.io_error(e))?;
+            j.commit()?;
         }
-        if let Some(f) = faces_file {
-            f.commit()?;
-        }
-        if a.summary || (a.out_dir.is_none() && a.faces_out.is_none()) {
-            println!("{text}");
-        }
-        Ok(())
-    })
+        progress.finish();
+        Ok(text)
+    })?;
+    if let Some(d) = staged {
+        d.commit()?;
+    }
+    if a.summary {
+        output::print_text(&text)?;
+    }
+    Ok(())
 }
