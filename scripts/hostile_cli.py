@@ -479,7 +479,7 @@ def main():
 
     def value_is(v, tol):
         def f(rc, out, err):
-            got = js(out)[0]["value"]
+            got = js(out)["points"][0]["value"]
             return None if got is not None and abs(got - v) <= tol else f"value {got}, expected {v}"
         return f
 
@@ -494,7 +494,7 @@ def main():
     def in_range(rc, out, err):
         if rc != 0:
             return None
-        for p in js(out):
+        for p in js(out)["points"]:
             v = p["value"]
             if v is None or v != v or v < 0:
                 return f"value {v} at x = {p['x']}"

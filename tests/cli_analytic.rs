@@ -23,8 +23,15 @@ fn curve_prints_points() {
     let (code, out, err) = run(&["curve", "kiang-pdf", "--at", "0.5,1,7/3", "--param", "c=5"]);
     assert_eq!(code, 0, "{err}");
     let v = json(&out);
-    let a = v.as_array().unwrap();
+    let a = v["points"].as_array().unwrap();
     assert_eq!(a.len(), 3);
+    assert_eq!(v["curve"], "kiang-pdf");
+    assert_eq!(v["params"]["c"], 5.0);
+    assert!(v["meta"]["version"]
+        .as_str()
+        .unwrap()
+        .starts_with("vorocosm "));
+    assert!(v["meta"]["command"].as_str().unwrap().contains("kiang-pdf"));
     assert_eq!(a[2]["x"].as_f64().unwrap(), 7.0 / 3.0);
     // H(1; 5) = 5/24 · 5⁴ e^{−5}.
     let e = 5.0 / 24.0 * 625.0 * (-5f64).exp();
@@ -69,7 +76,7 @@ fn every_curve_name_evaluates() {
         let (code, out, err) = run(&args);
         assert_eq!(code, 0, "{name}: {err}");
         let v = json(&out);
-        for p in v.as_array().unwrap() {
+        for p in v["points"].as_array().unwrap() {
             let x = p["value"].as_f64().unwrap();
             assert!(x.is_finite() && x >= 0.0, "{name}: {p}");
         }
@@ -80,10 +87,10 @@ fn every_curve_name_evaluates() {
 fn curve_values_match_the_paper() {
     // f_A(0) = 0.443, F_A at large A → 1, SF(x, b) = 1 − DF.
     let (_, out, _) = run(&["curve", "pvt-section-area-pdf", "--at", "0"]);
-    let v = json(&out)[0]["value"].as_f64().unwrap();
+    let v = json(&out)["points"][0]["value"].as_f64().unwrap();
     assert!((v - 0.4433249356057635).abs() < 1e-12);
     let (_, out, _) = run(&["curve", "pvt-section-area-df", "--at", "6"]);
-    assert!((json(&out)[0]["value"].as_f64().unwrap() - 1.0).abs() < 1e-15);
+    assert!((json(&out)["points"][0]["value"].as_f64().unwrap() - 1.0).abs() < 1e-15);
     // Comma-separated params.
     let (code, out, _) = run(&[
         "curve",
@@ -95,7 +102,10 @@ fn curve_values_match_the_paper() {
     ]);
     assert_eq!(code, 0);
     let (_, out2, _) = run(&["curve", "fn-radius-pdf", "--at", "0.5"]);
-    assert_eq!(json(&out)[0]["value"], json(&out2)[0]["value"]);
+    assert_eq!(
+        json(&out)["points"][0]["value"],
+        json(&out2)["points"][0]["value"]
+    );
 }
 
 #[test]
@@ -111,8 +121,8 @@ fn far_tail_logarithm() {
     ]);
     assert_eq!(code, 0, "{err}");
     let v = json(&out);
-    assert_eq!(v[0]["value"].as_f64().unwrap(), 0.0);
-    assert!((v[0]["ln_value"].as_f64().unwrap() + 6826.554934006033).abs() < 1e-8);
+    assert_eq!(v["points"][0]["value"].as_f64().unwrap(), 0.0);
+    assert!((v["points"][0]["ln_value"].as_f64().unwrap() + 6826.554934006033).abs() < 1e-8);
 }
 
 #[test]
@@ -160,6 +170,12 @@ fn meijer_g_command() {
     ]);
     assert_eq!(code, 0, "{err}");
     let v = json(&out);
+    assert!(v["meta"]["version"]
+        .as_str()
+        .unwrap()
+        .starts_with("vorocosm "));
+    assert_eq!(v["order"], serde_json::json!([1, 0]));
+    let v = &v["points"];
     assert_eq!(v[1]["z"].as_f64().unwrap(), 2.0);
     let e = 2f64.sqrt() * (-2f64).exp();
     assert!((v[1]["value"].as_f64().unwrap() - e).abs() < 1e-14);
@@ -176,7 +192,7 @@ fn meijer_g_command() {
         "0.5",
     ]);
     assert_eq!(code, 0, "{err}");
-    assert!(json(&out)[0]["value"].as_f64().unwrap() > 0.0);
+    assert!(json(&out)["points"][0]["value"].as_f64().unwrap() > 0.0);
     // Errors: m > q, negative z, coincident poles.
     for args in [
         vec!["meijer-g", "--order", "2,0", "--lower", "0.5", "--at", "1"],

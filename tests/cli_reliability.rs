@@ -341,7 +341,7 @@ fn no_silent_empty_or_infinite_answers() {
         "--at",
         "100",
     ]);
-    assert_eq!(v[0]["value"].as_f64(), Some(1.0));
+    assert_eq!(v["points"][0]["value"].as_f64(), Some(1.0));
 }
 
 #[test]

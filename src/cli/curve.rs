@@ -94,5 +94,19 @@ pub fn run(args: CurveArgs) -> anyhow::Result<()> {
             },
         });
     }
-    output::print_json(&out)
+    // The points, with the curve, its parameters and the run's metadata (io Metadata).
+    // (A struct, not `json!`, so that each point keeps its key order x, value, ln_value.)
+    #[derive(serde::Serialize)]
+    struct CurveOutput<'a> {
+        curve: &'a str,
+        params: &'a BTreeMap<String, f64>,
+        points: &'a [Point],
+        meta: serde_json::Value,
+    }
+    output::print_json(&CurveOutput {
+        curve: &name,
+        params: &params,
+        points: &out,
+        meta: super::common::run_meta(),
+    })
 }

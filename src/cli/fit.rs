@@ -57,6 +57,8 @@ struct FitOutput {
     bins: usize,
     method: String,
     models: Vec<FitResult>,
+    /// The run's metadata (io Metadata: version, command line).
+    meta: serde_json::Value,
 }
 
 /// Runs the sub-command.
@@ -141,6 +143,7 @@ pub fn run(args: FitArgs) -> anyhow::Result<()> {
         bins: args.bins,
         method: args.method,
         models: results,
+        meta: super::common::run_meta(),
     };
     output::print_json(&out)
 }

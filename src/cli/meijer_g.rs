@@ -83,5 +83,21 @@ pub fn run(args: MeijerGArgs) -> anyhow::Result<()> {
             .with_context(|| format!("Meijer G at z = {z:?}"))?;
         out.push(Point { z, value: v });
     }
-    output::print_json(&out)
+    // The points, with the function's parameters and the run's metadata (io Metadata).
+    // (A struct, not `json!`, so that each point keeps its key order z, value.)
+    #[derive(serde::Serialize)]
+    struct MeijerOutput<'a> {
+        order: [usize; 2],
+        upper: &'a [f64],
+        lower: &'a [f64],
+        points: &'a [Point],
+        meta: serde_json::Value,
+    }
+    output::print_json(&MeijerOutput {
+        order: [m, n],
+        upper: &a,
+        lower: &b,
+        points: &out,
+        meta: super::common::run_meta(),
+    })
 }
