@@ -4,12 +4,13 @@
 use super::cell::Cell;
 use super::clip::ClipCell;
 use super::domain::Domain;
+use super::finish::FinishScratch;
 use super::stats::CellNumbers;
 use crate::config::{PROGRESS_MIN_CELLS, STREAM_CHUNK};
 use crate::error::{Error, Result};
 use crate::geom::predicates::{Gen, PlaneSrc, U};
 use crate::geom::{Aabb, Similarity, Vec3};
-use crate::seeds::grid::Grid;
+use crate::seeds::grid::{Grid, KdNode, KdTree};
 use crate::seeds::SeedSet;
 use rayon::prelude::*;
 
@@ -81,6 +82,9 @@ pub struct Tessellation {
 #[derive(Debug, Default)]
 pub struct Scratch {
     cc: ClipCell,
+    /// Buffers of the finishing phases, and the output cell (refilled in place).
+    fin: FinishScratch,
+    cell: Cell,
     /// Candidates of the current shell: squared distance, position in the grid, run.
     cand: Vec<(f64, u32, u32)>,
     /// Runs of blocks of the current shell with their image shift.
@@ -91,6 +95,10 @@ pub struct Scratch {
     order: Vec<u32>,
     /// Per-axis data of the current shell (see `clip_at`).
     axis: [Vec<(usize, i32, f64)>; 3],
+    /// Nodes and images to visit of a k-d tree search (see `tree_search`).
+    heap: std::collections::BinaryHeap<std::cmp::Reverse<(u64, u32, [i16; 3])>>,
+    /// Candidate seeds of a k-d tree search, nearest first.
+    pheap: std::collections::BinaryHeap<std::cmp::Reverse<(u64, u32, [i16; 3])>>,
 }
 
 thread_local! {
@@ -112,6 +120,17 @@ fn with_scratch<R>(f: impl FnOnce(&mut Scratch) -> R) -> R {
 #[inline(always)]
 fn offset(q: &Vec3, sl: &Vec3, p: &Vec3) -> Vec3 {
     std::array::from_fn(|a| (q[a] + sl[a]) - p[a])
+}
+
+/// Two seeds at one position (a candidate at distance 0 without image shift).
+fn duplicate(own: u32, id: u32, p: &Vec3) -> Error {
+    Error::DuplicateSeed {
+        first: own.min(id) as usize,
+        second: own.max(id) as usize,
+        x: p[0],
+        y: p[1],
+        z: p[2],
+    }
 }
 
 /// Squared norm, as the gatherer computes it (the rejection pass's slack assumes these bits).
@@ -155,6 +174,70 @@ const SUMMARY_EXACT_THRESHOLD: f64 = (1u64 << 20) as f64;
 /// Distance classes of a shell's candidates (see `shells`).
 const BUCKETS: usize = 32;
 
+/// What the cell loop ([`Tessellation::run`]) produces per cell: the one place where `visit`
+/// and `visit_numbers` differ.
+trait Produce: Sync {
+    /// The value handed to the sink.
+    type Out: Send;
+    /// Computes the value for the seed at grid position `pos`.
+    fn produce(&self, t: &Tessellation, pos: usize, s: &mut Scratch) -> Result<Self::Out>;
+}
+
+/// The full [`Cell`], mapped by the visitor's function.
+struct FullCells<M>(M);
+
+impl<T: Send, M: Fn(&Cell) -> T + Sync> Produce for FullCells<M> {
+    type Out = T;
+    fn produce(&self, t: &Tessellation, pos: usize, s: &mut Scratch) -> Result<T> {
+        t.compute_into(pos, s)?;
+        Ok((self.0)(&s.cell))
+    }
+}
+
+/// The full [`Cell`] of the cells a filter keeps (see [`Tessellation::visit_where`]).
+struct KeptCells<K, M> {
+    keep: K,
+    map: M,
+}
+
+impl<T, K, M> Produce for KeptCells<K, M>
+where
+    T: Send,
+    K: Fn(&Vec3, f64) -> bool + Sync,
+    M: Fn(&Cell) -> T + Sync,
+{
+    type Out = Option<T>;
+    fn produce(&self, t: &Tessellation, pos: usize, s: &mut Scratch) -> Result<Option<T>> {
+        t.clip_at(pos, s)?;
+        // The filter works in user units: the seed and the certified radius mapped through the
+        // frame, enlarged to cover the similarity's rounding (identity frame: unchanged).
+        let r = t.extent_bound(&s.cc);
+        let (p, r) = if t.frame.is_identity() {
+            (s.cc.p, r)
+        } else {
+            let p = t.frame.point_to_user(&s.cc.p);
+            let pm = p[0].abs().max(p[1].abs()).max(p[2].abs());
+            (p, t.frame.length_to_user(r) * (1.0 + 1e-9) + 1e-9 * pm)
+        };
+        if !(self.keep)(&p, r) {
+            return Ok(None);
+        }
+        s.cc.finish_into(&mut s.fin, &mut s.cell)?;
+        super::frame::cell_to_user(&t.frame, &mut s.cell);
+        Ok(Some((self.map)(&s.cell)))
+    }
+}
+
+/// The summary numbers of the fast path.
+struct Numbers;
+
+impl Produce for Numbers {
+    type Out = CellNumbers;
+    fn produce(&self, t: &Tessellation, pos: usize, s: &mut Scratch) -> Result<CellNumbers> {
+        t.numbers_at(pos, s)
+    }
+}
+
 impl Tessellation {
     /// Validates `seeds` in `domain` and builds the neighbour grid.
     ///
@@ -166,12 +249,16 @@ impl Tessellation {
         let n = seeds.len();
         let grid = Grid::new(&seeds.xyz, domain.bounds);
         drop(seeds);
+        Ok(Self::from_grid(grid, n, domain))
+    }
+
+    fn from_grid(grid: Grid, n: usize, domain: Domain) -> Tessellation {
         let b = &domain.bounds;
         let bound_scale =
             b.lo.iter()
                 .chain(b.hi.iter())
                 .fold(0.0f64, |m, x| m.max(x.abs()));
-        Ok(Tessellation {
+        Tessellation {
             period: domain.period(),
             bound_scale,
             domain,
@@ -182,7 +269,26 @@ impl Tessellation {
             user_inner: domain.guard.map(|g| g.inner),
             n,
             progress: false,
-        })
+        }
+    }
+
+    /// As [`Tessellation::new`], with the neighbour search of clustered seeds (a k-d tree)
+    /// whatever the seeds' distribution (the automatic choice is made by the grid; this is for
+    /// tests and benchmarks comparing the two searches: the cells are the same).
+    ///
+    /// # Errors
+    /// As [`Tessellation::new`].
+    pub fn new_kd(seeds: SeedSet, domain: Domain) -> Result<Tessellation> {
+        domain.validate()?;
+        seeds.validate(&domain.bounds, domain.periodic)?;
+        let n = seeds.len();
+        let grid = Grid::clustered(&seeds.xyz, domain.bounds);
+        Ok(Self::from_grid(grid, n, domain))
+    }
+
+    /// Whether the neighbour search is the k-d tree of clustered seeds (else the uniform grid).
+    pub fn uses_kd_tree(&self) -> bool {
+        self.grid.tree.is_some()
     }
 
     /// Declares the seeds and domain given to [`Tessellation::new`] to be frame coordinates of
@@ -355,19 +461,104 @@ impl Tessellation {
     ///
     /// # Errors
     /// The first error of a cell or of the sink.
-    pub fn visit<T, M, S>(&self, sel: &Selection, order: Order, map: M, mut sink: S) -> Result<()>
+    pub fn visit<T, M, S>(&self, sel: &Selection, order: Order, map: M, sink: S) -> Result<()>
     where
         T: Send,
         M: Fn(&Cell) -> T + Sync,
         S: FnMut(T) -> Result<()>,
     {
-        let ids = self.selection_ids(sel, order)?;
-        let bar = self.progress_bar(ids.len());
-        for chunk in ids.chunks(STREAM_CHUNK) {
-            let out: Vec<Result<T>> = chunk
-                .par_iter()
-                .map(|&id| with_scratch(|s| self.cell_with(id, s).map(|c| map(&c))))
-                .collect();
+        self.run(sel, order, &FullCells(map), sink)
+    }
+
+    /// Like [`Tessellation::visit`], but a cell is finished (and mapped) only when
+    /// `keep(seed, r)` is true, where `r` is a certified bound, known right after clipping, on
+    /// the distance from the seed to every point of the cell (exact or as output: it covers the
+    /// rounding of the output vertex positions). `sink` receives `None` for the other cells.
+    /// A visitor that needs only the cells meeting some region (a plane, a sphere, a slice)
+    /// skips the cost of finishing the others; when `keep` is false only for cells whose ball
+    /// misses the region, the results are the same as visiting every cell.
+    ///
+    /// # Errors
+    /// The first error of a cell or of the sink.
+    pub fn visit_where<T, K, M, S>(
+        &self,
+        sel: &Selection,
+        order: Order,
+        keep: K,
+        map: M,
+        sink: S,
+    ) -> Result<()>
+    where
+        T: Send,
+        K: Fn(&Vec3, f64) -> bool + Sync,
+        M: Fn(&Cell) -> T + Sync,
+        S: FnMut(Option<T>) -> Result<()>,
+    {
+        self.run(sel, order, &KeptCells { keep, map }, sink)
+    }
+
+    /// The certified extent bound handed to a `visit_where` filter: the clipping's radius bound
+    /// (exact vertices), enlarged to cover the output positions' rounding.
+    fn extent_bound(&self, cc: &ClipCell) -> f64 {
+        let p = cc.p;
+        let pm = p[0].abs().max(p[1].abs()).max(p[2].abs());
+        let per = self.period;
+        let lm = per[0].abs().max(per[1].abs()).max(per[2].abs());
+        cc.radius_bound() * (1.0 + 1e-9) + 1e-9 * (pm + self.bound_scale + lm)
+    }
+
+    /// Grid positions of the selected seeds, in the visit order (in spatial order of all cells
+    /// these are increasing: no lookup of a seed's position per cell).
+    fn selection_positions(&self, sel: &Selection, order: Order) -> Result<Vec<u32>> {
+        Ok(
+            if matches!((sel, order), (Selection::All, Order::Spatial)) {
+                (0..self.n as u32)
+                    .filter(|&k| self.reported_at(k as usize))
+                    .collect()
+            } else {
+                let ids = self.selection_ids(sel, order)?;
+                ids.iter().map(|&i| self.grid.pos_of[i as usize]).collect()
+            },
+        )
+    }
+
+    /// The one cell loop of every visit: chunks of [`STREAM_CHUNK`] cells computed in parallel
+    /// (rayon, one scratch per thread) by `prod`, handed to `sink` in the visit order. Inside a
+    /// chunk the cells are computed in grid order (neighbouring cells share memory) and put back
+    /// in the visit order.
+    fn run<P, S>(&self, sel: &Selection, order: Order, prod: &P, mut sink: S) -> Result<()>
+    where
+        P: Produce,
+        S: FnMut(P::Out) -> Result<()>,
+    {
+        let pos = self.selection_positions(sel, order)?;
+        let sorted = pos.windows(2).all(|w| w[0] <= w[1]);
+        let bar = self.progress_bar(pos.len());
+        let mut perm: Vec<(u32, u32)> = Vec::new();
+        for chunk in pos.chunks(STREAM_CHUNK) {
+            let out: Vec<Result<P::Out>> = if sorted {
+                chunk
+                    .par_iter()
+                    .map(|&k| with_scratch(|s| prod.produce(self, k as usize, s)))
+                    .collect()
+            } else {
+                perm.clear();
+                perm.extend(chunk.iter().enumerate().map(|(i, &k)| (k, i as u32)));
+                perm.sort_unstable();
+                let done: Vec<(u32, Result<P::Out>)> = perm
+                    .par_iter()
+                    .map(|&(k, i)| (i, with_scratch(|s| prod.produce(self, k as usize, s))))
+                    .collect();
+                let mut slots: Vec<Option<Result<P::Out>>> =
+                    (0..chunk.len()).map(|_| None).collect();
+                for (i, r) in done {
+                    slots[i as usize] = Some(r);
+                }
+                slots
+                    .into_iter()
+                    .map(|r| r.unwrap_or_else(|| Err(Error::Internal("visit lost a cell".into()))))
+                    .collect()
+            };
             for r in out {
                 sink(r?)?;
             }
@@ -509,10 +700,16 @@ impl Tessellation {
     }
 
     fn compute(&self, pos: usize, s: &mut Scratch) -> Result<Cell> {
+        self.compute_into(pos, s)?;
+        Ok(std::mem::take(&mut s.cell))
+    }
+
+    /// Computes the cell of the seed at grid position `pos` into `s.cell`.
+    fn compute_into(&self, pos: usize, s: &mut Scratch) -> Result<()> {
         self.clip_at(pos, s)?;
-        let mut c = s.cc.finish()?;
-        super::frame::cell_to_user(&self.frame, &mut c);
-        Ok(c)
+        s.cc.finish_into(&mut s.fin, &mut s.cell)?;
+        super::frame::cell_to_user(&self.frame, &mut s.cell);
+        Ok(())
     }
 
     /// The numbers of the cell of seed `id` (volume, area, faces, vertices, edges), without
@@ -544,10 +741,11 @@ impl Tessellation {
         let ill = s.cc.max_position_error()
             > SUMMARY_EXACT_THRESHOLD * crate::geom::predicates::U * s.cc.r2max.sqrt();
         if s.cc.degenerate || ill {
-            let c = s.cc.finish()?;
+            // The frame's cell, not the user's: `numbers_to_user` maps the numbers once.
+            s.cc.finish_into(&mut s.fin, &mut s.cell)?;
             return Ok(super::frame::numbers_to_user(
                 &self.frame,
-                CellNumbers::from(&c),
+                CellNumbers::from(&s.cell),
             ));
         }
         let (volume, area, faces, vertices, edges, touches_wall) = s.cc.fast_numbers()?;
@@ -569,37 +767,11 @@ impl Tessellation {
     ///
     /// # Errors
     /// The first error of a cell or of the sink.
-    pub fn visit_numbers<S>(&self, sel: &Selection, order: Order, mut sink: S) -> Result<()>
+    pub fn visit_numbers<S>(&self, sel: &Selection, order: Order, sink: S) -> Result<()>
     where
         S: FnMut(CellNumbers) -> Result<()>,
     {
-        // Grid positions of the selected seeds (in spatial order of all cells these are
-        // increasing: no lookup of a seed's position per cell).
-        let pos: Vec<u32> = if matches!((sel, order), (Selection::All, Order::Spatial)) {
-            (0..self.n as u32)
-                .filter(|&k| self.reported_at(k as usize))
-                .collect()
-        } else {
-            let ids = self.selection_ids(sel, order)?;
-            ids.iter().map(|&i| self.grid.pos_of[i as usize]).collect()
-        };
-        let bar = self.progress_bar(pos.len());
-        for chunk in pos.chunks(STREAM_CHUNK) {
-            let out: Vec<Result<CellNumbers>> = chunk
-                .par_iter()
-                .map(|&k| with_scratch(|s| self.numbers_at(k as usize, s)))
-                .collect();
-            for r in out {
-                sink(r?)?;
-            }
-            if let Some(b) = &bar {
-                b.inc(chunk.len() as u64);
-            }
-        }
-        if let Some(b) = bar {
-            b.finish_and_clear();
-        }
-        Ok(())
+        self.run(sel, order, &Numbers, sink)
     }
 
     fn progress_bar(&self, len: usize) -> Option<indicatif::ProgressBar> {
@@ -625,6 +797,13 @@ impl Tessellation {
         let own = g.ids[pos];
         let planes = self.box_planes(&p, own);
         s.cc.reset_box(p, own, self.period, planes);
+        if let Some(tree) = &g.tree {
+            self.tree_search(tree, pos, s)?;
+            if s.cc.unresolved {
+                return Err(Error::UnresolvedDegeneracy { seed: own as usize });
+            }
+            return Ok(());
+        }
         let periodic = self.domain.periodic;
         let pb = g.block_of(&p);
         let nb = [g.nb[0] as i64, g.nb[1] as i64, g.nb[2] as i64];
@@ -667,6 +846,159 @@ impl Tessellation {
         r?;
         if s.cc.unresolved {
             return Err(Error::UnresolvedDegeneracy { seed: own as usize });
+        }
+        Ok(())
+    }
+
+    /// The neighbour search of clustered seeds: nearest-first over the k-d tree (a binary heap
+    /// of nodes and periodic images keyed by their squared distance lower bound), each leaf's
+    /// candidates clipped in increasing distance, until the next node is beyond the reach. In a
+    /// periodic domain the images of the tree are added ring by ring (ring `s + 1` is at least
+    /// `s` periods away).
+    fn tree_search(&self, tree: &KdTree, pos: usize, s: &mut Scratch) -> Result<()> {
+        use std::cmp::Reverse;
+        let g = &self.grid;
+        let p = s.cc.p;
+        let own = s.cc.own;
+        let scale = p[0].abs().max(p[1].abs()).max(p[2].abs()) + self.bound_scale;
+        let slack = 64.0 * U * scale;
+        let reach_of = |cc: &ClipCell| {
+            let r = (2.0 * cc.radius_bound() + slack) * (1.0 + 1e-9);
+            r * r
+        };
+        let mut reach2 = reach_of(&s.cc);
+        let periodic = self.domain.periodic;
+        let per = self.period;
+        let lmin = per[0].min(per[1]).min(per[2]);
+        let lb2 = |n: &KdNode, sl: &Vec3| -> f64 {
+            let mut d2 = 0.0;
+            for k in 0..3 {
+                let (lo, hi) = (n.lo[k] + sl[k], n.hi[k] + sl[k]);
+                let gk = if p[k] < lo {
+                    lo - p[k]
+                } else if p[k] > hi {
+                    p[k] - hi
+                } else {
+                    0.0
+                };
+                d2 += gk * gk;
+            }
+            // Pruning only: shrink for the rounding of the shifted box and of the sum.
+            (d2 * (1.0 - 1e-12) - 4.0 * slack * slack).max(0.0)
+        };
+        let key = |d2: f64| d2.to_bits();
+        let heap = &mut s.heap;
+        heap.clear();
+        let mut ring: i64 = 0;
+        let push_ring = |heap: &mut std::collections::BinaryHeap<Reverse<(u64, u32, [i16; 3])>>,
+                         r: i64| {
+            for sx in -r..=r {
+                for sy in -r..=r {
+                    for sz in -r..=r {
+                        if sx.abs().max(sy.abs()).max(sz.abs()) != r {
+                            continue;
+                        }
+                        let sh = [sx as i16, sy as i16, sz as i16];
+                        let sl: Vec3 = std::array::from_fn(|k| sh[k] as f64 * per[k]);
+                        heap.push(Reverse((key(lb2(&tree.nodes[0], &sl)), 0, sh)));
+                    }
+                }
+            }
+        };
+        push_ring(heap, 0);
+        // Candidates are clipped in exact nearest-first order: a second heap holds the points of
+        // the leaves reached so far, and a point is taken only when no node (or image ring) left
+        // could hold a nearer one.
+        let pheap = &mut s.pheap;
+        pheap.clear();
+        loop {
+            let nt = heap
+                .peek()
+                .map_or(f64::INFINITY, |Reverse((k, _, _))| f64::from_bits(*k));
+            let ring_lb2 = if periodic {
+                // Ring r + 1 is at least r·L_min away.
+                let rl = ring as f64 * lmin;
+                (rl * rl * (1.0 - 1e-12) - 4.0 * slack * slack).max(0.0)
+            } else {
+                f64::INFINITY
+            };
+            let pt = pheap
+                .peek()
+                .map_or(f64::INFINITY, |Reverse((k, _, _))| f64::from_bits(*k));
+            if pt <= nt && pt <= ring_lb2 {
+                if pt > reach2 {
+                    break;
+                }
+                let Some(Reverse((_, k, sh))) = pheap.pop() else {
+                    break;
+                };
+                let shift = [sh[0] as i32, sh[1] as i32, sh[2] as i32];
+                let sl: Vec3 = std::array::from_fn(|a| shift[a] as f64 * per[a]);
+                let sl_max = sl[0].abs().max(sl[1].abs()).max(sl[2].abs());
+                let tol = 4.0 * U * (2.0 * scale + 2.0 * sl_max) * (1.0 + 1e-6);
+                let q = g.pts[k as usize];
+                let id = g.ids[k as usize];
+                let r = offset(&q, &sl, &p);
+                let d2 = norm2(&r);
+                if d2 == 0.0 && shift == [0; 3] {
+                    return Err(duplicate(own, id, &p));
+                }
+                if s.cc.clip_bisector(id, q, shift, &r, d2, tol)? {
+                    reach2 = reach_of(&s.cc);
+                }
+                continue;
+            }
+            if ring_lb2 < nt {
+                if ring_lb2 > reach2 {
+                    break;
+                }
+                ring += 1;
+                if ring > 1 << 14 {
+                    return Err(Error::Internal(format!(
+                        "cell {own}: periodic search runs away"
+                    )));
+                }
+                push_ring(heap, ring);
+                continue;
+            }
+            let Some(Reverse((kb, ni, sh))) = heap.pop() else {
+                break;
+            };
+            if f64::from_bits(kb) > reach2 {
+                break;
+            }
+            let n = tree.nodes[ni as usize];
+            let shift = [sh[0] as i32, sh[1] as i32, sh[2] as i32];
+            let sl: Vec3 = std::array::from_fn(|k| shift[k] as f64 * per[k]);
+            if n.left != u32::MAX {
+                // A large group: first ask whether any of it can clip the cell at all (the reach
+                // 2R is weak beside a dense cluster, whose seeds are nearly all within it).
+                if (n.end - n.start) as usize >= 4 * crate::seeds::grid::KD_LEAF {
+                    let lo: Vec3 = std::array::from_fn(|k| (n.lo[k] + sl[k]) - p[k]);
+                    let hi: Vec3 = std::array::from_fn(|k| (n.hi[k] + sl[k]) - p[k]);
+                    if !s.cc.box_may_clip(&lo, &hi, slack) {
+                        continue;
+                    }
+                }
+                for c in [n.left, n.right] {
+                    let d = lb2(&tree.nodes[c as usize], &sl);
+                    if d <= reach2 {
+                        heap.push(Reverse((key(d), c, sh)));
+                    }
+                }
+                continue;
+            }
+            // A leaf: its points within the reach go to the point heap.
+            let self_axis = shift.iter().filter(|&&x| x != 0).count() <= 1;
+            for k in n.start as usize..n.end as usize {
+                if k == pos && self_axis {
+                    continue;
+                }
+                let d2 = norm2(&offset(&g.pts[k], &sl, &p));
+                if d2 <= reach2 {
+                    pheap.push(Reverse((key(d2), k as u32, sh)));
+                }
+            }
         }
         Ok(())
     }
@@ -895,13 +1227,7 @@ impl Tessellation {
                 let q = g.pts[k as usize];
                 let id = g.ids[k as usize];
                 if d2 == 0.0 && sg.shift == [0; 3] {
-                    return Err(Error::DuplicateSeed {
-                        first: own.min(id) as usize,
-                        second: own.max(id) as usize,
-                        x: p[0],
-                        y: p[1],
-                        z: p[2],
-                    });
+                    return Err(duplicate(own, id, &p));
                 }
                 let r = offset(&q, &sg.sl, &p);
                 if s.cc.clip_bisector(id, q, sg.shift, &r, d2, sg.tol)? {

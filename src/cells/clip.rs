@@ -16,8 +16,8 @@
 
 use crate::error::{Error, Result};
 use crate::geom::predicates::{
-    exact_vertex, side_exact_sos, side_filtered, vertex_position, FPlane, FVertex, Gen, PlaneSrc,
-    XPlane, U,
+    exact_vertex, side_dd_vertex, side_exact_sos, side_filtered, vertex_position, DdPlane,
+    DdVertex, FPlane, FVertex, Gen, PlaneSrc, XPlane, U,
 };
 use crate::geom::Vec3;
 use std::hint::select_unpredictable;
@@ -61,13 +61,15 @@ pub(crate) struct ClipCell {
     /// The `f64` planes with their error bounds (synchronised with `planes`).
     pub pf: Vec<FPlane>,
     exact: Vec<Option<XPlane>>,
+    /// Double-double planes (cached; index = local plane, cleared with the planes).
+    ddp: Vec<Option<DdPlane>>,
+    /// Double-double vertices (cached by slot, valid while the slot holds the same triple).
+    ddv: Vec<Option<([u16; 3], DdVertex)>>,
     pub verts: Vec<Vert>,
     /// Certified upper bound on max |v|² over vertices.
     pub r2max: f64,
     /// Certified upper bound on max |v| (from `r2max`).
     rmax: f64,
-    /// Seed id → coordinates of the planes' generators (built by `finish`).
-    pub(crate) coord_cache: Vec<(i64, Vec3)>,
     /// Set when a tie could not be resolved by the symbolic perturbation.
     pub unresolved: bool,
     /// Set when any exact tie (zero unperturbed sign) occurred: only then can the perturbed
@@ -117,12 +119,13 @@ impl Default for ClipCell {
             planes: Vec::new(),
             pf: Vec::new(),
             exact: Vec::new(),
+            ddp: Vec::new(),
+            ddv: Vec::new(),
             verts: Vec::new(),
             r2max: 0.0,
             rmax: 0.0,
             unresolved: false,
             degenerate: false,
-            coord_cache: Vec::new(),
             e_max: 0.0,
             px: Vec::new(),
             py: Vec::new(),
@@ -205,6 +208,8 @@ impl ClipCell {
         self.planes.clear();
         self.pf.clear();
         self.exact.clear();
+        self.ddp.clear();
+        self.ddv.clear();
         self.verts.clear();
         self.unresolved = false;
         self.degenerate = false;
@@ -444,10 +449,49 @@ impl ClipCell {
         Ok((vol / 3.0, area, faces, nv as u32, (3 * nv / 2) as u32, wall))
     }
 
+    /// The double-double plane `i` (cached).
+    fn dd_plane(&mut self, i: u16) -> DdPlane {
+        let i = i as usize;
+        if self.ddp.len() <= i {
+            self.ddp.resize(i + 1, None);
+        }
+        if let Some(d) = self.ddp[i] {
+            return d;
+        }
+        let d = DdPlane::new(&self.planes[i].src, &self.p, &self.period);
+        self.ddp[i] = Some(d);
+        d
+    }
+
+    /// The double-double stage of the side test of vertex `k` against plane `e`
+    /// ([`side_dd_vertex`]; planes and the vertex cached, since a nearly degenerate vertex is
+    /// usually tested against many planes): `None` when it cannot certify the sign.
+    fn side_dd(&mut self, k: usize, e: u16) -> Option<i8> {
+        let t = self.verts[k].t;
+        if self.ddv.len() <= k {
+            self.ddv.resize(k + 1, None);
+        }
+        let v = match self.ddv[k] {
+            Some((tag, v)) if tag == t => v,
+            _ => {
+                let (a, b, c) = (
+                    self.dd_plane(t[0]),
+                    self.dd_plane(t[1]),
+                    self.dd_plane(t[2]),
+                );
+                let v = DdVertex::new(&a, &b, &c);
+                self.ddv[k] = Some((t, v));
+                v
+            }
+        };
+        let pe = self.dd_plane(e);
+        side_dd_vertex(&v, &pe)
+    }
+
     /// Unperturbed exact sign of vertex `k` against plane `e` (0 when it lies on the plane).
     pub fn unperturbed_side(&mut self, k: usize, e: u16) -> i8 {
         let fv = self.fvertex(k);
-        if let Some(s) = side_filtered(&fv, &self.pf[e as usize]) {
+        if let Some(s) = side_filtered(&fv, &self.pf[e as usize]).or_else(|| self.side_dd(k, e)) {
             return s;
         }
         let t = self.verts[k].t;
@@ -539,6 +583,39 @@ impl ClipCell {
         }
         self.nout = no;
         self.nund = nu;
+    }
+
+    /// Whether a seed in the box `[lo, hi]` (cell-relative, each coordinate within `slack` of
+    /// the exact box) may clip the cell. A seed `q` clips the cell exactly when it lies in the
+    /// ball `B(v, |v|)` of some vertex `v` (the bisector's open half-space meets a polytope
+    /// exactly when it contains one of its vertices), so `false` — certified from the vertices'
+    /// error bound and squared-distance bounds — means no seed in the box can ever clip it (the
+    /// cell only shrinks). Costs one pass over the vertices: for whole groups of far candidates.
+    pub fn box_may_clip(&self, lo: &Vec3, hi: &Vec3, slack: f64) -> bool {
+        let n = self.px.len();
+        let gap = |x: f64, l: f64, h: f64| {
+            if x < l {
+                l - x
+            } else if x > h {
+                x - h
+            } else {
+                0.0
+            }
+        };
+        for k in 0..n {
+            let (gx, gy, gz) = (
+                gap(self.px[k], lo[0], hi[0]),
+                gap(self.py[k], lo[1], hi[1]),
+                gap(self.pz[k], lo[2], hi[2]),
+            );
+            // dist(v_exact, box) ≥ |gap| − e_max − √3·slack (rounding of the norm covered).
+            let d =
+                (gx * gx + gy * gy + gz * gz).sqrt() * (1.0 - 4.0 * U) - self.e_max - 1.75 * slack;
+            if d <= 0.0 || d * d * (1.0 - 4.0 * U) <= self.vr2[k] {
+                return true;
+            }
+        }
+        false
     }
 
     /// Certified upper bound on the distance from the seed to the farthest vertex.
@@ -637,6 +714,9 @@ impl ClipCell {
                 self.planes.pop();
                 self.pf.pop();
                 self.exact.pop();
+                if let Some(d) = self.ddp.get_mut(e as usize) {
+                    *d = None;
+                }
                 return Ok(false);
             }
         }
@@ -657,7 +737,7 @@ impl ClipCell {
         let f = self.pf[e as usize];
         for i in 0..self.nund {
             let k = self.undec[i] as usize;
-            let s = match side_filtered(&self.fvertex(k), &f) {
+            let s = match side_filtered(&self.fvertex(k), &f).or_else(|| self.side_dd(k, e)) {
                 Some(s) => s,
                 None => {
                     let t = self.verts[k].t;
