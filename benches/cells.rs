@@ -12,6 +12,8 @@
 //! Throughput is reported in cells (elements) per second; divide by the thread count for cells
 //! per CPU-second.
 
+#[path = "../tests/oracles/mod.rs"]
+mod oracles;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::hint::black_box;
 use vorocosm::cells::stats::{CellNumbers, CellStats};
@@ -174,8 +176,9 @@ fn bench(c: &mut Criterion) {
 /// `geogram_predicates::side4_3d` (filtered, per call from five points), and robust's adaptive
 /// `insphere` × `orient3d` (per call).
 fn bench_predicates(c: &mut Criterion) {
+    use oracles::insphere_sign;
     use rand::{RngExt, SeedableRng};
-    use vorocosm::geom::predicates::{insphere_sign, side_filtered, FPlane, FVertex, PlaneSrc};
+    use vorocosm::geom::predicates::{side_filtered, FPlane, FVertex, PlaneSrc};
     let mut rng = rand_pcg::Pcg64::seed_from_u64(3);
     let mut pt = || {
         [

@@ -2,9 +2,9 @@
 //! insphere/orient3d and geogram_predicates' side4_3d), near and at degeneracy.
 
 use rand::{RngExt, SeedableRng};
-use vorocosm::geom::predicates::{
-    insphere_sign, side_exact, side_filtered, FPlane, FVertex, PlaneSrc, XPlane,
-};
+mod oracles;
+use oracles::{insphere_sign, orient3d_sign};
+use vorocosm::geom::predicates::{side_exact, side_filtered, FPlane, FVertex, PlaneSrc, XPlane};
 
 fn bis(q: [f64; 3]) -> PlaneSrc {
     PlaneSrc::Bisector { q, shift: [0; 3] }
@@ -31,11 +31,11 @@ fn geogram(p: [f64; 3], a: [f64; 3], b: [f64; 3], c: [f64; 3], e: [f64; 3]) -> i
         geogram_predicates::Sign::Negative => 1,
         geogram_predicates::Sign::Zero => 0,
     };
-    s * -vorocosm::geom::predicates::orient3d_sign(p, a, b, c)
+    s * -orient3d_sign(p, a, b, c)
 }
 
 fn check(p: [f64; 3], a: [f64; 3], b: [f64; 3], c: [f64; 3], e: [f64; 3]) -> i8 {
-    if vorocosm::geom::predicates::orient3d_sign(p, a, b, c) == 0 {
+    if orient3d_sign(p, a, b, c) == 0 {
         return 2;
     }
     let (exact, filt) = ours(p, a, b, c, e);

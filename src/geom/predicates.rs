@@ -35,16 +35,11 @@
 //! analysis (which assumes one rounding per operation) holds on every target; the tests include
 //! ulp-grid sweeps that would expose a changed rounding.
 //!
-//! # Sign conventions of `robust` (used in tests as an independent oracle)
+//! # Sign conventions of `robust` (a dev-dependency: the tests' independent oracle)
 //! `robust::orient3d(a,b,c,d) > 0` when `d` lies *below* the plane of `a,b,c` (those three
 //! counter-clockwise seen from above); `robust::insphere(a,b,c,d,e) > 0` when `e` is inside the
-//! sphere and `orient3d(a,b,c,d) > 0`.
-//!
-//! ```
-//! use vorocosm::geom::predicates::orient3d_sign;
-//! // d above the CCW triangle: robust's orient3d is negative.
-//! assert_eq!(orient3d_sign([0.,0.,0.], [1.,0.,0.], [0.,1.,0.], [0.2,0.2,1.0]), -1);
-//! ```
+//! sphere and `orient3d(a,b,c,d) > 0`. The sign helpers over it live in `tests/oracles/mod.rs`
+//! (shared by these unit tests, `tests/predicates.rs` and `benches/cells.rs`).
 
 use super::expansion::{det3, two_diff, two_product, two_sum, Dd, Expansion};
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -906,42 +901,6 @@ pub fn vertex_plane_side(
     }
 }
 
-/// Sign of `robust::orient3d(a, b, c, d)` (exact; Shewchuk's convention, see module docs).
-pub fn orient3d_sign(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]) -> i8 {
-    let c3 = |p: [f64; 3]| robust::Coord3D {
-        x: p[0],
-        y: p[1],
-        z: p[2],
-    };
-    let v = robust::orient3d(c3(a), c3(b), c3(c), c3(d));
-    if v > 0.0 {
-        1
-    } else if v < 0.0 {
-        -1
-    } else {
-        0
-    }
-}
-
-/// Sign of `robust::insphere(a, b, c, d, e)` multiplied by the sign of `orient3d(a,b,c,d)`:
-/// +1 when `e` is strictly inside the sphere through `a, b, c, d`, 0 when on it.
-pub fn insphere_sign(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3], e: [f64; 3]) -> i8 {
-    let c3 = |p: [f64; 3]| robust::Coord3D {
-        x: p[0],
-        y: p[1],
-        z: p[2],
-    };
-    let v = robust::insphere(c3(a), c3(b), c3(c), c3(d), c3(e));
-    let s = if v > 0.0 {
-        1
-    } else if v < 0.0 {
-        -1
-    } else {
-        0
-    };
-    s * orient3d_sign(a, b, c, d)
-}
-
 /// Exact sign of `n·x − d` for an input point `x` (absolute coordinates) against plane `src` of
 /// the cell with seed `p`: used for classifying input points (e.g. a section plane's points)
 /// without constructing anything.
@@ -1036,8 +995,14 @@ pub fn cmp_dist2_exact(
     }
 }
 
+/// The tests' independent oracle (`robust`), shared with `tests/predicates.rs`.
+#[cfg(test)]
+#[path = "../../tests/oracles/mod.rs"]
+mod oracles;
+
 #[cfg(test)]
 mod tests {
+    use super::oracles::{insphere_sign, orient3d_sign};
     use super::*;
     use rand::{RngExt, SeedableRng};
 
