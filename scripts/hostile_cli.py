@@ -503,8 +503,11 @@ def main():
     for nm in names:
         for x in ["0", "1e-300", "1e300", "-1", "50"]:
             add("silent", ["curve", nm, "--at", x], expect="any", check=in_range)
-    add("silent", ["section", "--poisson", "200", "--plane", "1e300,0,0,5e299", "--summary"], expect="ok",
-        check=lambda rc, o, e: None if abs(js(o)["total_area"] - 1) < 1e-9 else f"total_area {js(o)['total_area']}")
+    # total_area_all: every polygon of the plane (total_area counts interior polygons only).
+    for pl in ["1e300,0,0,5e299", "1e-300,0,0,5e-301", "1e-160,0,0,5e-161"]:
+        add("silent", ["section", "--poisson", "200", "--plane", pl, "--summary"], expect="ok",
+            check=lambda rc, o, e: None if abs(js(o)["total_area_all"] - 1) < 1e-9
+            else f"total_area_all {js(o)['total_area_all']}")
 
     def accurate(rc, out, err):
         j = js(out)
