@@ -4,18 +4,13 @@
 
 use crate::catalogs::catalog::{CatalogParams, CatalogRow};
 use crate::catalogs::survey::SurveyKind;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::sections::sphere::hammer_aitoff;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
 
-fn plot_err(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Io {
-        path: path.to_path_buf(),
-        source: std::io::Error::other(format!("plotting failed: {e}")),
-    }
-}
+use super::plot_err;
 
 type R = std::result::Result<(), String>;
 

@@ -5,7 +5,7 @@
 //! belong to the document that shows it.
 
 use super::register_fonts;
-use crate::{Error, Result};
+use crate::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
@@ -22,21 +22,9 @@ pub struct Series {
 /// Figure size in pixels.
 const SIZE: (u32, u32) = (900, 640);
 
-const COLORS: [RGBColor; 6] = [
-    RGBColor(200, 30, 30),
-    RGBColor(30, 90, 200),
-    RGBColor(20, 150, 60),
-    RGBColor(150, 60, 170),
-    RGBColor(230, 130, 0),
-    RGBColor(0, 150, 160),
-];
+use super::COLORS;
 
-fn plot_err(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Io {
-        path: path.to_path_buf(),
-        source: std::io::Error::other(format!("plotting failed: {e}")),
-    }
-}
+use super::plot_err;
 
 fn finite_max(v: impl Iterator<Item = f64>) -> f64 {
     v.filter(|x| x.is_finite()).fold(0.0, f64::max)

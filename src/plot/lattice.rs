@@ -2,24 +2,14 @@
 //! both methods with f_A, and one cut drawn both ways side by side. Each as PNG and SVG.
 
 use super::register_fonts;
-use crate::{Error, Result};
+use crate::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
-const COLORS: [RGBColor; 4] = [
-    RGBColor(200, 30, 30),
-    RGBColor(30, 90, 200),
-    RGBColor(20, 150, 60),
-    RGBColor(150, 60, 170),
-];
+use super::COLORS;
 
-fn plot_err(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Io {
-        path: path.to_path_buf(),
-        source: std::io::Error::other(format!("plotting failed: {e}")),
-    }
-}
+use super::plot_err;
 
 /// A figure drawable on any backend.
 trait Figure {

@@ -24,3 +24,21 @@ pub fn register_fonts() {
         let _ = register_font("sans-serif", FontStyle::Italic, dejavu::sans::oblique());
     });
 }
+
+/// The line colours of the figures (red, blue, green, purple, orange, teal), in order of use.
+pub(crate) const COLORS: [plotters::style::RGBColor; 6] = [
+    plotters::style::RGBColor(200, 30, 30),
+    plotters::style::RGBColor(30, 90, 200),
+    plotters::style::RGBColor(20, 150, 60),
+    plotters::style::RGBColor(150, 60, 170),
+    plotters::style::RGBColor(230, 130, 0),
+    plotters::style::RGBColor(0, 150, 160),
+];
+
+/// A plotting failure as the I/O error of the figure's path.
+pub(crate) fn plot_err(path: &std::path::Path, e: impl std::fmt::Display) -> crate::error::Error {
+    crate::error::Error::Io {
+        path: path.to_path_buf(),
+        source: std::io::Error::other(format!("plotting failed: {e}")),
+    }
+}

@@ -3,17 +3,12 @@
 //! belong to the document that shows the figure.
 
 use crate::cosmo::sample::SampleNz;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
 
-fn plot_err(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Io {
-        path: path.to_path_buf(),
-        source: std::io::Error::other(format!("plotting failed: {e}")),
-    }
-}
+use super::plot_err;
 
 fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
