@@ -149,11 +149,20 @@ impl Tessellation {
     /// # Errors
     /// Any invalid input: see [`SeedSet::validate`] and [`Domain::validate`].
     pub fn new(seeds: SeedSet, domain: Domain) -> Result<Tessellation> {
+        Self::from_points(&seeds.xyz, domain)
+    }
+
+    /// As [`Tessellation::new`], from borrowed coordinates (seed id = index in `xyz`): the
+    /// neighbour grid copies what it needs, so callers holding the points elsewhere (a numpy
+    /// array in the Python package) need no copy of their own.
+    ///
+    /// # Errors
+    /// As [`Tessellation::new`].
+    pub fn from_points(xyz: &[Vec3], domain: Domain) -> Result<Tessellation> {
         domain.validate()?;
-        seeds.validate(&domain.bounds, domain.periodic)?;
-        let n = seeds.len();
-        let grid = Grid::new(&seeds.xyz, domain.bounds);
-        drop(seeds);
+        crate::seeds::validate_points(xyz, &domain.bounds, domain.periodic)?;
+        let n = xyz.len();
+        let grid = Grid::new(xyz, domain.bounds);
         let b = &domain.bounds;
         let bound_scale =
             b.lo.iter()

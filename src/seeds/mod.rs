@@ -43,77 +43,85 @@ impl SeedSet {
     /// [`Error::InvalidCoordinate`], [`Error::CoordinateRange`], [`Error::SeedOutsideDomain`],
     /// [`Error::DuplicateSeed`], [`Error::TooFewSeeds`] (fewer than 2).
     pub fn validate(&self, bounds: &Aabb, half_open: bool) -> Result<()> {
-        use crate::config::{MAX_COORDINATE_MAGNITUDE, MIN_COORDINATE_MAGNITUDE};
-        if self.xyz.len() < 2 {
-            return Err(Error::TooFewSeeds {
-                needed: 2,
-                got: self.xyz.len(),
+        validate_points(&self.xyz, bounds, half_open)
+    }
+}
+
+/// [`SeedSet::validate`] on borrowed coordinates (seed id = index in `xyz`).
+///
+/// # Errors
+/// As [`SeedSet::validate`].
+pub fn validate_points(xyz: &[Vec3], bounds: &Aabb, half_open: bool) -> Result<()> {
+    use crate::config::{MAX_COORDINATE_MAGNITUDE, MIN_COORDINATE_MAGNITUDE};
+    if xyz.len() < 2 {
+        return Err(Error::TooFewSeeds {
+            needed: 2,
+            got: xyz.len(),
+        });
+    }
+    if xyz.len() >= u32::MAX as usize {
+        return Err(Error::param("seeds", "more than 2^32 - 1 seeds"));
+    }
+    for (i, p) in xyz.iter().enumerate() {
+        for &x in p {
+            if !x.is_finite() {
+                return Err(Error::InvalidCoordinate { index: i, value: x });
+            }
+            let a = x.abs();
+            if a != 0.0 && !(MIN_COORDINATE_MAGNITUDE..=MAX_COORDINATE_MAGNITUDE).contains(&a) {
+                return Err(Error::CoordinateRange { index: i, value: x });
+            }
+        }
+        let inside = if half_open {
+            bounds.contains_half_open(p)
+        } else {
+            bounds.contains(p)
+        };
+        if !inside {
+            return Err(Error::SeedOutsideDomain {
+                index: i,
+                x: p[0],
+                y: p[1],
+                z: p[2],
+                domain: format!(
+                    "[{}, {}{} x [{}, {}{} x [{}, {}{}",
+                    bounds.lo[0],
+                    bounds.hi[0],
+                    if half_open { ")" } else { "]" },
+                    bounds.lo[1],
+                    bounds.hi[1],
+                    if half_open { ")" } else { "]" },
+                    bounds.lo[2],
+                    bounds.hi[2],
+                    if half_open { ")" } else { "]" }
+                ),
             });
         }
-        if self.xyz.len() >= u32::MAX as usize {
-            return Err(Error::param("seeds", "more than 2^32 - 1 seeds"));
-        }
-        for (i, p) in self.xyz.iter().enumerate() {
-            for &x in p {
-                if !x.is_finite() {
-                    return Err(Error::InvalidCoordinate { index: i, value: x });
-                }
-                let a = x.abs();
-                if a != 0.0 && !(MIN_COORDINATE_MAGNITUDE..=MAX_COORDINATE_MAGNITUDE).contains(&a) {
-                    return Err(Error::CoordinateRange { index: i, value: x });
-                }
-            }
-            let inside = if half_open {
-                bounds.contains_half_open(p)
-            } else {
-                bounds.contains(p)
-            };
-            if !inside {
-                return Err(Error::SeedOutsideDomain {
-                    index: i,
-                    x: p[0],
-                    y: p[1],
-                    z: p[2],
-                    domain: format!(
-                        "[{}, {}{} x [{}, {}{} x [{}, {}{}",
-                        bounds.lo[0],
-                        bounds.hi[0],
-                        if half_open { ")" } else { "]" },
-                        bounds.lo[1],
-                        bounds.hi[1],
-                        if half_open { ")" } else { "]" },
-                        bounds.lo[2],
-                        bounds.hi[2],
-                        if half_open { ")" } else { "]" }
-                    ),
-                });
-            }
-        }
-        let mut order: Vec<u32> = (0..self.xyz.len() as u32).collect();
-        let key = |i: u32| {
-            let p = self.xyz[i as usize];
-            // -0.0 == 0.0 as a seed position: normalise before comparing bit patterns.
-            [p[0] + 0.0, p[1] + 0.0, p[2] + 0.0]
-        };
-        order.sort_unstable_by(|&a, &b| {
-            let (pa, pb) = (key(a), key(b));
-            pa.partial_cmp(&pb)
-                .unwrap_or(std::cmp::Ordering::Equal)
-                .then(a.cmp(&b))
-        });
-        for w in order.windows(2) {
-            if key(w[0]) == key(w[1]) {
-                let (a, b) = (w[0].min(w[1]) as usize, w[0].max(w[1]) as usize);
-                let p = self.xyz[a];
-                return Err(Error::DuplicateSeed {
-                    first: a,
-                    second: b,
-                    x: p[0],
-                    y: p[1],
-                    z: p[2],
-                });
-            }
-        }
-        Ok(())
     }
+    let mut order: Vec<u32> = (0..xyz.len() as u32).collect();
+    let key = |i: u32| {
+        let p = xyz[i as usize];
+        // -0.0 == 0.0 as a seed position: normalise before comparing bit patterns.
+        [p[0] + 0.0, p[1] + 0.0, p[2] + 0.0]
+    };
+    order.sort_unstable_by(|&a, &b| {
+        let (pa, pb) = (key(a), key(b));
+        pa.partial_cmp(&pb)
+            .unwrap_or(std::cmp::Ordering::Equal)
+            .then(a.cmp(&b))
+    });
+    for w in order.windows(2) {
+        if key(w[0]) == key(w[1]) {
+            let (a, b) = (w[0].min(w[1]) as usize, w[0].max(w[1]) as usize);
+            let p = xyz[a];
+            return Err(Error::DuplicateSeed {
+                first: a,
+                second: b,
+                x: p[0],
+                y: p[1],
+                z: p[2],
+            });
+        }
+    }
+    Ok(())
 }

@@ -1,0 +1,122 @@
+//! Inputs shared by the functions of the package: points borrowed from numpy, the domain, and
+//! numpy arrays handed out without copies.
+
+use crate::errors::value_error;
+use numpy::{IntoPyArray, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use vorocosm::cells::{Domain, Tessellation};
+use vorocosm::geom::{Aabb, Vec3};
+use vorocosm::Error;
+
+/// The `(N, 3)` float64 C-contiguous array as seed coordinates, borrowed (no copy).
+///
+/// # Errors
+/// `ValueError` for another shape or a non-contiguous array (the Python layer converts
+/// anything else once with `numpy.ascontiguousarray` before calling).
+pub fn points_slice<'a>(points: &'a PyReadonlyArray2<'_, f64>) -> PyResult<&'a [Vec3]> {
+    let shape = points.shape();
+    if shape[1] != 3 {
+        return Err(value_error(format!(
+            "points must be an (N, 3) array, got shape ({}, {})",
+            shape[0], shape[1]
+        )));
+    }
+    let flat = points
+        .as_slice()
+        .map_err(|_| value_error("points must be C-contiguous"))?;
+    Ok(bytemuck::cast_slice(flat))
+}
+
+/// The domain options of `cells`, `sections` and `mesh`: the box, periodicity and the paper's
+/// amplify guard, as the command line's `--box`, `--periodic` and `--amplify`.
+#[derive(Clone, Copy, Debug)]
+pub struct DomainArgs {
+    /// The analysis box.
+    pub lo: Vec3,
+    /// The analysis box.
+    pub hi: Vec3,
+    /// Fully periodic box.
+    pub periodic: bool,
+    /// The guard factor: seeds fill the box scaled by it (sides × F, same centre); only cells of
+    /// seeds in the analysis box are reported.
+    pub amplify: Option<f64>,
+}
+
+impl DomainArgs {
+    /// The analysis domain (the box the user gave).
+    pub fn base(&self) -> Domain {
+        if self.periodic {
+            Domain::periodic(self.lo, self.hi)
+        } else {
+            Domain::walls(self.lo, self.hi)
+        }
+    }
+
+    /// The domain the seeds fill (the amplified box under a guard).
+    ///
+    /// # Errors
+    /// A degenerate box, an invalid factor, or a guard on a periodic box.
+    pub fn domain(&self) -> vorocosm::Result<Domain> {
+        let base = self.base();
+        base.validate()?;
+        match self.amplify {
+            Some(_) if self.periodic => Err(Error::param(
+                "amplify",
+                "the guard is for boxes with walls; a periodic box needs none",
+            )),
+            Some(f) => base.amplified(f),
+            None => Ok(base),
+        }
+    }
+
+    /// Validates `xyz` in the domain and builds the tessellation (ids = rows of `xyz`); under a
+    /// guard only the cells of seeds in the analysis box are reported.
+    ///
+    /// # Errors
+    /// Any invalid input, with the command line's messages.
+    pub fn tessellation(&self, xyz: &[Vec3]) -> vorocosm::Result<Tessellation> {
+        let t = Tessellation::from_points(xyz, self.domain()?)?;
+        match self.amplify {
+            Some(_) => t.with_inner(Aabb::new(self.lo, self.hi)),
+            None => Ok(t),
+        }
+    }
+
+    /// Records the domain in a result dictionary (`box`, `periodic`, `amplify`).
+    pub fn record(&self, d: &Bound<'_, PyDict>) -> PyResult<()> {
+        d.set_item("box", (self.lo.to_vec(), self.hi.to_vec()))?;
+        d.set_item("periodic", self.periodic)?;
+        d.set_item("amplify", self.amplify)?;
+        Ok(())
+    }
+}
+
+/// Moves a vector into a 1-D numpy array (no copy) stored under `key`.
+pub fn put<T: numpy::Element>(d: &Bound<'_, PyDict>, key: &str, v: Vec<T>) -> PyResult<()> {
+    d.set_item(key, v.into_pyarray(d.py()))
+}
+
+/// Moves a vector of triples into an `(n, 3)` numpy array (no copy: the buffer is reinterpreted
+/// and reshaped in place) stored under `key`.
+pub fn put3<T: numpy::Element + bytemuck::Pod>(
+    d: &Bound<'_, PyDict>,
+    key: &str,
+    v: Vec<[T; 3]>,
+) -> PyResult<()> {
+    let n = v.len();
+    let flat: Vec<T> = bytemuck::allocation::cast_vec(v);
+    let a = flat.into_pyarray(d.py()).reshape([n, 3])?;
+    d.set_item(key, a)
+}
+
+/// `Vec<u32>`-style counts as the int64 offsets numpy indexes with.
+pub fn offsets_i64(counts: impl Iterator<Item = usize>) -> Vec<i64> {
+    let mut out = vec![0i64];
+    let mut at = 0i64;
+    for c in counts {
+        at += c as i64;
+        out.push(at);
+    }
+    out
+}
