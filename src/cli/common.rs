@@ -136,10 +136,14 @@ pub struct SeedDomainArgs {
     /// Fully periodic box (default: walls).
     #[arg(long)]
     pub periodic: bool,
-    /// The paper's guard: seeds fill the box enlarged by F (sides × F, same centre), cells are
-    /// reported for seeds in the given box only [default: none].
+    /// The paper's guard: seeds fill the box enlarged by F about the same centre (see
+    /// --amplify-of), cells are reported for seeds in the given box only [default: none].
     #[arg(long, value_name = "F", allow_hyphen_values = true, value_parser = parse_number)]
     pub amplify: Option<f64>,
+    /// What --amplify multiplies: `volume` (the paper's "volume pixels³ × amplify": sides ×
+    /// F^(1/3)) or `side` (sides × F, volume × F³).
+    #[arg(long, value_name = "volume|side", default_value = "volume")]
+    pub amplify_of: vorocosm::cells::AmplifyOf,
     /// RNG seed of the Poisson generator.
     #[arg(long, value_name = "S", default_value_t = vorocosm::config::DEFAULT_RNG_SEED, value_parser = limits::rng_seed, allow_hyphen_values = true)]
     pub seed: u64,
@@ -324,7 +328,10 @@ impl SeedDomainArgs {
                 if self.periodic {
                     bail!("--amplify is a guard for boxes with walls; a periodic box needs none");
                 }
-                let d = base.amplified(f)?;
+                let d = base.with_amplify(vorocosm::cells::Amplify {
+                    factor: f,
+                    of: self.amplify_of,
+                })?;
                 d.validate().with_context(|| {
                     format!("the box of {} amplified by {f:?}", self.domain_flag())
                 })?;
@@ -332,6 +339,13 @@ impl SeedDomainArgs {
             }
             None => base,
         };
+        if let Some(kind) = self.lattice {
+            // Generated lattices are tessellated in exact lattice units (see cells::frame); a
+            // guarded domain's inner box is mapped into that frame by `Tessellation::lattice`.
+            let k = self.per_side.context("--lattice needs --per-side K")?;
+            progress.phase("generating the lattice", None);
+            return Ok(Tessellation::lattice(kind, k, domain)?);
+        }
         let generated = self.seeds.is_none();
         let seeds = if let Some(pts) = table_pts {
             SeedSet::new(pts)
@@ -342,29 +356,20 @@ impl SeedDomainArgs {
         } else if let Some(n) = self.poisson {
             progress.phase("generating seeds", None);
             SeedSet::poisson(n, &domain.bounds, self.seed)?
-        } else if let Some(kind) = self.lattice {
-            let k = self.per_side.context("--lattice needs --per-side K")?;
-            progress.phase("generating the lattice", None);
-            SeedSet::lattice(kind, k, &domain.bounds)?
         } else {
             bail!(
                 "no seeds: give --seeds FILE.csv, --poisson N or --lattice sc|bcc|fcc --per-side K"
             );
         };
         progress.phase("building the neighbour grid", None);
-        let t = match Tessellation::new(seeds, domain) {
+        // A guarded domain carries its inner box: the tessellation reports those cells only.
+        match Tessellation::new(seeds, domain) {
             Err(vorocosm::Error::CoordinateRange { value, .. }) if generated => bail!(
                 "{}: the box is too small (or too large) for exact predicates: a generated seed has the coordinate {value:e}, and coordinates must be 0 or within [1e-40, 1e50]; choose a length unit in which the box is larger",
                 self.domain_flag()
             ),
-            r => r?,
-        };
-        let t = if self.amplify.is_some() {
-            t.with_inner(inner)?
-        } else {
-            t
-        };
-        Ok(t)
+            r => Ok(r?),
+        }
     }
 }
 
@@ -376,6 +381,9 @@ pub fn metadata(sd: &SeedDomainArgs, t: &Tessellation) -> vorocosm::io::table::M
         .domain(t.domain())
         .amplify(sd.amplify)
         .length_unit(sd.length_unit.as_str());
+    if let Some(a) = t.domain().amplify() {
+        m = m.with("amplify_of", a.of.name());
+    }
     if sd.poisson.is_some() {
         m = m.rng_seed(sd.seed);
     }

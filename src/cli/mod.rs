@@ -15,8 +15,10 @@ use std::sync::OnceLock;
 pub mod catalog;
 pub mod cells;
 pub mod common;
+pub mod corr;
 pub mod curve;
 pub mod fit;
+pub mod lattice;
 pub mod lf;
 pub mod limits;
 pub mod meijer_g;
@@ -82,6 +84,8 @@ enum Command {
     Lf(lf::LfArgs),
     /// Exact face meshes for ParaView and other viewers (VTK, VTU, PLY, OBJ).
     Mesh(mesh::MeshArgs),
+    /// The paper's pixel-lattice method and its error against the exact cells.
+    Lattice(lattice::LatticeArgs),
     /// Exact sections of the cells by planes (V_p(2,3)) or spheres (V_s(2,3)).
     Section(section::SectionArgs),
     /// The paper's stereology check on exact sections: areas against F_A and fitted models.
@@ -92,6 +96,8 @@ enum Command {
     MeijerG(meijer_g::MeijerGArgs),
     /// Fit the paper's one-parameter models to a CSV column (χ², KS, Anderson–Darling).
     Fit(fit::FitArgs),
+    /// Two-point correlation functions with exact pair counts (Corrfunc-compatible columns).
+    Corr(corr::CorrArgs),
 }
 
 /// Prints a clap error as one line (help and version go to stdout, checked).
@@ -214,11 +220,13 @@ pub fn run() -> ExitCode {
         Command::Reproduce(a) => reproduce::run(a),
         Command::Lf(a) => lf::run(a),
         Command::Mesh(a) => mesh::run(a),
+        Command::Lattice(a) => lattice::run(a),
         Command::Section(a) => section::run(a),
         Command::Stereology(a) => stereology::run(a),
         Command::Curve(a) => curve::run(a),
         Command::MeijerG(a) => meijer_g::run(a),
         Command::Fit(a) => fit::run(a),
+        Command::Corr(a) => corr::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -6,7 +6,9 @@
 pub mod catalog;
 pub mod faces;
 pub mod histogram;
+pub mod lattice;
 pub mod nz;
+pub mod xi;
 
 use std::sync::Once;
 

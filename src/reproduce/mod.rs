@@ -10,6 +10,8 @@
 
 pub mod catalogs;
 
+pub mod lattice;
+
 use crate::cells::stats::CellStats;
 use crate::cells::validate::validate_tessellation;
 use crate::cells::{Domain, Order, Selection, Tessellation};
@@ -46,6 +48,8 @@ pub struct ReproduceConfig {
     pub section_seeds: usize,
     /// Random triples of perpendicular planes (the paper uses 41).
     pub section_triples: usize,
+    /// The lattice-method experiments (`reproduce::lattice`).
+    pub lattice: lattice::LatticeConfig,
 }
 
 /// A sample statistic beside the model's.
@@ -199,6 +203,7 @@ impl Default for ReproduceConfig {
             mesh_seeds: 300,
             section_seeds: 30_000,
             section_triples: 41,
+            lattice: Default::default(),
         }
     }
 }
@@ -294,9 +299,10 @@ fn sections(cfg: &ReproduceConfig, out_dir: &Path) -> Result<(Vec<StatRow>, Ster
     use crate::sections::plane::{random_triples, section_planes};
     use crate::sections::sphere::{section_spheres, Sphere};
     let inner = Domain::cube(1.0);
-    let outer = inner.amplified(crate::config::PAPER_AMPLIFY)?;
+    // The paper's guard: amplify multiplies the volume.
+    let outer = inner.with_amplify(crate::cells::Amplify::volume(crate::config::PAPER_AMPLIFY))?;
     let s = SeedSet::poisson(cfg.section_seeds, &outer.bounds, cfg.seed)?;
-    let t = Tessellation::new(s, outer)?.with_inner(inner.bounds)?;
+    let t = Tessellation::new(s, outer)?;
     let planes = random_triples(cfg.section_triples, &inner.bounds, cfg.seed)?;
     let polys = section_planes(&t, &planes)?;
     // Stereology on the interior polygons (the paper's selection), areas in λ^{-2/3}.
@@ -441,6 +447,8 @@ pub struct ReproduceReport {
     pub stereology: Option<StereologyOutcome>,
     /// Mock catalogs and survey simulations (tables zvalori, rc3catalog; SDSS real vs mock).
     pub catalogs: Option<catalogs::CatalogsOutcome>,
+    /// The paper's lattice method against the exact engine.
+    pub lattice: Option<lattice::LatticeOutcome>,
     /// Experiments of the paper not yet available in this build.
     pub not_yet: Vec<String>,
 }
@@ -484,9 +492,8 @@ fn lattices(cfg: &ReproduceConfig) -> Result<Vec<CheckRow>> {
         } else {
             Domain::periodic([0.0; 3], [1.0; 3])
         };
-        let s = SeedSet::lattice(kind, k, &d.bounds)?;
-        let n = s.len();
-        let t = Tessellation::new(s, d)?;
+        let t = Tessellation::lattice(kind, k, d)?;
+        let n = t.len();
         validate_tessellation(&t)?;
         let mut bad = 0usize;
         for c in t.cells() {
@@ -643,8 +650,10 @@ pub fn run_reproduce(
         out_dir,
         Some(Path::new("../shared/data/sdss-dr7-vollim.fits")),
     )?;
+    on_phase("the paper's lattice method");
+    let lattice_outcome = lattice::run_lattice(&cfg.lattice, cfg.seed, out_dir)?;
     on_phase("writing the report");
-    let not_yet = vec!["correlation function, the paper's lattice method".to_string()];
+    let not_yet = vec!["correlation function".to_string()];
     let rep = ReproduceReport {
         format: "vorocosm-reproduce-summary".into(),
         format_version: SUMMARY_FORMAT_VERSION,
@@ -659,6 +668,7 @@ pub fn run_reproduce(
         sections: sect,
         stereology: Some(stereo),
         catalogs: Some(cats),
+        lattice: Some(lattice_outcome),
         not_yet,
     };
     let mut md = String::new();
@@ -782,6 +792,9 @@ pub fn run_reproduce(
     );
     if let Some(c) = &rep.catalogs {
         let _ = writeln!(md, "{}", c.markdown);
+    }
+    if let Some(l) = &rep.lattice {
+        let _ = writeln!(md, "{}", lattice::report_md(l));
     }
     let _ = writeln!(md, "## Not yet available\n");
     for s in &rep.not_yet {
