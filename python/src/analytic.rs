@@ -81,7 +81,7 @@ pub fn _curve<'py>(
         }
         let (v, l) = curve
             .eval_with_ln(xi)
-            .map_err(|e| to_py_in(e, Some(&format!("curve {name} at x = {xi}"))))?;
+            .map_err(|e| to_py_in(e, Some(&format!("curve {name} at x = {xi:?}"))))?;
         vals.push(v);
         if ln {
             lns.push(l);

@@ -1,6 +1,6 @@
 //! `cells`: every reported cell's numbers and its face table as flat arrays.
 
-use crate::common::{points_slice, put, put3, DomainArgs};
+use crate::common::{amplify_arg, points_slice, put, put3, DomainArgs};
 use crate::run::{run, Cancel};
 use numpy::PyReadonlyArray2;
 use pyo3::prelude::*;
@@ -226,7 +226,7 @@ pub fn _cells<'py>(
     lo: [f64; 3],
     hi: [f64; 3],
     periodic: bool,
-    amplify: Option<f64>,
+    amplify: Option<(f64, String)>,
     threads: Option<usize>,
     faces: bool,
     polygons: bool,
@@ -236,7 +236,7 @@ pub fn _cells<'py>(
         lo,
         hi,
         periodic,
-        amplify,
+        amplify: amplify_arg(amplify)?,
     };
     let want = CellsWant { faces, polygons };
     let n_seeds = xyz.len();

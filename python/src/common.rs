@@ -5,8 +5,8 @@ use crate::errors::value_error;
 use numpy::{IntoPyArray, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use vorocosm::cells::{Domain, Tessellation};
-use vorocosm::geom::{Aabb, Vec3};
+use vorocosm::cells::{Amplify, AmplifyOf, Domain, Tessellation};
+use vorocosm::geom::Vec3;
 use vorocosm::Error;
 
 /// The `(N, 3)` float64 C-contiguous array as seed coordinates, borrowed (no copy).
@@ -38,9 +38,10 @@ pub struct DomainArgs {
     pub hi: Vec3,
     /// Fully periodic box.
     pub periodic: bool,
-    /// The guard factor: seeds fill the box scaled by it (sides × F, same centre); only cells of
-    /// seeds in the analysis box are reported.
-    pub amplify: Option<f64>,
+    /// The guard: seeds fill the box scaled about its centre (sides × F^(1/3) when F multiplies
+    /// the volume, the command line's default; sides × F otherwise); only cells of seeds in the
+    /// analysis box are reported.
+    pub amplify: Option<Amplify>,
 }
 
 impl DomainArgs {
@@ -65,7 +66,11 @@ impl DomainArgs {
                 "amplify",
                 "the guard is for boxes with walls; a periodic box needs none",
             )),
-            Some(f) => base.amplified(f),
+            Some(a) => {
+                let d = base.with_amplify(a)?;
+                d.validate()?;
+                Ok(d)
+            }
             None => Ok(base),
         }
     }
@@ -76,19 +81,36 @@ impl DomainArgs {
     /// # Errors
     /// Any invalid input, with the command line's messages.
     pub fn tessellation(&self, xyz: &[Vec3]) -> vorocosm::Result<Tessellation> {
-        let t = Tessellation::from_points(xyz, self.domain()?)?;
-        match self.amplify {
-            Some(_) => t.with_inner(Aabb::new(self.lo, self.hi)),
-            None => Ok(t),
-        }
+        // A guarded domain carries its inner box: the tessellation reports those cells only.
+        Tessellation::from_points(xyz, self.domain()?)
+    }
+
+    /// The amplify factor alone (for metadata), `None` without a guard.
+    pub fn amplify_factor(&self) -> Option<f64> {
+        self.amplify.map(|a| a.factor)
     }
 
     /// Records the domain in a result dictionary (`box`, `periodic`, `amplify`).
     pub fn record(&self, d: &Bound<'_, PyDict>) -> PyResult<()> {
         d.set_item("box", (self.lo.to_vec(), self.hi.to_vec()))?;
         d.set_item("periodic", self.periodic)?;
-        d.set_item("amplify", self.amplify)?;
+        d.set_item("amplify", self.amplify_factor())?;
+        d.set_item("amplify_of", self.amplify.map(|a| a.of.name()))?;
         Ok(())
+    }
+}
+
+/// The `amplify` argument of the native functions, `(factor, "volume" | "side")` or `None`.
+///
+/// # Errors
+/// `ValueError` for an unknown reading.
+pub fn amplify_arg(a: Option<(f64, String)>) -> PyResult<Option<Amplify>> {
+    match a {
+        None => Ok(None),
+        Some((factor, of)) => {
+            let of: AmplifyOf = of.parse().map_err(value_error)?;
+            Ok(Some(Amplify { factor, of }))
+        }
     }
 }
 

@@ -23,10 +23,10 @@ pub fn to_py(e: Error) -> PyErr {
 /// As [`to_py`], the message prefixed by `context: ` (as the command line's, e.g.
 /// `curve kiang-pdf at x = -1: …`); file errors keep Python's `OSError` form.
 pub fn to_py_in(e: Error, context: Option<&str>) -> PyErr {
-    let msg = match context {
+    let msg = one_line(&match context {
         Some(c) => format!("{c}: {e}"),
         None => e.to_string(),
-    };
+    });
     match e {
         Error::InvalidCoordinate { .. }
         | Error::CoordinateRange { .. }
@@ -52,6 +52,25 @@ pub fn to_py_in(e: Error, context: Option<&str>) -> PyErr {
             None => PyOSError::new_err(msg),
         },
         Error::Numerical(_) | Error::Internal(_) => PyRuntimeError::new_err(msg),
+    }
+}
+
+/// Longest error line the command line prints, `error: ` included (its `MAX_ERROR_LINE`).
+const MAX_ERROR_LINE: usize = 300;
+
+/// The message as the command line prints it after `error: `: one line (line breaks become
+/// spaces), cut with `…` so that `error: ` + message is at most [`MAX_ERROR_LINE`] characters
+/// (long inputs echoed by a message, e.g. a subnormal coordinate written out in full).
+pub fn one_line(msg: &str) -> String {
+    const PREFIX: usize = "error: ".len();
+    let one: String = msg
+        .chars()
+        .map(|c| if c == '\n' || c == '\r' { ' ' } else { c })
+        .collect();
+    if one.chars().count() + PREFIX > MAX_ERROR_LINE {
+        one.chars().take(MAX_ERROR_LINE - 1 - PREFIX).collect::<String>() + "…"
+    } else {
+        one
     }
 }
 

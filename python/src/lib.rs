@@ -10,7 +10,9 @@
 #![deny(unsafe_code)]
 
 pub mod analytic;
+pub mod catalog;
 pub mod cells;
+pub mod clustering;
 pub mod common;
 pub mod errors;
 pub mod mesh;
@@ -40,5 +42,10 @@ fn _vorocosm(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(analytic::_fit_models, m)?)?;
     m.add_function(wrap_pyfunction!(analytic::_lf_nz, m)?)?;
     m.add_function(wrap_pyfunction!(analytic::_completeness, m)?)?;
+    m.add_function(wrap_pyfunction!(catalog::_catalog, m)?)?;
+    m.add_function(wrap_pyfunction!(catalog::_default_sample_seed, m)?)?;
+    m.add_function(wrap_pyfunction!(clustering::_bin_edges, m)?)?;
+    m.add_function(wrap_pyfunction!(clustering::_pair_counts, m)?)?;
+    m.add_function(wrap_pyfunction!(clustering::_xi, m)?)?;
     Ok(())
 }

@@ -1,7 +1,7 @@
 //! `mesh`: the welded face mesh of selected cells as VTK-ready arrays, and writing a mesh with
 //! the library's writers (`vorocosm::io::mesh::write_mesh_with`: atomic, metadata as FieldData).
 
-use crate::common::{points_slice, put, put3, DomainArgs};
+use crate::common::{amplify_arg, points_slice, put, put3, DomainArgs};
 use crate::errors::{to_py, value_error};
 use crate::run::{run, Cancel};
 use numpy::{PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
@@ -167,7 +167,7 @@ pub fn _mesh<'py>(
     lo: [f64; 3],
     hi: [f64; 3],
     periodic: bool,
-    amplify: Option<f64>,
+    amplify: Option<(f64, String)>,
     threads: Option<usize>,
     select_kind: &str,
     select_values: Vec<f64>,
@@ -179,7 +179,7 @@ pub fn _mesh<'py>(
         lo,
         hi,
         periodic,
-        amplify,
+        amplify: amplify_arg(amplify)?,
     };
     let ids = match &select_ids {
         None => None,
@@ -316,7 +316,7 @@ pub fn _write_mesh<'py>(
     lo: [f64; 3],
     hi: [f64; 3],
     periodic: bool,
-    amplify: Option<f64>,
+    amplify: Option<(f64, String)>,
 ) -> PyResult<()> {
     let fmt = mesh_format(format, &path).map_err(to_py)?;
     let pts: Vec<Vec3> = points_slice(&points)?.to_vec();
@@ -381,12 +381,16 @@ pub fn _write_mesh<'py>(
         lo,
         hi,
         periodic,
-        amplify,
+        amplify: amplify_arg(amplify)?,
     };
     let meta = Metadata::new()
         .domain(&dom.base())
-        .amplify(amplify)
+        .amplify(dom.amplify_factor())
         .with("interface", "python");
+    let meta = match dom.amplify {
+        Some(a) => meta.with("amplify_of", a.of.name()),
+        None => meta,
+    };
     py.detach(|| write_mesh_with(&path, &mesh, fmt, &meta))
         .map_err(to_py)
 }

@@ -1,7 +1,7 @@
 //! `sections`: exact plane sections (polygon table + vertices in CSR) and sphere sections
 //! (regions with solid angles, optionally their boundary arcs).
 
-use crate::common::{points_slice, put, put3, DomainArgs};
+use crate::common::{amplify_arg, points_slice, put, put3, DomainArgs};
 use crate::errors::value_error;
 use crate::run::{run, Cancel};
 use numpy::{IntoPyArray, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
@@ -178,7 +178,7 @@ pub fn _plane_sections<'py>(
     lo: [f64; 3],
     hi: [f64; 3],
     periodic: bool,
-    amplify: Option<f64>,
+    amplify: Option<(f64, String)>,
     threads: Option<usize>,
     planes: Option<PyReadonlyArray2<'py, f64>>,
     triples: Option<usize>,
@@ -190,7 +190,7 @@ pub fn _plane_sections<'py>(
         lo,
         hi,
         periodic,
-        amplify,
+        amplify: amplify_arg(amplify)?,
     };
     let spec = match (planes, triples) {
         (Some(p), None) => PlaneSpec::Rows(rows4(&p, "planes")?),
@@ -231,7 +231,7 @@ pub fn _sphere_sections<'py>(
     lo: [f64; 3],
     hi: [f64; 3],
     periodic: bool,
-    amplify: Option<f64>,
+    amplify: Option<(f64, String)>,
     threads: Option<usize>,
     spheres: PyReadonlyArray2<'py, f64>,
     arcs: bool,
@@ -241,7 +241,7 @@ pub fn _sphere_sections<'py>(
         lo,
         hi,
         periodic,
-        amplify,
+        amplify: amplify_arg(amplify)?,
     };
     let rows = rows4(&spheres, "spheres")?;
     let a = run(py, threads, |c| compute_spheres(xyz, &dom, &rows, arcs, c))?;

@@ -1,7 +1,7 @@
 //! Seed generators: the command line's `--poisson N --seed S` and `--lattice KIND --per-side K`
 //! point sets, so that Python and the command line tessellate the same seeds.
 
-use crate::common::{put3, DomainArgs};
+use crate::common::{amplify_arg, put3, DomainArgs};
 use crate::errors::to_py;
 use crate::run::run;
 use pyo3::prelude::*;
@@ -18,14 +18,14 @@ pub fn _poisson<'py>(
     lo: [f64; 3],
     hi: [f64; 3],
     periodic: bool,
-    amplify: Option<f64>,
+    amplify: Option<(f64, String)>,
     seed: u64,
 ) -> PyResult<Bound<'py, PyAny>> {
     let dom = DomainArgs {
         lo,
         hi,
         periodic,
-        amplify,
+        amplify: amplify_arg(amplify)?,
     };
     let s = run(py, Some(1), |_| {
         let d = dom.domain()?;
@@ -45,7 +45,7 @@ pub fn _lattice<'py>(
     lo: [f64; 3],
     hi: [f64; 3],
     periodic: bool,
-    amplify: Option<f64>,
+    amplify: Option<(f64, String)>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let kind: Lattice = kind
         .parse()
@@ -54,7 +54,7 @@ pub fn _lattice<'py>(
         lo,
         hi,
         periodic,
-        amplify,
+        amplify: amplify_arg(amplify)?,
     };
     let d = dom.domain().map_err(to_py)?;
     let s = run(py, Some(1), |_| SeedSet::lattice(kind, k, &d.bounds))?;

@@ -45,7 +45,7 @@ def test_meijer_g_equals_the_command_line_and_bessel(cli):
     kv = pytest.importorskip("scipy.special").kv
     z = [0.1, 0.5, 2.0, 7.0]
     b = [0.0, 0.5]
-    ref = run_json(cli, "meijer-g", "--m", "2", "--n", "0", "--b", "0,0.5", "--at", ",".join(map(repr, z)))
+    ref = run_json(cli, "meijer-g", "--order", "2,0", "--lower", "0,0.5", "--at", ",".join(map(repr, z)))
     g = vc.meijer_g(2, 0, [], b, z)
     assert g.tolist() == [r["value"] for r in ref]
     # G^{2,0}_{0,2}(b1, b2 | z) = 2 z^((b1+b2)/2) K_{b1-b2}(2 sqrt z) (DLMF 16.18).
@@ -72,8 +72,8 @@ def test_fits_equal_the_command_line(tmp_path, cli):
 
 
 def test_lf_nz_and_completeness_equal_the_command_line(tmp_path, cli):
-    ref = run_json(cli, "lf", "nz", "--lf", "ml", "--mag-min", "15.27", "--mag-max", "15.65",
-                   "--c", "0.12", "--out", tmp_path / "nz.csv")
+    ref = run_json(cli, "lf", "nz", "--lf", "ml", "--mag-bright", "15.27", "--mag-faint",
+                   "15.65", "--shape-c", "0.12", "--out", tmp_path / "nz.csv", "--summary")
     r = vc.lf_nz("ml", 15.27, 15.65, c=0.12)
     for k in ("flux_min", "flux_max", "flux_mid", "z_pos_max_analytic", "z_pos_max_numeric",
               "z_pos_max_analytic_at_flux_max", "z_pos_max_analytic_at_flux_min", "n_max"):
@@ -82,7 +82,8 @@ def test_lf_nz_and_completeness_equal_the_command_line(tmp_path, cli):
     t = read_table(tmp_path / "nz.csv")  # written with 11 significant digits
     assert np.allclose(r["z"], t["z"], rtol=1e-10, atol=0)
     assert np.allclose(r["n"], t["n"], rtol=1e-10, atol=0)
-    ref = run_json(cli, "lf", "completeness", "--mag-limit", "19.61", "--out", tmp_path / "e.csv")
+    ref = run_json(cli, "lf", "completeness", "--mag-limit", "19.61", "--out", tmp_path / "e.csv",
+                   "--summary")
     e = vc.completeness(19.61)
     assert e["z_complete"] == ref["z_complete"] and e["z_empty"] == ref["z_empty"]
     assert abs(e["z_complete"] - 0.0442) < 5e-5  # the paper's 2dFGRS value

@@ -75,7 +75,7 @@ def test_analytic_errors_have_the_command_lines_message(tmp_path, cli):
     with pytest.raises(ValueError) as e:
         vc.curve("kiang-pdf", [1.0, -1.0], c=5)
     assert str(e.value) == msg
-    msg = cli_error(cli, "meijer-g", "--m", "3", "--n", "0", "--b", "0", "--at", "1")
+    msg = cli_error(cli, "meijer-g", "--order", "3,0", "--lower", "0", "--at", "1")
     with pytest.raises(ValueError) as e:
         vc.meijer_g(3, 0, [], [0.0], 1.0)
     assert str(e.value) == msg
@@ -88,7 +88,8 @@ def test_analytic_errors_have_the_command_lines_message(tmp_path, cli):
     with pytest.raises(ValueError) as e:
         vc.fit([1.0, 2.0, 3.0], "kiang,zipf")
     assert str(e.value) == msg
-    msg = cli_error(cli, "lf", "nz", "--lf", "schechter", "--mag-min", "16", "--mag-max", "15")
+    msg = cli_error(cli, "lf", "nz", "--lf", "schechter", "--mag-bright", "16", "--mag-faint", "15",
+                    "--summary")
     with pytest.raises(ValueError) as e:
         vc.lf_nz("schechter", 16, 15)
     assert str(e.value) == msg

@@ -14,8 +14,10 @@ arrays (faces and polygons in CSR form); ids are rows of the input array.
 True
 
 Functions: :func:`cells`, :func:`sections`, :func:`mesh` / :func:`write_mesh`, the seed
-generators :func:`poisson` and :func:`lattice`, the analytic curves :func:`curve` and
-:func:`meijer_g`, the fits :func:`fit`, :func:`lf_nz` and :func:`completeness`.
+generators :func:`poisson` and :func:`lattice`, mock galaxy catalogs :func:`catalog`, the
+correlation function :func:`xi` with :func:`pair_counts` and :func:`bin_edges`, the analytic
+curves :func:`curve` and :func:`meijer_g`, the fits :func:`fit`, :func:`lf_nz` and
+:func:`completeness`.
 
 Errors are Python exceptions with the command line's messages: ``ValueError`` for bad input
 (NaN, duplicate seeds, seeds outside the box, bad parameters), ``OSError`` for files,
@@ -63,6 +65,12 @@ __all__ = [
     "fit_models",
     "lf_nz",
     "completeness",
+    "Catalog",
+    "catalog",
+    "bin_edges",
+    "pair_counts",
+    "Correlation",
+    "xi",
 ]
 
 
@@ -118,8 +126,13 @@ def _threads(threads: Optional[int]) -> Optional[int]:
     return t
 
 
-def _amplify(amplify: Optional[float]) -> Optional[float]:
-    return None if amplify is None else float(amplify)
+def _amplify(amplify: Optional[float], amplify_of: str = "volume") -> Optional[Tuple[float, str]]:
+    """The guard as the native ``(factor, reading)``; ``None`` without one."""
+    if amplify is None:
+        return None
+    if amplify_of not in ("volume", "side"):
+        raise ValueError(f"amplify_of must be 'volume' or 'side', got {amplify_of!r}")
+    return float(amplify), str(amplify_of)
 
 
 def _rows4(a: Any, what: str) -> np.ndarray:
@@ -269,6 +282,7 @@ def cells(
     *,
     periodic: bool = False,
     amplify: Optional[float] = None,
+    amplify_of: str = "volume",
     threads: Optional[int] = None,
     faces: bool = True,
     polygons: bool = False,
@@ -287,9 +301,12 @@ def cells(
     periodic : bool
         Fully periodic box instead of walls.
     amplify : float, optional
-        The paper's guard: the seeds fill the box scaled by ``amplify`` (sides x F about its
-        centre) and only the cells of seeds inside ``box`` are reported (walls only). See
+        The paper's guard: the seeds fill the box enlarged by the factor F = ``amplify`` about
+        its centre and only the cells of seeds inside ``box`` are reported (walls only). See
         :func:`poisson` for seeds generated the command line's way.
+    amplify_of : {"volume", "side"}
+        What F multiplies (the command line's ``--amplify-of``): ``"volume"`` (the paper's
+        reading, the default: sides x F^(1/3)) or ``"side"`` (sides x F, volume x F^3).
     threads : int, optional
         Worker threads (default: all cores, or ``RAYON_NUM_THREADS``). Results are identical
         for any count.
@@ -326,7 +343,7 @@ def cells(
     pts = _points(points)
     lo, hi = _box(box)
     d = _native._cells(
-        pts, lo, hi, bool(periodic), _amplify(amplify), _threads(threads), bool(faces),
+        pts, lo, hi, bool(periodic), _amplify(amplify, amplify_of), _threads(threads), bool(faces),
         bool(polygons),
     )
     d["points"] = pts
@@ -402,6 +419,7 @@ def sections(
     plane_seed: int = DEFAULT_RNG_SEED,
     periodic: bool = False,
     amplify: Optional[float] = None,
+    amplify_of: str = "volume",
     threads: Optional[int] = None,
     vertices: bool = True,
     arcs: bool = False,
@@ -412,7 +430,7 @@ def sections(
 
     Parameters
     ----------
-    points, box, periodic, amplify, threads
+    points, box, periodic, amplify, amplify_of, threads
         As in :func:`cells`.
     planes : array_like, shape (k, 4)
         Planes ``nx, ny, nz, d`` (``n·x = d``; the normal need not be a unit vector).
@@ -449,7 +467,7 @@ def sections(
     given = [planes is not None, triples is not None, spheres is not None]
     if sum(given) != 1:
         raise ValueError("give exactly one of planes, triples and spheres")
-    common = (pts, lo, hi, bool(periodic), _amplify(amplify), _threads(threads))
+    common = (pts, lo, hi, bool(periodic), _amplify(amplify, amplify_of), _threads(threads))
     if spheres is not None:
         rows = _rows4(spheres, "spheres")
         d = _native._sphere_sections(*common, rows, bool(arcs))
@@ -569,7 +587,7 @@ class Mesh(_Arrays):
             list(lo),
             list(hi),
             bool(self.periodic),
-            self.amplify,
+            _amplify(self.amplify, self.__dict__.get("amplify_of") or "volume"),
         )
 
 
@@ -611,6 +629,7 @@ def mesh(
     faces_only: bool = False,
     periodic: bool = False,
     amplify: Optional[float] = None,
+    amplify_of: str = "volume",
     threads: Optional[int] = None,
 ) -> Mesh:
     """The exact, welded face mesh of the Voronoi cells of ``points`` (for ParaView, pyvista,
@@ -618,7 +637,7 @@ def mesh(
 
     Parameters
     ----------
-    points, box, periodic, amplify, threads
+    points, box, periodic, amplify, amplify_of, threads
         As in :func:`cells`.
     select : optional
         Which cells: ``None`` (all), ``("box", lo, hi)`` (seeds in the closed box),
@@ -644,7 +663,7 @@ def mesh(
     lo, hi = _box(box)
     kind, vals, ids = _selection(select)
     d = _native._mesh(
-        pts, lo, hi, bool(periodic), _amplify(amplify), _threads(threads), kind, vals, ids,
+        pts, lo, hi, bool(periodic), _amplify(amplify, amplify_of), _threads(threads), kind, vals, ids,
         bool(faces_only),
     )
     return Mesh(d)
@@ -665,6 +684,7 @@ def poisson(
     *,
     seed: int = DEFAULT_RNG_SEED,
     amplify: Optional[float] = None,
+    amplify_of: str = "volume",
 ) -> np.ndarray:
     """``n`` uniform random points in the box (the amplified box with ``amplify``), exactly
     those of the command line's ``--poisson N --seed S`` (PCG64 stream of ``seed``).
@@ -675,7 +695,7 @@ def poisson(
     ((4, 3), True)
     """
     lo, hi = _box(box)
-    return _native._poisson(_count(n, "n", 0), lo, hi, False, _amplify(amplify), int(seed))
+    return _native._poisson(_count(n, "n", 0), lo, hi, False, _amplify(amplify, amplify_of), int(seed))
 
 
 def lattice(
@@ -684,6 +704,7 @@ def lattice(
     box: BoxLike = None,
     *,
     amplify: Optional[float] = None,
+    amplify_of: str = "volume",
 ) -> np.ndarray:
     """A lattice with ``k`` cells per side (spacing side / k): ``"sc"`` (k^3 points), ``"bcc"``
     (2 k^3), ``"fcc"`` (4 k^3), no point on a wall (the command line's ``--lattice KIND
@@ -694,7 +715,7 @@ def lattice(
     [[0.25, 0.25, 0.25], [0.25, 0.25, 0.75]]
     """
     lo, hi = _box(box)
-    return _native._lattice(str(kind), _count(k, "k", 1), lo, hi, False, _amplify(amplify))
+    return _native._lattice(str(kind), _count(k, "k", 1), lo, hi, False, _amplify(amplify, amplify_of))
 
 
 # ---------------------------------------------------------------------------------------------
@@ -868,3 +889,342 @@ def completeness(
         float(mag_limit), float(m_min), float(m_max), float(h),
         None if q0 is None else float(q0), float(zmax), _count(points, "points", 1),
     )
+
+
+# ---------------------------------------------------------------------------------------------
+# Mock catalogs
+
+
+class Catalog(_Arrays):
+    """A mock galaxy catalog (see :func:`catalog`): ``n`` galaxies in seed-id order of their
+    owner cells.
+
+    Per galaxy (length ``n``):
+        ``positions`` (n, 3; box unit, wrapped into a periodic box), ``ra``, ``dec`` (degrees,
+        ICRS: box axes = equatorial, +x at ra = dec = 0, +z the north pole), ``distance``
+        (comoving, from the observer), ``redshift``, ``l``, ``b`` (galactic, degrees),
+        ``mag``, ``abs_mag`` (apparent and M - 5 log10 h; NaN without ``lf``), ``cell`` (the
+        owner cell's seed id), ``generators`` (n, 4; faces: owner and neighbour (< 0: a wall);
+        edges/vertices: the smallest ids of the cells meeting there, unused slots
+        -2^63), ``n_generators``, ``measure`` (face area, edge length, 0 for vertices),
+        ``offset`` (thick sampling), ``key`` (uint64 stream key of the element), ``index``
+        (galaxy within its element).
+    Also ``stats`` (cells, elements, total_measure, galaxies_sampled, in_footprint, kept,
+    solid_angle_sr, r_min, r_max), ``survey``, ``structure``, ``observer``, ``cosmology``,
+    ``sample_seed``, ``box``, ``periodic``, ``amplify``.
+    """
+
+    _summary = ("survey", "structure", "sample_seed", "box", "periodic")
+
+    def __len__(self) -> int:
+        return len(self.ra)
+
+    def __repr__(self) -> str:
+        return f"Catalog(galaxies={len(self)}, " + super().__repr__()[len("Catalog(") :]
+
+    def table(self) -> Dict[str, np.ndarray]:
+        """Flat columns (x, y, z, ra, dec, distance, redshift, l, b, mag, abs_mag, cell, …),
+        e.g. for ``pandas.DataFrame(cat.table())`` or ``astropy.table.Table(cat.table())``."""
+        t: Dict[str, np.ndarray] = {
+            "x": self.positions[:, 0],
+            "y": self.positions[:, 1],
+            "z": self.positions[:, 2],
+        }
+        for k in ("ra", "dec", "distance", "redshift", "l", "b", "mag", "abs_mag", "cell",
+                  "n_generators", "measure", "offset", "key", "index"):
+            t[k] = self.__dict__[k]
+        return t
+
+
+def catalog(
+    points: Any,
+    box: BoxLike = None,
+    *,
+    on: str = "faces",
+    density: Optional[float] = None,
+    galaxies: Optional[int] = None,
+    thick: float = 0.0,
+    walls: bool = False,
+    seed: Optional[int] = None,
+    survey: str = "box",
+    observer: Optional[Sequence[float]] = None,
+    zmax: Optional[float] = None,
+    zoa: float = 10.0,
+    lf: Optional[str] = None,
+    mag_min: Optional[float] = None,
+    mag_max: Optional[float] = None,
+    abs_min: float = -24.0,
+    abs_max: float = -14.0,
+    select: str = "physical",
+    target: Optional[int] = None,
+    lat_bands: Optional[float] = None,
+    radio: Optional[float] = None,
+    cosmology: str = "euclid",
+    footprint: Union[None, str, os.PathLike] = None,
+    periodic: bool = False,
+    amplify: Optional[float] = None,
+    amplify_of: str = "volume",
+    threads: Optional[int] = None,
+) -> Catalog:
+    """A mock galaxy catalog on the exact Voronoi structure of ``points`` (the command line's
+    ``vorocosm catalog``).
+
+    Galaxies are drawn uniformly on the faces (by area), edges (by length) or vertices,
+    each element once, optionally displaced by a Gaussian of width ``thick`` (the paper's
+    thick walls); then seen from ``observer`` through a survey footprint and, with ``lf``, a
+    photometric selection.
+
+    Parameters
+    ----------
+    points, box, periodic, amplify, amplify_of, threads
+        As in :func:`cells`.
+    on : {"faces", "edges", "vertices"}
+        The structure that carries the galaxies.
+    density, galaxies : float, int
+        Exactly one: the mean number per unit area / length / per vertex (Poisson per
+        element), or the exact total (multinomial over the elements by measure).
+    thick : float
+        Standard deviation of the Gaussian offset from the structure (0: thin).
+    walls : bool
+        Also sample the faces (edges, vertices) on the box walls.
+    seed : int, optional
+        The sampling seed (the command line's ``--sample-seed``). ``None`` uses the command
+        line's default, derived from ``DEFAULT_RNG_SEED``. The same seed gives the same
+        catalog, bit for bit, for any thread count.
+    survey : {"box", "2dfgrs", "cfa2", "rc3", "sdss"}
+        The footprint (``"sdss"`` reads the DR7 catalog at ``footprint``).
+    observer : 3 floats, optional
+        Default: the centre of the analysis box.
+    zmax, zoa, lf, mag_min, mag_max, abs_min, abs_max, select, target, lat_bands, radio
+        The command line's ``--zmax``, ``--zoa`` (Zone of Avoidance, degrees), ``--lf``
+        (schechter, ml, gengamma), ``--mag-min/--mag-max`` (apparent band), ``--abs-min/
+        --abs-max`` (absolute range drawn), ``--select`` (physical or paper), ``--target``,
+        ``--lat-bands``, ``--radio`` (p_rs).
+    cosmology : str
+        ``"euclid"`` (D = cz/H0, Mpc/h) or ``"flat:h=..,om=.."`` (the command line's
+        ``--cosmology``).
+
+    Returns
+    -------
+    Catalog
+
+    Examples
+    --------
+    >>> import vorocosm as vc
+    >>> pts = vc.poisson(200, 100.0, seed=3)
+    >>> a = vc.catalog(pts, 100.0, galaxies=5000, seed=7)
+    >>> b = vc.catalog(pts, 100.0, galaxies=5000, seed=7, threads=1)
+    >>> len(a), bool((a.positions == b.positions).all())
+    (5000, True)
+    """
+    pts = _points(points)
+    lo, hi = _box(box)
+    if seed is None:
+        sample_seed = _native._default_sample_seed(DEFAULT_RNG_SEED)
+    else:
+        sample_seed = int(seed)
+    obs = None
+    if observer is not None:
+        o = np.asarray(observer, dtype=np.float64)
+        if o.shape != (3,):
+            raise ValueError(f"observer must be 3 numbers, got shape {o.shape}")
+        obs = [float(v) for v in o]
+    f = lambda v: None if v is None else float(v)  # noqa: E731
+    d = _native._catalog(
+        pts, lo, hi, bool(periodic), _amplify(amplify, amplify_of), _threads(threads),
+        str(on), f(density), None if galaxies is None else _count(galaxies, "galaxies", 0),
+        float(thick), bool(walls), str(survey), obs, f(zmax), float(zoa),
+        None if lf is None else str(lf), f(mag_min), f(mag_max), float(abs_min),
+        float(abs_max), str(select), None if target is None else _count(target, "target", 1),
+        f(lat_bands), f(radio), str(cosmology),
+        None if footprint is None else os.fspath(footprint), sample_seed,
+    )
+    return Catalog(d)
+
+
+# ---------------------------------------------------------------------------------------------
+# Correlation functions
+
+
+def bin_edges(rmin: float, rmax: float, nbins: int, *, log: bool = False) -> np.ndarray:
+    """Separation bin edges (``nbins + 1``), linear or logarithmic: the command line's
+    ``--rmin --rmax --nbins [--log]`` bits.
+
+    >>> import vorocosm as vc
+    >>> vc.bin_edges(1.0, 100.0, 2, log=True).tolist()
+    [1.0, 10.0, 100.0]
+    """
+    return _native._bin_edges(float(rmin), float(rmax), _count(nbins, "nbins", 1), bool(log))
+
+
+def _edges(bins: Any) -> list:
+    e = np.asarray(bins, dtype=np.float64)
+    if e.ndim != 1:
+        raise ValueError(
+            f"bins must be a 1-D array of edges (see bin_edges), got shape {e.shape}"
+        )
+    return [float(v) for v in e]
+
+
+def _weights(w: Any, n: int, what: str) -> Optional[np.ndarray]:
+    if w is None:
+        return None
+    a = np.ascontiguousarray(w, dtype=np.float64)
+    if a.shape != (n,):
+        raise ValueError(f"{what} must have shape ({n},), got {a.shape}")
+    return a
+
+
+def _corr_box(box: BoxLike, periodic: bool) -> Optional[Tuple[list, list]]:
+    if box is None:
+        if periodic:
+            raise ValueError("periodic=True needs the box: box=L or box=(lo, hi)")
+        return None
+    return _box(box)
+
+
+def pair_counts(
+    points: Any,
+    bins: Any,
+    points2: Any = None,
+    *,
+    weights: Any = None,
+    weights2: Any = None,
+    box: BoxLike = None,
+    periodic: bool = False,
+    ravg: bool = True,
+    threads: Optional[int] = None,
+) -> Dict[str, np.ndarray]:
+    """Exact pair counts in separation bins, Corrfunc's conventions (``Corrfunc.theory.DD``):
+    ordered pairs (an auto-count counts every pair twice), bins ``[rmin, rmax)`` compared on
+    r², ``ravg`` the mean separation, ``weightavg`` the mean w_i w_j.
+
+    Parameters
+    ----------
+    points, points2 : array_like (N, 3)
+        One catalogue (auto-count DD) or two (cross-count D1D2).
+    bins : array_like
+        The bin edges (see :func:`bin_edges`).
+    weights, weights2 : array_like, optional
+        Per-point weights (≥ 0).
+    box, periodic
+        A periodic box (``box=L`` or ``(lo, hi)``, ``periodic=True``) uses the minimum image
+        (r_max ≤ L/2); otherwise distances are Euclidean.
+    ravg : bool
+        Accumulate the mean separation (one square root per candidate pair).
+
+    Returns
+    -------
+    dict
+        ``rmin``, ``rmax``, ``ravg``, ``npairs`` (uint64), ``weightavg``, ``weighted_npairs``
+        (the weighted ordered counts, Σ w_i w_j), ``weighted`` (bool), ``autocorr``.
+
+    Examples
+    --------
+    >>> import numpy as np, vorocosm as vc
+    >>> p = np.array([[0.0, 0, 0], [1, 0, 0], [0, 2, 0]])
+    >>> vc.pair_counts(p, [0.5, 1.5, 2.5])["npairs"].tolist()   # |01| = 1; |02| = 2, |12| = 2.24
+    [2, 4]
+    """
+    p1 = _points(points)
+    p2 = None if points2 is None else _points(points2)
+    return _native._pair_counts(
+        p1, p2, _edges(bins), _weights(weights, len(p1), "weights"),
+        None if p2 is None else _weights(weights2, len(p2), "weights2"),
+        _corr_box(box, periodic), bool(periodic), bool(ravg), _threads(threads),
+    )
+
+
+class Correlation(_Arrays):
+    """A two-point correlation function (see :func:`xi`). Per bin: ``rmin``, ``rmax``,
+    ``ravg``, ``npairs`` (DD ordered pairs), ``weightavg``, ``r`` (ravg where DD has pairs,
+    else the bin centre), ``xi``, ``sigma_xi`` (jackknife or Poisson), ``DD``, ``DR`` (with
+    Landy–Szalay), ``RR`` (weighted ordered counts; without randoms the analytic expectation
+    N(N-1) V_shell / V). Also ``covariance`` (jackknife), ``estimator``, ``error_kind``,
+    ``jackknife``, ``n_data``, ``n_randoms``, ``fit`` (r0, r0_err, gamma, gamma_err, chi2, …
+    or None) and ``seconds`` (DD, DR, RR)."""
+
+    _summary = ("estimator", "n_data", "n_randoms", "error_kind")
+
+    def table(self) -> Dict[str, np.ndarray]:
+        """The columns of the command line's ``corr --out`` table."""
+        cols = ("rmin", "rmax", "ravg", "npairs", "weightavg", "xi", "sigma_xi", "DD", "DR", "RR")
+        return {k: self.__dict__[k] for k in cols if k in self.__dict__}
+
+
+def xi(
+    data: Any,
+    bins: Any,
+    *,
+    randoms: Any = None,
+    random_factor: Optional[float] = None,
+    data2: Any = None,
+    weights: Any = None,
+    weights2: Any = None,
+    random_weights: Any = None,
+    box: BoxLike = None,
+    periodic: bool = False,
+    estimator: Optional[str] = None,
+    jackknife: int = 1,
+    fit: Optional[Tuple[float, float]] = None,
+    seed: int = DEFAULT_RNG_SEED,
+    threads: Optional[int] = None,
+) -> Correlation:
+    """The two-point correlation function ξ(r) of a Cartesian catalogue (the command line's
+    ``vorocosm corr``), from exact pair counts.
+
+    Parameters
+    ----------
+    data : array_like (N, 3)
+        The catalogue.
+    bins : array_like
+        The bin edges (see :func:`bin_edges`).
+    randoms : array_like (M, 3), optional
+        A random catalogue; or ``random_factor=K``: K N uniform randoms in ``box`` drawn from
+        ``seed`` (the command line's ``--random-factor K --seed S``). Without randoms the box
+        must be periodic (analytic RR).
+    data2 : array_like, optional
+        A second catalogue: the cross-correlation D1D2 (natural estimator).
+    weights, weights2, random_weights : array_like, optional
+        Per-point weights.
+    box, periodic
+        The box (``L`` or ``(lo, hi)``); periodic uses the minimum image.
+    estimator : {"natural", "ls"}, optional
+        Default: Landy–Szalay with randoms, natural otherwise.
+    jackknife : int
+        Number of jackknife regions (box sub-volumes, as the command line's); 1: Poisson
+        errors.
+    fit : (rmin, rmax), optional
+        Power-law fit ξ = (r/r_G)^-γ over that range (generalised least squares with the
+        jackknife covariance).
+
+    Returns
+    -------
+    Correlation
+
+    Examples
+    --------
+    >>> import vorocosm as vc
+    >>> p = vc.poisson(2000, 100.0, seed=5)
+    >>> c = vc.xi(p, vc.bin_edges(2.0, 20.0, 4), box=100.0, periodic=True)
+    >>> c.estimator, bool(abs(c.xi).max() < 0.2)                 # unclustered: ξ ≈ 0
+    ('natural', True)
+    """
+    d = _points(data)
+    d2 = None if data2 is None else _points(data2)
+    r = None if randoms is None else _points(randoms)
+    if fit is not None:
+        lo_hi = tuple(float(v) for v in fit)
+        if len(lo_hi) != 2:
+            raise ValueError("fit must be (rmin, rmax)")
+        fit = (lo_hi[0], lo_hi[1])
+    res = _native._xi(
+        d, _edges(bins), d2, r, _weights(weights, len(d), "weights"),
+        None if d2 is None else _weights(weights2, len(d2), "weights2"),
+        None if r is None else _weights(random_weights, len(r), "random_weights"),
+        _corr_box(box, periodic), bool(periodic), None if estimator is None else str(estimator),
+        None if random_factor is None else float(random_factor), int(seed),
+        _count(jackknife, "jackknife", 1), fit, _threads(threads),
+    )
+    res["n_data"] = len(d)
+    return Correlation(res)
