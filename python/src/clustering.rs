@@ -84,19 +84,16 @@ fn boundary(bx: Option<([f64; 3], [f64; 3])>, periodic: bool) -> PyResult<Bounda
     }
 }
 
-/// The `rmax ≤ L/2` rule of periodic counts, with the command line's message.
-fn check_half_period(bins: &Bins, b: &Boundary) -> vorocosm::Result<()> {
+/// The `rmax ≤ L/2` rule of periodic counts (the command line's message, without its `--`).
+fn check_half_period(bins: &Bins, b: &Boundary) -> PyResult<()> {
     if let Boundary::Periodic { lo, hi } = b {
         for k in 0..3 {
             if bins.rmax() > 0.5 * (hi[k] - lo[k]) {
-                return Err(Error::param(
-                    "rmax",
-                    format!(
-                        "{} exceeds half the period {} (the minimum image is ambiguous beyond L/2)",
-                        bins.rmax(),
-                        hi[k] - lo[k]
-                    ),
-                ));
+                return Err(value_error(format!(
+                    "rmax {} exceeds half the period {} (the minimum image is ambiguous beyond L/2)",
+                    bins.rmax(),
+                    hi[k] - lo[k]
+                )));
             }
         }
     }
@@ -173,8 +170,8 @@ pub fn _pair_counts<'py>(
         refine: PAIRCOUNT_REFINE,
         nregions: 1,
     };
+    check_half_period(&bins, &b)?;
     let c = run(py, threads, |_| {
-        check_half_period(&bins, &b)?;
         match &d2 {
             None => count_pairs_auto(&d1, &bins, &b, &params),
             Some(d2) => count_pairs_cross(&d1, d2, &bins, &b, &params),
@@ -236,8 +233,8 @@ pub fn _xi<'py>(
     let estimator: Option<Estimator> = estimator
         .map(|s| s.parse().map_err(value_error))
         .transpose()?;
+    check_half_period(&bins, &b)?;
     let r = run(py, threads, |_| {
-        check_half_period(&bins, &b)?;
         if let Some(k) = random_factor {
             if !(k > 0.0) {
                 return Err(Error::param(
