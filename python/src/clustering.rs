@@ -8,7 +8,9 @@
 use crate::common::put;
 use crate::errors::value_error;
 use crate::run::run;
-use numpy::{IntoPyArray, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{
+    IntoPyArray, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
+};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use vorocosm::clustering::randoms::{box_regions, factor_regions, random_box};
@@ -36,7 +38,11 @@ fn catalogue(
         .as_slice()
         .map_err(|_| value_error(format!("{what} must be C-contiguous")))?;
     let n = shape[0];
-    let (mut x, mut y, mut z) = (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
+    let (mut x, mut y, mut z) = (
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+    );
     for (i, r) in flat.chunks_exact(3).enumerate() {
         for (k, v) in r.iter().enumerate() {
             if !v.is_finite() {
@@ -62,7 +68,11 @@ fn catalogue(
                     w.len()
                 )));
             }
-            if let Some((i, v)) = w.iter().enumerate().find(|(_, v)| !(v.is_finite() && **v >= 0.0)) {
+            if let Some((i, v)) = w
+                .iter()
+                .enumerate()
+                .find(|(_, v)| !(v.is_finite() && **v >= 0.0))
+            {
                 return Err(value_error(format!(
                     "{what}: row {i}: weight is negative or not finite ({v})"
                 )));
@@ -109,7 +119,11 @@ fn put_counts(d: &Bound<'_, PyDict>, prefix: &str, c: &PairCounts) -> PyResult<(
         put(d, "rmax", (0..nb).map(|b| c.bins.hi(b)).collect::<Vec<_>>())?;
         put(d, "ravg", (0..nb).map(|b| c.ravg(b)).collect::<Vec<_>>())?;
         put(d, "npairs", c.npairs.clone())?;
-        put(d, "weightavg", (0..nb).map(|b| c.weightavg(b)).collect::<Vec<_>>())?;
+        put(
+            d,
+            "weightavg",
+            (0..nb).map(|b| c.weightavg(b)).collect::<Vec<_>>(),
+        )?;
     }
     put(
         d,
@@ -171,11 +185,9 @@ pub fn _pair_counts<'py>(
         nregions: 1,
     };
     check_half_period(&bins, &b)?;
-    let c = run(py, threads, |_| {
-        match &d2 {
-            None => count_pairs_auto(&d1, &bins, &b, &params),
-            Some(d2) => count_pairs_cross(&d1, d2, &bins, &b, &params),
-        }
+    let c = run(py, threads, |_| match &d2 {
+        None => count_pairs_auto(&d1, &bins, &b, &params),
+        Some(d2) => count_pairs_cross(&d1, d2, &bins, &b, &params),
     })?;
     let d = PyDict::new(py);
     put_counts(&d, "", &c)?;
@@ -223,7 +235,7 @@ pub fn _xi<'py>(
         return Err(value_error("give randoms or random_factor, not both"));
     }
     if let Some((lo, hi)) = fit {
-        if !(lo < hi) {
+        if lo.partial_cmp(&hi) != Some(std::cmp::Ordering::Less) {
             return Err(value_error("fit needs (rmin, rmax) with rmin < rmax"));
         }
     }
@@ -236,7 +248,7 @@ pub fn _xi<'py>(
     check_half_period(&bins, &b)?;
     let r = run(py, threads, |_| {
         if let Some(k) = random_factor {
-            if !(k > 0.0) {
+            if !(k.is_finite() && k > 0.0) {
                 return Err(Error::param(
                     "random_factor",
                     format!("must be positive, got {k}"),
@@ -308,9 +320,19 @@ pub fn _xi<'py>(
     put(&d, "r", res.r.clone())?;
     put(&d, "xi", res.xi.xi.clone())?;
     put(&d, "sigma_xi", res.xi.sigma.clone())?;
-    put(&d, "DD", (0..nb).map(|i| res.dd.weighted_count(i)).collect::<Vec<_>>())?;
+    put(
+        &d,
+        "DD",
+        (0..nb)
+            .map(|i| res.dd.weighted_count(i))
+            .collect::<Vec<_>>(),
+    )?;
     if let Some(dr) = &res.dr {
-        put(&d, "DR", (0..nb).map(|i| dr.weighted_count(i)).collect::<Vec<_>>())?;
+        put(
+            &d,
+            "DR",
+            (0..nb).map(|i| dr.weighted_count(i)).collect::<Vec<_>>(),
+        )?;
     }
     // RR without randoms: the analytic expectation N(N−1) V_shell / V (the command line's).
     let norm = s1 * s1 - s2;
@@ -320,13 +342,21 @@ pub fn _xi<'py>(
     };
     put(&d, "RR", rr)?;
     if !res.xi.covariance.is_empty() {
-        let cov = res.xi.covariance.clone().into_pyarray(py).reshape([nb, nb])?;
+        let cov = res
+            .xi
+            .covariance
+            .clone()
+            .into_pyarray(py)
+            .reshape([nb, nb])?;
         d.set_item("covariance", cov)?;
     }
-    d.set_item("estimator", match estimator {
-        Estimator::Natural => "natural",
-        Estimator::LandySzalay => "ls",
-    })?;
+    d.set_item(
+        "estimator",
+        match estimator {
+            Estimator::Natural => "natural",
+            Estimator::LandySzalay => "ls",
+        },
+    )?;
     d.set_item("error_kind", res.xi.error_kind.clone())?;
     d.set_item("jackknife", jackknife)?;
     d.set_item("n_randoms", n_randoms)?;

@@ -68,7 +68,10 @@ pub fn one_line(msg: &str) -> String {
         .map(|c| if c == '\n' || c == '\r' { ' ' } else { c })
         .collect();
     if one.chars().count() + PREFIX > MAX_ERROR_LINE {
-        one.chars().take(MAX_ERROR_LINE - 1 - PREFIX).collect::<String>() + "…"
+        one.chars()
+            .take(MAX_ERROR_LINE - 1 - PREFIX)
+            .collect::<String>()
+            + "…"
     } else {
         one
     }

@@ -16,6 +16,16 @@ import pytest
 import vorocosm as vc
 
 
+@pytest.fixture(autouse=True)
+def python_sigint_handler():
+    """Python's own SIGINT handler (KeyboardInterrupt), also when the test run inherited an
+    ignored SIGINT (a shell's background job): then Python keeps SIG_IGN and neither
+    ``interrupt_main`` nor a real SIGINT reaches it, whatever the package does."""
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, old)
+
+
 def cpu() -> float:
     r = resource.getrusage(resource.RUSAGE_SELF)
     return r.ru_utime + r.ru_stime
@@ -44,7 +54,8 @@ def test_interrupt_main_stops_cells_promptly():
 
 def test_sigint_in_a_subprocess():
     code = (
-        "import vorocosm as vc, sys\n"
+        "import signal, sys, vorocosm as vc\n"
+        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
         "p = vc.poisson(400_000, seed=62)\n"
         "print('ready', flush=True)\n"
         "try:\n"
