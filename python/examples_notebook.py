@@ -37,11 +37,13 @@ try:
 except ImportError:
     print("pyvista not installed")
 
-# [5] Mock galaxies on the exact faces, and their correlation function.
-g = vc.catalog(pts, 100.0, periodic=True, galaxies=200_000, seed=7)
+# [5] Mock galaxies on the exact faces of 1000 large cells (mean seed spacing 10), and
+#     their correlation function with jackknife errors and a power-law fit.
+big = vc.poisson(1000, 100.0, seed=2)
+g = vc.catalog(big, 100.0, periodic=True, galaxies=100_000, seed=7)
 print(g)
 e = vc.bin_edges(0.5, 20.0, 8, log=True)
-xi = vc.xi(g.positions, e, box=100.0, periodic=True, jackknife=27, fit=(1.0, 10.0))
+xi = vc.xi(g.positions, e, box=100.0, periodic=True, jackknife=27, fit=(0.5, 10.0))
 for row in zip(xi.rmin, xi.rmax, xi.xi, xi.sigma_xi):
     print("r in [%5.2f, %5.2f)  xi = %8.4f +- %.4f" % row)
 print("r_G = %.2f +- %.2f, gamma = %.2f +- %.2f" % (xi.fit["r0"], xi.fit["r0_err"],

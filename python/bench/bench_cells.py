@@ -67,10 +67,13 @@ def main() -> None:
     python(pts[: min(n, 20000)], threads)  # warm the pool
     load0 = os.getloadavg()
     times = {"library": [], "cli": [], "python": []}
-    for _ in range(reps):
-        times["library"].append(library(n, threads))
-        times["python"].append(python(pts, threads))
-        times["cli"].append(cli(n, threads))
+    for i in range(reps):
+        for name, f in (("library", lambda: library(n, threads)),
+                        ("python", lambda: python(pts, threads)),
+                        ("cli", lambda: cli(n, threads))):
+            times[name].append(f())
+            print(f"repeat {i}: {name} {times[name][-1]:.3f} s, load {os.getloadavg()[0]:.2f}",
+                  file=sys.stderr, flush=True)
     load1 = os.getloadavg()
     res = {k: {"min": min(v), "median": statistics.median(v), "all": v} for k, v in times.items()}
     res["ratio_python_library_min"] = res["python"]["min"] / res["library"]["min"]
