@@ -15,7 +15,7 @@ use pyo3::types::PyDict;
 use std::path::PathBuf;
 use vorocosm::catalogs::catalog::{collect_catalog, visit_catalog_with, CatalogParams, CatalogRow};
 use vorocosm::catalogs::mags::{Photometry, Route};
-use vorocosm::catalogs::real::read_table;
+use vorocosm::catalogs::real::read_columns;
 use vorocosm::catalogs::sample::{mix, Amount, SampleParams, Structure};
 use vorocosm::catalogs::survey::{Survey, SurveyKind};
 use vorocosm::catalogs::SkyCosmology;
@@ -191,15 +191,8 @@ pub fn _catalog<'py>(
                     "survey='sdss' needs footprint=PATH (the SDSS DR7 catalog: ra, dec, z)",
                 )
             })?;
-            let ft = read_table(&path)?;
-            Survey::sdss(
-                observer,
-                bounds,
-                ft.column("ra")?,
-                ft.column("dec")?,
-                ft.column("z")?,
-                &cosmology,
-            )?
+            let ft = read_columns(&path, &["ra", "dec", "z"])?;
+            Survey::sdss(observer, bounds, &ft[0], &ft[1], &ft[2], &cosmology)?
         } else {
             Survey::preset(kind, observer, bounds, zmax, zoa, &cosmology)?
         };

@@ -27,7 +27,7 @@ def test_curves_equal_the_command_line(cli, name, params, xs):
     args = ["curve", name, "--at", ",".join(map(repr, xs)), "--ln"]
     for k, v in params.items():
         args += ["--param", f"{k}={v!r}"]
-    ref = run_json(cli, *args)
+    ref = run_json(cli, *args)["points"]
     vals, lns = vc.curve(name, xs, ln=True, **params)
     assert vals.tolist() == [r["value"] for r in ref]
     assert [None if not math.isfinite(v) else v for v in lns.tolist()] == [r["ln_value"] for r in ref]
@@ -45,7 +45,7 @@ def test_meijer_g_equals_the_command_line_and_bessel(cli):
     kv = pytest.importorskip("scipy.special").kv
     z = [0.1, 0.5, 2.0, 7.0]
     b = [0.0, 0.5]
-    ref = run_json(cli, "meijer-g", "--order", "2,0", "--lower", "0,0.5", "--at", ",".join(map(repr, z)))
+    ref = run_json(cli, "meijer-g", "--order", "2,0", "--lower", "0,0.5", "--at", ",".join(map(repr, z)))["points"]
     g = vc.meijer_g(2, 0, [], b, z)
     assert g.tolist() == [r["value"] for r in ref]
     # G^{2,0}_{0,2}(b1, b2 | z) = 2 z^((b1+b2)/2) K_{b1-b2}(2 sqrt z) (DLMF 16.18).
