@@ -63,6 +63,62 @@ fn small_run_reports_the_documented_keys_and_files() {
 }
 
 #[test]
+fn tables_in_ecsv_and_fits_carry_the_run_and_equal_the_csv() {
+    let base = std::env::temp_dir().join(format!("vorocosm-stereo-fmt-{}", std::process::id()));
+    let run = |fmt: &str| {
+        let dir = base.join(fmt);
+        let out = bin()
+            .args([
+                "stereology",
+                "--poisson",
+                "3000",
+                "--amplify",
+                "1.2",
+                "--triples",
+                "2",
+                "--bins",
+                "10",
+                "--format",
+                fmt,
+                "--out-dir",
+            ])
+            .arg(&dir)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        dir
+    };
+    let (c, e, f) = (run("csv"), run("ecsv"), run("fits"));
+    for stem in [
+        "moments",
+        "chi2",
+        "hist_area",
+        "hist_normalized_area",
+        "df_area",
+    ] {
+        let csv = std::fs::read_to_string(c.join(format!("{stem}.csv"))).unwrap();
+        let ecsv = std::fs::read_to_string(e.join(format!("{stem}.ecsv"))).unwrap();
+        assert!(ecsv.starts_with("# %ECSV 1.0"), "{stem}");
+        assert!(ecsv.contains("- {triples: 2}") && ecsv.contains("seed_source: poisson 3000"));
+        // The ECSV body is the CSV table (same header, same shortest round-trip numbers).
+        let body: Vec<&str> = ecsv.lines().filter(|l| !l.starts_with('#')).collect();
+        assert_eq!(body, csv.lines().collect::<Vec<_>>(), "{stem}");
+        let fits = std::fs::read(f.join(format!("{stem}.fits"))).unwrap();
+        assert!(
+            fits.starts_with(b"SIMPLE  =                    T"),
+            "{stem}"
+        );
+        assert_eq!(fits.len() % 2880, 0, "{stem}");
+    }
+    assert!(!c.join("moments.ecsv").exists() && !e.join("moments.csv").exists());
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+#[test]
 fn bad_parameters_exit_2() {
     for args in [
         vec!["stereology", "--poisson", "100", "--triples", "0"],

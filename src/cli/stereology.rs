@@ -8,7 +8,8 @@ use super::progress::{self, Progress};
 use anyhow::bail;
 use std::path::PathBuf;
 use vorocosm::cells::Order;
-use vorocosm::reproduce::stereology::write_stereology_files;
+use vorocosm::io::table::TableFormat;
+use vorocosm::reproduce::stereology::write_stereology_files_as;
 use vorocosm::sections::plane::{random_triples, visit_sections_flat};
 use vorocosm::stats::stereology::{analyze_section_areas, StereologyParams};
 
@@ -20,6 +21,7 @@ Examples:
   vorocosm stereology                       # the paper's run: 300,000 seeds, amplify 1.2, 41 triples
   vorocosm stereology --poisson 1e5 --amplify 1.2 --triples 20 --out-dir out/st --summary
   vorocosm stereology --poisson 1e5 --periodic --all-polygons --bins 40
+  vorocosm stereology --poisson 1e5 --amplify 1.2 --format ecsv --out-dir out/st   # astropy tables
 
 Areas are in units of λ^{-2/3} (λ the seed density), radii r = √(A/π) in λ^{-1/3}. The output
 folder appears only when the run has finished.";
@@ -47,9 +49,12 @@ pub struct StereologyArgs {
     /// of the interior polygons only (the paper's choice, biased towards small polygons).
     #[arg(long)]
     pub all_polygons: bool,
-    /// Output folder for CSV tables, PNG + SVG figures and summary.json.
+    /// Output folder for the tables, PNG + SVG figures and summary.json.
     #[arg(long, value_name = "DIR", default_value = "out/stereology")]
     pub out_dir: PathBuf,
+    /// Format of the tables: csv, ecsv or fits (ECSV and FITS carry the run's metadata).
+    #[arg(long, value_name = "csv|ecsv|fits", default_value = "csv")]
+    pub format: TableFormat,
     /// Print the JSON summary on stdout too.
     #[arg(long)]
     pub summary: bool,
@@ -137,7 +142,16 @@ pub fn run(mut a: StereologyArgs) -> anyhow::Result<()> {
         progress.phase(&format!("fitting the models to {} areas", areas.len()), None);
         let s = analyze_section_areas(&areas, &params)?;
         progress.phase("writing tables and figures", None);
-        let files = write_stereology_files(dir.path(), &areas, &s, &params)?;
+        let meta = common::metadata(&a.sd, &t)
+            .with("triples", a.triples as u64)
+            .with("plane_seed", a.plane_seed)
+            .with("bins", a.bins as u64)
+            .with(
+                "selection",
+                if a.all_polygons { "all polygons of reported cells" } else { "interior polygons" },
+            )
+            .with("area_unit", "lambda^(-2/3)");
+        let files = write_stereology_files_as(dir.path(), &areas, &s, &params, a.format, &meta)?;
         let files: Vec<String> = files
             .iter()
             .filter_map(|f| f.file_name())

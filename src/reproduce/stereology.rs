@@ -1,12 +1,15 @@
-//! The files of the stereology experiment (`vorocosm stereology`, `vorocosm reproduce`): CSV
-//! tables and PNG + SVG figures of a [`StereologySummary`]. The statistics themselves are
+//! The files of the stereology experiment (`vorocosm stereology`, `vorocosm reproduce`): tables
+//! (CSV, ECSV or FITS through [`crate::io::table::TableWriter`], with the run's metadata and
+//! column units) and PNG + SVG figures of a [`StereologySummary`]. The statistics themselves are
 //! computed by [`crate::stats::stereology`], which writes nothing.
 //!
-//! Files: `moments.csv`, `chi2.csv`, `hist_normalized_area.{csv,png,svg}`,
-//! `hist_normalized_radius.{csv,png,svg}`, `hist_area.{csv,png,svg}`, `df_area.{csv,png,svg}`.
+//! Files (`.csv` by default; `.ecsv`/`.fits` for the other formats): `moments`, `chi2`,
+//! `hist_normalized_area.{csv,png,svg}`, `hist_normalized_radius.{csv,png,svg}`,
+//! `hist_area.{csv,png,svg}`, `df_area.{csv,png,svg}`.
 
 use crate::analytic::stereology::Model;
 use crate::analytic::{Distribution1D, SectionArea};
+use crate::io::table::{Column, Dtype, Metadata, RowEncoder, TableFormat, TableWriter};
 use crate::plot::histogram::{plot_df, plot_histogram, Bars, Series};
 use crate::stats::fit::FitModel;
 use crate::stats::histogram::Histogram;
@@ -15,8 +18,9 @@ use crate::{Error, Result};
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
-/// Writes the tables and figures of `s` (computed from `areas`, in units of λ^{-2/3}) into the
-/// folder `dir` (created if missing) and returns the files written.
+/// Writes the tables (CSV, no metadata header) and figures of `s` (computed from `areas`, in
+/// units of λ^{-2/3}) into the folder `dir` (created if missing) and returns the files written.
+/// [`write_stereology_files_as`] chooses the table format and the metadata.
 ///
 /// # Errors
 /// [`Error::Io`] naming the file that could not be written.
@@ -26,13 +30,30 @@ pub fn write_stereology_files(
     s: &StereologySummary,
     params: &StereologyParams,
 ) -> Result<Vec<PathBuf>> {
+    write_stereology_files_as(dir, areas, s, params, TableFormat::Csv, &Metadata::new())
+}
+
+/// [`write_stereology_files`] with the tables in `format` (CSV, ECSV or FITS; the extension
+/// follows the format) and `meta` (the run's metadata: ECSV/FITS headers).
+///
+/// # Errors
+/// [`Error::Io`] naming the file that could not be written.
+pub fn write_stereology_files_as(
+    dir: &Path,
+    areas: &[f64],
+    s: &StereologySummary,
+    params: &StereologyParams,
+    format: TableFormat,
+    meta: &Metadata,
+) -> Result<Vec<PathBuf>> {
+    let tables = Tables { dir, format, meta };
     let mean_area = s.moments.area.sample.mean;
     let norm_area: Vec<f64> = areas.iter().map(|a| a / mean_area).collect();
     let radii: Vec<f64> = areas.iter().map(|a| (a / PI).sqrt()).collect();
     let mean_r = s.moments.radius.sample.mean;
     let norm_radii: Vec<f64> = radii.iter().map(|r| r / mean_r).collect();
     write_outputs(
-        dir,
+        &tables,
         areas,
         &norm_area,
         &norm_radii,
@@ -43,30 +64,46 @@ pub fn write_stereology_files(
     )
 }
 
-fn io_err(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Io {
-        path: path.to_path_buf(),
-        source: std::io::Error::other(e.to_string()),
+/// Where and how the tables of one run are written.
+struct Tables<'a> {
+    dir: &'a Path,
+    format: TableFormat,
+    meta: &'a Metadata,
+}
+
+impl Tables<'_> {
+    /// Writes the table `stem` (extension from the format) of `n` rows, `row(enc, i)` encoding
+    /// row `i`, and returns its path.
+    fn write(
+        &self,
+        stem: &str,
+        cols: &[Column],
+        n: usize,
+        mut row: impl FnMut(&mut RowEncoder, usize),
+    ) -> Result<PathBuf> {
+        let path = self.dir.join(format!("{stem}.{}", self.format.extension()));
+        let mut w = TableWriter::create(&path, Some(self.format), cols, self.meta)?;
+        for i in 0..n {
+            row(w.row()?, i);
+        }
+        w.finish()?;
+        Ok(path)
     }
 }
 
-fn write_csv(path: &Path, header: &[&str], rows: &[Vec<String>]) -> Result<PathBuf> {
-    let mut w = csv::Writer::from_path(path).map_err(|e| io_err(path, e))?;
-    w.write_record(header).map_err(|e| io_err(path, e))?;
-    for r in rows {
-        w.write_record(r).map_err(|e| io_err(path, e))?;
+/// A float column (`unit` empty: dimensionless).
+fn fcol(name: &str, unit: &str, d: &str) -> Column {
+    let c = Column::new(name, Dtype::F64).description(d);
+    if unit.is_empty() {
+        c
+    } else {
+        c.unit(Some(unit.to_string()))
     }
-    w.flush().map_err(|e| io_err(path, e))?;
-    Ok(path.to_path_buf())
-}
-
-fn g(v: f64) -> String {
-    format!("{v:.10e}")
 }
 
 #[allow(clippy::too_many_arguments)]
 fn write_outputs(
-    dir: &Path,
+    tables: &Tables,
     areas: &[f64],
     norm_area: &[f64],
     norm_radii: &[f64],
@@ -75,6 +112,7 @@ fn write_outputs(
     fitted: &[(FitModel, f64)],
     params: &StereologyParams,
 ) -> Result<Vec<PathBuf>> {
+    let dir = tables.dir;
     std::fs::create_dir_all(dir).map_err(|e| Error::Io {
         path: dir.to_path_buf(),
         source: e,
@@ -104,52 +142,73 @@ fn write_outputs(
                 c.model.kurtosis_pearson,
             ),
         ] {
-            mrows.push(vec![q.to_string(), s.to_string(), g(a), g(b)]);
+            mrows.push((q, s, a, b));
         }
     }
-    files.push(write_csv(
-        &dir.join("moments.csv"),
-        &["quantity", "statistic", "sample", "model"],
-        &mrows,
+    files.push(tables.write(
+        "moments",
+        &[
+            Column::new("quantity", Dtype::Str(17)).description(
+                "area, normalized_area, radius or normalized_radius (lambda^-2/3 units)",
+            ),
+            Column::new("statistic", Dtype::Str(16)).description("moment"),
+            fcol("sample", "", "the sections' value"),
+            fcol("model", "", "the Poisson-Voronoi model's value (f_A)"),
+        ],
+        mrows.len(),
+        |e, i| {
+            let (q, st, a, b) = mrows[i];
+            e.str(q).str(st).f64(a).f64(b).end_row();
+        },
     )?);
 
     // χ² table.
-    let crow: Vec<Vec<String>> = rows
+    let w = |f: fn(&crate::stats::stereology::ModelRow) -> &str| {
+        rows.iter().map(|r| f(r).len()).max().unwrap_or(1).max(1) as u16
+    };
+    let wp = rows
         .iter()
-        .map(|r| {
-            // The first parameter in name order (c before d for kiang).
-            let (pname, pval) = r
-                .parameters
-                .iter()
-                .next()
-                .map(|(k, v)| (k.clone(), *v))
-                .unwrap_or_default();
-            vec![
-                r.model.clone(),
-                r.variable.clone(),
-                r.method.clone(),
-                pname,
-                g(pval),
-                g(r.chi2),
-                r.bins.to_string(),
-                g(r.d_max),
-            ]
-        })
-        .collect();
-    files.push(write_csv(
-        &dir.join("chi2.csv"),
-        &[
-            "model",
-            "variable",
-            "method",
-            "parameter",
-            "value",
+        .filter_map(|r| r.parameters.keys().next().map(|k| k.len()))
+        .max()
+        .unwrap_or(1)
+        .max(1) as u16;
+    files.push(
+        tables.write(
             "chi2",
-            "bins",
-            "d_max",
-        ],
-        &crow,
-    )?);
+            &[
+                Column::new("model", Dtype::Str(w(|r| &r.model))).description("fitted model"),
+                Column::new("variable", Dtype::Str(w(|r| &r.variable)))
+                    .description("the sample fitted (normalized area or radius)"),
+                Column::new("method", Dtype::Str(w(|r| &r.method))).description("fit method"),
+                Column::new("parameter", Dtype::Str(wp))
+                    .description("the model's first parameter (in name order)"),
+                fcol("value", "", "its fitted value"),
+                fcol("chi2", "", "chi-squared of the histogram against the model"),
+                Column::new("bins", Dtype::I64).description("histogram bins"),
+                fcol("d_max", "", "Kolmogorov-Smirnov distance"),
+            ],
+            rows.len(),
+            |e, i| {
+                let r = &rows[i];
+                // The first parameter in name order (c before d for kiang).
+                let (pname, pval) = r
+                    .parameters
+                    .iter()
+                    .next()
+                    .map(|(k, v)| (k.as_str(), *v))
+                    .unwrap_or(("", f64::NAN));
+                e.str(&r.model)
+                    .str(&r.variable)
+                    .str(&r.method)
+                    .str(pname)
+                    .f64(pval)
+                    .f64(r.chi2)
+                    .i64(r.bins as i64)
+                    .f64(r.d_max)
+                    .end_row();
+            },
+        )?,
+    );
 
     let param = |m: FitModel| fitted.iter().find(|(x, _)| *x == m).map(|x| x.1);
 
@@ -167,7 +226,7 @@ fn write_outputs(
     let unit_area = SectionArea::with_scale(Model::Pvt, 1.0 / SectionArea::pvt().mean())?;
     curves.push(("f_A (mean 1)".into(), Box::new(unit_area)));
     files.extend(write_hist(
-        dir,
+        tables,
         "hist_normalized_area",
         "normalized area A / mean(A)",
         &h,
@@ -183,7 +242,7 @@ fn write_outputs(
         }
     }
     files.extend(write_hist(
-        dir,
+        tables,
         "hist_normalized_radius",
         "normalized radius r / mean(r)",
         &h,
@@ -195,7 +254,7 @@ fn write_outputs(
     let fa: Vec<(String, Box<dyn Distribution1D>)> =
         vec![("f_A".into(), Box::new(SectionArea::pvt()))];
     files.extend(write_hist(
-        dir,
+        tables,
         "hist_area",
         "section area A  [λ⁻²ᐟ³]",
         &h,
@@ -213,13 +272,21 @@ fn write_outputs(
     while i < n {
         let e = (i + 1) as f64 / n as f64;
         emp.push((s[i], e));
-        drows.push(vec![g(s[i]), g(e), g(fa.cdf(s[i]))]);
+        drows.push([s[i], e, fa.cdf(s[i])]);
         i += step;
     }
-    files.push(write_csv(
-        &dir.join("df_area.csv"),
-        &["area", "empirical_df", "model_df"],
-        &drows,
+    files.push(tables.write(
+        "df_area",
+        &[
+            fcol("area", "", "section area (lambda^-2/3 units)"),
+            fcol("empirical_df", "", "empirical distribution function"),
+            fcol("model_df", "", "F_A of the Poisson-Voronoi model"),
+        ],
+        drows.len(),
+        |e, i| {
+            let [a, b, c] = drows[i];
+            e.f64(a).f64(b).f64(c).end_row();
+        },
     )?);
     let xmax = s[n - 1];
     let model: Vec<(f64, f64)> = (0..=400)
@@ -243,7 +310,7 @@ fn write_outputs(
 }
 
 fn write_hist(
-    dir: &Path,
+    tables: &Tables,
     stem: &str,
     xlabel: &str,
     h: &Histogram,
@@ -252,34 +319,31 @@ fn write_hist(
     let mut files = Vec::new();
     let centers = h.centers();
     let dens = h.densities();
-    let mut header: Vec<String> = ["lo", "hi", "center", "count", "density"]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
+    let mut cols = vec![
+        fcol("lo", "", "bin lower edge"),
+        fcol("hi", "", "bin upper edge"),
+        fcol("center", "", "bin centre"),
+        Column::new("count", Dtype::I64).description("sections in the bin"),
+        fcol("density", "", "histogram density (count / (n width))"),
+    ];
     for (name, _) in curves {
-        header.push(
-            name.split_whitespace()
-                .next()
-                .unwrap_or("model")
-                .to_string(),
-        );
+        cols.push(fcol(
+            name.split_whitespace().next().unwrap_or("model"),
+            "",
+            &format!("model density {name} at the bin centre"),
+        ));
     }
-    let mut rows = Vec::new();
-    for i in 0..h.bins() {
-        let mut r = vec![
-            g(h.edges[i]),
-            g(h.edges[i + 1]),
-            g(centers[i]),
-            h.counts[i].to_string(),
-            g(dens[i]),
-        ];
+    files.push(tables.write(stem, &cols, h.bins(), |e, i| {
+        e.f64(h.edges[i])
+            .f64(h.edges[i + 1])
+            .f64(centers[i])
+            .i64(h.counts[i] as i64)
+            .f64(dens[i]);
         for (_, d) in curves {
-            r.push(g(d.pdf(centers[i])));
+            e.f64(d.pdf(centers[i]));
         }
-        rows.push(r);
-    }
-    let hdr: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
-    files.push(write_csv(&dir.join(format!("{stem}.csv")), &hdr, &rows)?);
+        e.end_row();
+    })?);
     let (lo, hi) = (h.edges[0], h.edges[h.bins()]);
     let series: Vec<Series> = curves
         .iter()
@@ -298,6 +362,12 @@ fn write_hist(
         densities: &dens,
         n: h.n,
     };
-    files.extend(plot_histogram(&dir.join(stem), "", xlabel, bars, &series)?);
+    files.extend(plot_histogram(
+        &tables.dir.join(stem),
+        "",
+        xlabel,
+        bars,
+        &series,
+    )?);
     Ok(files)
 }
