@@ -1,5 +1,5 @@
 """vorocosm.mesh: the same welded mesh as the command line (files written by both are byte for
-byte equal), VTK-ready arrays, and files that VTK reads."""
+byte equal but for the lines describing the run), VTK-ready arrays, and files that VTK reads."""
 
 from __future__ import annotations
 
@@ -17,6 +17,23 @@ SELECTIONS = [
     (("sphere", [0.5, 0.5, 0.5], 0.25), "sphere:0.5,0.5,0.5,0.25"),
     (("plane", [0.0, 0.3, 1.0], 0.6), "plane:0,0.3,1,0.6"),
 ]
+
+
+def without_metadata(data: bytes, ext: str) -> bytes:
+    """The mesh file without the lines that describe the run (the CLI writes its command line and
+    seed source there, Python its own): the legacy VTK title line, PLY `comment` lines, OBJ `#`
+    lines. What remains is the geometry and topology, which must be the same bytes."""
+    if ext == "vtk":
+        lines = data.split(b"\n")
+        assert lines[1].startswith(b"vorocosm "), lines[1][:80]
+        return b"\n".join(lines[:1] + lines[2:])
+    if ext == "ply":
+        head, sep, body = data.partition(b"end_header\n")
+        keep = [l for l in head.split(b"\n") if not l.startswith(b"comment ")]
+        return b"\n".join(keep) + sep + body
+    if ext == "obj":
+        return b"\n".join(l for l in data.split(b"\n") if not l.startswith(b"#"))
+    return data
 
 
 @pytest.mark.parametrize("faces_only", [False, True])
@@ -37,7 +54,7 @@ def test_files_equal_the_command_lines(tmp_path, cli, faces_only, select, cli_se
     run_cli(cli, *args)
     m = vc.mesh(pts, select=select, faces_only=faces_only)
     vc.write_mesh(ours, m, format=fmt if fmt == "ply-ascii" else None)
-    assert ours.read_bytes() == theirs.read_bytes()
+    assert without_metadata(ours.read_bytes(), ext) == without_metadata(theirs.read_bytes(), ext)
 
 
 def test_id_selection_and_periodic_meshes(tmp_path, cli):
@@ -49,7 +66,9 @@ def test_id_selection_and_periodic_meshes(tmp_path, cli):
     m = vc.mesh(pts, periodic=True, select=np.array([5, 17, 3, 200]))
     assert m.cell_ids.tolist() == [3, 5, 17, 200]
     m.write(tmp_path / "py.vtk")
-    assert (tmp_path / "py.vtk").read_bytes() == (tmp_path / "cli.vtk").read_bytes()
+    assert without_metadata((tmp_path / "py.vtk").read_bytes(), "vtk") == without_metadata(
+        (tmp_path / "cli.vtk").read_bytes(), "vtk"
+    )
 
 
 def test_arrays_are_consistent_and_vtk_ready():
