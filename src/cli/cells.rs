@@ -74,25 +74,12 @@ pub fn require_cells(t: &Tessellation, n: u64) -> anyhow::Result<()> {
 
 /// Runs the sub-command.
 pub fn run(a: CellsArgs) -> anyhow::Result<()> {
-    let mut outs = Vec::new();
-    if let Some(p) = &a.out {
-        outs.push(("--out", p.as_path()));
-    }
-    if let Some(p) = &a.faces {
-        outs.push(("--faces", p.as_path()));
-    }
-    if a.summary {
-        outs.push(("--summary", std::path::Path::new("-")));
-    }
-    if outs.is_empty() {
-        bail!("nothing to write: give --out FILE, --faces FILE or --summary");
-    }
-    let ins: Vec<(&str, &std::path::Path)> =
-        a.sd.seeds
-            .iter()
-            .map(|p| ("--seeds", p.as_path()))
-            .collect();
-    output::check_distinct(&outs, &ins)?;
+    output::check_run_outputs(
+        &[("--out", a.out.as_deref()), ("--faces", a.faces.as_deref())],
+        a.summary,
+        a.sd.seeds.as_deref(),
+        "--out FILE, --faces FILE or --summary",
+    )?;
     common::check_memory(&a.sd.memory_need()?)?;
     let pool = common::pool()?;
     let threads = pool.current_num_threads();

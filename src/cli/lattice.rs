@@ -235,25 +235,15 @@ pub fn run(a: LatticeArgs) -> anyhow::Result<()> {
         bail!("--faces-out applies to the 3D mode (no cut) and to --slice");
     }
     // Outputs: files and folders distinct from each other and from the inputs.
-    let mut outs: Vec<(&str, &Path)> = Vec::new();
-    if let Some(p) = &a.faces_out {
-        outs.push(("--faces-out", p.as_path()));
-    }
-    if let Some(p) = &a.out_dir {
-        outs.push(("--out-dir", p.as_path()));
-    }
-    if a.summary {
-        outs.push(("--summary", Path::new("-")));
-    }
-    if outs.is_empty() {
-        bail!("nothing to write: give --summary, --out-dir DIR or --faces-out FILE");
-    }
-    let ins: Vec<(&str, &Path)> =
-        a.sd.seeds
-            .iter()
-            .map(|p| ("--seeds", p.as_path()))
-            .collect();
-    output::check_distinct(&outs, &ins)?;
+    output::check_run_outputs(
+        &[
+            ("--faces-out", a.faces_out.as_deref()),
+            ("--out-dir", a.out_dir.as_deref()),
+        ],
+        a.summary,
+        a.sd.seeds.as_deref(),
+        "--summary, --out-dir DIR or --faces-out FILE",
+    )?;
     if let Some(p) = &a.faces_out {
         TableFormat::resolve(p, super::output::table_format(p, a.format))?;
     }

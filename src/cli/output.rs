@@ -341,6 +341,32 @@ pub fn check_distinct(outputs: &[(&str, &Path)], inputs: &[(&str, &Path)]) -> an
     Ok(())
 }
 
+/// The output checks of a command that reads `--seeds` and writes the optional files `files`
+/// (flag, path) and/or a `--summary` on stdout: at least one output ("nothing to write: give
+/// `hint`"), and all of them distinct from each other and from the seed file.
+///
+/// # Errors
+/// One line: nothing to write, or the two options naming the same file.
+pub fn check_run_outputs(
+    files: &[(&str, Option<&Path>)],
+    summary: bool,
+    seeds: Option<&Path>,
+    hint: &str,
+) -> anyhow::Result<()> {
+    let mut outs: Vec<(&str, &Path)> = files
+        .iter()
+        .filter_map(|(flag, p)| p.map(|p| (*flag, p)))
+        .collect();
+    if summary {
+        outs.push(("--summary", Path::new("-")));
+    }
+    if outs.is_empty() {
+        anyhow::bail!("nothing to write: give {hint}");
+    }
+    let ins: Vec<(&str, &Path)> = seeds.map(|p| ("--seeds", p)).into_iter().collect();
+    check_distinct(&outs, &ins)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

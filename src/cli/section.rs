@@ -6,7 +6,7 @@ use super::limits::{self, MemoryNeed};
 use super::output;
 use super::progress::Progress;
 use anyhow::{bail, Context};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use vorocosm::cells::Order;
 use vorocosm::io::section_table::{
     encode_plane_section, encode_polygon, encode_sphere_section, plane_section_columns,
@@ -81,25 +81,15 @@ fn section_need(sd: &SeedDomainArgs, planes: u128) -> anyhow::Result<MemoryNeed>
 
 /// Runs the sub-command.
 pub fn run(a: SectionArgs) -> anyhow::Result<()> {
-    let mut outs = Vec::new();
-    if let Some(p) = &a.out {
-        outs.push(("--out", p.as_path()));
-    }
-    if let Some(p) = &a.polygons {
-        outs.push(("--polygons", p.as_path()));
-    }
-    if a.summary {
-        outs.push(("--summary", Path::new("-")));
-    }
-    if outs.is_empty() {
-        bail!("nothing to write: give --out FILE, --polygons FILE or --summary");
-    }
-    let ins: Vec<(&str, &Path)> =
-        a.sd.seeds
-            .iter()
-            .map(|p| ("--seeds", p.as_path()))
-            .collect();
-    output::check_distinct(&outs, &ins)?;
+    output::check_run_outputs(
+        &[
+            ("--out", a.out.as_deref()),
+            ("--polygons", a.polygons.as_deref()),
+        ],
+        a.summary,
+        a.sd.seeds.as_deref(),
+        "--out FILE, --polygons FILE or --summary",
+    )?;
     let n_planes = match a.triples {
         Some(k) => 3 * k as u128,
         None => (a.plane.len() + a.sphere.len()) as u128,
