@@ -440,21 +440,29 @@ pub fn report_md(o: &ClusteringOutcome) -> String {
         o.paper.1,
         o.seconds
     );
+    // A correlation length far outside the fitted range means the curve is not a power law
+    // there (vertices on the first range): say so instead of printing the extrapolation
+    // (summary.json keeps the fitted numbers).
+    let rg = |(m, sd): (f64, f64), hi: f64| {
+        if m.is_finite() && m <= 10.0 * hi {
+            format!("{m:.3} ± {sd:.3}")
+        } else {
+            "not a power law here".to_string()
+        }
+    };
     for r in &o.structures {
         let _ = writeln!(
             md,
-            "| {} | {:.3} ± {:.3} | {:.3} ± {:.3} | {}/{} | {:.3} ± {:.3} | {:.3} ± {:.3} |",
+            "| {} | {:.3} ± {:.3} | {} | {}/{} | {:.3} ± {:.3} | {} |",
             r.structure,
             r.gamma.0,
             r.gamma.1,
-            r.r_g.0,
-            r.r_g.1,
+            rg(r.r_g, c.fit.1),
             r.fitted.0,
             r.fitted.1,
             r.outer.0 .0,
             r.outer.0 .1,
-            r.outer.1 .0,
-            r.outer.1 .1
+            rg(r.outer.1, c.fit_outer.1)
         );
     }
     if !o.lattice.is_empty() {
