@@ -1,6 +1,6 @@
 //! Log–log plots of correlation functions ξ(r) with error bars and power-law fits (PNG + SVG).
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -29,13 +29,6 @@ pub struct PowerLawLine {
     pub gamma: f64,
     /// Range drawn.
     pub range: (f64, f64),
-}
-
-fn plot_err(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Io {
-        path: path.to_path_buf(),
-        source: std::io::Error::other(format!("plotting failed: {e}")),
-    }
 }
 
 fn draw<DB: DrawingBackend>(
@@ -150,7 +143,7 @@ fn draw<DB: DrawingBackend>(
 /// an SVG file.
 ///
 /// # Errors
-/// [`Error::Io`] if a file cannot be written.
+/// [`crate::Error::Io`] if a file cannot be written.
 pub fn plot_xi(
     png: &Path,
     svg: &Path,
@@ -166,13 +159,13 @@ pub fn plot_xi(
         lines,
         xlabel,
     )
-    .map_err(|e| plot_err(png, e))?;
+    .map_err(|e| super::plot_err(png, e))?;
     draw(
         SVGBackend::new(svg, size).into_drawing_area(),
         series,
         lines,
         xlabel,
     )
-    .map_err(|e| plot_err(svg, e))?;
+    .map_err(|e| super::plot_err(svg, e))?;
     Ok(())
 }
