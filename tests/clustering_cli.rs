@@ -154,119 +154,42 @@ fn bad_input_is_one_line_exit_2_and_no_file() {
     std::fs::write(&empty, "x,y,z\n").unwrap();
     let out = d.join("xi.csv");
     let o = out.to_str().unwrap();
-    let dp = data.to_str().unwrap();
-    let cases: Vec<Vec<&str>> = vec![
+    // (data file, the other options); every case also gets `--out xi.csv`.
+    let periodic = "--periodic --side 10 --rmin 1 --rmax 2 --nbins 4";
+    let cases: Vec<(&Path, String)> = vec![
         // rmin ≥ rmax
-        vec![
-            "--data",
-            dp,
-            "--periodic",
-            "--side",
-            "10",
-            "--rmin",
-            "3",
-            "--rmax",
-            "2",
-            "--nbins",
-            "4",
-        ],
+        (
+            &data,
+            "--periodic --side 10 --rmin 3 --rmax 2 --nbins 4".into(),
+        ),
         // rmin ≤ 0 with --log
-        vec![
-            "--data",
-            dp,
-            "--periodic",
-            "--side",
-            "10",
-            "--rmin",
-            "0",
-            "--rmax",
-            "2",
-            "--nbins",
-            "4",
-            "--log",
-        ],
+        (
+            &data,
+            "--periodic --side 10 --rmin 0 --rmax 2 --nbins 4 --log".into(),
+        ),
         // rmax beyond half the period
-        vec![
-            "--data",
-            dp,
-            "--periodic",
-            "--side",
-            "10",
-            "--rmin",
-            "1",
-            "--rmax",
-            "6",
-            "--nbins",
-            "4",
-        ],
+        (
+            &data,
+            "--periodic --side 10 --rmin 1 --rmax 6 --nbins 4".into(),
+        ),
         // empty catalogue
-        vec![
-            "--data",
-            empty.to_str().unwrap(),
-            "--periodic",
-            "--side",
-            "10",
-            "--rmin",
-            "1",
-            "--rmax",
-            "2",
-            "--nbins",
-            "4",
-        ],
+        (&empty, periodic.into()),
         // weights column missing
-        vec![
-            "--data",
-            dp,
-            "--periodic",
-            "--side",
-            "10",
-            "--rmin",
-            "1",
-            "--rmax",
-            "2",
-            "--nbins",
-            "4",
-            "--weights",
-            "w",
-        ],
+        (&data, format!("{periodic} --weights w")),
         // negative weights
-        vec![
-            "--data",
-            weighted_neg.to_str().unwrap(),
-            "--periodic",
-            "--side",
-            "10",
-            "--rmin",
-            "1",
-            "--rmax",
-            "2",
-            "--nbins",
-            "4",
-            "--weights",
-            "w",
-        ],
+        (&weighted_neg, format!("{periodic} --weights w")),
         // NaN coordinate
-        vec![
-            "--data",
-            nan.to_str().unwrap(),
-            "--periodic",
-            "--side",
-            "10",
-            "--rmin",
-            "1",
-            "--rmax",
-            "2",
-            "--nbins",
-            "4",
-        ],
+        (&nan, periodic.into()),
         // open box without randoms
-        vec!["--data", dp, "--rmin", "1", "--rmax", "2", "--nbins", "4"],
+        (&data, "--rmin 1 --rmax 2 --nbins 4".into()),
         // no bins
-        vec!["--data", dp, "--periodic", "--side", "10"],
+        (&data, "--periodic --side 10".into()),
     ];
-    for c in cases {
-        let mut args = c.clone();
+    for (file, rest) in &cases {
+        let mut args = vec!["--data", file.to_str().unwrap()];
+        args.extend(rest.split_whitespace());
         args.extend(["--out", o]);
+        let c = &args;
         let r = corr(&args);
         let err = String::from_utf8_lossy(&r.stderr);
         assert_eq!(r.status.code(), Some(2), "{c:?}: {err}");
