@@ -91,14 +91,7 @@ fn draw_cone<DB: DrawingBackend>(
             .label(format!("{} ({} galaxies)", set.label, set.pts.len()))
             .legend(move |(x, y)| Circle::new((x + 8, y), 4, c.filled()));
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .label_font(("sans-serif", 14))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(s)?;
+    super::draw_legend(&mut chart, SeriesLabelPosition::UpperLeft, 14).map_err(s)?;
     Ok(())
 }
 
@@ -207,14 +200,7 @@ fn draw_sky<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, sets: &[SkySet], t
             .label(format!("{} ({} galaxies)", set.label, set.pts.len()))
             .legend(move |(x, y)| Circle::new((x + 8, y), 4, c.filled()));
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::LowerRight)
-        .label_font(("sans-serif", 14))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(s)?;
+    super::draw_legend(&mut chart, SeriesLabelPosition::LowerRight, 14).map_err(s)?;
     root.present().map_err(s)?;
     Ok(())
 }
@@ -340,14 +326,7 @@ fn draw_nz<DB: DrawingBackend>(
             .label(m.label.clone())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .label_font(("sans-serif", 14))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(s)?;
+    super::draw_legend(&mut chart, SeriesLabelPosition::UpperRight, 14).map_err(s)?;
     root.present().map_err(s)?;
     Ok(())
 }

@@ -177,13 +177,7 @@ fn draw_histogram<DB: DrawingBackend>(
             .collect();
         draw_curve(&mut chart, k, &c.label, pts)?;
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 18))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
+    super::draw_legend(&mut chart, SeriesLabelPosition::UpperRight, 18)
         .map_err(|e| e.to_string())?;
     root.present().map_err(|e| e.to_string())?;
     Ok(())
@@ -238,13 +232,7 @@ fn draw_df<DB: DrawingBackend>(
     for (k, c) in curves.iter().enumerate() {
         draw_curve(&mut chart, k + 1, &c.label, c.points.clone())?;
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 18))
-        .position(SeriesLabelPosition::LowerRight)
-        .draw()
+    super::draw_legend(&mut chart, SeriesLabelPosition::LowerRight, 18)
         .map_err(|e| e.to_string())?;
     root.present().map_err(|e| e.to_string())?;
     Ok(())

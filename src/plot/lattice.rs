@@ -123,13 +123,7 @@ impl Figure for Conv<'_> {
                 }
             }
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 16))
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
+        super::draw_legend(&mut chart, SeriesLabelPosition::UpperRight, 16)
             .map_err(|e| e.to_string())?;
         root.present().map_err(|e| e.to_string())?;
         Ok(())
@@ -220,13 +214,7 @@ impl Figure for TwoHistograms<'_> {
             .map_err(|e| e.to_string())?
             .label(self.model.0)
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 16))
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
+        super::draw_legend(&mut chart, SeriesLabelPosition::UpperRight, 16)
             .map_err(|e| e.to_string())?;
         root.present().map_err(|e| e.to_string())?;
         Ok(())

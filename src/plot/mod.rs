@@ -35,6 +35,27 @@ pub(crate) const COLORS: [plotters::style::RGBColor; 6] = [
     plotters::style::RGBColor(0, 150, 160),
 ];
 
+/// Draws the legend of `chart` in the figures' one style (white box at 85 %, black border,
+/// `font_size` px sans-serif) at `position`.
+pub(crate) fn draw_legend<'a, DB, CT>(
+    chart: &mut plotters::chart::ChartContext<'a, DB, CT>,
+    position: plotters::chart::SeriesLabelPosition,
+    font_size: u32,
+) -> Result<(), plotters::drawing::DrawingAreaErrorKind<DB::ErrorType>>
+where
+    DB: plotters::backend::DrawingBackend + 'a,
+    CT: plotters::coord::CoordTranslate,
+{
+    use plotters::style::{Color, BLACK, WHITE};
+    chart
+        .configure_series_labels()
+        .position(position)
+        .label_font(("sans-serif", font_size))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+}
+
 /// A plotting failure as the I/O error of the figure's path.
 pub(crate) fn plot_err(path: &std::path::Path, e: impl std::fmt::Display) -> crate::error::Error {
     crate::error::Error::Io {

@@ -86,13 +86,7 @@ fn draw<DB: DrawingBackend>(
         .map_err(|e| e.to_string())?
         .label(flux_label.to_string())
         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], red.stroke_width(2)));
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .label_font(("sans-serif", 17))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
+    super::draw_legend(&mut chart, SeriesLabelPosition::UpperLeft, 17)
         .map_err(|e| e.to_string())?;
     root.present().map_err(|e| e.to_string())?;
     Ok(())
@@ -201,13 +195,7 @@ fn draw_models<DB: DrawingBackend>(
             ))
             .map_err(|e| e.to_string())?;
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .label_font(("sans-serif", 17))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
+    super::draw_legend(&mut chart, SeriesLabelPosition::UpperRight, 17)
         .map_err(|e| e.to_string())?;
     root.present().map_err(|e| e.to_string())?;
     Ok(())
