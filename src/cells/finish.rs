@@ -19,7 +19,9 @@
 use super::cell::{Cell, Face, GenKey, VertexKey};
 use super::clip::ClipCell;
 use crate::error::{Error, Result};
-use crate::geom::predicates::{canonical_vertex_position, Gen, PlaneSrc};
+use crate::geom::predicates::{
+    canonical_plane, canonical_vertex_position_with, FPlane, Gen, PlaneSrc,
+};
 use crate::geom::{add, cross, dot, norm, polygon_area_vector, scale, Vec3};
 
 const NONE: u32 = u32::MAX;
@@ -420,6 +422,68 @@ fn seed_coords(cc: &ClipCell, loc: u16) -> Result<Vec3> {
     }
 }
 
+/// The source of key entry `i` of `pv` (local plane `pv.loc[i]`) in the frame of entry `mi`.
+///
+/// # Errors
+/// [`Error::Internal`] when the key names a generator the cell does not have.
+fn entry_src(cc: &ClipCell, pv: &PVert, i: usize, mi: usize) -> Result<PlaneSrc> {
+    let key = &pv.key.0;
+    let g = key[i];
+    if g.0 >= 0 {
+        Ok(PlaneSrc::Bisector {
+            q: seed_coords(cc, pv.loc[i])?,
+            shift: std::array::from_fn(|k| g.1[k] - key[mi].1[k]),
+        })
+    } else {
+        match cc.planes.get(pv.loc[i] as usize).map(|pl| pl.src) {
+            Some(src @ PlaneSrc::Wall { .. }) => Ok(src),
+            _ => Err(internal(
+                cc,
+                "vertex key names a wall the cell does not have",
+            )),
+        }
+    }
+}
+
+/// The plane of key entry `i` of `pv` in the frame `pm` of entry `mi`: `canonical_plane` of
+/// [`entry_src`], without building the source for the common unshifted bisector.
+///
+/// # Errors
+/// As [`entry_src`].
+#[inline(always)]
+fn entry_plane(cc: &ClipCell, pv: &PVert, i: usize, mi: usize, pm: &Vec3) -> Result<FPlane> {
+    let key = &pv.key.0;
+    let g = key[i];
+    if pv.loc[mi] == u16::MAX {
+        // The cell's own frame: the clipping built this plane with the same expression
+        // (walls and shifted bisectors by `FPlane::new`; an unshifted bisector from the
+        // gatherer's `fl(fl(q + 0) − p)`, which is `fl(q − p)` unless `q` has a −0 component),
+        // except the seed's own periodic images (`FPlane::self_image` there).
+        let l = pv.loc[i] as usize;
+        if let (Some(pl), Some(f)) = (cc.planes.get(l), cc.pf.get(l)) {
+            let same = match (pl.gen, pl.src) {
+                (Gen::Seed { id, .. }, _) if id == cc.own => false,
+                (_, PlaneSrc::Bisector { q, .. }) => {
+                    g.0 >= 0 && !q.iter().any(|x| x.to_bits() == (-0.0f64).to_bits())
+                }
+                (_, PlaneSrc::Wall { .. }) => g.0 < 0,
+            };
+            if same {
+                return Ok(*f);
+            }
+        }
+    }
+    if g.0 >= 0 && g.1 == key[mi].1 {
+        let q = seed_coords(cc, pv.loc[i])?;
+        let r = [q[0] - pm[0], q[1] - pm[1], q[2] - pm[2]];
+        return Ok(FPlane::bisector_unshifted(
+            &r,
+            r[0] * r[0] + r[1] * r[1] + r[2] * r[2],
+        ));
+    }
+    Ok(canonical_plane(&entry_src(cc, pv, i, mi)?, pm, &cc.period))
+}
+
 /// The canonical position of perturbed vertex `pv`: computed from its key alone, in the frame of
 /// the key's smallest seed, with its three other generators' planes in key order.
 ///
@@ -432,36 +496,27 @@ pub(crate) fn canonical_of(cc: &ClipCell, pv: &PVert) -> Result<Canon> {
         None => return Err(internal(cc, "vertex key without a seed")),
     };
     let pm = seed_coords(cc, pv.loc[mi])?;
-    let mut srcs = [PlaneSrc::Wall {
-        axis: 0,
-        upper: false,
-        w: 0.0,
-    }; 3];
-    let mut ns = 0;
-    for (i, g) in key.iter().enumerate() {
-        if i == mi {
-            continue;
-        }
-        srcs[ns] = if g.0 >= 0 {
-            PlaneSrc::Bisector {
-                q: seed_coords(cc, pv.loc[i])?,
-                shift: std::array::from_fn(|k| g.1[k] - key[mi].1[k]),
-            }
-        } else {
-            match cc.planes.get(pv.loc[i] as usize).map(|pl| pl.src) {
-                Some(src @ PlaneSrc::Wall { .. }) => src,
-                _ => {
-                    return Err(internal(
-                        cc,
-                        "vertex key names a wall the cell does not have",
-                    ))
-                }
-            }
-        };
-        ns += 1;
-    }
+    // The other three entries, in key order.
+    let others: [usize; 3] = match mi {
+        0 => [1, 2, 3],
+        1 => [0, 2, 3],
+        2 => [0, 1, 3],
+        _ => [0, 1, 2],
+    };
+    let f = [
+        entry_plane(cc, pv, others[0], mi, &pm)?,
+        entry_plane(cc, pv, others[1], mi, &pm)?,
+        entry_plane(cc, pv, others[2], mi, &pm)?,
+    ];
+    let srcs = || -> Result<[PlaneSrc; 3]> {
+        Ok([
+            entry_src(cc, pv, others[0], mi)?,
+            entry_src(cc, pv, others[1], mi)?,
+            entry_src(cc, pv, others[2], mi)?,
+        ])
+    };
     Ok(Canon {
-        v: canonical_vertex_position(&srcs, &pm, &cc.period),
+        v: canonical_vertex_position_with(&f, srcs, &pm, &cc.period)?,
         frame: (key[mi].0, pv.base),
         q: pm,
     })
@@ -803,6 +858,49 @@ mod tests {
             canonical_of(&cc, &pv).is_err(),
             "a seed whose plane is a wall"
         );
+    }
+
+    /// The own-frame shortcut of `entry_plane` (the clipping's planes) must not change a bit:
+    /// with seeds whose coordinates are −0 and +0 (where `fl(fl(q + 0) − p)` and `fl(q − p)`
+    /// differ in the sign of a zero), every vertex has the same position in every cell.
+    #[test]
+    fn signed_zero_coordinates_keep_vertex_bits_across_cells() {
+        use crate::cells::{Domain, Tessellation};
+        let mut pts: Vec<Vec3> = vec![
+            [0.0, 0.1, 0.2],
+            [-0.0, 0.6, -0.3],
+            [0.3, -0.0, 0.5],
+            [-0.5, 0.0, -0.0],
+            [-0.0, -0.0, 0.7],
+            [0.0, -0.6, 0.0],
+        ];
+        let mut x = 0x2545_f491_4f6c_dd1du64;
+        for _ in 0..40 {
+            let mut c = [0.0; 3];
+            for v in c.iter_mut() {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                *v = (x >> 11) as f64 / (1u64 << 53) as f64 * 1.8 - 0.9;
+            }
+            pts.push(c);
+        }
+        let t = Tessellation::from_points(&pts, Domain::walls([-1.0; 3], [1.0; 3])).unwrap();
+        let mut seen: std::collections::HashMap<VertexKey, [u64; 3]> = Default::default();
+        let mut shared = 0;
+        for id in 0..pts.len() as u32 {
+            let c = t.cell(id).unwrap();
+            for k in 0..c.n_vertices() {
+                let bits = c.vertices[k].map(f64::to_bits);
+                for key in c.vertex_keys(k) {
+                    if let Some(b) = seen.insert(*key, bits) {
+                        shared += 1;
+                        assert_eq!(b, bits, "vertex {key:?} differs between cells");
+                    }
+                }
+            }
+        }
+        assert!(shared > 100, "only {shared} shared vertices");
     }
 
     #[test]

@@ -586,6 +586,29 @@ pub fn canonical_vertex_position(
         canonical_plane(&srcs[1], origin, period),
         canonical_plane(&srcs[2], origin, period),
     ];
+    let Ok(v) = canonical_vertex_position_with(
+        &f,
+        || Ok::<_, std::convert::Infallible>(*srcs),
+        origin,
+        period,
+    );
+    v
+}
+
+/// [`canonical_vertex_position`] from the planes `f[i] = canonical_plane(srcs[i], origin,
+/// period)` (e.g. cached: a plane is shared by several vertices of a cell); `srcs` is asked for
+/// only by the rare double-double and exact stages. The same bits as
+/// [`canonical_vertex_position`] for the same sources.
+///
+/// # Errors
+/// Only the error of `srcs`.
+#[inline]
+pub fn canonical_vertex_position_with<E>(
+    f: &[FPlane; 3],
+    srcs: impl FnOnce() -> std::result::Result<[PlaneSrc; 3], E>,
+    origin: &[f64; 3],
+    period: &[f64; 3],
+) -> std::result::Result<[f64; 3], E> {
     // The quick bounds first, the tight ones only when those do not suffice (about one vertex
     // in six of a Poisson tessellation), then double-double, then exact.
     let (h, e_hxyz, e_hw) = homogeneous(&f[0], &f[1], &f[2]);
@@ -593,7 +616,7 @@ pub fn canonical_vertex_position(
     // (Written so that a NaN `w` also takes the exact route.)
     let decided = w.abs() > 2.0 * e_hw;
     if !decided {
-        return exact_position(srcs, origin, period);
+        return Ok(exact_position(&srcs()?, origin, period));
     }
     let inv = 1.0 / w;
     let v = [h[0] * inv, h[1] * inv, h[2] * inv];
@@ -607,29 +630,31 @@ pub fn canonical_vertex_position(
             * BOUND_INFLATION
     };
     if err_of(e_hxyz, e_hw) <= CANONICAL_POSITION_BOUND * vn {
-        return v;
+        return Ok(v);
     }
     let (_, e_hxyz, e_hw) = homogeneous_tight(&f[0], &f[1], &f[2]);
     let err = err_of(e_hxyz, e_hw);
     if err <= CANONICAL_POSITION_BOUND * vn {
-        return v;
+        return Ok(v);
     }
     // Ill-conditioned (condition ≳ 10³): double-double, so volumes stay accurate for clustered
     // seeds. With `err ≤ |v|/2` the exact `|v_e| ≥ |v|/2`, and the bound `64u·err + 4u|v_dd|` is
     // below `70u|v_e|`.
+    let srcs = srcs()?;
     if err <= 0.5 * vn {
         let x: [DdPlane; 3] = std::array::from_fn(|i| DdPlane::new(&srcs[i], origin, period));
         let h = dd_homogeneous(&x[0], &x[1], &x[2]);
         let w = h[3].to_f64();
-        return [h[0].to_f64() / w, h[1].to_f64() / w, h[2].to_f64() / w];
+        return Ok([h[0].to_f64() / w, h[1].to_f64() / w, h[2].to_f64() / w]);
     }
-    exact_position(srcs, origin, period)
+    Ok(exact_position(&srcs, origin, period))
 }
 
-/// [`FPlane::new`] of `src`; unshifted bisectors through [`FPlane::bisector_unshifted`] (the
-/// same bits of `n` and `d`, without the divisions).
+/// The plane of `src` in the frame `origin` as canonical positions build it: [`FPlane::new`];
+/// unshifted bisectors through [`FPlane::bisector_unshifted`] (the same bits of `n` and `d`,
+/// without the divisions).
 #[inline(always)]
-fn canonical_plane(src: &PlaneSrc, origin: &[f64; 3], period: &[f64; 3]) -> FPlane {
+pub fn canonical_plane(src: &PlaneSrc, origin: &[f64; 3], period: &[f64; 3]) -> FPlane {
     if let PlaneSrc::Bisector {
         q,
         shift: [0, 0, 0],
