@@ -657,7 +657,10 @@ enum Encoding {
 /// dtypes; a mismatch (a bug in the caller) is reported by `write_encoded` as
 /// [`Error::Internal`], a value the format cannot hold (a too long FITS string) as
 /// [`Error::InvalidParameter`].
-#[derive(Clone, Debug)]
+///
+/// A clone keeps the capacity of the original's buffer (an encoder cloned per cell from an
+/// empty prototype then needs no reallocation while its row is encoded).
+#[derive(Debug)]
 pub struct RowEncoder {
     enc: Encoding,
     dtypes: Arc<[Dtype]>,
@@ -1059,6 +1062,22 @@ impl TableWriter {
     }
 }
 
+impl Clone for RowEncoder {
+    fn clone(&self) -> RowEncoder {
+        let mut buf = Vec::with_capacity(self.buf.capacity());
+        buf.extend_from_slice(&self.buf);
+        RowEncoder {
+            enc: self.enc,
+            dtypes: self.dtypes.clone(),
+            names: self.names.clone(),
+            buf,
+            col: self.col,
+            rows: self.rows,
+            err: self.err.clone(),
+        }
+    }
+}
+
 impl RowEncoder {
     /// A CSV encoder not attached to a writer.
     pub(crate) fn standalone_csv(columns: &[Column]) -> RowEncoder {
@@ -1083,7 +1102,9 @@ impl RowEncoder {
             enc: self.enc,
             dtypes: self.dtypes.clone(),
             names: self.names.clone(),
-            buf: Vec::new(),
+            // Room for one text row of numbers (a shortest round-trip float is at most 24
+            // bytes): an encoder per cell then grows rarely.
+            buf: Vec::with_capacity(25 * self.dtypes.len()),
             col: 0,
             rows: 0,
             err: None,
