@@ -11,12 +11,21 @@
 //! `../shared/data/sdss-dr7-vollim.fits` is absent).
 //! Throughput is reported in cells (elements) per second; divide by the thread count for cells
 //! per CPU-second.
+//!
+//! Group `cells_out` (one tessellation of 10^5 Poisson seeds per domain, one thread, built
+//! outside the timing): the summary fast path (`summary`, the same-run baseline), the full
+//! `Cell` in id order (`visit`) and what `vorocosm cells --out` / `--faces` do per cell — the
+//! full cell in id order, its CSV row(s) encoded in the visit's map and written in id order to
+//! `/dev/null` (`out`, `faces`). The ratios `visit/summary` and `out/summary` are issue 11's
+//! measure of the full path (goal: within ~1.3×).
 
 #[path = "../tests/oracles/mod.rs"]
 mod oracles;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::hint::black_box;
 use vorocosm::cells::stats::{CellNumbers, CellStats};
+use vorocosm::io::cell_table::{cell_columns, encode_cell, encode_faces, face_columns};
+use vorocosm::io::table::{Metadata, TableFormat, TableWriter};
 use vorocosm::prelude::*;
 
 mod common;
@@ -63,6 +72,90 @@ fn full_of(t: &Tessellation) -> f64 {
     )
     .unwrap();
     st.summary().volume_sum
+}
+
+/// The full cells in id order with their CSV rows written to `/dev/null`, as `vorocosm cells
+/// --out` (`faces = false`) or `--faces` does; returns the number of rows.
+fn out_of(t: &Tessellation, faces: bool) -> u64 {
+    let meta = Metadata::new();
+    let cols = if faces {
+        face_columns(&meta)
+    } else {
+        cell_columns(&meta)
+    };
+    let mut w = TableWriter::create("/dev/null", Some(TableFormat::Csv), &cols, &meta).unwrap();
+    let proto = w.encoder();
+    t.visit(
+        &Selection::All,
+        Order::Id,
+        |c: &Cell| {
+            let mut e = proto.clone();
+            if faces {
+                encode_faces(&mut e, c, None);
+            } else {
+                encode_cell(&mut e, c, None);
+            }
+            e
+        },
+        |mut e| w.write_encoded(&mut e),
+    )
+    .unwrap();
+    w.finish().unwrap()
+}
+
+/// The full cells in id order (what `cells --out` visits), numbers only.
+fn full_id_of(t: &Tessellation) -> f64 {
+    let mut st = CellStats::default();
+    t.visit(
+        &Selection::All,
+        Order::Id,
+        |c: &Cell| CellNumbers::from(c),
+        |c| {
+            st.add(&c);
+            Ok(())
+        },
+    )
+    .unwrap();
+    st.summary().volume_sum
+}
+
+/// Issue 11's same-run comparison of the full path against the summary (see the module doc).
+fn bench_out(c: &mut Criterion) {
+    let n = 100_000usize;
+    let side = (n as f64).cbrt();
+    let s = seeds("poisson", n, side);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let mut g = c.benchmark_group("cells_out");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(n as u64));
+    for periodic in [false, true] {
+        let d = if periodic {
+            Domain::periodic([0.0; 3], [side; 3])
+        } else {
+            Domain::walls([0.0; 3], [side; 3])
+        };
+        let t = Tessellation::new(s.clone(), d).unwrap();
+        let label = format!(
+            "poisson_{n}_{}_1t",
+            if periodic { "periodic" } else { "walls" }
+        );
+        g.bench_function(BenchmarkId::new("summary", &label), |b| {
+            b.iter(|| pool.install(|| black_box(summary_of(&t))))
+        });
+        g.bench_function(BenchmarkId::new("visit", &label), |b| {
+            b.iter(|| pool.install(|| black_box(full_id_of(&t))))
+        });
+        g.bench_function(BenchmarkId::new("out", &label), |b| {
+            b.iter(|| pool.install(|| black_box(out_of(&t, false))))
+        });
+        g.bench_function(BenchmarkId::new("faces", &label), |b| {
+            b.iter(|| pool.install(|| black_box(out_of(&t, true))))
+        });
+    }
+    g.finish();
 }
 
 /// Summary and full-cell rows of a fixed seed set (tessellation built once, outside the timing).
@@ -237,5 +330,5 @@ fn bench_predicates(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_predicates, bench);
+criterion_group!(benches, bench_predicates, bench_out, bench);
 criterion_main!(benches);
