@@ -580,7 +580,6 @@ impl Tessellation {
         let sorted = pos.windows(2).all(|w| w[0] <= w[1]);
         let bar = self.progress_bar(pos.len());
         let mut perm: Vec<(u32, u32)> = Vec::new();
-        let mut inv: Vec<u32> = Vec::new();
         for chunk in pos.chunks(STREAM_CHUNK) {
             let out: Vec<Result<P::Out>> = if sorted {
                 chunk
@@ -588,27 +587,22 @@ impl Tessellation {
                     .map(|&k| with_scratch(|s| prod.produce(self, k as usize, s)))
                     .collect()
             } else {
-                // Computed in grid order; handed out in the visit order through the inverse
-                // permutation (each value moved once).
                 perm.clear();
                 perm.extend(chunk.iter().enumerate().map(|(i, &k)| (k, i as u32)));
                 perm.sort_unstable();
-                let mut done: Vec<Option<Result<P::Out>>> = perm
+                let done: Vec<(u32, Result<P::Out>)> = perm
                     .par_iter()
-                    .map(|&(k, _)| Some(with_scratch(|s| prod.produce(self, k as usize, s))))
+                    .map(|&(k, i)| (i, with_scratch(|s| prod.produce(self, k as usize, s))))
                     .collect();
-                inv.clear();
-                inv.resize(chunk.len(), 0);
-                for (j, &(_, i)) in perm.iter().enumerate() {
-                    inv[i as usize] = j as u32;
+                let mut slots: Vec<Option<Result<P::Out>>> =
+                    (0..chunk.len()).map(|_| None).collect();
+                for (i, r) in done {
+                    slots[i as usize] = Some(r);
                 }
-                for &j in inv.iter() {
-                    match done[j as usize].take() {
-                        Some(r) => sink(r?)?,
-                        None => return Err(Error::Internal("visit lost a cell".into())),
-                    }
-                }
-                Vec::new()
+                slots
+                    .into_iter()
+                    .map(|r| r.unwrap_or_else(|| Err(Error::Internal("visit lost a cell".into()))))
+                    .collect()
             };
             for r in out {
                 sink(r?)?;
