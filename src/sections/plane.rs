@@ -112,8 +112,16 @@ impl Plane {
 
     /// The axis when the plane is axis-aligned (exactly one non-zero normal component).
     pub fn aligned_axis(&self) -> Option<usize> {
-        let nz: Vec<usize> = (0..3).filter(|&k| self.n[k] != 0.0).collect();
-        (nz.len() == 1).then(|| nz[0])
+        let mut axis = None;
+        for k in 0..3 {
+            if self.n[k] != 0.0 {
+                if axis.is_some() {
+                    return None;
+                }
+                axis = Some(k);
+            }
+        }
+        axis
     }
 
     /// Unit normal (rescaled before the norm: exact for normals of any magnitude).
@@ -178,6 +186,64 @@ pub(crate) fn corners(b: &Aabb) -> [Vec3; 8] {
             if i & 4 == 0 { b.lo[2] } else { b.hi[2] },
         ]
     })
+}
+
+/// A plane with the numbers the section loops use for every cell computed once: its norm, unit
+/// normal, 1-norm and axis (the same expressions as before, so the same bits).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PreparedPlane {
+    pub(crate) pl: Plane,
+    /// `norm(n)` (the image filter's divisor).
+    un: f64,
+    /// [`Plane::unit_normal`] (polygon areas).
+    unit: Vec3,
+    /// `|n|₁` (the certified side filter).
+    l1: f64,
+    /// [`Plane::aligned_axis`].
+    axis: Option<usize>,
+}
+
+impl PreparedPlane {
+    pub(crate) fn new(pl: &Plane) -> PreparedPlane {
+        PreparedPlane {
+            pl: *pl,
+            un: norm(&pl.n),
+            unit: pl.unit_normal(),
+            l1: pl.n[0].abs() + pl.n[1].abs() + pl.n[2].abs(),
+            axis: pl.aligned_axis(),
+        }
+    }
+}
+
+/// The domain's numbers the section loops use (read once per cell or per visit).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct SectionEnv {
+    periodic: bool,
+    per: Vec3,
+    /// The largest period.
+    per_max: f64,
+    bounds: Aabb,
+    /// [`coordinate_reach`].
+    lmax: f64,
+}
+
+impl SectionEnv {
+    pub(crate) fn new(t: &Tessellation) -> SectionEnv {
+        let per = t.domain().period();
+        SectionEnv {
+            periodic: t.domain().periodic,
+            per,
+            per_max: per[0].max(per[1]).max(per[2]),
+            bounds: t.domain().bounds,
+            lmax: coordinate_reach(t),
+        }
+    }
+
+    /// The slack of the image tests of a cell with seed `seed` and radius `r`: 10⁻⁹ of the scale.
+    #[inline]
+    fn slack(&self, seed: &Vec3, r: f64) -> f64 {
+        1e-9 * (r + self.per_max + norm(seed))
+    }
 }
 
 /// An orthonormal basis `(e1, e2)` of the plane orthogonal to the unit vector `u`, with
@@ -382,8 +448,21 @@ pub fn section_cell(
     shift: [i32; 3],
     s: &mut PlaneScratch,
 ) -> Result<Option<SectionPolygon>> {
-    let per = t.domain().period();
-    let lmax = coordinate_reach(t);
+    section_image(t, &SectionEnv::new(t), cell, &PreparedPlane::new(pl), shift, s)
+}
+
+/// [`section_cell`] with the plane's and the domain's numbers computed by the caller.
+fn section_image(
+    t: &Tessellation,
+    env: &SectionEnv,
+    cell: &Cell,
+    pp: &PreparedPlane,
+    shift: [i32; 3],
+    s: &mut PlaneScratch,
+) -> Result<Option<SectionPolygon>> {
+    let pl = &pp.pl;
+    let per = env.per;
+    let lmax = env.lmax;
     s.side.clear();
     s.on.clear();
     // One filter bound for the whole cell (as in `classify`, with the largest vertex
@@ -403,7 +482,7 @@ pub fn section_cell(
         .abs()
         .max(cell.seed[1].abs())
         .max(cell.seed[2].abs());
-    let l1 = pl.n[0].abs() + pl.n[1].abs() + pl.n[2].abs();
+    let l1 = pp.l1;
     let pos_err = stored_position_error(xm, sm, lmax);
     let bound = predicates::stored_plane_filter_bound(l1, pos_err, xm, pl.d);
     let dsh = pl.d - dot(&pl.n, &sh);
@@ -501,7 +580,7 @@ pub fn section_cell(
     let ok = polygon_points(t, cell, pl, shift, s, &order, &mut verts, &mut tags);
     s.order = order;
     if ok {
-        Ok(Some(finish(pl, cell.id, shift, verts, tags, false)))
+        Ok(Some(finish(&pp.unit, cell.id, shift, verts, tags, false)))
     } else {
         s.pv = verts;
         s.pt = tags;
@@ -578,7 +657,7 @@ fn polygon_points(
 }
 
 fn finish(
-    pl: &Plane,
+    unit: &Vec3,
     cell: u32,
     shift: [i32; 3],
     vertices: Vec<Vec3>,
@@ -586,7 +665,7 @@ fn finish(
     boundary: bool,
 ) -> SectionPolygon {
     let av = polygon_area_vector(&vertices);
-    let area = dot(&av, &pl.unit_normal()).abs();
+    let area = dot(&av, unit).abs();
     SectionPolygon {
         plane: 0,
         cell,
@@ -601,7 +680,7 @@ fn finish(
 }
 
 /// Clips a section polygon to a box; returns whether anything was cut.
-fn clip_to_box(p: &mut SectionPolygon, b: &Aabb, pl: &Plane) -> bool {
+fn clip_to_box(p: &mut SectionPolygon, b: &Aabb, unit: &Vec3) -> bool {
     let inside = p.vertices.iter().all(|v| b.contains(v));
     if inside {
         return false;
@@ -613,7 +692,7 @@ fn clip_to_box(p: &mut SectionPolygon, b: &Aabb, pl: &Plane) -> bool {
             crate::sections::polygon::clip_axis_tagged(&poly, &tg, axis, b.lo[axis], false);
         (poly, tg) = crate::sections::polygon::clip_axis_tagged(&poly, &tg, axis, b.hi[axis], true);
     }
-    let mut q = finish(pl, p.cell, p.shift, poly, tg, true);
+    let mut q = finish(unit, p.cell, p.shift, poly, tg, true);
     q.plane = p.plane;
     *p = q;
     true
@@ -681,17 +760,30 @@ pub fn section_cell_into(
     s: &mut PlaneScratch,
     out: &mut CellSections,
 ) -> Result<()> {
+    let pps: Vec<PreparedPlane> = planes.iter().map(PreparedPlane::new).collect();
+    section_cell_prepared(t, &SectionEnv::new(t), cell, &pps, s, out)
+}
+
+/// [`section_cell_into`] with the planes' and the domain's numbers computed by the caller.
+fn section_cell_prepared(
+    t: &Tessellation,
+    env: &SectionEnv,
+    cell: &Cell,
+    planes: &[PreparedPlane],
+    s: &mut PlaneScratch,
+    out: &mut CellSections,
+) -> Result<()> {
     let r = cell_radius(cell);
-    let periodic = t.domain().periodic;
-    let b = t.domain().bounds;
-    for (ip, pl) in planes.iter().enumerate() {
-        let axis = pl.aligned_axis();
-        for sh in images_near(t, &cell.seed, r, pl) {
-            if let Some(mut p) = section_cell(t, cell, pl, sh, s)? {
+    let periodic = env.periodic;
+    let b = env.bounds;
+    let slack = env.slack(&cell.seed, r);
+    for (ip, pp) in planes.iter().enumerate() {
+        for sh in images_near(env, &cell.seed, r, slack, pp) {
+            if let Some(mut p) = section_image(t, env, cell, pp, sh, s)? {
                 p.plane = ip;
                 if periodic {
-                    if axis.is_none() {
-                        clip_to_box(&mut p, &b, pl);
+                    if pp.axis.is_none() {
+                        clip_to_box(&mut p, &b, &pp.unit);
                         if p.vertices.len() < 3 || p.area == 0.0 {
                             continue;
                         }
@@ -763,6 +855,15 @@ pub struct CellSections {
 }
 
 impl CellSections {
+    /// An empty record with room for `polygons` polygons of up to eight sides.
+    pub fn with_capacity(polygons: usize) -> CellSections {
+        CellSections {
+            meta: Vec::with_capacity(polygons),
+            vertices: Vec::with_capacity(8 * polygons),
+            tags: Vec::with_capacity(8 * polygons),
+        }
+    }
+
     /// Appends a polygon.
     pub fn push(&mut self, p: &SectionPolygon) {
         self.meta.push(PolygonMeta {
@@ -824,18 +925,19 @@ where
     // Planes built as literals get the rescaling of `Plane::new` (a no-op for the others).
     let planes = &planes
         .iter()
-        .map(|p| Plane::new(p.n, p.d))
-        .collect::<Result<Vec<Plane>>>()?;
+        .map(|p| Plane::new(p.n, p.d).map(|p| PreparedPlane::new(&p)))
+        .collect::<Result<Vec<PreparedPlane>>>()?;
+    let env = &SectionEnv::new(t);
     // Cells whose certified ball misses every plane (image) are not finished: they would give
     // no polygon (see `planes_may_cut`).
     t.visit_where(
         &Selection::All,
         order,
-        |seed, r| planes_may_cut(t, seed, r, planes),
+        |seed, r| planes_may_cut_prepared(env, seed, r, planes),
         |c| {
             with_scratch(|s| {
-                let mut out = CellSections::default();
-                section_cell_into(t, c, planes, s, &mut out).map(|_| out)
+                let mut out = CellSections::with_capacity(8);
+                section_cell_prepared(t, env, c, planes, s, &mut out).map(|_| out)
             })
         },
         |r| match r {
@@ -850,9 +952,21 @@ where
 /// cell's vertices. When `r` bounds that radius, a `false` here means [`section_cell_into`]
 /// tests no image, so the cell has no polygon.
 pub fn planes_may_cut(t: &Tessellation, seed: &Vec3, r: f64, planes: &[Plane]) -> bool {
+    let pps: Vec<PreparedPlane> = planes.iter().map(PreparedPlane::new).collect();
+    planes_may_cut_prepared(&SectionEnv::new(t), seed, r, &pps)
+}
+
+/// [`planes_may_cut`] with the planes' and the domain's numbers computed by the caller.
+pub(crate) fn planes_may_cut_prepared(
+    env: &SectionEnv,
+    seed: &Vec3,
+    r: f64,
+    planes: &[PreparedPlane],
+) -> bool {
+    let slack = env.slack(seed, r);
     planes
         .iter()
-        .any(|pl| images_near(t, seed, r, pl).next().is_some())
+        .any(|pp| images_near(env, seed, r, slack, pp).next().is_some())
 }
 
 /// The periodic images (shifts) of a cell with seed `seed` and radius `r` that [`section_cell_into`]
@@ -860,17 +974,18 @@ pub fn planes_may_cut(t: &Tessellation, seed: &Vec3, r: f64, planes: &[Plane]) -
 /// (one without periodicity), those whose ball reaches the plane (and, for oblique planes in a
 /// periodic box, the box), with a slack of 10⁻⁹ of the scale.
 fn images_near<'a>(
-    t: &'a Tessellation,
+    env: &'a SectionEnv,
     seed: &'a Vec3,
     r: f64,
-    pl: &'a Plane,
+    slack: f64,
+    pp: &'a PreparedPlane,
 ) -> impl Iterator<Item = [i32; 3]> + 'a {
-    let periodic = t.domain().periodic;
-    let per = t.domain().period();
-    let b = t.domain().bounds;
-    let slack = 1e-9 * (r + per[0].max(per[1]).max(per[2]) + norm(seed));
-    let un = norm(&pl.n);
-    let axis = pl.aligned_axis();
+    let periodic = env.periodic;
+    let per = env.per;
+    let b = &env.bounds;
+    let pl = &pp.pl;
+    let un = pp.un;
+    let axis = pp.axis;
     let n_sh = if periodic { 27 } else { 1 };
     (0..n_sh).filter_map(move |si| {
         let sh: [i32; 3] = if periodic {
