@@ -200,6 +200,8 @@ impl<T: Send, M: Fn(&Cell) -> T + Sync> Produce for FullCells<M> {
 struct KeptCells<K, M> {
     keep: K,
     map: M,
+    /// Finish the kept cells without their measures (`ClipCell::finish_skeleton_into`).
+    skeleton: bool,
 }
 
 impl<T, K, M> Produce for KeptCells<K, M>
@@ -223,7 +225,11 @@ where
         if !(self.keep)(&p, r) {
             return Ok(None);
         }
-        s.cc.finish_into(&mut s.fin, &mut s.cell)?;
+        if self.skeleton {
+            s.cc.finish_skeleton_into(&mut s.fin, &mut s.cell)?;
+        } else {
+            s.cc.finish_into(&mut s.fin, &mut s.cell)?;
+        }
         super::frame::cell_to_user(&t.frame, &mut s.cell);
         Ok(Some((self.map)(&s.cell)))
     }
@@ -505,7 +511,50 @@ impl Tessellation {
         M: Fn(&Cell) -> T + Sync,
         S: FnMut(Option<T>) -> Result<()>,
     {
-        self.run(sel, order, &KeptCells { keep, map }, sink)
+        self.run(
+            sel,
+            order,
+            &KeptCells {
+                keep,
+                map,
+                skeleton: false,
+            },
+            sink,
+        )
+    }
+
+    /// As [`Tessellation::visit_where`], but the cells handed to `map` are finished without
+    /// their measures: the same combinatorics, vertex keys and vertex positions as the full
+    /// [`Cell`] (bit for bit), with `volume`, `area`, `centroid` and every face's `area` and
+    /// `normal` left `NaN`. For visitors that use only the polyhedron's combinatorics and
+    /// positions (plane sections), which then skip the volume, centroid and face areas.
+    ///
+    /// # Errors
+    /// As [`Tessellation::visit_where`].
+    pub fn visit_where_skeleton<T, K, M, S>(
+        &self,
+        sel: &Selection,
+        order: Order,
+        keep: K,
+        map: M,
+        sink: S,
+    ) -> Result<()>
+    where
+        T: Send,
+        K: Fn(&Vec3, f64) -> bool + Sync,
+        M: Fn(&Cell) -> T + Sync,
+        S: FnMut(Option<T>) -> Result<()>,
+    {
+        self.run(
+            sel,
+            order,
+            &KeptCells {
+                keep,
+                map,
+                skeleton: true,
+            },
+            sink,
+        )
     }
 
     /// The pre-clip bound on the radius of the cell at grid position `pos` (frame units), or

@@ -652,7 +652,74 @@ pub(crate) fn measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -
     Ok(())
 }
 
+/// Phase 6 without the measures (for visitors that need only the combinatorics and the
+/// positions, e.g. plane sections): fills `cell` as [`measures`] does — the same vertex
+/// positions, keys, frames, faces and loops, bit for bit — but leaves the volume, surface area,
+/// centroid and each face's area and normal `NaN` (they are not computed).
+pub(crate) fn skeleton(cc: &ClipCell, fs: &FinishScratch, cell: &mut Cell) {
+    cell.id = cc.own;
+    cell.seed = cc.p;
+    cell.vertices.clear();
+    cell.vkey_start.clear();
+    cell.vkeys.clear();
+    cell.vframe.clear();
+    cell.faces.clear();
+    cell.face_start.clear();
+    cell.face_verts.clear();
+    cell.touches_wall = false;
+    cell.vkey_start.push(0);
+    for i in 0..fs.nfinal {
+        let g = &fs.pverts[fs.gstart[i] as usize..fs.gstart[i + 1] as usize];
+        cell.vframe.push(g[0].base);
+        cell.vkeys.extend(g.iter().map(|x| x.key));
+        cell.vkey_start.push(cell.vkeys.len() as u32);
+    }
+    cell.face_start.push(0);
+    for fi in 0..fs.face_plane.len() {
+        let (neighbor, shift) = gen_key(cc.planes[fs.face_plane[fi] as usize].gen);
+        if neighbor < 0 {
+            cell.touches_wall = true;
+        }
+        cell.faces.push(Face {
+            neighbor,
+            shift,
+            area: f64::NAN,
+            normal: [f64::NAN; 3],
+        });
+    }
+    cell.face_verts.extend_from_slice(&fs.face_verts);
+    cell.face_start.extend(fs.face_start[1..].iter().copied());
+    cell.n_edges = fs.face_verts.len() / 2;
+    cell.volume = f64::NAN;
+    cell.area = f64::NAN;
+    cell.centroid = [f64::NAN; 3];
+    for c in &fs.canon {
+        let o: Vec3 = std::array::from_fn(|k| c.q[k] + c.frame.1[k] as f64 * cc.period[k]);
+        cell.vertices.push(add(&o, &c.v));
+    }
+}
+
 impl ClipCell {
+    /// [`ClipCell::finish_into`] without the measures (see [`skeleton`]): the output cell's
+    /// combinatorics, keys and vertex positions, identical to the full cell's; volume, areas,
+    /// centroid and face normals are `NaN`.
+    ///
+    /// # Errors
+    /// As [`ClipCell::finish_into`].
+    pub(crate) fn finish_skeleton_into(
+        &mut self,
+        fs: &mut FinishScratch,
+        cell: &mut Cell,
+    ) -> Result<()> {
+        face_loops(self, fs)?;
+        zero_edge_merges(self, fs)?;
+        merge_classes(self, fs)?;
+        key_groups(self, fs);
+        canonical_positions(self, fs)?;
+        skeleton(self, fs, cell);
+        Ok(())
+    }
+
     /// Builds the output cell into `cell` (its buffers reused), running the phases of this
     /// module in order.
     ///

@@ -411,8 +411,19 @@ pub struct PlaneScratch {
     // (start edge, end edge, face)
     fe: Vec<FaceCrossing>,
     order: Vec<usize>,
+    /// For `order[j]`: the crossed face whose polygon side starts where `order[j]`'s ends.
+    nexts: Vec<usize>,
     pv: Vec<Vec3>,
     pt: Vec<PointTag>,
+    /// Whether the per-cell caches below belong to the cell being sectioned (set by the loop
+    /// over one cell's planes, false for single calls).
+    cache_on: bool,
+    /// `max_k |v_k|` over the cell's vertices (the filter scale of the unshifted image).
+    xm0: Option<f64>,
+    /// Per face: the bit mask of its vertices (cells of at most 64 vertices), valid when
+    /// `fmask_built`.
+    fmask: Vec<u64>,
+    fmask_built: bool,
 }
 
 thread_local! {
@@ -448,6 +459,7 @@ pub fn section_cell(
     shift: [i32; 3],
     s: &mut PlaneScratch,
 ) -> Result<Option<SectionPolygon>> {
+    s.cache_on = false;
     section_image(t, &SectionEnv::new(t), cell, &PreparedPlane::new(pl), shift, s)
 }
 
@@ -468,16 +480,27 @@ fn section_image(
     // One filter bound for the whole cell (as in `classify`, with the largest vertex
     // coordinate of the cell image in place of the vertex's own).
     let sh: Vec3 = std::array::from_fn(|a| shift[a] as f64 * per[a]);
-    let xm = cell
-        .vertices
-        .iter()
-        .map(|v| {
-            (v[0] + sh[0])
-                .abs()
-                .max((v[1] + sh[1]).abs())
-                .max((v[2] + sh[2]).abs())
-        })
-        .fold(0.0f64, f64::max);
+    let image_xm = || {
+        cell.vertices
+            .iter()
+            .map(|v| {
+                (v[0] + sh[0])
+                    .abs()
+                    .max((v[1] + sh[1]).abs())
+                    .max((v[2] + sh[2]).abs())
+            })
+            .fold(0.0f64, f64::max)
+    };
+    // The unshifted image's value is the same for every plane of the cell (`sh` is zero).
+    let xm = match (s.cache_on && shift == [0; 3], s.xm0) {
+        (true, Some(x)) => x,
+        (true, None) => {
+            let x = image_xm();
+            s.xm0 = Some(x);
+            x
+        }
+        (false, _) => image_xm(),
+    };
     let sm = cell.seed[0]
         .abs()
         .max(cell.seed[1].abs())
@@ -487,6 +510,8 @@ fn section_image(
     let bound = predicates::stored_plane_filter_bound(l1, pos_err, xm, pl.d);
     let dsh = pl.d - dot(&pl.n, &sh);
     let (mut n_above, mut n_below) = (0usize, 0usize);
+    // Bit k: vertex k is above (used with the face masks, cells of at most 64 vertices).
+    let mut above = 0u64;
     for (k, v) in cell.vertices.iter().enumerate() {
         // n·(v + sh) − d, evaluated as n·v − (d − n·sh); the filter bound covers both roundings.
         let val = dot(&pl.n, v) - dsh;
@@ -499,6 +524,7 @@ fn section_image(
         };
         if sd > 0 {
             n_above += 1;
+            above |= 1u64 << (k & 63);
         } else {
             n_below += 1;
         }
@@ -508,15 +534,38 @@ fn section_image(
     if n_above == 0 || n_below == 0 {
         return Ok(None);
     }
-    // Per face: the (+ → −) edge starts its polygon side, the (− → +) edge ends it.
+    // Per face: the (+ → −) edge starts its polygon side, the (− → +) edge ends it. A face
+    // whose vertices are all on one side has neither: with the faces' vertex masks (built once
+    // per cell) such faces are skipped without walking their edges.
+    if s.cache_on && !s.fmask_built {
+        s.fmask.clear();
+        if cell.n_vertices() <= 64 {
+            for f in 0..cell.n_faces() {
+                let m = cell
+                    .face_vertices(f)
+                    .iter()
+                    .fold(0u64, |m, &v| m | (1u64 << v));
+                s.fmask.push(m);
+            }
+        }
+        s.fmask_built = true;
+    }
+    let masks = s.cache_on && s.fmask.len() == cell.n_faces();
     s.fe.clear();
     for f in 0..cell.n_faces() {
+        if masks {
+            let m = s.fmask[f];
+            if m & above == 0 || m & !above == 0 {
+                continue;
+            }
+        }
         let l = cell.face_vertices(f);
-        let m = l.len();
         let mut st = None;
         let mut en = None;
-        for i in 0..m {
-            let (a, b) = (l[i], l[(i + 1) % m]);
+        // The edges (l[m-1], l[0]), (l[0], l[1]), …: each of `st`, `en` is set at most once, so
+        // the order they are visited in does not matter.
+        let mut a = l[l.len() - 1];
+        for &b in l {
             let (sa, sb) = (s.side[a as usize], s.side[b as usize]);
             if sa > 0 && sb < 0 {
                 if st.is_some() {
@@ -535,6 +584,7 @@ fn section_image(
                 }
                 en = Some((a.min(b), a.max(b)));
             }
+            a = b;
         }
         match (st, en) {
             (Some(a), Some(b)) => s.fe.push((a, b, f as u32)),
@@ -549,13 +599,18 @@ fn section_image(
     }
     let m = s.fe.len();
     let mut order = std::mem::take(&mut s.order);
+    let mut nexts = std::mem::take(&mut s.nexts);
     order.clear();
+    nexts.clear();
     let mut cur = 0usize;
     for _ in 0..m {
         order.push(cur);
         let end = s.fe[cur].1;
         match s.fe.iter().position(|e| e.0 == end) {
-            Some(nx) => cur = nx,
+            Some(nx) => {
+                nexts.push(nx);
+                cur = nx
+            }
             None => {
                 return Err(Error::Internal(format!(
                     "cell {}: open section polygon",
@@ -577,8 +632,9 @@ fn section_image(
     let mut tags = std::mem::take(&mut s.pt);
     verts.clear();
     tags.clear();
-    let ok = polygon_points(t, cell, pl, shift, s, &order, &mut verts, &mut tags);
+    let ok = polygon_points(t, cell, pl, shift, s, &order, &nexts, &mut verts, &mut tags);
     s.order = order;
+    s.nexts = nexts;
     if ok {
         Ok(Some(finish(&pp.unit, cell.id, shift, verts, tags, false)))
     } else {
@@ -596,6 +652,7 @@ fn polygon_points(
     shift: [i32; 3],
     s: &PlaneScratch,
     order: &[usize],
+    nexts: &[usize],
     verts: &mut Vec<Vec3>,
     tags: &mut Vec<PointTag>,
 ) -> bool {
@@ -608,7 +665,7 @@ fn polygon_points(
         }
     };
     let mut last_on: Option<u32> = None;
-    for &i in order {
+    for (&i, &inext) in order.iter().zip(nexts) {
         // The edge where face i's side ends: between face i and the next face.
         let (a, b) = s.fe[i].1;
         let below = if s.side[a as usize] < 0 { a } else { b };
@@ -638,7 +695,6 @@ fn polygon_points(
             0.5
         };
         verts.push(add(&vp, &scale(&dv, tt)));
-        let inext = s.fe.iter().position(|e| e.0 == s.fe[i].1).unwrap_or(i);
         tags.push(PointTag::Edge(
             face_key(cell, s.fe[i].2 as usize),
             face_key(cell, s.fe[inext].2 as usize),
@@ -774,33 +830,74 @@ fn section_cell_prepared(
     out: &mut CellSections,
 ) -> Result<()> {
     let r = cell_radius(cell);
-    let periodic = env.periodic;
-    let b = env.bounds;
     let slack = env.slack(&cell.seed, r);
+    s.cache_on = true;
+    s.xm0 = None;
+    s.fmask_built = false;
+    let res = section_planes_of_cell(t, env, cell, planes, r, slack, s, out);
+    s.cache_on = false;
+    res
+}
+
+#[allow(clippy::too_many_arguments)]
+fn section_planes_of_cell(
+    t: &Tessellation,
+    env: &SectionEnv,
+    cell: &Cell,
+    planes: &[PreparedPlane],
+    r: f64,
+    slack: f64,
+    s: &mut PlaneScratch,
+    out: &mut CellSections,
+) -> Result<()> {
     for (ip, pp) in planes.iter().enumerate() {
+        if !env.periodic {
+            // One image: the test of `images_near` inlined.
+            if near_unshifted(&cell.seed, r, slack, pp) {
+                section_one_image(t, env, cell, ip, pp, [0; 3], s, out)?;
+            }
+            continue;
+        }
         for sh in images_near(env, &cell.seed, r, slack, pp) {
-            if let Some(mut p) = section_image(t, env, cell, pp, sh, s)? {
-                p.plane = ip;
-                if periodic {
-                    if pp.axis.is_none() {
-                        clip_to_box(&mut p, &b, &pp.unit);
-                        if p.vertices.len() < 3 || p.area == 0.0 {
-                            continue;
-                        }
-                    }
-                } else {
-                    p.boundary = cell.touches_wall;
-                    if let Some(inner) = t.inner() {
-                        if !p.vertices.iter().all(|v| inner.contains(v)) {
-                            p.boundary = true;
-                        }
-                    }
+            section_one_image(t, env, cell, ip, pp, sh, s, out)?;
+        }
+    }
+    Ok(())
+}
+
+/// The polygon of one image of a cell with plane `ip`, with the domain's conventions (see
+/// [`section_cell_all`]), appended to `out`.
+#[allow(clippy::too_many_arguments)]
+fn section_one_image(
+    t: &Tessellation,
+    env: &SectionEnv,
+    cell: &Cell,
+    ip: usize,
+    pp: &PreparedPlane,
+    sh: [i32; 3],
+    s: &mut PlaneScratch,
+    out: &mut CellSections,
+) -> Result<()> {
+    if let Some(mut p) = section_image(t, env, cell, pp, sh, s)? {
+        p.plane = ip;
+        if env.periodic {
+            if pp.axis.is_none() {
+                clip_to_box(&mut p, &env.bounds, &pp.unit);
+                if p.vertices.len() < 3 || p.area == 0.0 {
+                    return Ok(());
                 }
-                out.push(&p);
-                s.pv = p.vertices;
-                s.pt = p.tags;
+            }
+        } else {
+            p.boundary = cell.touches_wall;
+            if let Some(inner) = t.inner() {
+                if !p.vertices.iter().all(|v| inner.contains(v)) {
+                    p.boundary = true;
+                }
             }
         }
+        out.push(&p);
+        s.pv = p.vertices;
+        s.pt = p.tags;
     }
     Ok(())
 }
@@ -929,8 +1026,9 @@ where
         .collect::<Result<Vec<PreparedPlane>>>()?;
     let env = &SectionEnv::new(t);
     // Cells whose certified ball misses every plane (image) are not finished: they would give
-    // no polygon (see `planes_may_cut`).
-    t.visit_where(
+    // no polygon (see `planes_may_cut`). Sections use the cells' combinatorics and positions
+    // only: the kept cells are finished without their measures.
+    t.visit_where_skeleton(
         &Selection::All,
         order,
         |seed, r| planes_may_cut_prepared(env, seed, r, planes),
@@ -964,9 +1062,21 @@ pub(crate) fn planes_may_cut_prepared(
     planes: &[PreparedPlane],
 ) -> bool {
     let slack = env.slack(seed, r);
+    if !env.periodic {
+        return planes.iter().any(|pp| near_unshifted(seed, r, slack, pp));
+    }
     planes
         .iter()
         .any(|pp| images_near(env, seed, r, slack, pp).next().is_some())
+}
+
+/// The test of [`images_near`] for the unshifted image (`seed + 0·L = seed`), on its own: the
+/// only image outside periodic domains.
+#[inline]
+fn near_unshifted(seed: &Vec3, r: f64, slack: f64, pp: &PreparedPlane) -> bool {
+    let dist = (dot(&pp.pl.n, seed) - pp.pl.d) / pp.un;
+    // As `images_near`: rejected only when certainly farther (a NaN is kept).
+    !(dist.abs() > r + slack)
 }
 
 /// The periodic images (shifts) of a cell with seed `seed` and radius `r` that [`section_cell_into`]
