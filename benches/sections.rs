@@ -1,10 +1,11 @@
-//! Criterion bench of plane sections: the paper's stereology run — 300,000 Poisson seeds with
-//! the amplify guard 1.2 and 41 random triples of perpendicular planes (123 planes) — and one
+//! Criterion bench of plane sections: the paper's stereology run — Poisson seeds at unit
+//! density in a cube with the amplify guard 1.2 (of the volume, as `section --amplify 1.2`) and
+//! 41 random triples of perpendicular planes (123 planes) through the inner box — and one
 //! plane, each against the fast path (`visit_numbers`, what `cells --summary` runs) on the same
 //! seeds in the same run, and against the full per-cell path (`visit`, what `cells --out` runs).
 //!
-//! `cargo bench --bench sections` runs the paper's size (heavy: do it on an idle machine);
-//! `VOROCOSM_BENCH_SEEDS=N` sets another seed count. Groups: `sections/summary/<N>`,
+//! `cargo bench --bench sections` runs 100,000 seeds; `VOROCOSM_BENCH_SEEDS=300000` the paper's
+//! size (heavy: do it on an idle machine). Groups: `sections/summary/<N>`,
 //! `sections/full_cells/<N>`, `sections/triples_41/<N>`, `sections/one_plane/<N>`. Figures of
 //! merit: triples_41 / summary ≤ 1.3 and one_plane / full_cells ≤ 0.1. One-shot ratios are also
 //! printed on stderr before the criterion runs.
@@ -17,9 +18,10 @@ use vorocosm::prelude::*;
 use vorocosm::sections::plane::{random_triples, visit_sections_flat, Plane};
 
 fn setup(n: usize) -> (Tessellation, Vec<Plane>) {
-    let inner = Domain::cube(1.0);
+    // Unit density in the inner cube, as `section --poisson N --side N^(1/3) --amplify 1.2`.
+    let inner = Domain::cube((n as f64).cbrt());
     let d = inner
-        .with_amplify(vorocosm::cells::Amplify::side(1.2))
+        .with_amplify(vorocosm::cells::Amplify::volume(1.2))
         .unwrap();
     let s = SeedSet::poisson(n, &d.bounds, 7).unwrap();
     let t = Tessellation::new(s, d).unwrap();
@@ -72,9 +74,9 @@ fn bench(c: &mut Criterion) {
     let n: usize = std::env::var("VOROCOSM_BENCH_SEEDS")
         .ok()
         .and_then(|s| s.parse().ok())
-        .unwrap_or(300_000);
+        .unwrap_or(100_000);
     let (t, planes) = setup(n);
-    let one = [Plane::axis(2, 0.5).unwrap()];
+    let one = [Plane::axis(2, 0.5 * (n as f64).cbrt()).unwrap()];
     let a = time(|| {
         black_box(summary(&t));
     });

@@ -218,3 +218,55 @@ fn slice_skip_is_bitwise_identical() {
         assert_eq!(fast, full);
     }
 }
+
+/// The skeleton cells of `visit_where_skeleton` (what plane sections use) have the full cells'
+/// combinatorics, keys and vertex positions bit for bit; their measures are NaN.
+#[test]
+fn skeleton_cells_equal_full_cells_but_for_measures() {
+    fn skeleton_bits(c: &Cell) -> Vec<u64> {
+        let mut out = vec![c.id as u64, c.n_edges as u64, c.touches_wall as u64];
+        out.extend(c.seed.iter().map(|&x| bits(x)));
+        out.extend(c.vertices.iter().flat_map(|v| v.iter().map(|&x| bits(x))));
+        out.extend(c.vkey_start.iter().map(|&x| x as u64));
+        for k in &c.vkeys {
+            for g in &k.0 {
+                out.push(g.0 as u64);
+                out.extend(g.1.iter().map(|&s| s as u64));
+            }
+        }
+        out.extend(c.vframe.iter().flat_map(|s| s.iter().map(|&x| x as u64)));
+        for f in &c.faces {
+            out.push(f.neighbor as u64);
+            out.extend(f.shift.iter().map(|&s| s as u64));
+        }
+        out.extend(c.face_start.iter().map(|&x| x as u64));
+        out.extend(c.face_verts.iter().map(|&x| x as u64));
+        out
+    }
+    for t in tessellations() {
+        let mut full = Vec::new();
+        t.visit(&Selection::All, Order::Id, skeleton_bits, |r| {
+            full.push(r);
+            Ok(())
+        })
+        .unwrap();
+        let mut lean = Vec::new();
+        t.visit_where_skeleton(
+            &Selection::All,
+            Order::Id,
+            |_, _| true,
+            |c| {
+                assert!(c.volume.is_nan() && c.area.is_nan());
+                assert!(c.faces.iter().all(|f| f.area.is_nan()));
+                skeleton_bits(c)
+            },
+            |r| {
+                lean.push(r.expect("every cell kept"));
+                Ok(())
+            },
+        )
+        .unwrap();
+        assert_eq!(full.len(), lean.len());
+        assert_eq!(full, lean);
+    }
+}

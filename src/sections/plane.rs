@@ -475,8 +475,11 @@ fn section_image(
     let pl = &pp.pl;
     let per = env.per;
     let lmax = env.lmax;
+    let nv = cell.vertices.len();
     s.side.clear();
+    s.side.resize(nv, 0);
     s.on.clear();
+    s.on.resize(nv, false);
     // One filter bound for the whole cell (as in `classify`, with the largest vertex
     // coordinate of the cell image in place of the vertex's own).
     let sh: Vec3 = std::array::from_fn(|a| shift[a] as f64 * per[a]);
@@ -509,29 +512,26 @@ fn section_image(
     let pos_err = stored_position_error(xm, sm, lmax);
     let bound = predicates::stored_plane_filter_bound(l1, pos_err, xm, pl.d);
     let dsh = pl.d - dot(&pl.n, &sh);
-    let (mut n_above, mut n_below) = (0usize, 0usize);
+    let mut n_above = 0usize;
     // Bit k: vertex k is above (used with the face masks, cells of at most 64 vertices).
     let mut above = 0u64;
-    for (k, v) in cell.vertices.iter().enumerate() {
+    let sides = s.side.iter_mut().zip(s.on.iter_mut());
+    for (k, (v, (side, on))) in cell.vertices.iter().zip(sides).enumerate() {
         // n·(v + sh) − d, evaluated as n·v − (d − n·sh); the filter bound covers both roundings.
         let val = dot(&pl.n, v) - dsh;
-        let (sd, on) = if val > 2.0 * bound {
-            (1, false)
+        if val > 2.0 * bound {
+            *side = 1;
         } else if val < -2.0 * bound {
-            (-1, false)
+            *side = -1;
         } else {
-            classify(t, cell, k, pl, shift, lmax)?
-        };
-        if sd > 0 {
+            (*side, *on) = classify(t, cell, k, pl, shift, lmax)?;
+        }
+        if *side > 0 {
             n_above += 1;
             above |= 1u64 << (k & 63);
-        } else {
-            n_below += 1;
         }
-        s.side.push(sd);
-        s.on.push(on);
     }
-    if n_above == 0 || n_below == 0 {
+    if n_above == 0 || n_above == nv {
         return Ok(None);
     }
     // Per face: the (+ → −) edge starts its polygon side, the (− → +) edge ends it. A face
