@@ -460,7 +460,14 @@ pub fn section_cell(
     s: &mut PlaneScratch,
 ) -> Result<Option<SectionPolygon>> {
     s.cache_on = false;
-    section_image(t, &SectionEnv::new(t), cell, &PreparedPlane::new(pl), shift, s)
+    section_image(
+        t,
+        &SectionEnv::new(t),
+        cell,
+        &PreparedPlane::new(pl),
+        shift,
+        s,
+    )
 }
 
 /// [`section_cell`] with the plane's and the domain's numbers computed by the caller.
@@ -1076,7 +1083,7 @@ pub(crate) fn planes_may_cut_prepared(
 fn near_unshifted(seed: &Vec3, r: f64, slack: f64, pp: &PreparedPlane) -> bool {
     let dist = (dot(&pp.pl.n, seed) - pp.pl.d) / pp.un;
     // As `images_near`: rejected only when certainly farther (a NaN is kept).
-    !(dist.abs() > r + slack)
+    dist.abs() <= r + slack || dist.is_nan()
 }
 
 /// The periodic images (shifts) of a cell with seed `seed` and radius `r` that [`section_cell_into`]
