@@ -242,6 +242,67 @@ fn face_counts_are_area_proportional() {
     assert!((gd.len() as f64 - mean).abs() < 4.0 * mean.sqrt());
 }
 
+/// Fixed total over several pieces of cells (the hierarchical split: binomials over pieces,
+/// then a multinomial inside each): the total is exact, the counts per face and per piece
+/// follow the areas (χ²), in walled and periodic boxes.
+#[test]
+fn fixed_total_over_pieces_is_multinomial() {
+    use statrs::distribution::{ChiSquared, ContinuousCDF};
+    use vorocosm::catalogs::sample::total_piece_cells;
+    let n = 300_000u64;
+    for (periodic, seed) in [(false, 11u64), (true, 12)] {
+        let t = poisson(200, 10.0, seed, periodic);
+        let piece = total_piece_cells(200, n);
+        assert_eq!(piece, 64, "four pieces of cells");
+        let p = SampleParams {
+            amount: Amount::Total(n),
+            seed,
+            ..SampleParams::default()
+        };
+        let g = sample_galaxies(&t, &p).unwrap();
+        assert_eq!(g.len() as u64, n);
+        let mut face: HashMap<u64, (u64, f64, usize)> = HashMap::new();
+        let mut ce = CellElements::default();
+        let mut area = 0.0;
+        for c in t.cells() {
+            let c = c.unwrap();
+            cell_elements(&t, &c, &p, &mut ce);
+            for e in &ce.elems {
+                face.insert(e.key, (0, e.measure, c.id as usize / piece));
+                area += e.measure;
+            }
+        }
+        let mut per_piece = [(0u64, 0.0f64); 4];
+        for x in &g {
+            face.get_mut(&x.key).unwrap().0 += 1;
+        }
+        let mut chi2 = 0.0;
+        for (o, a, k) in face.values() {
+            let e = n as f64 * a / area;
+            chi2 += (*o as f64 - e).powi(2) / e;
+            per_piece[*k].0 += o;
+            per_piece[*k].1 += a;
+        }
+        let pval = |chi2: f64, dof: f64| 1.0 - ChiSquared::new(dof).unwrap().cdf(chi2);
+        let pf = pval(chi2, face.len() as f64 - 1.0);
+        assert!(pf > 1e-4 && pf < 1.0 - 1e-4, "faces: χ² = {chi2}, p = {pf}");
+        // (The last piece, ids 192..199, may own no face at all: its cells own only the
+        // faces between themselves.)
+        let full: Vec<_> = per_piece.iter().filter(|(_, a)| *a > 0.0).collect();
+        assert!(per_piece.iter().all(|(o, a)| *a > 0.0 || *o == 0));
+        assert!(full.len() >= 3);
+        let chi2p: f64 = full
+            .iter()
+            .map(|(o, a)| {
+                let e = n as f64 * a / area;
+                (*o as f64 - e).powi(2) / e
+            })
+            .sum();
+        let pp = pval(chi2p, full.len() as f64 - 1.0);
+        assert!(pp > 1e-4 && pp < 1.0 - 1e-4, "pieces: χ² = {chi2p}, p = {pp}");
+    }
+}
+
 /// Thick faces: offsets N(0, σ) (KS), along the face normal.
 #[test]
 fn thick_offsets_are_gaussian() {
@@ -289,7 +350,12 @@ fn thick_offsets_are_gaussian() {
 #[test]
 fn same_galaxies_for_any_thread_count_and_selection_order() {
     let t = poisson(2000, 10.0, 1, false);
-    for amount in [Amount::Density(3.0), Amount::Total(20_000)] {
+    // 20,000 galaxies: one piece of cells; 400,000: seven pieces (see total_piece_cells).
+    for amount in [
+        Amount::Density(3.0),
+        Amount::Total(20_000),
+        Amount::Total(400_000),
+    ] {
         let p = SampleParams {
             amount,
             thick: 0.1,

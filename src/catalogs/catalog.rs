@@ -3,7 +3,7 @@
 
 use super::mags::{paper_magnitude, select_paper, select_physical, MagSampler, Photometry, Route};
 use super::sample::{visit_galaxies_with, Galaxy, SampleParams, SampleStats, Structure, NO_GEN};
-use super::sky::{galactic_from_icrs, sky_from_cartesian, SkyCosmology};
+use super::sky::{galactic_from_vector, sky_from_cartesian, SkyCosmology};
 use super::survey::{latitude_band, select_per_band, Survey, SurveyKind};
 use crate::cells::{Selection, Tessellation};
 use crate::error::{Error, Result};
@@ -247,7 +247,7 @@ where
                 inside += 1;
                 let sp = sky_from_cartesian(&pos, &survey.observer);
                 let z = cp.cosmology.redshift(sp.distance)?;
-                let (l, b) = galactic_from_icrs(sp.ra, sp.dec);
+                let (l, b) = galactic_from_vector(&crate::geom::sub(&pos, &survey.observer));
                 let mut row = CatalogRow {
                     pos,
                     ra: sp.ra,

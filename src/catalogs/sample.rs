@@ -55,7 +55,7 @@ use crate::cells::{Cell, Order, Selection, Tessellation, VertexKey};
 use crate::error::{Error, Result};
 use crate::geom::{cross, dot, norm, scale, sub, Vec3};
 use rand::{RngExt, SeedableRng};
-use rand_distr::{Binomial, Distribution, Poisson, StandardNormal};
+use rand_distr::{Binomial, Distribution, Exp1, Poisson, StandardNormal};
 use rand_pcg::Pcg64;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -769,25 +769,27 @@ where
                     &piece_sel,
                     Order::Id,
                     |c| {
-                        let mut ce = CellElements::default();
-                        cell_elements(t, c, p, &mut ce);
-                        let mut out = Vec::new();
-                        let mut m = KahanSum::default();
-                        for e in &ce.elems {
-                            m.add(e.measure);
-                            if !keep(&e.center, e.radius + grow) {
-                                continue;
-                            }
-                            let mut rng = Pcg64::seed_from_u64(e.key);
-                            let n = poisson(d * e.measure, &mut rng);
-                            sample_element(e, ce.points(e), c.id, n, p.thick, &mut rng, &mut out);
-                        }
-                        (
-                            ce.elems.len() as u64,
-                            m.value(),
-                            out.len() as u64,
-                            transform(&out),
-                        )
+                        with_elements_scratch(|ce| {
+                            cell_elements(t, c, p, ce);
+                            with_galaxy_scratch(|out| {
+                                let mut m = KahanSum::default();
+                                for e in &ce.elems {
+                                    m.add(e.measure);
+                                    if !keep(&e.center, e.radius + grow) {
+                                        continue;
+                                    }
+                                    let mut rng = Pcg64::seed_from_u64(e.key);
+                                    let n = poisson(d * e.measure, &mut rng);
+                                    sample_element(e, ce.points(e), c.id, n, p.thick, &mut rng, out);
+                                }
+                                (
+                                    ce.elems.len() as u64,
+                                    m.value(),
+                                    out.len() as u64,
+                                    transform(out),
+                                )
+                            })
+                        })
                     },
                     |(ne, m, ng, g)| {
                         stats.cells += 1;
@@ -807,7 +809,11 @@ where
         // Nothing to draw: no pass over the cells at all.
         Amount::Total(0) => {}
         Amount::Total(n_total) => {
-            let m_total = total_measure_for(t, sel, p)?;
+            let ids = t.selection_ids(sel, Order::Id)?;
+            let piece = total_piece_cells(ids.len(), n_total);
+            // The first pass (the total measure) keeps the elements of its first pieces while
+            // they fit in FIXED_TOTAL_CACHE_BYTES, so those cells are computed once.
+            let (m_total, mut cached) = first_pass(t, sel, p, &ids, piece)?;
             if n_total > 0 && (m_total.is_nan() || m_total <= 0.0) {
                 return Err(Error::param(
                     "galaxies",
@@ -817,40 +823,44 @@ where
                     ),
                 ));
             }
+            // The split of N over the pieces: sequential conditional binomials
+            // n_c ~ Bin(N_rem, M_c / M_rem) from one stream, in piece order. A piece whose
+            // measure is positive is held back until the next such piece arrives, so that the
+            // last one takes exactly what remains (the total is exact whatever the rounding of
+            // M); pieces of measure 0 behind it wait with it (the output stays in id order).
             let mut rng = Pcg64::seed_from_u64(mix(&[p.seed, 0x6d75_6c74_696e_6f6d]));
             let mut n_rem = n_total;
             let mut done = KahanSum::default();
-            // Cells in order with their elements' counts; the counts are the sequential
-            // conditional binomials n_e ~ Bin(N_rem, m_e / M_rem) in seed-id order. The last
-            // element seen is held back (its q stored) until the next one arrives, so that the
-            // very last element takes exactly what remains. Positions are then drawn in
-            // parallel, chunk by chunk, from each element's own stream.
-            let mut buf: Vec<(CellElements, Vec<u64>)> = Vec::new();
-            let mut pending: Option<(usize, usize, f64)> = None;
-            let mut decided = 0u64;
-            let flush = |cells: Vec<(CellElements, Vec<u64>)>,
-                         stats: &mut SampleStats,
-                         sink: &mut S|
+            let mut held: Vec<Piece> = Vec::new();
+            let mut held_measure = 0.0;
+            let draw_piece = |pc: Piece,
+                                  k: u64,
+                                  stats: &mut SampleStats,
+                                  sink: &mut S|
              -> Result<()> {
-                let out: Vec<(u64, u64, T)> = cells
+                let counts = split_piece(&pc, k, p.seed);
+                let out: Vec<(u64, u64, T)> = pc
+                    .cells
                     .par_iter()
+                    .zip(counts.par_iter())
                     .map(|(ce, ks)| {
-                        let mut g = Vec::new();
-                        for (e, &k) in ce.elems.iter().zip(ks) {
-                            if k > 0 && keep(&e.center, e.radius + grow) {
-                                let mut r = Pcg64::seed_from_u64(e.key);
-                                sample_element(
-                                    e,
-                                    ce.points(e),
-                                    ce.cell,
-                                    k,
-                                    p.thick,
-                                    &mut r,
-                                    &mut g,
-                                );
+                        with_galaxy_scratch(|g| {
+                            for (e, &k) in ce.elems.iter().zip(ks) {
+                                if k > 0 && keep(&e.center, e.radius + grow) {
+                                    let mut r = Pcg64::seed_from_u64(e.key);
+                                    sample_element(
+                                        e,
+                                        ce.points(e),
+                                        ce.cell,
+                                        k,
+                                        p.thick,
+                                        &mut r,
+                                        g,
+                                    );
+                                }
                             }
-                        }
-                        (ce.elems.len() as u64, g.len() as u64, transform(&g))
+                            (ce.elems.len() as u64, g.len() as u64, transform(g))
+                        })
                     })
                     .collect();
                 for (ne, ng, x) in out {
@@ -861,62 +871,269 @@ where
                 }
                 Ok(())
             };
-            let draw = |n_rem: u64, q: f64, rng: &mut Pcg64| -> u64 {
-                if n_rem == 0 || q <= 0.0 {
-                    return 0;
-                }
-                match Binomial::new(n_rem, q.clamp(0.0, 1.0)) {
-                    Ok(b) => b.sample(rng),
-                    Err(_) => 0,
-                }
-            };
-            t.visit(
-                sel,
-                Order::Id,
-                |c| {
-                    let mut ce = CellElements::default();
-                    cell_elements(t, c, p, &mut ce);
-                    ce
-                },
-                |ce| {
-                    let n = ce.elems.len();
-                    let bi = buf.len();
-                    buf.push((ce, vec![0; n]));
-                    for ei in 0..n {
-                        if let Some((pb, pe, q)) = pending.take() {
-                            let k = draw(n_rem, q, &mut rng);
-                            n_rem -= k;
-                            decided += k;
-                            buf[pb].1[pe] = k;
-                        }
-                        let m = buf[bi].0.elems[ei].measure;
+            for (index, chunk) in ids.chunks(piece).enumerate() {
+                let pc = match cached.pop_front() {
+                    Some(pc) => pc,
+                    None => Piece::new(index as u64, piece_elements(t, p, chunk)?.0),
+                };
+                if pc.measure > 0.0 {
+                    if held_measure > 0.0 {
+                        // Decide the held pieces now that a later piece of positive measure
+                        // exists.
                         let rest = m_total - done.value();
-                        done.add(m);
-                        pending = Some((bi, ei, if rest > 0.0 { m / rest } else { 1.0 }));
-                    }
-                    if buf.len() >= crate::config::STREAM_CHUNK || decided >= GALAXY_CHUNK as u64 {
-                        decided = 0;
-                        let cut = pending.map_or(buf.len(), |(pb, _, _)| pb);
-                        if cut > 0 {
-                            let rest: Vec<_> = buf.split_off(cut);
-                            let head = std::mem::replace(&mut buf, rest);
-                            if let Some((pb, pe, q)) = pending {
-                                pending = Some((pb - cut, pe, q));
-                            }
-                            flush(head, &mut stats, &mut sink)?;
+                        let q = if rest > 0.0 { held_measure / rest } else { 1.0 };
+                        let k = binomial(n_rem, q, &mut rng);
+                        n_rem -= k;
+                        done.add(held_measure);
+                        let mut first = true;
+                        for h in held.drain(..) {
+                            let kh = if first { k } else { 0 };
+                            first = false;
+                            draw_piece(h, kh, &mut stats, &mut sink)?;
+                        }
+                    } else {
+                        for h in held.drain(..) {
+                            draw_piece(h, 0, &mut stats, &mut sink)?;
                         }
                     }
-                    Ok(())
-                },
-            )?;
-            if let Some((pb, pe, _)) = pending {
-                buf[pb].1[pe] = n_rem;
+                    held_measure = pc.measure;
+                }
+                held.push(pc);
             }
-            flush(std::mem::take(&mut buf), &mut stats, &mut sink)?;
+            if n_rem > 0 && held_measure <= 0.0 {
+                return Err(Error::param(
+                    "galaxies",
+                    format!(
+                        "the region has no {} to put galaxies on (total measure 0)",
+                        p.on.name()
+                    ),
+                ));
+            }
+            let mut first = true;
+            for h in held.drain(..) {
+                let kh = if first && held_measure > 0.0 { n_rem } else { 0 };
+                first = false;
+                draw_piece(h, kh, &mut stats, &mut sink)?;
+            }
             stats.total_measure = m_total;
         }
     }
     Ok(stats)
+}
+
+/// Bytes of sampled elements a fixed-total run keeps from its first pass (the pass that sums
+/// the total measure) so that those cells are not computed twice: the first pieces, in id
+/// order, up to this budget (≈ 1.9 kB per cell for faces: 10^5 cells fit). Beyond it the first
+/// pass only sums measures (for faces of a whole domain, the engine's fast cell areas) and the
+/// second computes those cells again. Memory does not depend on the number of galaxies.
+pub const FIXED_TOTAL_CACHE_BYTES: usize = 256 << 20;
+
+fn elements_bytes(ce: &CellElements) -> usize {
+    std::mem::size_of::<CellElements>()
+        + ce.elems.len() * std::mem::size_of::<Element>()
+        + ce.pts.len() * std::mem::size_of::<Vec3>()
+}
+
+/// The elements of the cells `chunk` (id order), each at its exact size, with the sum of the
+/// cells' surface areas (compensated, id order).
+fn piece_elements(
+    t: &Tessellation,
+    p: &SampleParams,
+    chunk: &[u32],
+) -> Result<(Vec<CellElements>, KahanSum)> {
+    let mut cells = Vec::with_capacity(chunk.len());
+    let mut area = KahanSum::default();
+    t.visit(
+        &Selection::Ids(chunk.to_vec()),
+        Order::Id,
+        |c| {
+            // Built in the thread's buffer, kept at its exact size.
+            with_elements_scratch(|ce| {
+                cell_elements(t, c, p, ce);
+                (ce.clone(), c.area)
+            })
+        },
+        |(ce, a)| {
+            cells.push(ce);
+            area.add(a);
+            Ok(())
+        },
+    )?;
+    Ok((cells, area))
+}
+
+/// The first pass of a fixed-total run: the total measure of the elements of `ids` (pieces
+/// of `piece` cells) and the leading pieces whose elements fit in [`FIXED_TOTAL_CACHE_BYTES`].
+/// Faces of a whole domain (no amplify guard): from the cells' surface areas (Σ areas = twice
+/// the shared-face area plus the wall area; the walls tile the box surface), full cells for
+/// the kept pieces and the engine's fast numbers for the rest; otherwise the sum of the
+/// elements' measures.
+fn first_pass(
+    t: &Tessellation,
+    sel: &Selection,
+    p: &SampleParams,
+    ids: &[u32],
+    piece: usize,
+) -> Result<(f64, std::collections::VecDeque<Piece>)> {
+    let mut cached = std::collections::VecDeque::new();
+    let mut bytes = 0usize;
+    let mut area = KahanSum::default();
+    let mut owned = KahanSum::default();
+    let mut at = 0usize;
+    for (index, chunk) in ids.chunks(piece).enumerate() {
+        if bytes >= FIXED_TOTAL_CACHE_BYTES {
+            break;
+        }
+        let (cells, a) = piece_elements(t, p, chunk)?;
+        bytes += cells.iter().map(elements_bytes).sum::<usize>();
+        area.add(a.value());
+        for c in &cells {
+            for e in &c.elems {
+                owned.add(e.measure);
+            }
+        }
+        cached.push_back(Piece::new(index as u64, cells));
+        at += chunk.len();
+    }
+    let rest = Selection::Ids(ids[at..].to_vec());
+    let fast_faces = p.on == Structure::Faces && *sel == Selection::All && t.inner().is_none();
+    if !fast_faces || at == ids.len() {
+        if at < ids.len() {
+            owned.add(total_measure(t, &rest, p)?.0);
+        }
+        return Ok((owned.value(), cached));
+    }
+    if at < ids.len() {
+        t.visit_numbers(&rest, Order::Id, |n| {
+            area.add(n.area);
+            Ok(())
+        })?;
+    }
+    let d = t.domain();
+    let walls = if d.periodic {
+        0.0
+    } else {
+        let e = d.bounds.size();
+        2.0 * (e[0] * e[1] + e[1] * e[2] + e[2] * e[0])
+    };
+    let shared = 0.5 * (area.value() - walls);
+    Ok((if p.walls { shared + walls } else { shared }, cached))
+}
+
+/// Cells per piece of a fixed-total run on `cells` cells with `n` galaxies: about
+/// [`GALAXY_CHUNK`] galaxies per piece, between 64 and [`crate::config::STREAM_CHUNK`] cells. It
+/// depends only on the two counts (never on the thread count), so the pieces — and the
+/// catalog — are the same for any number of threads.
+pub fn total_piece_cells(cells: usize, n: u64) -> usize {
+    let per = (GALAXY_CHUNK as f64 * cells as f64 / n.max(1) as f64).floor();
+    (per.min(crate::config::STREAM_CHUNK as f64) as usize).max(64)
+}
+
+/// The elements of one piece of consecutive cells (id order) of a fixed-total run.
+struct Piece {
+    /// Index of the piece in the run (the key of its own stream).
+    index: u64,
+    /// The cells' elements, in id order.
+    cells: Vec<CellElements>,
+    /// Total measure of the piece's elements (plain sum in element order: the same sum
+    /// [`split_piece`] cuts into intervals).
+    measure: f64,
+}
+
+impl Piece {
+    fn new(index: u64, cells: Vec<CellElements>) -> Self {
+        let measure = cells
+            .iter()
+            .flat_map(|c| c.elems.iter())
+            .fold(0.0, |s, e| s + e.measure);
+        Piece {
+            index,
+            cells,
+            measure,
+        }
+    }
+}
+
+/// A Bin(n, q) draw (q clamped to [0, 1]).
+fn binomial(n: u64, q: f64, rng: &mut Pcg64) -> u64 {
+    if n == 0 || q <= 0.0 {
+        return 0;
+    }
+    if q >= 1.0 {
+        return n;
+    }
+    match Binomial::new(n, q) {
+        Ok(b) => b.sample(rng),
+        Err(_) => 0,
+    }
+}
+
+/// Counts per element of a piece holding `k` galaxies: a multinomial(k; m_e / M_piece),
+/// drawn as `k` sorted uniforms on [0, M_piece) (normalised partial sums of k + 1 standard
+/// exponentials: the uniform order statistics) merged with the elements' cumulative measures.
+/// One stream per piece (the RNG seed and the piece index); O(k + elements).
+fn split_piece(pc: &Piece, k: u64, seed: u64) -> Vec<Vec<u64>> {
+    let mut counts: Vec<Vec<u64>> = pc.cells.iter().map(|c| vec![0; c.elems.len()]).collect();
+    if k == 0 {
+        return counts;
+    }
+    let mut rng = Pcg64::seed_from_u64(mix(&[seed, 0x7069_6563_6573, pc.index]));
+    let mut s: Vec<f64> = Vec::with_capacity(k as usize);
+    let mut acc = 0.0f64;
+    for _ in 0..k {
+        acc += rng.sample::<f64, _>(Exp1);
+        s.push(acc);
+    }
+    acc += rng.sample::<f64, _>(Exp1);
+    let scale = pc.measure / acc;
+    // The last element of positive measure takes the points that rounding puts at or beyond
+    // the piece's total.
+    let mut last = None;
+    let mut j = 0usize;
+    let mut cum = 0.0f64;
+    for (ci, c) in pc.cells.iter().enumerate() {
+        for (ei, e) in c.elems.iter().enumerate() {
+            if e.measure <= 0.0 {
+                continue;
+            }
+            cum += e.measure;
+            let mut n = 0u64;
+            while j < s.len() && s[j] * scale < cum {
+                n += 1;
+                j += 1;
+            }
+            counts[ci][ei] = n;
+            last = Some((ci, ei));
+        }
+    }
+    if let Some((ci, ei)) = last {
+        counts[ci][ei] += (s.len() - j) as u64;
+    }
+    counts
+}
+
+thread_local! {
+    static GALAXY_SCRATCH: std::cell::RefCell<Vec<Galaxy>> = const { std::cell::RefCell::new(Vec::new()) };
+    static ELEMENTS_SCRATCH: std::cell::RefCell<CellElements> = std::cell::RefCell::new(CellElements::default());
+}
+
+/// Runs `f` on a cell-elements buffer reused by the thread (as [`with_galaxy_scratch`]).
+fn with_elements_scratch<R>(f: impl FnOnce(&mut CellElements) -> R) -> R {
+    let mut ce = ELEMENTS_SCRATCH.with(|s| std::mem::take(&mut *s.borrow_mut()));
+    let r = f(&mut ce);
+    ELEMENTS_SCRATCH.with(|s| *s.borrow_mut() = ce);
+    r
+}
+
+/// Runs `f` on an empty galaxy buffer reused by the thread (taken out of its slot while in use,
+/// so a nested call simply gets a new one).
+fn with_galaxy_scratch<R>(f: impl FnOnce(&mut Vec<Galaxy>) -> R) -> R {
+    let mut g = GALAXY_SCRATCH.with(|s| std::mem::take(&mut *s.borrow_mut()));
+    g.clear();
+    let r = f(&mut g);
+    g.clear();
+    GALAXY_SCRATCH.with(|s| *s.borrow_mut() = g);
+    r
 }
 
 /// All galaxies of the reported cells, collected (convenience for small runs and tests; large

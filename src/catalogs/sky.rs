@@ -86,6 +86,14 @@ pub fn galactic_from_icrs(ra_deg: f64, dec_deg: f64) -> (f64, f64) {
     lon_lat(&[g.x, g.y, g.z])
 }
 
+/// Galactic (l, b) in degrees of the ICRS direction of the non-zero vector `v` (any length):
+/// the rotation applied to the vector itself, without the round trip through (ra, dec) of
+/// [`galactic_from_icrs`] (the two agree to rounding, ~1e-14 degrees).
+pub fn galactic_from_vector(v: &Vec3) -> (f64, f64) {
+    let g = rotation() * Vector3::new(v[0], v[1], v[2]);
+    lon_lat(&[g.x, g.y, g.z])
+}
+
 /// ICRS (ra, dec) in degrees of the galactic direction (l, b) in degrees.
 pub fn icrs_from_galactic(l_deg: f64, b_deg: f64) -> (f64, f64) {
     let v = unit_vector(l_deg, b_deg);

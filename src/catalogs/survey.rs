@@ -5,7 +5,7 @@
 //! as the paper simulates them. Galactic latitudes (RC3's Zone of Avoidance) use the ICRS →
 //! galactic rotation.
 
-use super::sky::{galactic_from_icrs, lon_lat, sky_from_cartesian, SkyCosmology};
+use super::sky::{galactic_from_vector, lon_lat, sky_from_cartesian, SkyCosmology};
 use crate::cosmo::photometry::C_KM_S;
 use crate::error::{Error, Result};
 use crate::geom::{Aabb, Vec3};
@@ -301,7 +301,7 @@ impl Survey {
                     return m.contains(sp.ra, sp.dec);
                 }
                 if self.zoa_deg > 0.0 {
-                    let (_, b) = galactic_from_icrs(sp.ra, sp.dec);
+                    let (_, b) = galactic_from_vector(&crate::geom::sub(p, &self.observer));
                     return b.abs() >= self.zoa_deg;
                 }
                 true

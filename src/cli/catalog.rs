@@ -68,18 +68,43 @@ pub struct CatalogArgs {
     /// paper's 2dFGRS parameters).
     #[arg(long, value_name = "schechter|ml|gengamma")]
     pub lf: Option<String>,
-    /// Brightest apparent magnitude kept (default 0).
-    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    /// Brightest apparent magnitude kept (default 0). Also `--mag-bright`, the spelling of
+    /// `vorocosm lf`.
+    #[arg(
+        long,
+        value_name = "M",
+        visible_alias = "mag-bright",
+        allow_hyphen_values = true
+    )]
     pub mag_min: Option<f64>,
     /// Faintest apparent magnitude kept (default: the survey's limit: 2dfgrs 19.45, cfa2 16.5,
-    /// rc3 15.5; required otherwise).
-    #[arg(long, value_name = "M", allow_hyphen_values = true)]
+    /// rc3 15.5; required otherwise). Also `--mag-faint`.
+    #[arg(
+        long,
+        value_name = "M",
+        visible_alias = "mag-faint",
+        allow_hyphen_values = true
+    )]
     pub mag_max: Option<f64>,
-    /// Brightest absolute magnitude M − 5 log10 h of the drawn luminosities.
-    #[arg(long, value_name = "M", default_value_t = DEFAULT_ABS_MIN, allow_hyphen_values = true)]
+    /// Brightest absolute magnitude M − 5 log10 h of the drawn luminosities. Also
+    /// `--abs-mag-bright` (the spelling of `vorocosm lf`).
+    #[arg(
+        long,
+        value_name = "M",
+        default_value_t = DEFAULT_ABS_MIN,
+        visible_alias = "abs-mag-bright",
+        allow_hyphen_values = true
+    )]
     pub abs_min: f64,
-    /// Faintest absolute magnitude M − 5 log10 h of the drawn luminosities.
-    #[arg(long, value_name = "M", default_value_t = DEFAULT_ABS_MAX, allow_hyphen_values = true)]
+    /// Faintest absolute magnitude M − 5 log10 h of the drawn luminosities. Also
+    /// `--abs-mag-faint`.
+    #[arg(
+        long,
+        value_name = "M",
+        default_value_t = DEFAULT_ABS_MAX,
+        visible_alias = "abs-mag-faint",
+        allow_hyphen_values = true
+    )]
     pub abs_max: f64,
     /// Photometric route: physical (luminosity per galaxy, flux cut) or paper (N(z) extraction,
     /// needs --target).
