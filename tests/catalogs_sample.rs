@@ -299,7 +299,10 @@ fn fixed_total_over_pieces_is_multinomial() {
             })
             .sum();
         let pp = pval(chi2p, full.len() as f64 - 1.0);
-        assert!(pp > 1e-4 && pp < 1.0 - 1e-4, "pieces: χ² = {chi2p}, p = {pp}");
+        assert!(
+            pp > 1e-4 && pp < 1.0 - 1e-4,
+            "pieces: χ² = {chi2p}, p = {pp}"
+        );
     }
 }
 

@@ -27,11 +27,18 @@
 //! Every element has a canonical key (faces: the two seed ids and the image shift, seen from
 //! the smaller id; edges and vertices: their exact vertex keys), hashed with the RNG seed into
 //! the seed of its own PCG-64 stream. An element's galaxies depend only on the RNG seed, its
-//! key and its count. In density mode the count is a Poisson draw from the same stream; in
-//! fixed-total mode the counts are the sequential conditional binomials of a multinomial over
-//! the elements in seed-id order, drawn from one stream in that fixed order. So a catalog is
-//! byte-identical for any number of threads, and memory is O(one chunk of cells)
-//! ([`crate::config::STREAM_CHUNK`]), never the whole face list.
+//! key and its count. In density mode the count is a Poisson draw from the same stream. In
+//! fixed-total mode the counts are a multinomial(N; m_e / M) over the elements, drawn
+//! hierarchically: the cells (seed-id order) are cut into pieces of [`total_piece_cells`]
+//! cells (a function of the cell and galaxy counts only); N is split over the pieces by
+//! sequential conditional binomials n_c ~ Bin(N_rem, M_c / M_rem) from one stream; inside a
+//! piece, its n_c galaxies go to the elements as n_c sorted uniforms on [0, M_c) (normalised
+//! partial sums of exponentials, from the piece's own stream) falling into the elements'
+//! measure intervals. The last piece of positive measure takes what remains, so the total is
+//! exact. So a catalog is byte-identical for any number of threads, and memory is O(one piece
+//! of cells), never the whole face list — except that a fixed-total run keeps, from its first
+//! pass (the total measure M), the elements of up to [`FIXED_TOTAL_CACHE_BYTES`] of leading
+//! pieces so that those cells are not computed twice.
 //!
 //! # Thick faces
 //! With `thick = σ > 0` each face galaxy is displaced along the face normal by N(0, σ) (the
@@ -730,8 +737,8 @@ where
     visit_galaxies_with(t, sel, p, keep, |g: &[Galaxy]| g.to_vec(), |g| sink(&g))
 }
 
-/// [`visit_galaxies`] with a per-cell `transform` of the galaxies (run in parallel in density
-/// mode, in order in fixed-total mode) whose results go to `sink` in seed-id order.
+/// [`visit_galaxies`] with a per-cell `transform` of the galaxies (run in parallel, on the
+/// worker threads) whose results go to `sink` in seed-id order.
 ///
 /// # Errors
 /// Invalid parameters; errors of the tessellation or of the sink.
@@ -780,7 +787,15 @@ where
                                     }
                                     let mut rng = Pcg64::seed_from_u64(e.key);
                                     let n = poisson(d * e.measure, &mut rng);
-                                    sample_element(e, ce.points(e), c.id, n, p.thick, &mut rng, out);
+                                    sample_element(
+                                        e,
+                                        ce.points(e),
+                                        c.id,
+                                        n,
+                                        p.thick,
+                                        &mut rng,
+                                        out,
+                                    );
                                 }
                                 (
                                     ce.elems.len() as u64,
@@ -834,9 +849,9 @@ where
             let mut held: Vec<Piece> = Vec::new();
             let mut held_measure = 0.0;
             let draw_piece = |pc: Piece,
-                                  k: u64,
-                                  stats: &mut SampleStats,
-                                  sink: &mut S|
+                              k: u64,
+                              stats: &mut SampleStats,
+                              sink: &mut S|
              -> Result<()> {
                 let counts = split_piece(&pc, k, p.seed);
                 let out: Vec<(u64, u64, T)> = pc
@@ -848,15 +863,7 @@ where
                             for (e, &k) in ce.elems.iter().zip(ks) {
                                 if k > 0 && keep(&e.center, e.radius + grow) {
                                     let mut r = Pcg64::seed_from_u64(e.key);
-                                    sample_element(
-                                        e,
-                                        ce.points(e),
-                                        ce.cell,
-                                        k,
-                                        p.thick,
-                                        &mut r,
-                                        g,
-                                    );
+                                    sample_element(e, ce.points(e), ce.cell, k, p.thick, &mut r, g);
                                 }
                             }
                             (ce.elems.len() as u64, g.len() as u64, transform(g))
@@ -911,7 +918,11 @@ where
             }
             let mut first = true;
             for h in held.drain(..) {
-                let kh = if first && held_measure > 0.0 { n_rem } else { 0 };
+                let kh = if first && held_measure > 0.0 {
+                    n_rem
+                } else {
+                    0
+                };
                 first = false;
                 draw_piece(h, kh, &mut stats, &mut sink)?;
             }
