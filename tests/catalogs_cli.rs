@@ -376,3 +376,63 @@ fn summary_counts_and_surveys() {
     // Expected in the slices: ρ_area × (area per volume) × slice volume; only a sanity bound.
     assert!((j["solid_angle_sr"].as_f64().unwrap() - 0.137).abs() < 1e-3);
 }
+
+/// The magnitude flags also take the spelling of `vorocosm lf` (`--mag-bright/--mag-faint`,
+/// `--abs-mag-bright/--abs-mag-faint`): the same catalog as `--mag-min/--mag-max`,
+/// `--abs-min/--abs-max`.
+#[test]
+fn magnitude_flags_accept_the_lf_spelling() {
+    let base = [
+        "catalog",
+        "--poisson",
+        "2000",
+        "--side",
+        "10",
+        "--survey",
+        "rc3",
+        "--zmax",
+        "0.0015",
+        "--density",
+        "3",
+        "--lf",
+        "schechter",
+    ];
+    let a = tmp("mag_issue.csv");
+    let b = tmp("mag_lf.csv");
+    for (p, flags) in [
+        (
+            &a,
+            [
+                "--mag-min",
+                "2",
+                "--mag-max",
+                "14",
+                "--abs-min",
+                "-23",
+                "--abs-max",
+                "-15",
+            ],
+        ),
+        (
+            &b,
+            [
+                "--mag-bright",
+                "2",
+                "--mag-faint",
+                "14",
+                "--abs-mag-bright",
+                "-23",
+                "--abs-mag-faint",
+                "-15",
+            ],
+        ),
+    ] {
+        let mut args: Vec<&str> = base.to_vec();
+        args.extend_from_slice(&flags);
+        args.extend_from_slice(&["--out", p.to_str().unwrap()]);
+        run_ok(&args);
+    }
+    let (x, y) = (body(&a), body(&b));
+    assert!(x.lines().count() > 10, "catalog too small");
+    assert_eq!(x, y);
+}
