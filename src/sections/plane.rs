@@ -112,8 +112,16 @@ impl Plane {
 
     /// The axis when the plane is axis-aligned (exactly one non-zero normal component).
     pub fn aligned_axis(&self) -> Option<usize> {
-        let nz: Vec<usize> = (0..3).filter(|&k| self.n[k] != 0.0).collect();
-        (nz.len() == 1).then(|| nz[0])
+        let mut axis = None;
+        for k in 0..3 {
+            if self.n[k] != 0.0 {
+                if axis.is_some() {
+                    return None;
+                }
+                axis = Some(k);
+            }
+        }
+        axis
     }
 
     /// Unit normal (rescaled before the norm: exact for normals of any magnitude).
@@ -178,6 +186,64 @@ pub(crate) fn corners(b: &Aabb) -> [Vec3; 8] {
             if i & 4 == 0 { b.lo[2] } else { b.hi[2] },
         ]
     })
+}
+
+/// A plane with the numbers the section loops use for every cell computed once: its norm, unit
+/// normal, 1-norm and axis (the same expressions as before, so the same bits).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PreparedPlane {
+    pub(crate) pl: Plane,
+    /// `norm(n)` (the image filter's divisor).
+    un: f64,
+    /// [`Plane::unit_normal`] (polygon areas).
+    unit: Vec3,
+    /// `|n|₁` (the certified side filter).
+    l1: f64,
+    /// [`Plane::aligned_axis`].
+    axis: Option<usize>,
+}
+
+impl PreparedPlane {
+    pub(crate) fn new(pl: &Plane) -> PreparedPlane {
+        PreparedPlane {
+            pl: *pl,
+            un: norm(&pl.n),
+            unit: pl.unit_normal(),
+            l1: pl.n[0].abs() + pl.n[1].abs() + pl.n[2].abs(),
+            axis: pl.aligned_axis(),
+        }
+    }
+}
+
+/// The domain's numbers the section loops use (read once per cell or per visit).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct SectionEnv {
+    periodic: bool,
+    per: Vec3,
+    /// The largest period.
+    per_max: f64,
+    bounds: Aabb,
+    /// [`coordinate_reach`].
+    lmax: f64,
+}
+
+impl SectionEnv {
+    pub(crate) fn new(t: &Tessellation) -> SectionEnv {
+        let per = t.domain().period();
+        SectionEnv {
+            periodic: t.domain().periodic,
+            per,
+            per_max: per[0].max(per[1]).max(per[2]),
+            bounds: t.domain().bounds,
+            lmax: coordinate_reach(t),
+        }
+    }
+
+    /// The slack of the image tests of a cell with seed `seed` and radius `r`: 10⁻⁹ of the scale.
+    #[inline]
+    fn slack(&self, seed: &Vec3, r: f64) -> f64 {
+        1e-9 * (r + self.per_max + norm(seed))
+    }
 }
 
 /// An orthonormal basis `(e1, e2)` of the plane orthogonal to the unit vector `u`, with
@@ -345,8 +411,19 @@ pub struct PlaneScratch {
     // (start edge, end edge, face)
     fe: Vec<FaceCrossing>,
     order: Vec<usize>,
+    /// For `order[j]`: the crossed face whose polygon side starts where `order[j]`'s ends.
+    nexts: Vec<usize>,
     pv: Vec<Vec3>,
     pt: Vec<PointTag>,
+    /// Whether the per-cell caches below belong to the cell being sectioned (set by the loop
+    /// over one cell's planes, false for single calls).
+    cache_on: bool,
+    /// `max_k |v_k|` over the cell's vertices (the filter scale of the unshifted image).
+    xm0: Option<f64>,
+    /// Per face: the bit mask of its vertices (cells of at most 64 vertices), valid when
+    /// `fmask_built`.
+    fmask: Vec<u64>,
+    fmask_built: bool,
 }
 
 thread_local! {
@@ -382,62 +459,120 @@ pub fn section_cell(
     shift: [i32; 3],
     s: &mut PlaneScratch,
 ) -> Result<Option<SectionPolygon>> {
-    let per = t.domain().period();
-    let lmax = coordinate_reach(t);
+    s.cache_on = false;
+    section_image(
+        t,
+        &SectionEnv::new(t),
+        cell,
+        &PreparedPlane::new(pl),
+        shift,
+        s,
+    )
+}
+
+/// [`section_cell`] with the plane's and the domain's numbers computed by the caller.
+fn section_image(
+    t: &Tessellation,
+    env: &SectionEnv,
+    cell: &Cell,
+    pp: &PreparedPlane,
+    shift: [i32; 3],
+    s: &mut PlaneScratch,
+) -> Result<Option<SectionPolygon>> {
+    let pl = &pp.pl;
+    let per = env.per;
+    let lmax = env.lmax;
+    let nv = cell.vertices.len();
     s.side.clear();
+    s.side.resize(nv, 0);
     s.on.clear();
+    s.on.resize(nv, false);
     // One filter bound for the whole cell (as in `classify`, with the largest vertex
     // coordinate of the cell image in place of the vertex's own).
     let sh: Vec3 = std::array::from_fn(|a| shift[a] as f64 * per[a]);
-    let xm = cell
-        .vertices
-        .iter()
-        .map(|v| {
-            (v[0] + sh[0])
-                .abs()
-                .max((v[1] + sh[1]).abs())
-                .max((v[2] + sh[2]).abs())
-        })
-        .fold(0.0f64, f64::max);
+    let image_xm = || {
+        cell.vertices
+            .iter()
+            .map(|v| {
+                (v[0] + sh[0])
+                    .abs()
+                    .max((v[1] + sh[1]).abs())
+                    .max((v[2] + sh[2]).abs())
+            })
+            .fold(0.0f64, f64::max)
+    };
+    // The unshifted image's value is the same for every plane of the cell (`sh` is zero).
+    let xm = match (s.cache_on && shift == [0; 3], s.xm0) {
+        (true, Some(x)) => x,
+        (true, None) => {
+            let x = image_xm();
+            s.xm0 = Some(x);
+            x
+        }
+        (false, _) => image_xm(),
+    };
     let sm = cell.seed[0]
         .abs()
         .max(cell.seed[1].abs())
         .max(cell.seed[2].abs());
-    let l1 = pl.n[0].abs() + pl.n[1].abs() + pl.n[2].abs();
+    let l1 = pp.l1;
     let pos_err = stored_position_error(xm, sm, lmax);
     let bound = predicates::stored_plane_filter_bound(l1, pos_err, xm, pl.d);
     let dsh = pl.d - dot(&pl.n, &sh);
-    let (mut n_above, mut n_below) = (0usize, 0usize);
-    for (k, v) in cell.vertices.iter().enumerate() {
+    let mut n_above = 0usize;
+    // Bit k: vertex k is above (used with the face masks, cells of at most 64 vertices).
+    let mut above = 0u64;
+    let sides = s.side.iter_mut().zip(s.on.iter_mut());
+    for (k, (v, (side, on))) in cell.vertices.iter().zip(sides).enumerate() {
         // n·(v + sh) − d, evaluated as n·v − (d − n·sh); the filter bound covers both roundings.
         let val = dot(&pl.n, v) - dsh;
-        let (sd, on) = if val > 2.0 * bound {
-            (1, false)
+        if val > 2.0 * bound {
+            *side = 1;
         } else if val < -2.0 * bound {
-            (-1, false)
+            *side = -1;
         } else {
-            classify(t, cell, k, pl, shift, lmax)?
-        };
-        if sd > 0 {
-            n_above += 1;
-        } else {
-            n_below += 1;
+            (*side, *on) = classify(t, cell, k, pl, shift, lmax)?;
         }
-        s.side.push(sd);
-        s.on.push(on);
+        if *side > 0 {
+            n_above += 1;
+            above |= 1u64 << (k & 63);
+        }
     }
-    if n_above == 0 || n_below == 0 {
+    if n_above == 0 || n_above == nv {
         return Ok(None);
     }
-    // Per face: the (+ → −) edge starts its polygon side, the (− → +) edge ends it.
+    // Per face: the (+ → −) edge starts its polygon side, the (− → +) edge ends it. A face
+    // whose vertices are all on one side has neither: with the faces' vertex masks (built once
+    // per cell) such faces are skipped without walking their edges.
+    if s.cache_on && !s.fmask_built {
+        s.fmask.clear();
+        if cell.n_vertices() <= 64 {
+            for f in 0..cell.n_faces() {
+                let m = cell
+                    .face_vertices(f)
+                    .iter()
+                    .fold(0u64, |m, &v| m | (1u64 << v));
+                s.fmask.push(m);
+            }
+        }
+        s.fmask_built = true;
+    }
+    let masks = s.cache_on && s.fmask.len() == cell.n_faces();
     s.fe.clear();
     for f in 0..cell.n_faces() {
+        if masks {
+            let m = s.fmask[f];
+            if m & above == 0 || m & !above == 0 {
+                continue;
+            }
+        }
         let l = cell.face_vertices(f);
-        let m = l.len();
         let mut st = None;
         let mut en = None;
-        for i in 0..m {
-            let (a, b) = (l[i], l[(i + 1) % m]);
+        // The edges (l[m-1], l[0]), (l[0], l[1]), …: each of `st`, `en` is set at most once, so
+        // the order they are visited in does not matter.
+        let mut a = l[l.len() - 1];
+        for &b in l {
             let (sa, sb) = (s.side[a as usize], s.side[b as usize]);
             if sa > 0 && sb < 0 {
                 if st.is_some() {
@@ -456,6 +591,7 @@ pub fn section_cell(
                 }
                 en = Some((a.min(b), a.max(b)));
             }
+            a = b;
         }
         match (st, en) {
             (Some(a), Some(b)) => s.fe.push((a, b, f as u32)),
@@ -470,13 +606,18 @@ pub fn section_cell(
     }
     let m = s.fe.len();
     let mut order = std::mem::take(&mut s.order);
+    let mut nexts = std::mem::take(&mut s.nexts);
     order.clear();
+    nexts.clear();
     let mut cur = 0usize;
     for _ in 0..m {
         order.push(cur);
         let end = s.fe[cur].1;
         match s.fe.iter().position(|e| e.0 == end) {
-            Some(nx) => cur = nx,
+            Some(nx) => {
+                nexts.push(nx);
+                cur = nx
+            }
             None => {
                 return Err(Error::Internal(format!(
                     "cell {}: open section polygon",
@@ -498,10 +639,11 @@ pub fn section_cell(
     let mut tags = std::mem::take(&mut s.pt);
     verts.clear();
     tags.clear();
-    let ok = polygon_points(t, cell, pl, shift, s, &order, &mut verts, &mut tags);
+    let ok = polygon_points(t, cell, pl, shift, s, &order, &nexts, &mut verts, &mut tags);
     s.order = order;
+    s.nexts = nexts;
     if ok {
-        Ok(Some(finish(pl, cell.id, shift, verts, tags, false)))
+        Ok(Some(finish(&pp.unit, cell.id, shift, verts, tags, false)))
     } else {
         s.pv = verts;
         s.pt = tags;
@@ -517,6 +659,7 @@ fn polygon_points(
     shift: [i32; 3],
     s: &PlaneScratch,
     order: &[usize],
+    nexts: &[usize],
     verts: &mut Vec<Vec3>,
     tags: &mut Vec<PointTag>,
 ) -> bool {
@@ -529,7 +672,7 @@ fn polygon_points(
         }
     };
     let mut last_on: Option<u32> = None;
-    for &i in order {
+    for (&i, &inext) in order.iter().zip(nexts) {
         // The edge where face i's side ends: between face i and the next face.
         let (a, b) = s.fe[i].1;
         let below = if s.side[a as usize] < 0 { a } else { b };
@@ -559,7 +702,6 @@ fn polygon_points(
             0.5
         };
         verts.push(add(&vp, &scale(&dv, tt)));
-        let inext = s.fe.iter().position(|e| e.0 == s.fe[i].1).unwrap_or(i);
         tags.push(PointTag::Edge(
             face_key(cell, s.fe[i].2 as usize),
             face_key(cell, s.fe[inext].2 as usize),
@@ -578,7 +720,7 @@ fn polygon_points(
 }
 
 fn finish(
-    pl: &Plane,
+    unit: &Vec3,
     cell: u32,
     shift: [i32; 3],
     vertices: Vec<Vec3>,
@@ -586,7 +728,7 @@ fn finish(
     boundary: bool,
 ) -> SectionPolygon {
     let av = polygon_area_vector(&vertices);
-    let area = dot(&av, &pl.unit_normal()).abs();
+    let area = dot(&av, unit).abs();
     SectionPolygon {
         plane: 0,
         cell,
@@ -601,7 +743,7 @@ fn finish(
 }
 
 /// Clips a section polygon to a box; returns whether anything was cut.
-fn clip_to_box(p: &mut SectionPolygon, b: &Aabb, pl: &Plane) -> bool {
+fn clip_to_box(p: &mut SectionPolygon, b: &Aabb, unit: &Vec3) -> bool {
     let inside = p.vertices.iter().all(|v| b.contains(v));
     if inside {
         return false;
@@ -613,7 +755,7 @@ fn clip_to_box(p: &mut SectionPolygon, b: &Aabb, pl: &Plane) -> bool {
             crate::sections::polygon::clip_axis_tagged(&poly, &tg, axis, b.lo[axis], false);
         (poly, tg) = crate::sections::polygon::clip_axis_tagged(&poly, &tg, axis, b.hi[axis], true);
     }
-    let mut q = finish(pl, p.cell, p.shift, poly, tg, true);
+    let mut q = finish(unit, p.cell, p.shift, poly, tg, true);
     q.plane = p.plane;
     *p = q;
     true
@@ -681,34 +823,88 @@ pub fn section_cell_into(
     s: &mut PlaneScratch,
     out: &mut CellSections,
 ) -> Result<()> {
+    let pps: Vec<PreparedPlane> = planes.iter().map(PreparedPlane::new).collect();
+    section_cell_prepared(t, &SectionEnv::new(t), cell, &pps, s, out)
+}
+
+/// [`section_cell_into`] with the planes' and the domain's numbers computed by the caller.
+fn section_cell_prepared(
+    t: &Tessellation,
+    env: &SectionEnv,
+    cell: &Cell,
+    planes: &[PreparedPlane],
+    s: &mut PlaneScratch,
+    out: &mut CellSections,
+) -> Result<()> {
     let r = cell_radius(cell);
-    let periodic = t.domain().periodic;
-    let b = t.domain().bounds;
-    for (ip, pl) in planes.iter().enumerate() {
-        let axis = pl.aligned_axis();
-        for sh in images_near(t, &cell.seed, r, pl) {
-            if let Some(mut p) = section_cell(t, cell, pl, sh, s)? {
-                p.plane = ip;
-                if periodic {
-                    if axis.is_none() {
-                        clip_to_box(&mut p, &b, pl);
-                        if p.vertices.len() < 3 || p.area == 0.0 {
-                            continue;
-                        }
-                    }
-                } else {
-                    p.boundary = cell.touches_wall;
-                    if let Some(inner) = t.inner() {
-                        if !p.vertices.iter().all(|v| inner.contains(v)) {
-                            p.boundary = true;
-                        }
-                    }
+    let slack = env.slack(&cell.seed, r);
+    s.cache_on = true;
+    s.xm0 = None;
+    s.fmask_built = false;
+    let res = section_planes_of_cell(t, env, cell, planes, r, slack, s, out);
+    s.cache_on = false;
+    res
+}
+
+#[allow(clippy::too_many_arguments)]
+fn section_planes_of_cell(
+    t: &Tessellation,
+    env: &SectionEnv,
+    cell: &Cell,
+    planes: &[PreparedPlane],
+    r: f64,
+    slack: f64,
+    s: &mut PlaneScratch,
+    out: &mut CellSections,
+) -> Result<()> {
+    for (ip, pp) in planes.iter().enumerate() {
+        if !env.periodic {
+            // One image: the test of `images_near` inlined.
+            if near_unshifted(&cell.seed, r, slack, pp) {
+                section_one_image(t, env, cell, ip, pp, [0; 3], s, out)?;
+            }
+            continue;
+        }
+        for sh in images_near(env, &cell.seed, r, slack, pp) {
+            section_one_image(t, env, cell, ip, pp, sh, s, out)?;
+        }
+    }
+    Ok(())
+}
+
+/// The polygon of one image of a cell with plane `ip`, with the domain's conventions (see
+/// [`section_cell_all`]), appended to `out`.
+#[allow(clippy::too_many_arguments)]
+fn section_one_image(
+    t: &Tessellation,
+    env: &SectionEnv,
+    cell: &Cell,
+    ip: usize,
+    pp: &PreparedPlane,
+    sh: [i32; 3],
+    s: &mut PlaneScratch,
+    out: &mut CellSections,
+) -> Result<()> {
+    if let Some(mut p) = section_image(t, env, cell, pp, sh, s)? {
+        p.plane = ip;
+        if env.periodic {
+            if pp.axis.is_none() {
+                clip_to_box(&mut p, &env.bounds, &pp.unit);
+                if p.vertices.len() < 3 || p.area == 0.0 {
+                    return Ok(());
                 }
-                out.push(&p);
-                s.pv = p.vertices;
-                s.pt = p.tags;
+            }
+        } else {
+            p.boundary = cell.touches_wall;
+            if let Some(inner) = t.inner() {
+                if !p.vertices.iter().all(|v| inner.contains(v)) {
+                    p.boundary = true;
+                }
             }
         }
+        out.push(&p);
+        s.pv = p.vertices;
+        s.pt = p.tags;
     }
     Ok(())
 }
@@ -763,6 +959,15 @@ pub struct CellSections {
 }
 
 impl CellSections {
+    /// An empty record with room for `polygons` polygons of up to eight sides.
+    pub fn with_capacity(polygons: usize) -> CellSections {
+        CellSections {
+            meta: Vec::with_capacity(polygons),
+            vertices: Vec::with_capacity(8 * polygons),
+            tags: Vec::with_capacity(8 * polygons),
+        }
+    }
+
     /// Appends a polygon.
     pub fn push(&mut self, p: &SectionPolygon) {
         self.meta.push(PolygonMeta {
@@ -824,18 +1029,20 @@ where
     // Planes built as literals get the rescaling of `Plane::new` (a no-op for the others).
     let planes = &planes
         .iter()
-        .map(|p| Plane::new(p.n, p.d))
-        .collect::<Result<Vec<Plane>>>()?;
+        .map(|p| Plane::new(p.n, p.d).map(|p| PreparedPlane::new(&p)))
+        .collect::<Result<Vec<PreparedPlane>>>()?;
+    let env = &SectionEnv::new(t);
     // Cells whose certified ball misses every plane (image) are not finished: they would give
-    // no polygon (see `planes_may_cut`).
-    t.visit_where(
+    // no polygon (see `planes_may_cut`). Sections use the cells' combinatorics and positions
+    // only: the kept cells are finished without their measures.
+    t.visit_where_skeleton(
         &Selection::All,
         order,
-        |seed, r| planes_may_cut(t, seed, r, planes),
+        |seed, r| planes_may_cut_prepared(env, seed, r, planes),
         |c| {
             with_scratch(|s| {
-                let mut out = CellSections::default();
-                section_cell_into(t, c, planes, s, &mut out).map(|_| out)
+                let mut out = CellSections::with_capacity(8);
+                section_cell_prepared(t, env, c, planes, s, &mut out).map(|_| out)
             })
         },
         |r| match r {
@@ -850,9 +1057,33 @@ where
 /// cell's vertices. When `r` bounds that radius, a `false` here means [`section_cell_into`]
 /// tests no image, so the cell has no polygon.
 pub fn planes_may_cut(t: &Tessellation, seed: &Vec3, r: f64, planes: &[Plane]) -> bool {
+    let pps: Vec<PreparedPlane> = planes.iter().map(PreparedPlane::new).collect();
+    planes_may_cut_prepared(&SectionEnv::new(t), seed, r, &pps)
+}
+
+/// [`planes_may_cut`] with the planes' and the domain's numbers computed by the caller.
+pub(crate) fn planes_may_cut_prepared(
+    env: &SectionEnv,
+    seed: &Vec3,
+    r: f64,
+    planes: &[PreparedPlane],
+) -> bool {
+    let slack = env.slack(seed, r);
+    if !env.periodic {
+        return planes.iter().any(|pp| near_unshifted(seed, r, slack, pp));
+    }
     planes
         .iter()
-        .any(|pl| images_near(t, seed, r, pl).next().is_some())
+        .any(|pp| images_near(env, seed, r, slack, pp).next().is_some())
+}
+
+/// The test of [`images_near`] for the unshifted image (`seed + 0·L = seed`), on its own: the
+/// only image outside periodic domains.
+#[inline]
+fn near_unshifted(seed: &Vec3, r: f64, slack: f64, pp: &PreparedPlane) -> bool {
+    let dist = (dot(&pp.pl.n, seed) - pp.pl.d) / pp.un;
+    // As `images_near`: rejected only when certainly farther (a NaN is kept).
+    dist.abs() <= r + slack || dist.is_nan()
 }
 
 /// The periodic images (shifts) of a cell with seed `seed` and radius `r` that [`section_cell_into`]
@@ -860,17 +1091,18 @@ pub fn planes_may_cut(t: &Tessellation, seed: &Vec3, r: f64, planes: &[Plane]) -
 /// (one without periodicity), those whose ball reaches the plane (and, for oblique planes in a
 /// periodic box, the box), with a slack of 10⁻⁹ of the scale.
 fn images_near<'a>(
-    t: &'a Tessellation,
+    env: &'a SectionEnv,
     seed: &'a Vec3,
     r: f64,
-    pl: &'a Plane,
+    slack: f64,
+    pp: &'a PreparedPlane,
 ) -> impl Iterator<Item = [i32; 3]> + 'a {
-    let periodic = t.domain().periodic;
-    let per = t.domain().period();
-    let b = t.domain().bounds;
-    let slack = 1e-9 * (r + per[0].max(per[1]).max(per[2]) + norm(seed));
-    let un = norm(&pl.n);
-    let axis = pl.aligned_axis();
+    let periodic = env.periodic;
+    let per = env.per;
+    let b = &env.bounds;
+    let pl = &pp.pl;
+    let un = pp.un;
+    let axis = pp.axis;
     let n_sh = if periodic { 27 } else { 1 };
     (0..n_sh).filter_map(move |si| {
         let sh: [i32; 3] = if periodic {
