@@ -1,10 +1,11 @@
 //! Cells per second:
-//! `cargo run --release --example throughput -- N [periodic|walls] [summary|cells|cells-id] [poisson|tight|sdss]`.
+//! `cargo run --release --example throughput -- N [periodic|walls] [summary|cells|cells-id] [poisson|tight|sdss] [auto|kd|grid]`.
 //!
 //! `summary` runs the fast path (`visit_numbers`), `cells` the full [`Cell`] path (`visit`) in
 //! spatial order, `cells-id` the full path in id order (what `cells --out` runs). Seeds: Poisson
 //! in a box of side `N^(1/3)`, `tight` (99 % of `N` in a box 10⁻⁶ of the unit box's side, walls),
-//! or `sdss` (the SDSS DR7 sample, `N` ignored; see `benches/common/mod.rs`).
+//! or `sdss` (the SDSS DR7 sample, `N` ignored; see `benches/common/mod.rs`). The last argument
+//! forces the neighbour search (`kd`: the k-d tree, `grid`: the uniform grid; default: automatic).
 use std::time::Instant;
 use vorocosm::cells::stats::{CellNumbers, CellStats};
 use vorocosm::prelude::*;
@@ -36,7 +37,11 @@ fn main() {
     };
     let n = s.len();
     let t0 = Instant::now();
-    let t = Tessellation::new(s, d).unwrap();
+    let t = match args.get(5).map(String::as_str) {
+        Some("kd") => Tessellation::new_kd(s, d).unwrap(),
+        Some("grid") => Tessellation::new_grid(s, d).unwrap(),
+        _ => Tessellation::new(s, d).unwrap(),
+    };
     let tb = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
     let mut st = CellStats::default();

@@ -10,7 +10,7 @@ use crate::config::{PROGRESS_MIN_CELLS, STREAM_CHUNK};
 use crate::error::{Error, Result};
 use crate::geom::predicates::{Gen, PlaneSrc, U};
 use crate::geom::{Aabb, Similarity, Vec3};
-use crate::seeds::grid::{Grid, KdNode, KdTree};
+use crate::seeds::grid::{Grid, KdNode, KdTree, FAR_SHELL, KD_LEAF};
 use crate::seeds::SeedSet;
 use rayon::prelude::*;
 
@@ -99,7 +99,7 @@ pub struct Scratch {
     axis: [Vec<(usize, i32, f64)>; 3],
     /// Nodes and images to visit of a k-d tree search (see `tree_search`).
     heap: std::collections::BinaryHeap<std::cmp::Reverse<(u64, u32, [i16; 3])>>,
-    /// Candidate seeds of a k-d tree search, nearest first.
+    /// Candidate seeds of a k-d tree search in exact nearest-first order.
     pheap: std::collections::BinaryHeap<std::cmp::Reverse<(u64, u32, [i16; 3])>>,
 }
 
@@ -143,6 +143,8 @@ fn norm2(r: &Vec3) -> f64 {
 
 /// The fixed data of one cell's neighbour search (see `Tessellation::clip_at`).
 struct Search {
+    /// The far tree's candidates in exact nearest-first order.
+    exact_order: bool,
     /// Grid position of the seed.
     pos: usize,
     /// Its block, and the blocks per axis.
@@ -297,9 +299,28 @@ impl Tessellation {
         Ok(Self::from_grid(grid, n, domain))
     }
 
+    /// As [`Tessellation::new`], with the uniform grid's neighbour search whatever the seeds'
+    /// distribution (for tests and benchmarks comparing the searches: the cells are the same).
+    ///
+    /// # Errors
+    /// As [`Tessellation::new`].
+    pub fn new_grid(seeds: SeedSet, domain: Domain) -> Result<Tessellation> {
+        domain.validate()?;
+        seeds.validate(&domain.bounds, domain.periodic)?;
+        let n = seeds.len();
+        let grid = Grid::uniform(&seeds.xyz, domain.bounds);
+        Ok(Self::from_grid(grid, n, domain))
+    }
+
     /// Whether the neighbour search is the k-d tree of clustered seeds (else the uniform grid).
     pub fn uses_kd_tree(&self) -> bool {
         self.grid.tree.is_some()
+    }
+
+    /// Whether the grid was adapted to unevenly filled space: blocks sized by the occupied
+    /// density, and a k-d tree for the searches that reach beyond the first shells of blocks.
+    pub fn uses_far_tree(&self) -> bool {
+        self.grid.far.is_some()
     }
 
     /// Declares the seeds and domain given to [`Tessellation::new`] to be frame coordinates of
@@ -837,13 +858,29 @@ impl Tessellation {
     }
 
     fn clip_at(&self, pos: usize, s: &mut Scratch) -> Result<()> {
+        match self.clip_search(pos, s, false) {
+            // The k-d tree's leaf-by-leaf order met a tie its perturbation cannot break: the
+            // cell again with candidates in exact nearest-first order (as the tree search was
+            // before; the grid's order is unchanged by the flag).
+            Err(Error::UnresolvedDegeneracy { .. })
+                if self.grid.tree.is_some() || self.grid.far.is_some() =>
+            {
+                self.clip_search(pos, s, true)
+            }
+            r => r,
+        }
+    }
+
+    /// The clipping of the cell at grid position `pos` (see `clip_at`); `exact_order`: the k-d
+    /// tree's candidates in exact nearest-first order.
+    fn clip_search(&self, pos: usize, s: &mut Scratch, exact_order: bool) -> Result<()> {
         let g = &self.grid;
         let p = g.pts[pos];
         let own = g.ids[pos];
         let planes = self.box_planes(&p, own);
         s.cc.reset_box(p, own, self.period, planes);
         if let Some(tree) = &g.tree {
-            self.tree_search(tree, pos, s)?;
+            self.tree_search(tree, pos, s, None, exact_order)?;
             if s.cc.unresolved {
                 return Err(Error::UnresolvedDegeneracy { seed: own as usize });
             }
@@ -876,6 +913,7 @@ impl Tessellation {
         // index, the image shift and the squared gap from p to that block slab.
         let mut axis = std::mem::take(&mut s.axis);
         let search = Search {
+            exact_order,
             pos,
             pb,
             nb,
@@ -897,10 +935,23 @@ impl Tessellation {
 
     /// The neighbour search of clustered seeds: nearest-first over the k-d tree (a binary heap
     /// of nodes and periodic images keyed by their squared distance lower bound), each leaf's
-    /// candidates clipped in increasing distance, until the next node is beyond the reach. In a
+    /// candidates clipped in increasing distance, until the next node is beyond the reach
+    /// (large nodes are first asked whether any vertex ball meets their box). In a
     /// periodic domain the images of the tree are added ring by ring (ring `s + 1` is at least
     /// `s` periods away).
-    fn tree_search(&self, tree: &KdTree, pos: usize, s: &mut Scratch) -> Result<()> {
+    ///
+    /// With `done = Some(shell)` it continues a grid search (`tree` is the grid's far tree)
+    /// whose shells `1..=shell` were searched: the seed images in those blocks are skipped
+    /// (decided per seed from its block, exactly as the grid placed it), and so are nodes whose
+    /// box lies inside them with a margin.
+    fn tree_search(
+        &self,
+        tree: &KdTree,
+        pos: usize,
+        s: &mut Scratch,
+        done: Option<i64>,
+        exact_order: bool,
+    ) -> Result<()> {
         use std::cmp::Reverse;
         let g = &self.grid;
         let p = s.cc.p;
@@ -915,6 +966,35 @@ impl Tessellation {
         let periodic = self.domain.periodic;
         let per = self.period;
         let lmin = per[0].min(per[1]).min(per[2]);
+        // The searched cube of blocks (block coordinates, unwrapped) and its box with a margin.
+        let pb = g.block_of(&p);
+        let nb = [g.nb[0] as i64, g.nb[1] as i64, g.nb[2] as i64];
+        let cube = done.map(|k| {
+            let m = 1e-9 * scale;
+            let lo: Vec3 = std::array::from_fn(|a| g.block_lo(a, pb[a] as i64 - k) + m);
+            let hi: Vec3 = std::array::from_fn(|a| g.block_lo(a, pb[a] as i64 + k + 1) - m);
+            (k, lo, hi)
+        });
+        // Outer box of the cube (margin outwards): a seed image outside it is not in the cube,
+        // one inside is decided from its block as the grid placed it.
+        let outer = done.map(|k| {
+            let m = 1e-9 * scale;
+            let lo: Vec3 = std::array::from_fn(|a| g.block_lo(a, pb[a] as i64 - k) - m);
+            let hi: Vec3 = std::array::from_fn(|a| g.block_lo(a, pb[a] as i64 + k + 1) + m);
+            (k, lo, hi)
+        });
+        let in_cube = |q: &Vec3, sh: &[i32; 3], sl: &Vec3| -> bool {
+            match &outer {
+                None => false,
+                Some((k, lo, hi)) => {
+                    if !(0..3).all(|a| q[a] + sl[a] >= lo[a] && q[a] + sl[a] <= hi[a]) {
+                        return false;
+                    }
+                    let b = g.block_of(q);
+                    (0..3).all(|a| (b[a] as i64 + sh[a] as i64 * nb[a] - pb[a] as i64).abs() <= *k)
+                }
+            }
+        };
         let lb2 = |n: &KdNode, sl: &Vec3| -> f64 {
             let mut d2 = 0.0;
             for k in 0..3 {
@@ -951,9 +1031,8 @@ impl Tessellation {
             }
         };
         push_ring(heap, 0);
-        // Candidates are clipped in exact nearest-first order: a second heap holds the points of
-        // the leaves reached so far, and a point is taken only when no node (or image ring) left
-        // could hold a nearer one.
+        // In exact order, a second heap holds the points of the leaves reached so far, and a
+        // point is taken only when no node (or image ring) left could hold a nearer one.
         let pheap = &mut s.pheap;
         pheap.clear();
         loop {
@@ -1015,10 +1094,16 @@ impl Tessellation {
             let n = tree.nodes[ni as usize];
             let shift = [sh[0] as i32, sh[1] as i32, sh[2] as i32];
             let sl: Vec3 = std::array::from_fn(|k| shift[k] as f64 * per[k]);
+            if let Some((_, lo, hi)) = &cube {
+                // Every seed of a node inside the searched blocks was seen by the grid.
+                if (0..3).all(|a| n.lo[a] + sl[a] > lo[a] && n.hi[a] + sl[a] < hi[a]) {
+                    continue;
+                }
+            }
             if n.left != u32::MAX {
                 // A large group: first ask whether any of it can clip the cell at all (the reach
                 // 2R is weak beside a dense cluster, whose seeds are nearly all within it).
-                if (n.end - n.start) as usize >= 4 * crate::seeds::grid::KD_LEAF {
+                if (n.end - n.start) as usize >= 4 * KD_LEAF {
                     let lo: Vec3 = std::array::from_fn(|k| (n.lo[k] + sl[k]) - p[k]);
                     let hi: Vec3 = std::array::from_fn(|k| (n.hi[k] + sl[k]) - p[k]);
                     if !s.cc.box_may_clip(&lo, &hi, slack) {
@@ -1033,15 +1118,48 @@ impl Tessellation {
                 }
                 continue;
             }
-            // A leaf: its points within the reach go to the point heap.
+            // A leaf: its points within the reach, clipped nearest first (leaves come off the
+            // heap nearest first, so the order is nearly the global one; the exact order of a
+            // second heap of points cost more than the extra cuts it saved: 12.3 vs 10.1·10⁹
+            // instructions on the tight cluster of 2·10⁴ seeds) — or, in exact order, to the
+            // point heap.
             let self_axis = shift.iter().filter(|&&x| x != 0).count() <= 1;
-            for k in n.start as usize..n.end as usize {
+            let mut buf = [(0.0f64, 0u32); KD_LEAF];
+            let mut m = 0;
+            for j in n.start as usize..n.end as usize {
+                let k = tree.grid_pos(j);
                 if k == pos && self_axis {
                     continue;
                 }
                 let d2 = norm2(&offset(&g.pts[k], &sl, &p));
-                if d2 <= reach2 {
-                    pheap.push(Reverse((key(d2), k as u32, sh)));
+                if d2 <= reach2 && !in_cube(&g.pts[k], &shift, &sl) {
+                    buf[m] = (d2, k as u32);
+                    m += 1;
+                }
+            }
+            let buf = &mut buf[..m];
+            if exact_order {
+                for &(d2, k) in buf.iter() {
+                    pheap.push(Reverse((key(d2), k, sh)));
+                }
+                continue;
+            }
+            buf.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+            let sl_max = sl[0].abs().max(sl[1].abs()).max(sl[2].abs());
+            // Error of each component of an offset: as the grid's runs (`Seg::tol`).
+            let tol = 4.0 * U * (2.0 * scale + 2.0 * sl_max) * (1.0 + 1e-6);
+            for &(d2, k) in buf.iter() {
+                if d2 > reach2 {
+                    continue;
+                }
+                let q = g.pts[k as usize];
+                let id = g.ids[k as usize];
+                if d2 == 0.0 && shift == [0; 3] {
+                    return Err(duplicate(own, id, &p));
+                }
+                let r = offset(&q, &sl, &p);
+                if s.cc.clip_bisector(id, q, shift, &r, d2, tol)? {
+                    reach2 = reach_of(&s.cc);
                 }
             }
         }
@@ -1225,6 +1343,13 @@ impl Tessellation {
             };
             if lb_shell * lb_shell * (1.0 - 1e-12) > reach2 {
                 break;
+            }
+            if shell > FAR_SHELL {
+                if let Some(far) = &g.far {
+                    // A cell reaching far beyond its blocks (into sparsely filled space): the
+                    // rest of the search on the k-d tree, skipping the shells already done.
+                    return self.tree_search(far, sr.pos, s, Some(shell - 1), sr.exact_order);
+                }
             }
             let nc = self.gather_shell(axis, s, sr, shell, reach2);
             // Nearest first, up to buckets: the candidates are distributed into BUCKETS

@@ -65,6 +65,9 @@ pub(crate) struct ClipCell {
     ddp: Vec<Option<DdPlane>>,
     /// Double-double vertices (cached by slot, valid while the slot holds the same triple).
     ddv: Vec<Option<([u16; 3], DdVertex)>>,
+    /// Filter forms of vertices (cached by slot like `ddv`: the vertices of tight clusters stay
+    /// undecided by the position pass for many planes).
+    fvc: Vec<Option<([u16; 3], FVertex)>>,
     pub verts: Vec<Vert>,
     /// Certified upper bound on max |v|² over vertices.
     pub r2max: f64,
@@ -121,6 +124,7 @@ impl Default for ClipCell {
             exact: Vec::new(),
             ddp: Vec::new(),
             ddv: Vec::new(),
+            fvc: Vec::new(),
             verts: Vec::new(),
             r2max: 0.0,
             rmax: 0.0,
@@ -210,6 +214,7 @@ impl ClipCell {
         self.exact.clear();
         self.ddp.clear();
         self.ddv.clear();
+        self.fvc.clear();
         self.verts.clear();
         self.unresolved = false;
         self.degenerate = false;
@@ -332,15 +337,25 @@ impl ClipCell {
         (pos, err, r * r * (1.0 + 8.0 * U))
     }
 
-    /// The filter form of vertex `k` (recomputed from its planes: needed only when the
-    /// position pass cannot decide).
-    fn fvertex(&self, k: usize) -> FVertex {
+    /// The filter form of vertex `k` (computed from its planes when the position pass cannot
+    /// decide, and cached by slot while the slot holds the same triple).
+    fn fvertex(&mut self, k: usize) -> FVertex {
         let t = self.verts[k].t;
-        FVertex::new(
-            &self.pf[t[0] as usize],
-            &self.pf[t[1] as usize],
-            &self.pf[t[2] as usize],
-        )
+        if self.fvc.len() <= k {
+            self.fvc.resize(k + 1, None);
+        }
+        match self.fvc[k] {
+            Some((tag, v)) if tag == t => v,
+            _ => {
+                let v = FVertex::new(
+                    &self.pf[t[0] as usize],
+                    &self.pf[t[1] as usize],
+                    &self.pf[t[2] as usize],
+                );
+                self.fvc[k] = Some((t, v));
+                v
+            }
+        }
     }
 
     fn exact_plane(&mut self, i: usize) -> &XPlane {

@@ -22,6 +22,24 @@ pub const KD_LEAF: usize = 8;
 /// about `1 + 1/target` times).
 pub const CLUSTER_THRESHOLD: f64 = 8.0;
 
+/// Below [`CLUSTER_THRESHOLD`], blocks are "unevenly filled" (seeds occupy part of the box, as a
+/// survey in its bounding box) when `Σ c_b² / n` exceeds this many times `1 + target`, what
+/// uniform seeds give: the blocks are then resized to the occupied density and a k-d tree takes
+/// over the searches that go beyond [`FAR_SHELL`] shells of blocks.
+pub const UNEVEN_THRESHOLD: f64 = 1.5;
+
+/// An unevenly filled grid's blocks are resized to hold about this many times the target where
+/// the seeds are (by the `Σ c_b² / n` estimate, which clustering inflates). Chosen by callgrind
+/// on the SDSS DR7 sample (`Σ c_b² / n` = 14 there), whole run: 1, 2, 4 and ≥ 6.5 (no
+/// resizing) gave 20.3, 18.9, 18.4 and 18.8·10⁹ instructions.
+pub const UNEVEN_FILL: f64 = 4.0;
+
+/// Shells of blocks searched on an adapted grid before the search continues on its k-d tree.
+pub const FAR_SHELL: i64 = 3;
+
+/// Most blocks per seed of an adapted grid (memory: 4 bytes per block).
+pub const MAX_BLOCKS_PER_SEED: f64 = 4.0;
+
 /// A node of the k-d tree: the tight bounding box of its seeds `start..end` (positions in the
 /// grid's arrays) and its children (`left == u32::MAX` for a leaf).
 #[derive(Clone, Copy, Debug)]
@@ -40,11 +58,15 @@ pub struct KdNode {
     pub right: u32,
 }
 
-/// A k-d tree over the grid's seeds (which it orders); node 0 is the root.
+/// A k-d tree over the grid's seeds; node 0 is the root. A node's seeds are the leaf-order
+/// positions `start..end`, i.e. the grid positions `perm[start..end]` (or `start..end` itself
+/// when `perm` is empty: the clustered grid stores its seeds in leaf order).
 #[derive(Clone, Debug, Default)]
 pub struct KdTree {
     /// Nodes.
     pub nodes: Vec<KdNode>,
+    /// Grid position of each leaf-order position (empty: the identity).
+    pub perm: Vec<u32>,
 }
 
 impl KdTree {
@@ -52,9 +74,29 @@ impl KdTree {
     fn build(xyz: &[Vec3], order: &mut [u32]) -> KdTree {
         let mut t = KdTree {
             nodes: Vec::with_capacity(2 * order.len() / KD_LEAF + 2),
+            perm: Vec::new(),
         };
         t.node(xyz, order, 0);
         t
+    }
+
+    /// The tree over the seeds of a block-sorted grid (`pts` in grid order), for the far part
+    /// of the searches of cells that reach beyond the grid's first shells.
+    fn over_grid(pts: &[Vec3]) -> KdTree {
+        let mut order: Vec<u32> = (0..pts.len() as u32).collect();
+        let mut t = Self::build(pts, &mut order);
+        t.perm = order;
+        t
+    }
+
+    /// Grid position of leaf-order position `k`.
+    #[inline(always)]
+    pub fn grid_pos(&self, k: usize) -> usize {
+        if self.perm.is_empty() {
+            k
+        } else {
+            self.perm[k] as usize
+        }
     }
 
     fn node(&mut self, xyz: &[Vec3], order: &mut [u32], start: usize) -> u32 {
@@ -94,7 +136,7 @@ impl KdTree {
 
     /// Bytes of heap memory held.
     pub fn heap_bytes(&self) -> usize {
-        self.nodes.capacity() * std::mem::size_of::<KdNode>()
+        self.nodes.capacity() * std::mem::size_of::<KdNode>() + self.perm.capacity() * 4
     }
 }
 
@@ -119,6 +161,9 @@ pub struct Grid {
     /// The k-d tree of strongly clustered seeds (then the grid is a single block and `pts` is
     /// in the tree's leaf order).
     pub tree: Option<KdTree>,
+    /// The k-d tree of a grid adapted to unevenly filled space (see [`Grid::with_density`]):
+    /// cells whose search goes beyond [`FAR_SHELL`] shells of blocks continue on it.
+    pub far: Option<KdTree>,
 }
 
 impl Grid {
@@ -128,11 +173,28 @@ impl Grid {
         Self::with_density(xyz, bounds, GRID_SEEDS_PER_BLOCK)
     }
 
-    /// Builds the grid with about `per_block` seeds per block.
+    /// Builds the grid with about `per_block` seeds per block (or the k-d tree of
+    /// [`Grid::clustered`] when the blocks are unbalanced).
     pub fn with_density(xyz: &[Vec3], bounds: Aabb, per_block: f64) -> Grid {
+        Self::build(xyz, bounds, per_block, true)
+    }
+
+    /// The uniform grid whatever the seeds' distribution (for tests and benchmarks that compare
+    /// the searches: the cells are the same).
+    pub fn uniform(xyz: &[Vec3], bounds: Aabb) -> Grid {
+        Self::build(xyz, bounds, GRID_SEEDS_PER_BLOCK, false)
+    }
+
+    fn build(xyz: &[Vec3], bounds: Aabb, per_block: f64, adapt: bool) -> Grid {
+        Self::build_sized(xyz, bounds, per_block, per_block, adapt)
+    }
+
+    /// The grid with blocks sized for `size_for` seeds per block, judged against the target
+    /// `per_block` (they differ when an unevenly filled grid is resized).
+    fn build_sized(xyz: &[Vec3], bounds: Aabb, per_block: f64, size_for: f64, adapt: bool) -> Grid {
         let size = bounds.size();
         let n = xyz.len().max(1) as f64;
-        let b = (bounds.volume() * per_block / n).cbrt();
+        let b = (bounds.volume() * size_for / n).cbrt();
         let nb: [usize; 3] = std::array::from_fn(|k| {
             ((size[k] / b).round() as usize).clamp(1, GRID_MAX_BLOCKS_PER_AXIS)
         });
@@ -148,6 +210,7 @@ impl Grid {
             ids: Vec::new(),
             pos_of: Vec::new(),
             tree: None,
+            far: None,
         };
         let nblocks = nb[0] * nb[1] * nb[2];
         let blk: Vec<u32> = xyz
@@ -159,8 +222,19 @@ impl Grid {
             count[b as usize + 1] += 1;
         }
         let crowd: f64 = count.iter().map(|&c| c as f64 * c as f64).sum::<f64>() / n;
-        if xyz.len() > 4 * KD_LEAF && crowd > CLUSTER_THRESHOLD * per_block.max(1.0) {
+        let adapt = adapt && xyz.len() > 4 * KD_LEAF;
+        if adapt && crowd > CLUSTER_THRESHOLD * per_block.max(1.0) {
             return Self::clustered(xyz, bounds);
+        }
+        let uneven = adapt && crowd > UNEVEN_THRESHOLD * (1.0 + per_block);
+        if uneven && size_for == per_block {
+            // Seeds fill part of the box: `crowd − 1` estimates the seeds per block where they
+            // are. Blocks shrink by `(crowd − 1) / (UNEVEN_FILL · target)` (never grow; within
+            // the memory cap): smaller blocks for the dense part, the far tree for the cells
+            // that reach into the empty part.
+            let size_for = (UNEVEN_FILL * per_block * per_block / (crowd - 1.0))
+                .clamp(1.0 / MAX_BLOCKS_PER_SEED, per_block);
+            return Self::build_sized(xyz, bounds, per_block, size_for, false).with_far_tree();
         }
         for i in 0..nblocks {
             count[i + 1] += count[i];
@@ -204,7 +278,14 @@ impl Grid {
             ids: order,
             pos_of,
             tree: Some(tree),
+            far: None,
         }
+    }
+
+    /// Adds the k-d tree for far searches (see [`Grid::far`]).
+    fn with_far_tree(mut self) -> Grid {
+        self.far = Some(KdTree::over_grid(&self.pts));
+        self
     }
 
     /// Block coordinates of a point (clamped into the grid).
@@ -245,6 +326,7 @@ impl Grid {
             + self.ids.capacity() * 4
             + self.pos_of.capacity() * 4
             + self.tree.as_ref().map_or(0, KdTree::heap_bytes)
+            + self.far.as_ref().map_or(0, KdTree::heap_bytes)
     }
 }
 
