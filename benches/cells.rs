@@ -9,6 +9,8 @@
 //! `tight` (99 % of the seeds in a box 10⁻⁶ of the side: the neighbour search must follow the
 //! local density) and `sdss` (the SDSS DR7 sample, 120,606 galaxies; skipped with a message when
 //! `../shared/data/sdss-dr7-vollim.fits` is absent).
+//! Group `clustered_search` (function `bench_clustered`): clustered and real-catalogue seeds
+//! beside uniform seeds of the same count, one thread.
 //! Throughput is reported in cells (elements) per second; divide by the thread count for cells
 //! per CPU-second.
 
@@ -237,5 +239,75 @@ fn bench_predicates(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_predicates, bench);
+/// Clustered and real-catalogue seeds against uniform seeds of the same count, one thread, in
+/// the same run (`cargo bench --bench cells -- clustered_search`): time per cell of the
+/// neighbour search that adapts to local density. Rows `clustered_search/<path>/<label>` with
+/// path `summary` (fast path) or `full` (the full `Cell`); labels `tight_<n>` (99 % of the seeds
+/// in a box 10⁻⁶ of the side, walls), `thomas_<n>_<domain>` (Thomas process: n/20 parents,
+/// σ = 0.3 parent spacings), `sdss_<domain>` (the SDSS DR7 sample) and their baselines
+/// `uniform_<n>_<domain>` (Poisson seeds in a box of side n^(1/3)). The tessellation is built
+/// outside the timing. `VOROCOSM_BENCH_LARGE=1` adds the tight cluster at 10^5.
+fn bench_clustered(c: &mut Criterion) {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let mut g = c.benchmark_group("clustered_search");
+    g.sample_size(10);
+    let uniform = |n: usize, periodic: bool| {
+        let side = (n as f64).cbrt();
+        let d = if periodic {
+            Domain::periodic([0.0; 3], [side; 3])
+        } else {
+            Domain::walls([0.0; 3], [side; 3])
+        };
+        (SeedSet::poisson(n, &d.bounds, 7).unwrap(), d)
+    };
+    let mut rows: Vec<(String, SeedSet, Domain)> = Vec::new();
+    let mut tight = vec![20_000usize];
+    if std::env::var("VOROCOSM_BENCH_LARGE").is_ok() {
+        tight.push(100_000);
+    }
+    for n in tight {
+        let (s, d) = common::tight_cluster(n, 3);
+        rows.push((format!("tight_{n}"), s, d));
+        let (s, d) = uniform(n, false);
+        rows.push((format!("uniform_{n}_walls"), s, d));
+    }
+    for periodic in [false, true] {
+        let dom = if periodic { "periodic" } else { "walls" };
+        let n = 100_000usize;
+        let (s, d) = uniform(n, periodic);
+        let thomas = SeedSet::clustered(
+            n,
+            n / 20,
+            0.3 * (n as f64).cbrt() / (n as f64 / 20.0).cbrt(),
+            &d.bounds,
+            7,
+        )
+        .unwrap();
+        rows.push((format!("thomas_{n}_{dom}"), thomas, d));
+        rows.push((format!("uniform_{n}_{dom}"), s, d));
+        if let Some((s, d)) = common::sdss(periodic) {
+            let m = s.len();
+            rows.push((format!("sdss_{dom}"), s, d));
+            let (s, d) = uniform(m, periodic);
+            rows.push((format!("uniform_{m}_{dom}"), s, d));
+        }
+    }
+    for (label, s, d) in rows {
+        let n = s.len();
+        let t = Tessellation::new(s, d).unwrap();
+        g.throughput(Throughput::Elements(n as u64));
+        g.bench_function(BenchmarkId::new("summary", &label), |b| {
+            b.iter(|| pool.install(|| black_box(summary_of(&t))))
+        });
+        g.bench_function(BenchmarkId::new("full", &label), |b| {
+            b.iter(|| pool.install(|| black_box(full_of(&t))))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench_predicates, bench, bench_clustered);
 criterion_main!(benches);

@@ -1,9 +1,10 @@
 //! Cells per second:
-//! `cargo run --release --example throughput -- N [periodic|walls] [summary|cells|cells-id] [poisson|tight|sdss] [auto|kd|grid]`.
+//! `cargo run --release --example throughput -- N [periodic|walls] [summary|cells|cells-id] [poisson|tight|thomas|sdss] [auto|kd|grid]`.
 //!
 //! `summary` runs the fast path (`visit_numbers`), `cells` the full [`Cell`] path (`visit`) in
 //! spatial order, `cells-id` the full path in id order (what `cells --out` runs). Seeds: Poisson
 //! in a box of side `N^(1/3)`, `tight` (99 % of `N` in a box 10⁻⁶ of the unit box's side, walls),
+//! `thomas` (the Thomas process of `benches/cells.rs`' clustered rows),
 //! or `sdss` (the SDSS DR7 sample, `N` ignored; see `benches/common/mod.rs`). The last argument
 //! forces the neighbour search (`kd`: the k-d tree, `grid`: the uniform grid; default: automatic).
 use std::time::Instant;
@@ -21,6 +22,17 @@ fn main() {
     let kind = args.get(4).map(String::as_str).unwrap_or("poisson");
     let (s, d) = match kind {
         "tight" => common::tight_cluster(n, 1),
+        "thomas" => {
+            // As benches/cells.rs' `clustered` rows: n/20 parents, σ = 0.3 mean parent spacings.
+            let side = (n as f64).cbrt();
+            let d = if periodic {
+                Domain::periodic([0.0; 3], [side; 3])
+            } else {
+                Domain::walls([0.0; 3], [side; 3])
+            };
+            let sigma = 0.3 * side / (n as f64 / 20.0).cbrt();
+            (SeedSet::clustered(n, n / 20, sigma, &d.bounds, 7).unwrap(), d)
+        }
         "sdss" => match common::sdss(periodic) {
             Some(x) => x,
             None => return,
@@ -74,8 +86,9 @@ fn main() {
     let dt = t1.elapsed().as_secs_f64();
     let s = st.summary();
     println!(
-        "n={n} seeds={kind} periodic={periodic} mode={mode} kd_tree={} threads={} setup={tb:.3}s cells={:.3}s rate={:.0} cells/s volsum={} faces={:.4} counters={:?}",
+        "n={n} seeds={kind} periodic={periodic} mode={mode} kd_tree={} far_tree={} threads={} setup={tb:.3}s cells={:.3}s rate={:.0} cells/s volsum={} faces={:.4} counters={:?}",
         t.uses_kd_tree(),
+        t.uses_far_tree(),
         rayon::current_num_threads(),
         dt,
         n as f64 / dt,

@@ -33,7 +33,8 @@ if [ ! -x "$WORK/voropp_bench" ] || [ "$ROOT/scripts/voropp_bench.cc" -nt "$WORK
   g++ -O3 -DNDEBUG -I"$WORK/pyvoro-1.3.2/src" -o "$WORK/voropp_bench" \
     "$ROOT/scripts/voropp_bench.cc" "$WORK/pyvoro-1.3.2/src/voro++.cc"
 fi
-[ -x "$BIN" ] || (cd "$ROOT" && cargo build --release --quiet)
+# Always through cargo (a no-op when up to date): a stale binary would time old code.
+(cd "$ROOT" && cargo build --release --quiet --bin vorocosm)
 SDSS=${VOROCOSM_SDSS:-$ROOT/../shared/data/sdss-dr7-vollim.fits}
 if [ "$KIND" = sdss ] && [ ! -f "$SDSS" ]; then
   echo "{\"skipped\": \"SDSS sample not found at $SDSS\"}"

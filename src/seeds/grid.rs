@@ -10,6 +10,11 @@
 //! unbalanced ([`CLUSTER_THRESHOLD`]), the grid is one block and the seeds are ordered by a k-d
 //! tree instead ([`KdTree`], leaves of at most [`KD_LEAF`] seeds, tight bounding boxes), which the
 //! builder searches nearest-first: time per cell then follows the local density.
+//!
+//! Between the two, seeds that fill only part of their box (a survey's footprint in its bounding
+//! box, [`UNEVEN_THRESHOLD`]) keep the grid, with blocks resized to the occupied density
+//! ([`UNEVEN_FILL`]) and a k-d tree over the grid's seeds ([`Grid::far`]) on which the cells that
+//! reach beyond [`FAR_SHELL`] shells of blocks (into the empty part) finish their search.
 
 use crate::config::{GRID_MAX_BLOCKS_PER_AXIS, GRID_SEEDS_PER_BLOCK};
 use crate::geom::{Aabb, Vec3};
