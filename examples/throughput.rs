@@ -31,7 +31,10 @@ fn main() {
                 Domain::walls([0.0; 3], [side; 3])
             };
             let sigma = 0.3 * side / (n as f64 / 20.0).cbrt();
-            (SeedSet::clustered(n, n / 20, sigma, &d.bounds, 7).unwrap(), d)
+            (
+                SeedSet::clustered(n, n / 20, sigma, &d.bounds, 7).unwrap(),
+                d,
+            )
         }
         "sdss" => match common::sdss(periodic) {
             Some(x) => x,
