@@ -10,6 +10,9 @@
 #   modes:   comma-separated vorocosm paths to time, default "summary":
 #            summary (`cells --summary`), out (`cells --out /dev/null`: the per-cell table, full
 #            cells), faces (`cells --faces /dev/null`), outfile (`--out` to a real file)
+#   VOROPP=0 skips voro++ (vorocosm rows only): for tight, where voro++'s uniform grid is
+#            quadratic (2·10^4 seeds > 5 min) and it fails to compute most cluster cells (2,500
+#            seeds: 157 cells); its JSON then has "voropp_cells" < "cells".
 #   seeds:   clustered = Thomas process; tight = 1 % uniform, 99 % in a box 1e-6 of the side;
 #            sdss = the SDSS DR7 sample (N ignored; ../shared/data/sdss-dr7-vollim.fits or
 #            $VOROCOSM_SDSS; D = c z / H0 in Mpc/h, box = bounding box + 1 on each side)
@@ -99,28 +102,38 @@ IFS=, read -r -a MODE_LIST <<< "$MODES"
 bv=1e9
 declare -A best
 for m in "${MODE_LIST[@]}"; do best[$m]=1e9; done
+VOROPP=${VOROPP:-1}
 for i in $(seq "$R"); do
-  v=$("$WORK/voropp_bench" "$WORK/seeds.bin" "$L" "$PER" | json seconds)
-  bv=$(min "$bv" "$v")
+  if [ "$VOROPP" != 0 ]; then
+    v=$("$WORK/voropp_bench" "$WORK/seeds.bin" "$L" "$PER" | json seconds)
+    bv=$(min "$bv" "$v")
+  fi
   for m in "${MODE_LIST[@]}"; do
     o=$(run_mode "$m")
     best[$m]=$(min "${best[$m]}" "$o")
   done
 done
-# The cell count actually computed (generators drop exact duplicates).
-NC=$("$WORK/voropp_bench" "$WORK/seeds.bin" "$L" "$PER" | json cells)
+# The seeds (generators drop exact duplicates): vorocosm computes every cell or fails. voro++'s
+# count of the cells it computed is recorded beside it.
+NC=$(($(wc -l < "$WORK/seeds.csv") - 1))
+NV=0
+if [ "$VOROPP" != 0 ]; then NV=$("$WORK/voropp_bench" "$WORK/seeds.bin" "$L" "$PER" | json cells); fi
 ARGS=()
 for m in "${MODE_LIST[@]}"; do ARGS+=("$m=${best[$m]}"); done
-$PY - "$NC" "$MODE" "$KIND" "$T" "$bv" "$(uptime | sed 's/.*load average: //')" "${ARGS[@]}" <<'PY'
+$PY - "$NC" "$MODE" "$KIND" "$T" "$bv" "$(uptime | sed 's/.*load average: //')" "$NV" "${ARGS[@]}" <<'PY'
 import json, sys
 n, mode, kind, t, v, load = int(sys.argv[1]), sys.argv[2], sys.argv[3], int(sys.argv[4]), float(sys.argv[5]), sys.argv[6]
-out = {"cells": n, "domain": mode, "seeds": kind, "vorocosm_threads": t, "load_average": load,
-       "voropp_seconds": v, "voropp_cells_per_second": round(n / v)}
-for a in sys.argv[7:]:
+nv = int(sys.argv[7])
+out = {"cells": n, "domain": mode, "seeds": kind, "vorocosm_threads": t, "load_average": load}
+if nv > 0:
+    out.update({"voropp_cells": nv, "voropp_seconds": v, "voropp_cells_per_second": round(nv / v)})
+for a in sys.argv[8:]:
     m, s = a.split("=")
     s = float(s)
     out[f"{m}_seconds"] = s
     out[f"{m}_cells_per_second"] = round(n / s)
-    out[f"{m}_ratio_over_voropp"] = round(v / s, 3)
+    if nv > 0:
+        # Per cell: voro++'s time per cell it computed over vorocosm's.
+        out[f"{m}_ratio_over_voropp"] = round((v / nv) / (s / n), 3)
 print(json.dumps(out))
 PY
