@@ -544,12 +544,9 @@ fn frame_offset(period: &Vec3, from: &GenKey, qa: &Vec3, to: &GenKey, qb: &Vec3)
     std::array::from_fn(|k| (qa[k] - qb[k]) + (from.1[k] - to.1[k]) as f64 * period[k])
 }
 
-/// Phase 6: fills `cell` (its buffers reused): absolute positions, keys, faces with their areas
-/// and normals, volume, centroid, edge count.
-///
-/// # Errors
-/// As [`canonical_of`] (positions of merged vertices on a face).
-pub(crate) fn measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -> Result<()> {
+/// The start of phase 6, shared by [`measures`] and [`skeleton`]: `cell`'s identity, its
+/// buffers emptied, and every output vertex's key group and frame.
+fn begin_cell(cc: &ClipCell, fs: &FinishScratch, cell: &mut Cell) {
     cell.id = cc.own;
     cell.seed = cc.p;
     cell.vertices.clear();
@@ -560,7 +557,6 @@ pub(crate) fn measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -
     cell.face_start.clear();
     cell.face_verts.clear();
     cell.touches_wall = false;
-    let own_key: GenKey = (cc.own as i64, [0; 3]);
     cell.vkey_start.push(0);
     for i in 0..fs.nfinal {
         let g = &fs.pverts[fs.gstart[i] as usize..fs.gstart[i + 1] as usize];
@@ -568,6 +564,25 @@ pub(crate) fn measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -
         cell.vkeys.extend(g.iter().map(|x| x.key));
         cell.vkey_start.push(cell.vkeys.len() as u32);
     }
+}
+
+/// The end of phase 6, shared by [`measures`] and [`skeleton`]: the absolute vertex positions
+/// (canonical position plus its frame's origin, periodic images shifted by whole periods).
+fn absolute_positions(cc: &ClipCell, fs: &FinishScratch, cell: &mut Cell) {
+    for c in &fs.canon {
+        let o: Vec3 = std::array::from_fn(|k| c.q[k] + c.frame.1[k] as f64 * cc.period[k]);
+        cell.vertices.push(add(&o, &c.v));
+    }
+}
+
+/// Phase 6: fills `cell` (its buffers reused): absolute positions, keys, faces with their areas
+/// and normals, volume, centroid, edge count.
+///
+/// # Errors
+/// As [`canonical_of`] (positions of merged vertices on a face).
+pub(crate) fn measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -> Result<()> {
+    begin_cell(cc, fs, cell);
+    let own_key: GenKey = (cc.own as i64, [0; 3]);
     // Cell-relative positions (for the volume and centroid).
     fs.rel.clear();
     for c in &fs.canon {
@@ -700,10 +715,7 @@ pub(crate) fn measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -
     };
     cell.area = area;
     cell.n_edges = halfedges / 2;
-    for c in &fs.canon {
-        let o: Vec3 = std::array::from_fn(|k| c.q[k] + c.frame.1[k] as f64 * cc.period[k]);
-        cell.vertices.push(add(&o, &c.v));
-    }
+    absolute_positions(cc, fs, cell);
     Ok(())
 }
 
@@ -712,23 +724,7 @@ pub(crate) fn measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -
 /// positions, keys, frames, faces and loops, bit for bit — but leaves the volume, surface area,
 /// centroid and each face's area and normal `NaN` (they are not computed).
 pub(crate) fn skeleton(cc: &ClipCell, fs: &FinishScratch, cell: &mut Cell) {
-    cell.id = cc.own;
-    cell.seed = cc.p;
-    cell.vertices.clear();
-    cell.vkey_start.clear();
-    cell.vkeys.clear();
-    cell.vframe.clear();
-    cell.faces.clear();
-    cell.face_start.clear();
-    cell.face_verts.clear();
-    cell.touches_wall = false;
-    cell.vkey_start.push(0);
-    for i in 0..fs.nfinal {
-        let g = &fs.pverts[fs.gstart[i] as usize..fs.gstart[i + 1] as usize];
-        cell.vframe.push(g[0].base);
-        cell.vkeys.extend(g.iter().map(|x| x.key));
-        cell.vkey_start.push(cell.vkeys.len() as u32);
-    }
+    begin_cell(cc, fs, cell);
     cell.face_start.push(0);
     for fi in 0..fs.face_plane.len() {
         let (neighbor, shift) = gen_key(cc.planes[fs.face_plane[fi] as usize].gen);
@@ -748,13 +744,23 @@ pub(crate) fn skeleton(cc: &ClipCell, fs: &FinishScratch, cell: &mut Cell) {
     cell.volume = f64::NAN;
     cell.area = f64::NAN;
     cell.centroid = [f64::NAN; 3];
-    for c in &fs.canon {
-        let o: Vec3 = std::array::from_fn(|k| c.q[k] + c.frame.1[k] as f64 * cc.period[k]);
-        cell.vertices.push(add(&o, &c.v));
-    }
+    absolute_positions(cc, fs, cell);
 }
 
 impl ClipCell {
+    /// Phases 1–5, shared by [`ClipCell::finish_into`] and [`ClipCell::finish_skeleton_into`]:
+    /// face loops, zero-edge merges, merge classes, key groups and canonical positions.
+    ///
+    /// # Errors
+    /// As [`ClipCell::finish_into`].
+    fn topology_and_positions(&mut self, fs: &mut FinishScratch) -> Result<()> {
+        face_loops(self, fs)?;
+        zero_edge_merges(self, fs)?;
+        merge_classes(self, fs)?;
+        key_groups(self, fs);
+        canonical_positions(self, fs)
+    }
+
     /// [`ClipCell::finish_into`] without the measures (see [`skeleton`]): the output cell's
     /// combinatorics, keys and vertex positions, identical to the full cell's; volume, areas,
     /// centroid and face normals are `NaN`.
@@ -766,11 +772,7 @@ impl ClipCell {
         fs: &mut FinishScratch,
         cell: &mut Cell,
     ) -> Result<()> {
-        face_loops(self, fs)?;
-        zero_edge_merges(self, fs)?;
-        merge_classes(self, fs)?;
-        key_groups(self, fs);
-        canonical_positions(self, fs)?;
+        self.topology_and_positions(fs)?;
         skeleton(self, fs, cell);
         Ok(())
     }
@@ -781,11 +783,7 @@ impl ClipCell {
     /// # Errors
     /// [`Error::Internal`] on a broken invariant of the dual form or a malformed vertex key.
     pub(crate) fn finish_into(&mut self, fs: &mut FinishScratch, cell: &mut Cell) -> Result<()> {
-        face_loops(self, fs)?;
-        zero_edge_merges(self, fs)?;
-        merge_classes(self, fs)?;
-        key_groups(self, fs);
-        canonical_positions(self, fs)?;
+        self.topology_and_positions(fs)?;
         measures(self, fs, cell)
     }
 
