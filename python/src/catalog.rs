@@ -6,7 +6,7 @@
 //! element's random stream is keyed by the sampling seed and the element itself, so a catalog
 //! is the same bits for any thread count and equal to the command line's for the same seeds.
 
-use crate::common::{amplify_arg, points_slice, put, put3, DomainArgs};
+use crate::common::{points_slice, put, put3, DomainArgs};
 use crate::errors::value_error;
 use crate::run::run;
 use numpy::{IntoPyArray, PyArrayMethods, PyReadonlyArray2};
@@ -122,12 +122,7 @@ pub fn _catalog<'py>(
     sample_seed: u64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let xyz = points_slice(&points)?;
-    let dom = DomainArgs {
-        lo,
-        hi,
-        periodic,
-        amplify: amplify_arg(amplify)?,
-    };
+    let dom = DomainArgs::from_py(lo, hi, periodic, amplify)?;
     let kind: SurveyKind = survey.parse().map_err(value_error)?;
     let on: Structure = on.parse().map_err(value_error)?;
     let route: Route = select.parse().map_err(value_error)?;

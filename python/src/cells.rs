@@ -1,6 +1,6 @@
 //! `cells`: every reported cell's numbers and its face table as flat arrays.
 
-use crate::common::{amplify_arg, points_slice, put, put3, DomainArgs};
+use crate::common::{points_slice, put, put3, DomainArgs};
 use crate::run::{run, Cancel};
 use numpy::PyReadonlyArray2;
 use pyo3::prelude::*;
@@ -232,12 +232,7 @@ pub fn _cells<'py>(
     polygons: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let xyz = points_slice(&points)?;
-    let dom = DomainArgs {
-        lo,
-        hi,
-        periodic,
-        amplify: amplify_arg(amplify)?,
-    };
+    let dom = DomainArgs::from_py(lo, hi, periodic, amplify)?;
     let want = CellsWant { faces, polygons };
     let n_seeds = xyz.len();
     let a = run(py, threads, |cancel| compute_cells(xyz, &dom, want, cancel))?;

@@ -45,6 +45,24 @@ pub struct DomainArgs {
 }
 
 impl DomainArgs {
+    /// The domain options as the Python wrappers pass them (`amplify` as `(factor, reading)`).
+    ///
+    /// # Errors
+    /// An unknown amplify reading (see [`amplify_arg`]).
+    pub fn from_py(
+        lo: Vec3,
+        hi: Vec3,
+        periodic: bool,
+        amplify: Option<(f64, String)>,
+    ) -> PyResult<DomainArgs> {
+        Ok(DomainArgs {
+            lo,
+            hi,
+            periodic,
+            amplify: amplify_arg(amplify)?,
+        })
+    }
+
     /// The analysis domain (the box the user gave).
     pub fn base(&self) -> Domain {
         if self.periodic {

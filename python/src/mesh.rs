@@ -1,7 +1,7 @@
 //! `mesh`: the welded face mesh of selected cells as VTK-ready arrays, and writing a mesh with
 //! the library's writers (`vorocosm::io::mesh::write_mesh_with`: atomic, metadata as FieldData).
 
-use crate::common::{amplify_arg, points_slice, put, put3, DomainArgs};
+use crate::common::{points_slice, put, put3, DomainArgs};
 use crate::errors::{to_py, value_error};
 use crate::run::{run, Cancel};
 use numpy::{PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
@@ -175,12 +175,7 @@ pub fn _mesh<'py>(
     faces_only: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let xyz = points_slice(&points)?;
-    let dom = DomainArgs {
-        lo,
-        hi,
-        periodic,
-        amplify: amplify_arg(amplify)?,
-    };
+    let dom = DomainArgs::from_py(lo, hi, periodic, amplify)?;
     let ids = match &select_ids {
         None => None,
         Some(a) => {
@@ -377,12 +372,7 @@ pub fn _write_mesh<'py>(
         cell_face_start: cell_start,
         ..Mesh::default()
     };
-    let dom = DomainArgs {
-        lo,
-        hi,
-        periodic,
-        amplify: amplify_arg(amplify)?,
-    };
+    let dom = DomainArgs::from_py(lo, hi, periodic, amplify)?;
     let meta = Metadata::new()
         .domain(&dom.base())
         .amplify(dom.amplify_factor())

@@ -1,7 +1,7 @@
 //! `sections`: exact plane sections (polygon table + vertices in CSR) and sphere sections
 //! (regions with solid angles, optionally their boundary arcs).
 
-use crate::common::{amplify_arg, points_slice, put, put3, DomainArgs};
+use crate::common::{points_slice, put, put3, DomainArgs};
 use crate::errors::value_error;
 use crate::run::{run, Cancel};
 use numpy::{IntoPyArray, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
@@ -186,12 +186,7 @@ pub fn _plane_sections<'py>(
     vertices: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let xyz = points_slice(&points)?;
-    let dom = DomainArgs {
-        lo,
-        hi,
-        periodic,
-        amplify: amplify_arg(amplify)?,
-    };
+    let dom = DomainArgs::from_py(lo, hi, periodic, amplify)?;
     let spec = match (planes, triples) {
         (Some(p), None) => PlaneSpec::Rows(rows4(&p, "planes")?),
         (None, Some(k)) => PlaneSpec::Triples(k, plane_seed),
@@ -237,12 +232,7 @@ pub fn _sphere_sections<'py>(
     arcs: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let xyz = points_slice(&points)?;
-    let dom = DomainArgs {
-        lo,
-        hi,
-        periodic,
-        amplify: amplify_arg(amplify)?,
-    };
+    let dom = DomainArgs::from_py(lo, hi, periodic, amplify)?;
     let rows = rows4(&spheres, "spheres")?;
     let a = run(py, threads, |c| compute_spheres(xyz, &dom, &rows, arcs, c))?;
     let d = PyDict::new(py);

@@ -1,7 +1,7 @@
 //! Seed generators: the command line's `--poisson N --seed S` and `--lattice KIND --per-side K`
 //! point sets, so that Python and the command line tessellate the same seeds.
 
-use crate::common::{amplify_arg, put3, DomainArgs};
+use crate::common::{put3, DomainArgs};
 use crate::errors::to_py;
 use crate::run::run;
 use pyo3::prelude::*;
@@ -21,12 +21,7 @@ pub fn _poisson<'py>(
     amplify: Option<(f64, String)>,
     seed: u64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let dom = DomainArgs {
-        lo,
-        hi,
-        periodic,
-        amplify: amplify_arg(amplify)?,
-    };
+    let dom = DomainArgs::from_py(lo, hi, periodic, amplify)?;
     let s = run(py, Some(1), |_| {
         let d = dom.domain()?;
         SeedSet::poisson(n, &d.bounds, seed)
@@ -50,12 +45,7 @@ pub fn _lattice<'py>(
     let kind: Lattice = kind
         .parse()
         .map_err(|e: String| pyo3::exceptions::PyValueError::new_err(e))?;
-    let dom = DomainArgs {
-        lo,
-        hi,
-        periodic,
-        amplify: amplify_arg(amplify)?,
-    };
+    let dom = DomainArgs::from_py(lo, hi, periodic, amplify)?;
     let d = dom.domain().map_err(to_py)?;
     let s = run(py, Some(1), |_| SeedSet::lattice(kind, k, &d.bounds))?;
     one_array(py, s)
