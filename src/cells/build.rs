@@ -1018,20 +1018,16 @@ impl Tessellation {
         // The searched cube of blocks (block coordinates, unwrapped) and its box with a margin.
         let pb = g.block_of(&p);
         let nb = [g.nb[0] as i64, g.nb[1] as i64, g.nb[2] as i64];
-        let cube = done.map(|k| {
-            let m = 1e-9 * scale;
+        // The box of the blocks within `k` of the seed's, shrunk by `m` on every side.
+        let searched_box = |k: i64, m: f64| -> (i64, Vec3, Vec3) {
             let lo: Vec3 = std::array::from_fn(|a| g.block_lo(a, pb[a] as i64 - k) + m);
             let hi: Vec3 = std::array::from_fn(|a| g.block_lo(a, pb[a] as i64 + k + 1) - m);
             (k, lo, hi)
-        });
+        };
+        let cube = done.map(|k| searched_box(k, 1e-9 * scale));
         // Outer box of the cube (margin outwards): a seed image outside it is not in the cube,
         // one inside is decided from its block as the grid placed it.
-        let outer = done.map(|k| {
-            let m = 1e-9 * scale;
-            let lo: Vec3 = std::array::from_fn(|a| g.block_lo(a, pb[a] as i64 - k) - m);
-            let hi: Vec3 = std::array::from_fn(|a| g.block_lo(a, pb[a] as i64 + k + 1) + m);
-            (k, lo, hi)
-        });
+        let outer = done.map(|k| searched_box(k, -1e-9 * scale));
         let in_cube = |q: &Vec3, sh: &[i32; 3], sl: &Vec3| -> bool {
             match &outer {
                 None => false,
