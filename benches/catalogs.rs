@@ -64,6 +64,7 @@ fn catalog(t: &Tessellation, amount: Amount) -> u64 {
             thick: 0.0,
             walls: false,
             seed: 1,
+            ..SampleParams::default()
         },
         survey: Survey::preset(SurveyKind::Box, b.center(), b, None, 0.0, &c).unwrap(),
         cosmology: c,

@@ -274,6 +274,28 @@ fn bad_input_exits_2_without_output() {
         ),
         (vec!["--density", "1", "--survey", "rc3"], "survey reaches"),
         (vec!["--density", "1", "--cosmology", "flat:om=3"], "Ω_m"),
+        // Huge counts: refused before anything is allocated or written (they aborted on an
+        // allocation of ~1 TB before), naming the memory limit.
+        (vec!["--galaxies", "1e12"], "fit (the memory limit"),
+        (vec!["--density", "1e12"], "fit (the memory limit"),
+        (
+            vec![
+                "--max-memory",
+                "120M",
+                "--galaxies",
+                "2e6",
+                "--select",
+                "paper",
+                "--lf",
+                "schechter",
+                "--mag-max",
+                "20",
+                "--target",
+                "10",
+            ],
+            "fit (the memory limit",
+        ),
+        (vec!["--galaxies", "-5"], "whole number"),
     ];
     for (extra, needle) in cases {
         let mut a: Vec<&str> = base.to_vec();

@@ -249,7 +249,8 @@ fn face_counts_are_area_proportional() {
 fn fixed_total_over_pieces_is_multinomial() {
     use statrs::distribution::{ChiSquared, ContinuousCDF};
     use vorocosm::catalogs::sample::total_piece_cells;
-    let n = 300_000u64;
+    // 65536 · 200 / 204800 = 64 cells per piece.
+    let n = 204_800u64;
     for (periodic, seed) in [(false, 11u64), (true, 12)] {
         let t = poisson(200, 10.0, seed, periodic);
         let piece = total_piece_cells(200, n);
@@ -404,4 +405,34 @@ fn face_streams_are_keyed_by_the_face() {
         }
     }
     assert!(shared > b.len() / 2);
+}
+
+/// `max_in_memory` bounds what a run holds at once: a fixed total that some cell must exceed
+/// (pigeonhole) is refused before any pass, a cell drawn above it stops the run, in both
+/// modes, and the collecting entry point counts the whole sample; below it nothing changes.
+#[test]
+fn runs_that_would_exceed_max_in_memory_are_refused() {
+    let t = poisson(50, 10.0, 3, false);
+    let p = |amount, max_in_memory| SampleParams {
+        amount,
+        max_in_memory,
+        ..SampleParams::default()
+    };
+    let err = |p: SampleParams| sample_galaxies(&t, &p).unwrap_err().to_string();
+    // 50 cells × 10 < 501: some cell must hold more than 10.
+    assert!(err(p(Amount::Total(501), 10)).contains("each cell, on average"));
+    // One cell above the cap (the counts are drawn before any galaxy is).
+    let e = err(p(Amount::Total(400), 9));
+    assert!(e.contains("cell") && e.contains("in memory"), "{e}");
+    let e = err(p(Amount::Density(100.0), 1000));
+    assert!(e.contains("density") && e.contains("cell"), "{e}");
+    // The collected sample as a whole.
+    let e = err(p(Amount::Total(400), 399));
+    assert!(e.contains("collected sample"), "{e}");
+    // At or below the caps: the same galaxies as with the default.
+    let a = sample_galaxies(&t, &p(Amount::Total(400), 400)).unwrap();
+    let b = sample_galaxies(&t, &p(Amount::Total(400), 1 << 26)).unwrap();
+    assert_eq!(a, b);
+    assert!(p(Amount::Total(1), 0).validate().is_err());
+    assert!(p(Amount::Total(1), u32::MAX as u64 + 1).validate().is_err());
 }

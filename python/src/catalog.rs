@@ -198,6 +198,7 @@ pub fn _catalog<'py>(
                 thick,
                 walls,
                 seed: sample_seed,
+                ..SampleParams::default()
             },
             survey,
             cosmology,

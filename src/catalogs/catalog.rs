@@ -330,6 +330,10 @@ pub fn collect_catalog_in(
 ) -> Result<(Vec<CatalogRow>, CatalogStats)> {
     let mut rows = Vec::new();
     let mut stats = visit_catalog_in(t, sel, cp, |r| {
+        let held = (rows.len() + r.len()) as u64;
+        if held > cp.sample.max_in_memory {
+            return Err(cp.sample.too_many(held, "the in-memory catalogue"));
+        }
         rows.extend_from_slice(r);
         Ok(())
     })?;

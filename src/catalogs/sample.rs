@@ -127,7 +127,16 @@ pub struct SampleParams {
     pub walls: bool,
     /// RNG seed.
     pub seed: u64,
+    /// The most galaxies a run may hold in memory at once (galaxies, not bytes): one cell's
+    /// galaxies are drawn together, and a catalogue's in-memory routes
+    /// ([`crate::catalogs::catalog::collect_catalog`]) keep every row. A run that would exceed
+    /// it stops with [`Error::InvalidParameter`] before it allocates, instead of exhausting
+    /// memory; the command line derives it from the memory limit. At most `u32::MAX`.
+    pub max_in_memory: u64,
 }
+
+/// Default of [`SampleParams::max_in_memory`]: 2^26 galaxies (≈ 6.4 GB of [`Galaxy`] records).
+pub const DEFAULT_MAX_IN_MEMORY: u64 = 1 << 26;
 
 impl Default for SampleParams {
     /// Thin faces, one galaxy per unit area, walls excluded, the project's default RNG seed.
@@ -138,6 +147,7 @@ impl Default for SampleParams {
             thick: 0.0,
             walls: false,
             seed: crate::config::DEFAULT_RNG_SEED,
+            max_in_memory: DEFAULT_MAX_IN_MEMORY,
         }
     }
 }
@@ -146,9 +156,15 @@ impl SampleParams {
     /// Checks the parameters.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] for σ < 0 or not finite, or a density that is not positive
-    /// and finite.
+    /// [`Error::InvalidParameter`] for σ < 0 or not finite, a density that is not positive
+    /// and finite, or `max_in_memory` outside 1 ..= `u32::MAX`.
     pub fn validate(&self) -> Result<()> {
+        if self.max_in_memory == 0 || self.max_in_memory > u32::MAX as u64 {
+            return Err(Error::param(
+                "max_in_memory",
+                format!("must be in 1 ..= {}, got {}", u32::MAX, self.max_in_memory),
+            ));
+        }
         if !(self.thick.is_finite() && self.thick >= 0.0) {
             return Err(Error::param(
                 "thick",
@@ -164,6 +180,22 @@ impl SampleParams {
             }
         }
         Ok(())
+    }
+
+    /// The error of a run that would hold `n` galaxies in memory at once (`what`: where).
+    pub fn too_many(&self, n: u64, what: &str) -> Error {
+        let (name, fix) = match self.amount {
+            Amount::Density(_) => ("density", "a lower density"),
+            Amount::Total(_) => ("galaxies", "fewer galaxies"),
+        };
+        Error::param(
+            name,
+            format!(
+                "{what} would hold {n} galaxies in memory at once, more than the {} that fit \
+                 (the memory limit; see --max-memory): use {fix} or more seeds",
+                self.max_in_memory
+            ),
+        )
     }
 }
 
@@ -787,6 +819,10 @@ where
                                     }
                                     let mut rng = Pcg64::seed_from_u64(e.key);
                                     let n = poisson(d * e.measure, &mut rng);
+                                    let held = (out.len() as u64).saturating_add(n);
+                                    if held > p.max_in_memory {
+                                        return Err(p.too_many(held, &format!("cell {}", c.id)));
+                                    }
                                     sample_element(
                                         e,
                                         ce.points(e),
@@ -797,16 +833,17 @@ where
                                         out,
                                     );
                                 }
-                                (
+                                Ok((
                                     ce.elems.len() as u64,
                                     m.value(),
                                     out.len() as u64,
                                     transform(out),
-                                )
+                                ))
                             })
                         })
                     },
-                    |(ne, m, ng, g)| {
+                    |r| {
+                        let (ne, m, ng, g) = r?;
                         stats.cells += 1;
                         stats.elements += ne;
                         total.add(m);
@@ -816,7 +853,7 @@ where
                 )?;
                 let per_cell = (stats.galaxies - before) as f64 / (end - at) as f64;
                 piece = ((GALAXY_CHUNK as f64 / per_cell.max(1e-9)) as usize)
-                    .clamp(64, crate::config::STREAM_CHUNK);
+                    .clamp(MIN_PIECE_CELLS, crate::config::STREAM_CHUNK);
                 at = end;
             }
             stats.total_measure = total.value();
@@ -825,6 +862,13 @@ where
         Amount::Total(0) => {}
         Amount::Total(n_total) => {
             let ids = t.selection_ids(sel, Order::Id)?;
+            // Some cell would hold more than max_in_memory (pigeonhole): refuse before any pass.
+            if n_total > p.max_in_memory.saturating_mul(ids.len() as u64) {
+                return Err(p.too_many(
+                    n_total.div_ceil(ids.len().max(1) as u64),
+                    "each cell, on average,",
+                ));
+            }
             let piece = total_piece_cells(ids.len(), n_total);
             // The first pass (the total measure) keeps the elements of its first pieces while
             // they fit in FIXED_TOTAL_CACHE_BYTES, so those cells are computed once.
@@ -853,7 +897,19 @@ where
                               stats: &mut SampleStats,
                               sink: &mut S|
              -> Result<()> {
+                if k > p.max_in_memory.saturating_mul(pc.cells.len() as u64) {
+                    return Err(p.too_many(
+                        k.div_ceil(pc.cells.len().max(1) as u64),
+                        "a cell, on average over its piece,",
+                    ));
+                }
                 let counts = split_piece(&pc, k, p.seed);
+                for (ce, ks) in pc.cells.iter().zip(&counts) {
+                    let held = ks.iter().fold(0u64, |a, &b| a.saturating_add(b));
+                    if held > p.max_in_memory {
+                        return Err(p.too_many(held, &format!("cell {}", ce.cell)));
+                    }
+                }
                 let out: Vec<(u64, u64, T)> = pc
                     .cells
                     .par_iter()
@@ -1032,13 +1088,18 @@ fn first_pass(
 }
 
 /// Cells per piece of a fixed-total run on `cells` cells with `n` galaxies: about
-/// [`GALAXY_CHUNK`] galaxies per piece, between 64 and [`crate::config::STREAM_CHUNK`] cells. It
+/// [`GALAXY_CHUNK`] galaxies per piece, between [`MIN_PIECE_CELLS`] and [`crate::config::STREAM_CHUNK`] cells. It
 /// depends only on the two counts (never on the thread count), so the pieces — and the
 /// catalog — are the same for any number of threads.
 pub fn total_piece_cells(cells: usize, n: u64) -> usize {
     let per = (GALAXY_CHUNK as f64 * cells as f64 / n.max(1) as f64).floor();
-    (per.min(crate::config::STREAM_CHUNK as f64) as usize).max(64)
+    (per.min(crate::config::STREAM_CHUNK as f64) as usize).max(MIN_PIECE_CELLS)
 }
+
+/// Fewest cells of a piece ([`total_piece_cells`], and the density mode's adaptive pieces):
+/// a piece holds about [`GALAXY_CHUNK`] galaxies, or this many cells when a cell holds more
+/// (so a piece in flight holds at most this many cells' galaxies).
+pub const MIN_PIECE_CELLS: usize = 8;
 
 /// The elements of one piece of consecutive cells (id order) of a fixed-total run.
 struct Piece {
@@ -1160,6 +1221,10 @@ pub fn sample_galaxies(t: &Tessellation, p: &SampleParams) -> Result<Vec<Galaxy>
         p,
         |_, _| true,
         |g| {
+            let held = (all.len() + g.len()) as u64;
+            if held > p.max_in_memory {
+                return Err(p.too_many(held, "the collected sample"));
+            }
             all.extend_from_slice(g);
             Ok(())
         },

@@ -11,7 +11,7 @@ use vorocosm::catalogs::catalog::{
 };
 use vorocosm::catalogs::mags::{Photometry, Route, DEFAULT_ABS_MAX, DEFAULT_ABS_MIN};
 use vorocosm::catalogs::real::{cell_on_boundary, read_columns};
-use vorocosm::catalogs::sample::{mix, Amount, SampleParams, Structure};
+use vorocosm::catalogs::sample::{mix, Amount, SampleParams, Structure, MIN_PIECE_CELLS};
 use vorocosm::catalogs::survey::{Survey, SurveyKind};
 use vorocosm::cells::{Order, Selection};
 use vorocosm::cosmo::LuminosityFunction;
@@ -50,7 +50,7 @@ pub struct CatalogArgs {
     pub density: Option<f64>,
     /// Exactly N galaxies on the structure of the reported cells (multinomial), before the
     /// survey and photometric cuts. (Neither --density nor --galaxies: only --volumes.)
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = super::limits::count_u64::<0>, allow_hyphen_values = true)]
     pub galaxies: Option<u64>,
     /// Thick structures: Gaussian offset σ (length unit) across faces / around edges and
     /// vertices.
@@ -169,6 +169,31 @@ pub fn run(a: CatalogArgs) -> anyhow::Result<()> {
     pool.install(|| run_in_pool(a, threads))
 }
 
+/// Bytes one galaxy takes while it is held (its sampled record, its catalogue row and its
+/// encoded text row, with vector growth slack).
+const BYTES_PER_GALAXY_HELD: u64 = 2
+    * (std::mem::size_of::<vorocosm::catalogs::sample::Galaxy>()
+        + 2 * std::mem::size_of::<CatalogRow>()
+        + 128) as u64;
+
+/// [`SampleParams::max_in_memory`] for this run: the memory left after the tessellation's
+/// `need`, over the bytes of a held galaxy. An in-memory route holds the whole catalogue once;
+/// a streaming run holds one cell's galaxies per worker thread plus a piece of up to
+/// [`MIN_PIECE_CELLS`] cells' rows waiting to be written. No limit detected: the library's
+/// default.
+fn galaxies_in_memory(need: &super::limits::MemoryNeed, in_memory: bool, threads: usize) -> u64 {
+    let Some(lim) = super::limits::memory_limit(super::global().max_memory) else {
+        return vorocosm::catalogs::sample::DEFAULT_MAX_IN_MEMORY;
+    };
+    let free = lim.bytes.saturating_sub(need.total());
+    let held = if in_memory {
+        1
+    } else {
+        (MIN_PIECE_CELLS + threads) as u64
+    };
+    (free / (BYTES_PER_GALAXY_HELD * held)).clamp(1, u32::MAX as u64)
+}
+
 /// The run's metadata (io Metadata: version, command, RNG seed, domain, amplify, length unit)
 /// with the catalog's own keys, for the table headers and the summary.
 fn catalog_meta(
@@ -283,6 +308,10 @@ fn run_in_pool(a: CatalogArgs, threads: usize) -> anyhow::Result<()> {
     if a.lat_bands.is_some() && kind != SurveyKind::Rc3 {
         bail!("--lat-bands applies to --survey rc3");
     }
+    let need = a.sd.memory_need()?;
+    super::common::check_memory(&need)?;
+    let in_memory = (route == Route::Paper && photometry.is_some()) || a.lat_bands.is_some();
+    let max_in_memory = galaxies_in_memory(&need, in_memory, threads);
     let progress = super::progress::Progress::start();
     let (t, ids, id_column) = a.sd.tessellation_with_ids(&progress)?;
     let ids = ids.as_deref();
@@ -309,6 +338,7 @@ fn run_in_pool(a: CatalogArgs, threads: usize) -> anyhow::Result<()> {
         seed: a
             .sample_seed
             .unwrap_or_else(|| mix(&[a.sd.seed, 0x0063_6174_616c_6f67])),
+        max_in_memory,
     };
     let cp = CatalogParams {
         sample,
@@ -353,7 +383,6 @@ fn run_in_pool(a: CatalogArgs, threads: usize) -> anyhow::Result<()> {
     };
     let z_cap = cp.cosmology.redshift(r_cap).unwrap_or(1.0) * (1.0 + 1e-9);
     let mut zacc = RedshiftAcc::new(z_cap, 40);
-    let in_memory = (route == Route::Paper && photometry.is_some()) || a.lat_bands.is_some();
     let stats = if in_memory {
         let (rows, st) = collect_catalog(&t, &cp, a.target, a.lat_bands)?;
         if let Some(w) = writer.as_mut() {

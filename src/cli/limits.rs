@@ -40,6 +40,12 @@ pub fn count<const MIN: u64>(s: &str) -> Result<usize, String> {
     usize::try_from(v).map_err(|_| format!("too large (at most {})", usize::MAX))
 }
 
+/// [`count`] as a `u64` (counts that are not array lengths, e.g. galaxies): `1e10` accepted,
+/// at least `MIN`, at most `u64::MAX`.
+pub fn count_u64<const MIN: u64>(s: &str) -> Result<u64, String> {
+    parse_whole(s, MIN)
+}
+
 /// Parses an RNG seed: a whole number in 0 ..= 18446744073709551615.
 pub fn rng_seed(s: &str) -> Result<u64, String> {
     parse_whole(s, 0)

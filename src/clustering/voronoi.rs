@@ -148,6 +148,7 @@ pub fn structure_points(
             thick,
             walls: false,
             seed: seed ^ 0x005e_ed0f_6a1a,
+            ..SampleParams::default()
         },
     )?;
     let p = wrapped_points(&g, cfg.side)?;
@@ -297,6 +298,7 @@ pub fn vertex_pair_correlation(
             thick: 0.0,
             walls: false,
             seed,
+            ..SampleParams::default()
         },
     )?;
     g.sort_by_key(|g| g.key);

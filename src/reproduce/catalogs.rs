@@ -164,6 +164,7 @@ pub fn run_catalogs(
         thick: 0.0,
         walls: false,
         seed: mix(&[seed, tag]),
+        ..SampleParams::default()
     };
     let phot = |m_max: f64, route: Route| Photometry {
         lf,
@@ -441,6 +442,7 @@ fn sdss_vs_mock(path: &Path, seed: u64, dir: &Path) -> Result<Vec<ZRow>> {
         thick: 0.0,
         walls: false,
         seed: mix(&[seed, 3]),
+        ..SampleParams::default()
     };
     let mut cand: Vec<(f64, f64, f64, f64, u64)> = Vec::new();
     visit_galaxies(
