@@ -284,6 +284,11 @@ def main():
             f.write(f"{rnd.gammavariate(5, 0.2) * 1e300!r}\n")
     with open(W("const.csv"), "w") as f:
         f.write("v\n" + "1.5\n" * 100)
+    # A galaxy catalogue for corr: 3000 uniform points in [0, 10)^3.
+    with open(W("gal.csv"), "w") as f:
+        f.write("x,y,z\n")
+        for _ in range(3000):
+            f.write(",".join(repr(10 * rnd.random()) for _ in range(3)) + "\n")
     for name, cfg in [("cfg_array.json", [1, 2]), ("cfg_unknown.json", {"sedd": 1}),
                       ("cfg_batches.json", {"statistics_seeds": 1000, "batches": 5000, "validate_seeds": 100,
                                             "section_seeds": 500, "section_triples": 1, "mesh_seeds": 20}),
@@ -558,6 +563,53 @@ def main():
     if have_fits:
         add("message", ["lf", "sample-nz", "--data", W("random.bin"), "--summary"])
     add("message", ["lf", "sample-nz", "--data", W("nosuch.fits"), "--summary"])
+
+    # ---- 8. catalog, lattice and corr (the sub-commands added after the sweep was written):
+    # huge counts refused before allocating (they aborted before), bad values, output faults.
+    CAT = ["catalog", "--poisson", "1000", "--side", "10"]
+    LAT = ["lattice", "--poisson", "1000", "--side", "10", "--pixels", "40"]
+    COR = ["corr", "--data", W("gal.csv"), "--side", "10", "--rmin", "0.1", "--rmax", "2", "--nbins", "5"]
+    for extra in (["--galaxies", "1e12"], ["--density", "1e12"], ["--galaxies", "-5"], ["--density", "nan"],
+                  ["--density", "1", "--thick", "-1"], ["--density", "1", "--radio", "0"],
+                  ["--density", "1", "--survey", "nosuch"], ["--density", "1", "--observer", "nan,1,1"],
+                  ["--max-memory", "120M", "--galaxies", "2e6", "--select", "paper", "--lf", "schechter",
+                   "--mag-max", "20", "--target", "10"]):
+        add("sizes", CAT + extra + ["--out", W("cat.csv")], no_files=[W("cat.csv")])
+    for extra in (["--triples", "1000000000", "--compare", "--summary"], ["--pixels", "1e12", "--summary"],
+                  ["--pixels", "1", "--summary"], ["--pixels", "nan", "--summary"],
+                  ["--pixels", "100000", "--summary"], ["--sphere", "5,5,5,-1", "--compare", "--summary"],
+                  ["--plane", "0,0,0,1", "--compare", "--summary"], ["--galaxies", "10", "--summary"]):
+        add("sizes", LAT[:-1] + (extra if extra[0] == "--pixels" else ["40"] + extra))
+    for extra in (["--random-factor", "1e9"], ["--random-factor", "2", "--jackknife", "100000"],
+                  ["--random-factor", "0"], ["--random-factor", "nan"]):
+        add("sizes", COR + extra + ["--out", W("xi.csv")], no_files=[W("xi.csv")])
+    add("sizes", COR[:-1] + ["1000000000", "--random-factor", "2", "--out", W("xi.csv")], no_files=[W("xi.csv")])
+    add("sizes", ["corr", "--data", W("gal.csv"), "--side", "10", "--periodic", "--rmin", "0.1", "--rmax", "6",
+                  "--nbins", "5", "--summary"])
+    for f in ["random.bin", "empty.csv", "header_only.csv", "nan.csv", "nosuchfile.csv"]:
+        add("message", ["corr", "--data", W(f), "--side", "10", "--rmin", "0.1", "--rmax", "2", "--nbins", "5",
+                        "--random-factor", "2", "--summary"])
+        add("message", CAT[:1] + ["--seeds", W(f), "--side", "1", "--density", "1", "--summary"])
+    for cmd in (CAT + ["--density", "1", "--summary"], CAT + ["--density", "1", "--out", "-"],
+                LAT + ["--summary"], COR + ["--random-factor", "2", "--summary"],
+                COR + ["--random-factor", "2", "--out", "-"]):
+        add("stdout", cmd, stdout="full", expect="err")
+        add("stdout", cmd, stdout="closed", expect="pipe")
+    add("files", CAT + ["--density", "1", "--out", "/dev/full"])
+    add("files", CAT + ["--density", "1", "--out", W("nodir/cat.csv")])
+    add("files", LAT + ["--out-dir", "/dev/full"])
+    add("files", LAT + ["--faces-out", "/dev/full"])
+    add("files", COR + ["--random-factor", "2", "--out", "/dev/full"])
+    if have_full:
+        F = lambda n: os.path.join(full, n)
+        add("files", CAT[:2] + ["20000", "--side", "20", "--density", "3", "--out", F("cat.csv")],
+            no_files=[F("cat.csv")])
+        add("files", LAT[:2] + ["20000", "--side", "10", "--pixels", "100", "--faces-out", F("lat.csv"),
+                                "--out-dir", F("lat")], no_files=[F("lat.csv"), F("lat")])
+        add("files", COR[:-1] + ["2000", "--random-factor", "2", "--out", F("xi.csv")], no_files=[F("xi.csv")])
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        add("signal", CAT[:2] + ["300000", "--side", "60", "--density", "3", "--out", W("catsig.csv")], sig=sig,
+            no_files=[W("catsig.csv")], timeout=30, sig_after=2.0)
 
     if a.k:
         cases = [c for c in cases if a.k in c.name()]

@@ -184,6 +184,16 @@ fn bad_input_is_one_line_exit_2_and_no_file() {
         (&data, "--rmin 1 --rmax 2 --nbins 4".into()),
         // no bins
         (&data, "--periodic --side 10".into()),
+        // huge sizes: refused before anything is generated (they aborted on allocation before)
+        (&data, format!("{periodic} --nbins 1000000000")),
+        (
+            &data,
+            "--side 10 --rmin 1 --rmax 2 --nbins 4 --random-factor 1e12".into(),
+        ),
+        (
+            &data,
+            "--side 10 --rmin 1 --rmax 2 --nbins 4 --random-factor 2 --jackknife 100000".into(),
+        ),
     ];
     for (file, rest) in &cases {
         let mut args = vec!["--data", file.to_str().unwrap()];
@@ -201,5 +211,51 @@ fn bad_input_is_one_line_exit_2_and_no_file() {
             .filter(|e| e.file_name().to_string_lossy().contains("xi"))
             .collect();
         assert!(leftovers.is_empty(), "{c:?}: {leftovers:?}");
+    }
+}
+
+/// `--out -` is standard output (it wrote a file named `-` before), and a full stdout is an
+/// error, not a silent success.
+#[test]
+fn out_dash_is_stdout_and_a_full_stdout_fails() {
+    let d = dir("dash");
+    let data = d.join("box.csv");
+    write_points(&data, 300, 10.0, "");
+    let args = [
+        "corr",
+        "--data",
+        data.to_str().unwrap(),
+        "--periodic",
+        "--side",
+        "10",
+        "--rmin",
+        "1",
+        "--rmax",
+        "2",
+        "--nbins",
+        "4",
+        "--out",
+        "-",
+    ];
+    let r = Command::new(env!("CARGO_BIN_EXE_vorocosm"))
+        .args(args)
+        .current_dir(&d)
+        .output()
+        .unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let text = String::from_utf8_lossy(&r.stdout);
+    assert!(text.contains("rmin,rmax,ravg,npairs"), "{text}");
+    assert!(!d.join("-").exists(), "wrote a file named '-'");
+    if let Ok(full) = std::fs::File::create("/dev/full") {
+        for extra in [&["--summary"][..], &[][..]] {
+            let r = Command::new(env!("CARGO_BIN_EXE_vorocosm"))
+                .args(args)
+                .args(extra)
+                .current_dir(&d)
+                .stdout(full.try_clone().unwrap())
+                .output()
+                .unwrap();
+            assert_eq!(r.status.code(), Some(2), "{extra:?}");
+        }
     }
 }

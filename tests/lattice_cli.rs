@@ -165,6 +165,11 @@ fn bad_input_exits_2_with_one_line_and_no_files() {
         (vec!["--pixels", "100000", "--max-memory", "512M"], "GB"),
         (vec!["--pixels", "50", "--thick", "-1"], "sigma"),
         (vec!["--pixels", "50", "--galaxies", "5"], "--slice"),
+        // A billion random triples: refused by the memory check (it aborted on allocation).
+        (
+            vec!["--pixels", "50", "--triples", "1000000000", "--compare"],
+            "planes",
+        ),
     ];
     let dir = tmp("bad-out");
     for (extra, needle) in cases {

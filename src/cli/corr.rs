@@ -211,11 +211,14 @@ fn bins_of(a: &CorrArgs) -> anyhow::Result<Bins> {
     })
 }
 
-/// Writes `bytes` to `path` atomically (no partial file is left if writing fails).
+/// Writes `bytes` to `path` atomically (no partial file is left if writing fails), or to
+/// standard output for `-` (flushed, so a full or closed stdout is an error).
 fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     use std::io::Write;
-    vorocosm::io::output::write_atomic(path, |f| f.write_all(bytes).map_err(|e| f.io_error(e)))
-        .with_context(|| format!("writing {}", path.display()))
+    let mut o = vorocosm::io::output::Output::create(path)?;
+    o.write_all(bytes).map_err(|e| o.io_error(e))?;
+    o.commit()?;
+    Ok(())
 }
 
 fn table(res: &XiResult, header: &str, data: &Points) -> String {
@@ -267,8 +270,49 @@ pub fn run(a: CorrArgs) -> anyhow::Result<()> {
     pool.install(|| run_in_pool(&a, threads))
 }
 
+/// Bytes per catalogue point while counting: coordinates, weight and region label, the
+/// grid's sorted copy and the labelled copy a jackknife makes, with growth slack.
+const CORR_BYTES_PER_POINT: u128 = 160;
+
+/// Refuses, before anything is generated or counted, a run whose points (data, second data,
+/// randoms) and jackknife pair matrices (K² × bins per pair count, DD, DR, RR and the
+/// leave-one-out sums) would not fit in the memory limit.
+fn check_corr_memory(
+    n_points: u128,
+    n_randoms: u128,
+    k: usize,
+    nbins: usize,
+) -> anyhow::Result<()> {
+    let mut need = super::limits::MemoryNeed::default();
+    need.add(
+        n_points * CORR_BYTES_PER_POINT,
+        format!("{n_points} catalogue points"),
+    );
+    need.add(
+        n_randoms * CORR_BYTES_PER_POINT,
+        format!("{n_randoms} randoms"),
+    );
+    if k > 1 {
+        let kk = k as u128;
+        need.add(
+            4 * kk * kk * nbins as u128 * 8,
+            format!("the {k}² × {nbins} jackknife pair matrices"),
+        );
+    }
+    super::common::check_memory(&need)
+}
+
 fn run_in_pool(a: &CorrArgs, threads: usize) -> anyhow::Result<()> {
+    if let Some(n) = a.nbins {
+        super::limits::at_most("--nbins", n, super::limits::MAX_BINS, "histogram bins")?;
+    }
     let bins = bins_of(a)?;
+    super::limits::at_most(
+        "bins",
+        bins.nbins(),
+        super::limits::MAX_BINS,
+        "histogram bins",
+    )?;
     let bx = the_box(a)?;
     if a.periodic && bx.is_none() {
         bail!("--periodic needs the box: --side L or --box x0,y0,z0,x1,y1,z1");
@@ -303,6 +347,15 @@ fn run_in_pool(a: &CorrArgs, threads: usize) -> anyhow::Result<()> {
             threads,
         );
     }
+    let k = a.jackknife.unwrap_or(1);
+    let n_data = (data.points.len() + data2.as_ref().map_or(0, |d| d.points.len())) as u128;
+    let n_generated = match (&a.randoms, a.random_factor) {
+        (None, Some(f)) if f.is_finite() && f > 0.0 => {
+            ((data.points.len() as f64) * f).round().max(1.0) as u128
+        }
+        _ => 0,
+    };
+    check_corr_memory(n_data, n_generated, k, bins.nbins())?;
     let mut randoms = match (&a.randoms, a.random_factor) {
         (Some(p), _) => Some(read_catalog(p, a)?),
         (None, Some(k)) => {
@@ -346,7 +399,6 @@ fn run_in_pool(a: &CorrArgs, threads: usize) -> anyhow::Result<()> {
         Estimator::Natural
     });
     // Jackknife labels.
-    let k = a.jackknife.unwrap_or(1);
     if k == 0 {
         bail!("--jackknife needs at least 1 region");
     }
@@ -498,7 +550,7 @@ fn run_in_pool(a: &CorrArgs, threads: usize) -> anyhow::Result<()> {
             "dd_pairs_per_second": pairs as f64 / res.seconds[0].max(1e-12),
             "fit": res.fit.as_ref().and_then(|f| f.as_ref().ok()),
         });
-        println!("{}", serde_json::to_string_pretty(&json)?);
+        super::output::print_json(&json)?;
     }
     Ok(())
 }
@@ -556,7 +608,7 @@ fn counts_only(
             "seconds": secs,
             "pairs_per_second": pairs as f64 / secs.max(1e-12),
         });
-        println!("{}", serde_json::to_string_pretty(&json)?);
+        super::output::print_json(&json)?;
     }
     Ok(())
 }

@@ -247,7 +247,20 @@ pub fn run(a: LatticeArgs) -> anyhow::Result<()> {
     if let Some(p) = &a.faces_out {
         TableFormat::resolve(p, super::output::table_format(p, a.format))?;
     }
-    common::check_memory(&a.sd.memory_need()?)?;
+    if planes_mode {
+        // The planes, their exact sections in flight (as `section`) and one label per pixel
+        // of each plane's lattice section, refused before the random triples are drawn.
+        let n_planes = 3 * a.triples.unwrap_or(0) as u128 + a.plane.len() as u128;
+        let mut need = super::section::section_need(&a.sd, n_planes)?;
+        let px: u128 = pixels.iter().map(|&p| p as u128 * p as u128).sum();
+        need.add(
+            n_planes * px * 8,
+            format!("{n_planes} planes of pixel sections"),
+        );
+        common::check_memory(&need)?;
+    } else {
+        common::check_memory(&a.sd.memory_need()?)?;
+    }
     // The global --max-memory (else the detected available memory) bounds every lattice array.
     let limit = super::limits::memory_limit(super::global().max_memory)
         .map(|l| l.bytes)

@@ -66,7 +66,7 @@ pub struct SectionArgs {
 /// Memory of one chunk of sectioned cells: polygons per plane bounded by 2.06 n^{2/3} (the
 /// largest cross-section of a box, √2 L², over the mean section area 0.687 λ^{-2/3}) at
 /// ~220 B per polygon (record and vertices), and 32 B per plane.
-fn section_need(sd: &SeedDomainArgs, planes: u128) -> anyhow::Result<MemoryNeed> {
+pub(crate) fn section_need(sd: &SeedDomainArgs, planes: u128) -> anyhow::Result<MemoryNeed> {
     let mut m = sd.memory_need()?;
     let n = sd.seed_count()? as f64;
     let chunk = (vorocosm::config::STREAM_CHUNK as f64 / n).min(1.0);
