@@ -13,12 +13,11 @@ use numpy::{
 };
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use vorocosm::clustering::randoms::{box_regions, factor_regions, random_box};
+use vorocosm::clustering::catalogue::{xi_of_catalogue, Catalogue, Randoms, XiRequest};
 use vorocosm::clustering::{
-    correlate, count_pairs_auto, count_pairs_cross, Analysis, Bins, Boundary, CountParams,
-    Estimator, PairCounts, Points, PAIRCOUNT_REFINE,
+    count_pairs_auto, count_pairs_cross, Bins, Boundary, CountParams, Estimator, PairCounts,
+    Points, PAIRCOUNT_REFINE,
 };
-use vorocosm::Error;
 
 /// An `(N, 3)` float64 array (C-contiguous, as the Python layer passes it) and optional weights
 /// as the library's catalogue.
@@ -196,10 +195,12 @@ pub fn _pair_counts<'py>(
     Ok(d)
 }
 
-/// ξ(r) of a catalogue (`vorocosm corr`): DD, DR, RR as needed, the natural or Landy–Szalay
-/// estimator, jackknife errors and the power-law fit.
+/// ξ(r) of a catalogue (`vorocosm corr`, through the same library entry point
+/// [`xi_of_catalogue`]): DD, DR, RR as needed, the natural or Landy–Szalay estimator, jackknife
+/// errors and the power-law fit. `sky`: the arrays' columns are ra, dec (degrees) and redshift
+/// (the command line's `--sky`).
 #[pyfunction]
-#[pyo3(signature = (data, edges, data2, randoms, w, w2, wr, bx, periodic, estimator, random_factor, seed, jackknife, fit, threads))]
+#[pyo3(signature = (data, edges, data2, randoms, w, w2, wr, bx, periodic, estimator, random_factor, seed, jackknife, fit, threads, sky=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn _xi<'py>(
     py: Python<'py>,
@@ -218,22 +219,36 @@ pub fn _xi<'py>(
     jackknife: usize,
     fit: Option<(f64, f64)>,
     threads: Option<usize>,
+    sky: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let bins = Bins::from_edges(edges).map_err(crate::errors::to_py)?;
-    let b = boundary(bx, periodic)?;
-    let weighted = w.is_some();
-    let mut data = catalogue("data", &data, w.as_ref())?;
-    let mut data2 = match &data2 {
-        Some(p) => Some(catalogue("data2", p, w2.as_ref())?),
-        None => None,
+    // As a catalogue: Cartesian x, y, z, or with `sky` ra, dec, z.
+    let cat = |what: &str,
+               p: &PyReadonlyArray2<'py, f64>,
+               w: Option<&PyReadonlyArray1<'py, f64>>|
+     -> PyResult<Catalogue> {
+        let pts = catalogue(what, p, w)?;
+        if sky {
+            Catalogue::from_sky(pts.x, pts.y, pts.z, pts.w)
+                .map_err(|e| value_error(format!("{what}: {e}")))
+        } else {
+            Ok(Catalogue::cartesian(pts))
+        }
     };
-    let mut randoms = match &randoms {
-        Some(p) => Some(catalogue("randoms", p, wr.as_ref())?),
-        None => None,
-    };
-    if randoms.is_some() && random_factor.is_some() {
-        return Err(value_error("give randoms or random_factor, not both"));
+    if sky && periodic {
+        return Err(value_error("periodic does not apply to sky catalogues"));
     }
+    let data = cat("data", &data, w.as_ref())?;
+    let data2 = match &data2 {
+        Some(p) => Some(cat("data2", p, w2.as_ref())?),
+        None => None,
+    };
+    let randoms = match (&randoms, random_factor) {
+        (Some(_), Some(_)) => return Err(value_error("give randoms or random_factor, not both")),
+        (Some(p), None) => Randoms::Given(cat("randoms", p, wr.as_ref())?),
+        (None, Some(k)) => Randoms::Factor(k),
+        (None, None) => Randoms::None,
+    };
     if let Some((lo, hi)) = fit {
         if lo.partial_cmp(&hi) != Some(std::cmp::Ordering::Less) {
             return Err(value_error("fit needs (rmin, rmax) with rmin < rmax"));
@@ -245,75 +260,20 @@ pub fn _xi<'py>(
     let estimator: Option<Estimator> = estimator
         .map(|s| s.parse().map_err(value_error))
         .transpose()?;
+    let b = boundary(bx, periodic)?;
     check_half_period(&bins, &b)?;
-    let r = run(py, threads, |_| {
-        if let Some(k) = random_factor {
-            if !(k.is_finite() && k > 0.0) {
-                return Err(Error::param(
-                    "random_factor",
-                    format!("must be positive, got {k}"),
-                ));
-            }
-            let (lo, hi) = bx.ok_or_else(|| {
-                Error::param(
-                    "random_factor",
-                    "random_factor with Cartesian data needs the box (box=L or (lo, hi))",
-                )
-            })?;
-            let n = ((data.len() as f64) * k).round().max(1.0) as usize;
-            let mut p = random_box(n, lo, hi, seed)?;
-            if weighted {
-                p.w = Some(vec![1.0; n]);
-            }
-            randoms = Some(p);
-        }
-        let estimator = estimator.unwrap_or(match (&randoms, &data2) {
-            (Some(_), None) => Estimator::LandySzalay,
-            _ => Estimator::Natural,
-        });
-        if jackknife > 1 {
-            // The command line's box regions: the box, else the bounds of data and randoms.
-            let (lo, hi) = match bx {
-                Some(b) => b,
-                None => {
-                    let (mut lo, mut hi) = data.bounds().unwrap_or(([0.0; 3], [1.0; 3]));
-                    for s in std::iter::once(&data).chain(randoms.as_ref()) {
-                        if let Some((l, h)) = s.bounds() {
-                            for a in 0..3 {
-                                lo[a] = lo[a].min(l[a]);
-                                hi[a] = hi[a].max(h[a]);
-                            }
-                        }
-                    }
-                    (lo, hi)
-                }
-            };
-            let f = factor_regions(jackknife);
-            let lab = |p: &Points| box_regions(p, lo, hi, f);
-            data = data.clone().with_regions(lab(&data))?;
-            if let Some(r) = randoms.as_mut() {
-                *r = r.clone().with_regions(lab(r))?;
-            }
-            if let Some(d2) = data2.as_mut() {
-                *d2 = d2.clone().with_regions(lab(d2))?;
-            }
-        }
-        let analysis = Analysis {
-            bins: bins.clone(),
-            estimator,
-            boundary: b,
-            jackknife,
-            fit,
-            refine: PAIRCOUNT_REFINE,
-        };
-        let res = correlate(&data, data2.as_ref(), randoms.as_ref(), &analysis)?;
-        if let Some(Err(e)) = &res.fit {
-            return Err(Error::Numerical(format!("power-law fit: {e}")));
-        }
-        let n_randoms = randoms.as_ref().map_or(0, |r| r.len());
-        Ok((res, estimator, n_randoms, data.weight_sums()))
-    })?;
-    let (res, estimator, n_randoms, (s1, s2)) = r;
+    let req = XiRequest {
+        bins: bins.clone(),
+        bx,
+        periodic,
+        estimator,
+        jackknife,
+        fit,
+        seed,
+    };
+    let out = run(py, threads, |_| xi_of_catalogue(data, data2, randoms, &req))?;
+    let (res, estimator, n_randoms, (s1, s2)) =
+        (&out.result, out.estimator, out.n_randoms, out.weight_sums);
     let d = PyDict::new(py);
     put_counts(&d, "", &res.dd)?;
     let nb = bins.nbins();

@@ -73,6 +73,36 @@ def test_xi_equals_the_command_line_bit_for_bit(tmp_path, cli, name, flags, kw, 
         assert c.fit is not None and c.fit["gamma"] > 0 and c.error_kind == "jackknife"
 
 
+def test_sky_input_equals_the_command_line(tmp_path, cli):
+    """ra, dec, z columns (``sky=True`` / ``--sky``): shuffled randoms, equal-count sky
+    jackknife regions and weights, bit for bit."""
+    rng = np.random.default_rng(4)
+    n = 2500
+    ra = rng.uniform(120.0, 240.0, n)
+    dec = np.degrees(np.arcsin(rng.uniform(0.0, 0.8, n)))
+    z = rng.uniform(0.01, 0.03, n)
+    w = rng.uniform(0.5, 2.0, n)
+    with open(tmp_path / "sky.csv", "w") as f:
+        f.write("ra,dec,z,w\n")
+        for row in zip(ra, dec, z, w):
+            f.write(",".join(repr(float(v)) for v in row) + "\n")
+    run_cli(cli, "corr", "--data", tmp_path / "sky.csv", "--sky", "ra,dec,z", "--weights", "w",
+            "--random-factor", "2", "--seed", "5", "--jackknife", "6", "--rmin", "2",
+            "--rmax", "30", "--nbins", "5", "--log", "--out", tmp_path / "xi.csv")
+    t = read_table(tmp_path / "xi.csv")
+    c = vc.xi(np.column_stack([ra, dec, z]), vc.bin_edges(2.0, 30.0, 5, log=True), sky=True,
+              weights=w, random_factor=2, seed=5, jackknife=6)
+    assert c.estimator == "ls" and c.error_kind == "jackknife"
+    for k in ("ravg", "weightavg", "xi", "sigma_xi", "DD", "DR", "RR"):
+        assert same_floats(c.table()[k], t[k]), k
+    with pytest.raises(ValueError, match="declination"):
+        vc.xi(np.column_stack([ra, dec + 90.0, z]), vc.bin_edges(2.0, 30.0, 5), sky=True,
+              random_factor=1)
+    with pytest.raises(ValueError, match="sky"):
+        vc.xi(np.column_stack([ra, dec, z]), vc.bin_edges(2.0, 30.0, 5), sky=True,
+              box=100.0, periodic=True)
+
+
 def test_randoms_and_weights_equal_the_command_line(tmp_path, cli):
     rng = np.random.default_rng(3)
     pts = clustered(1500, 50.0, 2)

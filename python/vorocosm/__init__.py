@@ -1169,9 +1169,10 @@ def xi(
     fit: Optional[Tuple[float, float]] = None,
     seed: int = DEFAULT_RNG_SEED,
     threads: Optional[int] = None,
+    sky: bool = False,
 ) -> Correlation:
-    """The two-point correlation function ξ(r) of a Cartesian catalogue (the command line's
-    ``vorocosm corr``), from exact pair counts.
+    """The two-point correlation function ξ(r) of a Cartesian or sky catalogue (the command
+    line's ``vorocosm corr``, through the same library function), from exact pair counts.
 
     Parameters
     ----------
@@ -1197,6 +1198,11 @@ def xi(
     fit : (rmin, rmax), optional
         Power-law fit ξ = (r/r_G)^-γ over that range (generalised least squares with the
         jackknife covariance).
+    sky : bool
+        The arrays' columns are right ascension, declination (degrees) and redshift z, at the
+        paper's Euclidean distances D = c z / H0 in Mpc/h (the command line's ``--sky``):
+        ``random_factor`` then shuffles directions and redshifts of the data, and
+        ``jackknife`` makes equal-count sky regions. Not with ``periodic``.
 
     Returns
     -------
@@ -1224,7 +1230,7 @@ def xi(
         None if r is None else _weights(random_weights, len(r), "random_weights"),
         _corr_box(box, periodic), bool(periodic), None if estimator is None else str(estimator),
         None if random_factor is None else float(random_factor), int(seed),
-        _count(jackknife, "jackknife", 1), fit, _threads(threads),
+        _count(jackknife, "jackknife", 1), fit, _threads(threads), bool(sky),
     )
     res["n_data"] = len(d)
     return Correlation(res)

@@ -87,5 +87,5 @@ def _xi(
     w: Optional[npt.NDArray[np.float64]], w2: Optional[npt.NDArray[np.float64]],
     wr: Optional[npt.NDArray[np.float64]], bx: Optional[Tuple[_Vec3, _Vec3]], periodic: bool,
     estimator: Optional[str], random_factor: Optional[float], seed: int, jackknife: int,
-    fit: Optional[Tuple[float, float]], threads: Optional[int],
+    fit: Optional[Tuple[float, float]], threads: Optional[int], sky: bool = ...,
 ) -> Dict[str, Any]: ...

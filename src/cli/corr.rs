@@ -3,11 +3,9 @@
 use super::common::{parse_number, NumList};
 use anyhow::{bail, Context};
 use std::path::{Path, PathBuf};
-use vorocosm::clustering::randoms::{
-    box_regions, distance_euclid_mpc_h, factor_regions, random_box, random_shuffled, Sky,
-    SkyRegions,
-};
-use vorocosm::clustering::{correlate, Analysis, Bins, Boundary, Estimator, Points, XiResult};
+use vorocosm::clustering::catalogue::{xi_of_catalogue, Catalogue, Randoms, XiRequest};
+use vorocosm::clustering::randoms::{distance_euclid_mpc_h, Sky};
+use vorocosm::clustering::{Bins, Boundary, Estimator, Points, XiResult};
 
 /// Two-point correlation function ξ(r) with exact pair counts.
 #[derive(clap::Args, Debug)]
@@ -103,10 +101,7 @@ pub struct CorrArgs {
 }
 
 /// A catalogue as read: points, and its sky coordinates when read with --sky.
-struct Read {
-    points: Points,
-    sky: Option<Sky>,
-}
+type Read = Catalogue;
 
 /// Reads named numeric columns of a CSV, ECSV or FITS table (the io layer's reader).
 fn read_columns(path: &Path, names: &[&str]) -> anyhow::Result<Vec<Vec<f64>>> {
@@ -221,8 +216,7 @@ fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn table(res: &XiResult, header: &str, data: &Points) -> String {
-    let (s1, s2) = data.weight_sums();
+fn table(res: &XiResult, header: &str, (s1, s2): (f64, f64)) -> String {
     let norm = s1 * s1 - s2;
     let b = &res.dd.bins;
     let mut s = String::new();
@@ -356,109 +350,21 @@ fn run_in_pool(a: &CorrArgs, threads: usize) -> anyhow::Result<()> {
         _ => 0,
     };
     check_corr_memory(n_data, n_generated, k, bins.nbins())?;
-    let mut randoms = match (&a.randoms, a.random_factor) {
-        (Some(p), _) => Some(read_catalog(p, a)?),
+    let randoms = match (&a.randoms, a.random_factor) {
+        (Some(p), _) => Randoms::Given(read_catalog(p, a)?),
         (None, Some(k)) => {
             if k <= 0.0 || k.is_nan() {
                 bail!("--random-factor must be positive, got {k}");
             }
-            let n = ((data.points.len() as f64) * k).round().max(1.0) as usize;
-            if let Some(sky) = &data.sky {
-                let (s, w) = random_shuffled(sky, data.points.w.as_deref(), n, a.seed)?;
-                let points = s.to_points(w)?;
-                Some(Read {
-                    points,
-                    sky: Some(s),
-                })
-            } else {
-                let (lo, hi) = match bx {
-                    Some(b) => b,
-                    None => {
-                        bail!("--random-factor with Cartesian data needs the box (--side or --box)")
-                    }
-                };
-                let mut p = random_box(n, lo, hi, a.seed)?;
-                if a.weights.is_some() {
-                    p.w = Some(vec![1.0; n]);
-                }
-                Some(Read {
-                    points: p,
-                    sky: None,
-                })
+            if data.sky.is_none() && bx.is_none() {
+                bail!("--random-factor with Cartesian data needs the box (--side or --box)");
             }
+            Randoms::Factor(k)
         }
-        (None, None) => None,
+        (None, None) => Randoms::None,
     };
-    let estimator = a.estimator.unwrap_or(if randoms.is_some() {
-        if data2.is_some() {
-            Estimator::Natural
-        } else {
-            Estimator::LandySzalay
-        }
-    } else {
-        Estimator::Natural
-    });
-    // Jackknife labels.
     if k == 0 {
         bail!("--jackknife needs at least 1 region");
-    }
-    let mut data = data;
-    let mut data2 = data2;
-    if k > 1 {
-        if let Some(sky) = &data.sky {
-            let reference = randoms
-                .as_ref()
-                .and_then(|r| r.sky.clone())
-                .unwrap_or_else(|| sky.clone());
-            let nd = (1..=k)
-                .filter(|d| k.is_multiple_of(*d) && d * d <= k)
-                .max()
-                .unwrap_or(1);
-            let regions = SkyRegions::new(
-                &reference,
-                nd,
-                k / nd,
-                vorocosm::clustering::experiments::ra_origin(&reference),
-            )?;
-            data.points = data.points.clone().with_regions(regions.labels(sky))?;
-            if let Some(r) = randoms.as_mut() {
-                let l = regions.labels(r.sky.as_ref().unwrap_or(sky));
-                r.points = r.points.clone().with_regions(l)?;
-            }
-            if let Some(d2) = data2.as_mut() {
-                let l = regions.labels(d2.sky.as_ref().unwrap_or(sky));
-                d2.points = d2.points.clone().with_regions(l)?;
-            }
-        } else {
-            let (lo, hi) = match bx {
-                Some(b) => b,
-                None => {
-                    let mut sets = vec![&data.points];
-                    if let Some(r) = &randoms {
-                        sets.push(&r.points);
-                    }
-                    let (mut lo, mut hi) = data.points.bounds().unwrap_or(([0.0; 3], [1.0; 3]));
-                    for s in sets {
-                        if let Some((l, h)) = s.bounds() {
-                            for a in 0..3 {
-                                lo[a] = lo[a].min(l[a]);
-                                hi[a] = hi[a].max(h[a]);
-                            }
-                        }
-                    }
-                    (lo, hi)
-                }
-            };
-            let f = factor_regions(k);
-            let lab = |p: &Points| box_regions(p, lo, hi, f);
-            data.points = data.points.clone().with_regions(lab(&data.points))?;
-            if let Some(r) = randoms.as_mut() {
-                r.points = r.points.clone().with_regions(lab(&r.points))?;
-            }
-            if let Some(d2) = data2.as_mut() {
-                d2.points = d2.points.clone().with_regions(lab(&d2.points))?;
-            }
-        }
     }
     let fit = match &a.fit {
         None => None,
@@ -469,23 +375,18 @@ fn run_in_pool(a: &CorrArgs, threads: usize) -> anyhow::Result<()> {
             Some((v[0], v[1]))
         }
     };
-    let analysis = Analysis {
+    let req = XiRequest {
         bins: bins.clone(),
-        estimator,
-        boundary,
+        bx,
+        periodic: a.periodic,
+        estimator: a.estimator,
         jackknife: k,
         fit,
-        refine: vorocosm::clustering::PAIRCOUNT_REFINE,
+        seed: a.seed,
     };
-    let res = correlate(
-        &data.points,
-        data2.as_ref().map(|d| &d.points),
-        randoms.as_ref().map(|r| &r.points),
-        &analysis,
-    )?;
-    if let Some(Err(e)) = &res.fit {
-        bail!("power-law fit: {e}");
-    }
+    let out = xi_of_catalogue(data, data2, randoms, &req)?;
+    let (res, estimator, n_data, n_randoms) =
+        (&out.result, out.estimator, out.n_data, out.n_randoms);
     // Outputs, all computed first; files written atomically.
     let cmd: Vec<String> = std::env::args().collect();
     let header = format!(
@@ -494,12 +395,12 @@ fn run_in_pool(a: &CorrArgs, threads: usize) -> anyhow::Result<()> {
         cmd.join(" "),
         estimator,
         boundary,
-        data.points.len(),
-        randoms.as_ref().map_or(0, |r| r.points.len()),
+        n_data,
+        n_randoms,
         k
     );
     if let Some(p) = &a.out {
-        write_atomic(p, table(&res, &header, &data.points).as_bytes())?;
+        write_atomic(p, table(res, &header, out.weight_sums).as_bytes())?;
     }
     if let Some(p) = &a.plot {
         let png = p.with_extension("png");
@@ -536,8 +437,8 @@ fn run_in_pool(a: &CorrArgs, threads: usize) -> anyhow::Result<()> {
             "command": cmd.join(" "),
             "estimator": format!("{estimator:?}"),
             "boundary": boundary,
-            "n_data": data.points.len(),
-            "n_randoms": randoms.as_ref().map_or(0, |r| r.points.len()),
+            "n_data": n_data,
+            "n_randoms": n_randoms,
             "threads": threads,
             "seed": a.seed,
             "jackknife": k,

@@ -18,6 +18,7 @@
 
 pub mod analysis;
 pub mod bins;
+pub mod catalogue;
 pub mod estimators;
 pub mod experiments;
 pub mod fit;
