@@ -242,7 +242,7 @@ pub fn xi_of_catalogue(
     });
     let k = req.jackknife;
     if k > 1 {
-        if let Some(sky) = &data.sky {
+        let labels: Box<dyn Fn(&Catalogue) -> Vec<u32>> = if let Some(sky) = &data.sky {
             // Equal-count sky regions: nd declination bands × k / nd right-ascension cuts, of
             // the randoms' footprint when they are on the sky.
             let reference = randoms
@@ -260,18 +260,7 @@ pub fn xi_of_catalogue(
                 super::experiments::ra_origin(&reference),
             )?;
             let sky = sky.clone();
-            let label = |c: &mut Catalogue| -> Result<()> {
-                let l = regions.labels(c.sky.as_ref().unwrap_or(&sky));
-                c.points = c.points.clone().with_regions(l)?;
-                Ok(())
-            };
-            label(&mut data)?;
-            if let Some(r) = randoms.as_mut() {
-                label(r)?;
-            }
-            if let Some(d2) = data2.as_mut() {
-                label(d2)?;
-            }
+            Box::new(move |c: &Catalogue| regions.labels(c.sky.as_ref().unwrap_or(&sky)))
         } else {
             // Box sub-volumes of the box, else of the bounds of data and randoms.
             let (lo, hi) = match req.bx {
@@ -290,18 +279,14 @@ pub fn xi_of_catalogue(
                 }
             };
             let f = factor_regions(k);
-            let label = |c: &mut Catalogue| -> Result<()> {
-                let l = box_regions(&c.points, lo, hi, f);
-                c.points = c.points.clone().with_regions(l)?;
-                Ok(())
-            };
-            label(&mut data)?;
-            if let Some(r) = randoms.as_mut() {
-                label(r)?;
-            }
-            if let Some(d2) = data2.as_mut() {
-                label(d2)?;
-            }
+            Box::new(move |c: &Catalogue| box_regions(&c.points, lo, hi, f))
+        };
+        for c in std::iter::once(&mut data)
+            .chain(randoms.as_mut())
+            .chain(data2.as_mut())
+        {
+            let l = labels(c);
+            c.points = c.points.clone().with_regions(l)?;
         }
     }
     let analysis = Analysis {
