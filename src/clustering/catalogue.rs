@@ -86,6 +86,9 @@ impl Catalogue {
     }
 }
 
+/// The jackknife region of every object of a catalogue.
+type Labeller = dyn Fn(&Catalogue) -> Vec<u32>;
+
 /// Where the randoms come from.
 #[derive(Clone, Debug)]
 pub enum Randoms {
@@ -242,7 +245,7 @@ pub fn xi_of_catalogue(
     });
     let k = req.jackknife;
     if k > 1 {
-        let labels: Box<dyn Fn(&Catalogue) -> Vec<u32>> = if let Some(sky) = &data.sky {
+        let labels: Box<Labeller> = if let Some(sky) = &data.sky {
             // Equal-count sky regions: nd declination bands × k / nd right-ascension cuts, of
             // the randoms' footprint when they are on the sky.
             let reference = randoms
