@@ -237,6 +237,43 @@ where
     }
 }
 
+/// The cells a filter keeps, in their dual form when that is the finished polytope (see
+/// [`Tessellation::visit_where_dual`]).
+struct KeptDual<K, M> {
+    keep: K,
+    map: M,
+}
+
+impl<T, K, M> Produce for KeptDual<K, M>
+where
+    T: Send,
+    K: Fn(&Vec3, f64) -> bool + Sync,
+    M: Fn(super::dual::CellForm<'_>) -> T + Sync,
+{
+    type Out = Option<T>;
+    fn produce(&self, t: &Tessellation, pos: usize, s: &mut Scratch) -> Result<Option<T>> {
+        // The filters of `KeptCells`.
+        if let Some(rho) = t.pre_clip_bound(pos) {
+            let (p, r) = t.filter_ball(&t.grid.pts[pos], rho);
+            if !(self.keep)(&p, r) {
+                return Ok(None);
+            }
+        }
+        t.clip_at(pos, s)?;
+        let (p, r) = t.filter_ball(&s.cc.p, s.cc.radius_bound());
+        if !(self.keep)(&p, r) {
+            return Ok(None);
+        }
+        if s.cc.degenerate || !t.frame.is_identity() {
+            s.cc.finish_skeleton_into(&mut s.fin, &mut s.cell)?;
+            super::frame::cell_to_user(&t.frame, &mut s.cell);
+            return Ok(Some((self.map)(super::dual::CellForm::Skeleton(&s.cell))));
+        }
+        let dc = super::dual::DualCell::new(&s.cc, t);
+        Ok(Some((self.map)(super::dual::CellForm::Dual(dc))))
+    }
+}
+
 /// The summary numbers of the fast path.
 struct Numbers;
 
@@ -576,6 +613,32 @@ impl Tessellation {
             },
             sink,
         )
+    }
+
+    /// As [`Tessellation::visit_where_skeleton`], but a kept cell whose clipping met no exact tie
+    /// (in a tessellation with the identity frame) is handed to `map` unfinished, in its dual
+    /// form ([`super::dual::DualCell`]: vertices with `f64` positions and certified bounds, and
+    /// per vertex on demand the finished cell's key, canonical position and exact plane sides);
+    /// the other kept cells are finished without their measures, as `visit_where_skeleton` does.
+    /// For visitors that need only a few vertices of each cell (plane sections).
+    ///
+    /// # Errors
+    /// As [`Tessellation::visit_where`].
+    pub(crate) fn visit_where_dual<T, K, M, S>(
+        &self,
+        sel: &Selection,
+        order: Order,
+        keep: K,
+        map: M,
+        sink: S,
+    ) -> Result<()>
+    where
+        T: Send,
+        K: Fn(&Vec3, f64) -> bool + Sync,
+        M: Fn(super::dual::CellForm<'_>) -> T + Sync,
+        S: FnMut(Option<T>) -> Result<()>,
+    {
+        self.run(sel, order, &KeptDual { keep, map }, sink)
     }
 
     /// The pre-clip bound on the radius of the cell at grid position `pos` (frame units), or

@@ -83,7 +83,7 @@ pub struct FinishScratch {
     pkey: Vec<GenKey>,
 }
 
-fn gen_key(g: Gen) -> GenKey {
+pub(crate) fn gen_key(g: Gen) -> GenKey {
     match g {
         Gen::Seed { id, shift } => (id as i64, shift),
         Gen::Wall(k) => (-(k as i64) - 1, [0; 3]),
@@ -97,7 +97,11 @@ fn gen_key(g: Gen) -> GenKey {
 ///
 /// Translating every seed by one shift keeps their lexicographic order, and walls (negative ids)
 /// come first either way: so the entries are sorted before the translation.
-fn vertex_key(own: u32, pkey: &[GenKey], t: [u16; 3]) -> (VertexKey, [i32; 3], [u16; 4]) {
+pub(crate) fn vertex_key(
+    own: u32,
+    pkey: &[GenKey],
+    t: [u16; 3],
+) -> (VertexKey, [i32; 3], [u16; 4]) {
     let mut k: [(GenKey, u16); 4] = [
         ((own as i64, [0i32; 3]), u16::MAX),
         (pkey[t[0] as usize], t[0]),

@@ -1,0 +1,248 @@
+//! A clipped cell in its dual form, read without finishing it (crate-internal).
+//!
+//! [`DualCell`] is the view [`Tessellation::visit_where_dual`] hands to visitors that need only
+//! a few vertices of a cell (plane sections): the clipping's vertices (plane triples with their
+//! neighbours across the polytope's edges) with their `f64` cell-relative positions and a
+//! certified bound on those positions' error, and, per vertex on demand, what the finished
+//! [`super::Cell`] would hold for it — its key, its frame and its canonical position, computed by
+//! the same functions as the finish (`finish::vertex_key`, `finish::canonical_of`), so the same
+//! bits — and the exact side of a plane through the same predicate as
+//! [`Tessellation::vertex_plane_side_shifted`].
+//!
+//! Only a cell whose clipping met no exact tie (`ClipCell::degenerate` false) is handed over in
+//! this form: then the perturbed polytope is the true one, its vertices are the finished cell's
+//! vertices in the same order (one key each), and its faces are the planes that have vertices, in
+//! plane order. The others, and every cell of a tessellation with a non-identity frame, are
+//! finished as before ([`super::Cell`]).
+
+use super::build::Tessellation;
+use super::cell::{GenKey, VertexKey};
+use super::clip::ClipCell;
+use super::finish::{canonical_of, gen_key, vertex_key, PVert};
+use crate::error::{Error, Result};
+use crate::geom::predicates::{FPlane, FVertex, Gen, PlaneSrc, XPlane};
+use crate::geom::{Expansion, Vec3};
+
+/// A non-degenerate clipped cell of an identity-frame tessellation, in its dual form (see the
+/// module docs). Vertex `k` here is vertex `k` of the finished cell.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct DualCell<'a> {
+    cc: &'a ClipCell,
+    t: &'a Tessellation,
+}
+
+/// What the finished cell knows of one vertex: its (only) key and its frame (the shift of the
+/// key's smallest seed relative to the cell's seed), with the local plane of each key entry.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct DualKey(PVert);
+
+impl DualKey {
+    /// The vertex key (the finished cell's `vertex_keys(k)[0]`).
+    #[inline]
+    pub(crate) fn key(&self) -> &VertexKey {
+        &self.0.key
+    }
+}
+
+impl Default for DualKey {
+    fn default() -> DualKey {
+        DualKey(PVert {
+            fin: 0,
+            key: VertexKey([(0, [0; 3]); 4]),
+            base: [0; 3],
+            loc: [0; 4],
+        })
+    }
+}
+
+impl<'a> DualCell<'a> {
+    /// The view of `cc` (non-degenerate, clipped in `t`, whose frame is the identity).
+    pub(crate) fn new(cc: &'a ClipCell, t: &'a Tessellation) -> DualCell<'a> {
+        debug_assert!(!cc.degenerate && t.frame().is_identity());
+        DualCell { cc, t }
+    }
+
+    /// Seed id.
+    #[inline]
+    pub(crate) fn id(&self) -> u32 {
+        self.cc.own
+    }
+
+    /// Seed position.
+    #[inline]
+    pub(crate) fn seed(&self) -> Vec3 {
+        self.cc.p
+    }
+
+    /// Number of vertices.
+    #[inline]
+    pub(crate) fn n_vertices(&self) -> usize {
+        self.cc.verts.len()
+    }
+
+    /// Vertex `k`'s planes `t` (counter-clockwise seen from outside) and its neighbours:
+    /// `adj[r]` across the polytope edge on planes `t[r]` and `t[r+1]`. The edge from `k` to
+    /// `adj[r]` runs along face `t[r+1]` in that face's loop order (counter-clockwise seen from
+    /// outside), and the other way along face `t[r]`.
+    #[inline]
+    pub(crate) fn vertex(&self, k: usize) -> ([u16; 3], [u16; 3]) {
+        let v = &self.cc.verts[k];
+        (v.t, v.adj)
+    }
+
+    /// Vertex `k`'s cell-relative `f64` position (within [`DualCell::position_error`] of the
+    /// exact vertex minus the seed).
+    #[inline]
+    pub(crate) fn rel_position(&self, k: usize) -> Vec3 {
+        self.cc.verts[k].pos
+    }
+
+    /// Certified bound on every vertex's `|rel_position − (exact vertex − seed)|`.
+    pub(crate) fn position_error(&self) -> f64 {
+        self.cc.max_position_error()
+    }
+
+    /// Certified upper bound on the distance from the seed to every exact vertex.
+    #[inline]
+    pub(crate) fn radius_bound(&self) -> f64 {
+        self.cc.radius_bound()
+    }
+
+    /// The generator of plane `x` as a face key `(neighbor, shift)` ([`super::Face`]).
+    #[inline]
+    pub(crate) fn plane_key(&self, x: u16) -> GenKey {
+        gen_key(self.cc.planes[x as usize].gen)
+    }
+
+    /// Whether a face of the cell is a wall (the finished cell's `touches_wall`).
+    pub(crate) fn touches_wall(&self) -> bool {
+        self.cc.verts.iter().any(|v| {
+            v.t.iter()
+                .any(|&x| matches!(self.cc.planes[x as usize].gen, Gen::Wall(_)))
+        })
+    }
+
+    /// Vertex `k`'s key and frame, as the finish computes them (`finish::key_groups`).
+    #[inline]
+    pub(crate) fn key(&self, k: usize) -> DualKey {
+        let t = self.cc.verts[k].t;
+        let pkey = [
+            self.plane_key(t[0]),
+            self.plane_key(t[1]),
+            self.plane_key(t[2]),
+        ];
+        // `vertex_key` reads the generator keys through the local planes: with `pkey` of the
+        // three planes and the triple (0, 1, 2) it gives the same key and frame; the entries'
+        // planes are mapped back to the cell's.
+        let (key, base, l) = vertex_key(self.cc.own, &pkey, [0, 1, 2]);
+        let loc = l.map(|i| if i == u16::MAX { i } else { t[i as usize] });
+        DualKey(PVert {
+            fin: k as u32,
+            key,
+            base,
+            loc,
+        })
+    }
+
+    /// The finished cell's position of the vertex of key `k` (absolute): its canonical position
+    /// plus its frame's origin, as `finish::absolute_positions` computes it.
+    ///
+    /// # Errors
+    /// As `finish::canonical_of` (a malformed key: never expected).
+    pub(crate) fn position(&self, k: &DualKey) -> Result<Vec3> {
+        let c = canonical_of(self.cc, &k.0)?;
+        let per = &self.cc.period;
+        let o: Vec3 = std::array::from_fn(|a| c.q[a] + c.frame.1[a] as f64 * per[a]);
+        Ok([o[0] + c.v[0], o[1] + c.v[1], o[2] + c.v[2]])
+    }
+
+    /// Exact side of the vertex of key `k`, translated by `shift` periods, against the plane
+    /// `n·x = d` shifted by +ε: [`Tessellation::vertex_plane_side_shifted`] of the finished
+    /// cell's vertex (the same frame, planes and predicate).
+    ///
+    /// # Errors
+    /// A malformed key (never expected).
+    pub(crate) fn plane_side_shifted(
+        &self,
+        k: &DualKey,
+        n: &Vec3,
+        d: f64,
+        shift: [i32; 3],
+    ) -> Result<i8> {
+        let t = self.t;
+        let domain = t.frame_domain();
+        let period = domain.period();
+        let base: [i32; 3] = std::array::from_fn(|a| k.0.base[a] + shift[a]);
+        // As `Tessellation::vertex_frame`, from the key and frame.
+        let key = &k.0.key;
+        let m = key
+            .0
+            .iter()
+            .copied()
+            .filter(|g| g.0 >= 0)
+            .min()
+            .unwrap_or((self.cc.own as i64, [0; 3]));
+        let pm = t.seed_in_frame(m.0 as u32);
+        let b = &domain.bounds;
+        let mut srcs: [Option<PlaneSrc>; 3] = [None; 3];
+        let (mut ns, mut skipped) = (0usize, false);
+        for g in key.0.iter() {
+            if *g == m && !skipped {
+                skipped = true;
+                continue;
+            }
+            if ns == 3 {
+                return Err(Error::Internal("malformed vertex key".into()));
+            }
+            srcs[ns] = Some(if g.0 >= 0 {
+                PlaneSrc::Bisector {
+                    q: t.seed_in_frame(g.0 as u32),
+                    shift: std::array::from_fn(|a| g.1[a] - m.1[a]),
+                }
+            } else {
+                let w = (-g.0 - 1) as usize;
+                let (axis, upper) = (w / 2, w % 2 == 1);
+                PlaneSrc::Wall {
+                    axis,
+                    upper,
+                    w: if upper { b.hi[axis] } else { b.lo[axis] },
+                }
+            });
+            ns += 1;
+        }
+        let srcs = match srcs {
+            [Some(a), Some(b), Some(c)] => [a, b, c],
+            _ => return Err(Error::Internal("malformed vertex key".into())),
+        };
+        let f: [FPlane; 3] = std::array::from_fn(|i| FPlane::new(&srcs[i], &pm, &period));
+        let planes: [XPlane; 3] = std::array::from_fn(|i| XPlane::new(&srcs[i], &pm, &period));
+        let origin: [Expansion; 3] = std::array::from_fn(|a| {
+            let e = Expansion::from_f64(pm[a]);
+            if base[a] == 0 {
+                e
+            } else {
+                e.add(&Expansion::product2(base[a] as f64, period[a]))
+            }
+        });
+        let hint = FVertex::new(&f[0], &f[1], &f[2]);
+        let (n, d) = crate::geom::normalize_plane_pow2(n, d).unwrap_or((*n, d));
+        let [a, b, c] = &planes;
+        Ok(crate::geom::predicates::vertex_plane_side(
+            [a, b, c],
+            &hint,
+            &origin,
+            &n,
+            d,
+        ))
+    }
+}
+
+/// A cell as [`Tessellation::visit_where_dual`] hands it over: in its dual form when that is the
+/// finished polytope, else finished without its measures (as `visit_where_skeleton`).
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum CellForm<'a> {
+    /// A non-degenerate cell of an identity-frame tessellation.
+    Dual(DualCell<'a>),
+    /// Any other cell: the skeleton [`super::Cell`] (user coordinates).
+    Skeleton(&'a super::Cell),
+}
