@@ -22,7 +22,7 @@
 //! assert!((area - 1.0).abs() < 1e-12);
 //! ```
 
-use crate::cells::{Cell, GenKey, Order, Selection, Tessellation};
+use crate::cells::{Cell, CellForm, DualCell, DualKey, GenKey, Order, Selection, Tessellation};
 use crate::error::{Error, Result};
 use crate::geom::predicates;
 use crate::geom::Expansion;
@@ -424,6 +424,15 @@ pub struct PlaneScratch {
     /// `fmask_built`.
     fmask: Vec<u64>,
     fmask_built: bool,
+    /// Dual-form cells ([`section_dual_cell`]): per vertex, its key and its finished position,
+    /// computed on first use for the cell being sectioned.
+    dc: DualCache,
+    /// The cell's certified position error and whether it touches a wall (on first use).
+    derr: Option<f64>,
+    dwall: Option<bool>,
+    /// Crossed edges of the current image: (face the polygon side ends on, face it starts on,
+    /// vertex above, vertex below).
+    dedges: Vec<(u16, u16, u16, u16)>,
 }
 
 thread_local! {
@@ -885,28 +894,460 @@ fn section_one_image(
     s: &mut PlaneScratch,
     out: &mut CellSections,
 ) -> Result<()> {
-    if let Some(mut p) = section_image(t, env, cell, pp, sh, s)? {
-        p.plane = ip;
-        if env.periodic {
-            if pp.axis.is_none() {
-                clip_to_box(&mut p, &env.bounds, &pp.unit);
-                if p.vertices.len() < 3 || p.area == 0.0 {
-                    return Ok(());
-                }
+    if let Some(p) = section_image(t, env, cell, pp, sh, s)? {
+        emit_polygon(t, env, ip, pp, p, cell.touches_wall, s, out);
+    }
+    Ok(())
+}
+
+/// Appends the polygon `p` of plane `ip` with the domain's conventions (see
+/// [`section_cell_all`]) to `out`, given whether its cell touches a wall.
+#[allow(clippy::too_many_arguments)]
+fn emit_polygon(
+    t: &Tessellation,
+    env: &SectionEnv,
+    ip: usize,
+    pp: &PreparedPlane,
+    mut p: SectionPolygon,
+    touches_wall: bool,
+    s: &mut PlaneScratch,
+    out: &mut CellSections,
+) {
+    p.plane = ip;
+    if env.periodic {
+        if pp.axis.is_none() {
+            clip_to_box(&mut p, &env.bounds, &pp.unit);
+            if p.vertices.len() < 3 || p.area == 0.0 {
+                return;
             }
+        }
+    } else {
+        p.boundary = touches_wall;
+        if let Some(inner) = t.inner() {
+            if !p.vertices.iter().all(|v| inner.contains(v)) {
+                p.boundary = true;
+            }
+        }
+    }
+    out.push(&p);
+    s.pv = p.vertices;
+    s.pt = p.tags;
+}
+
+/// [`section_cell_prepared`] for a cell in its dual form ([`DualCell`]: non-degenerate, identity
+/// frame): the same polygons, bit for bit, without finishing the cell.
+///
+/// The vertices' sides are decided from the clipping's `f64` positions with their certified
+/// error bound, the undecided ones by the exact predicate of [`classify`]; the polygon is walked
+/// on the dual adjacency; keys and canonical positions (the finished cell's) are computed only
+/// for the endpoints of crossed edges. The radius of the image filter is the clipping's
+/// certified bound instead of the finished vertices' largest distance: both are within rounding
+/// of the exact radius, far inside the filter's slack, and an image the filter keeps but the
+/// plane misses gives no polygon.
+fn section_dual_cell(
+    t: &Tessellation,
+    env: &SectionEnv,
+    near: &NearPlanes,
+    dc: &DualCell<'_>,
+    planes: &[PreparedPlane],
+    s: &mut PlaneScratch,
+    out: &mut CellSections,
+) -> Result<()> {
+    let seed = dc.seed();
+    let r = dc.radius_bound();
+    let slack = env.slack(&seed, r);
+    s.dc.reset(dc);
+    s.derr = None;
+    s.dwall = None;
+    if !env.periodic {
+        // One image: the planes within reach of the ball (see `NearPlanes`).
+        let reach =
+            r + slack + 8.0 * predicates::U * (seed[0].abs() + seed[1].abs() + seed[2].abs());
+        for (ip, u) in near.u.iter().enumerate() {
+            let dist = u[0] * seed[0] + u[1] * seed[1] + u[2] * seed[2] - u[3];
+            // (A NaN is kept, as in `near_unshifted`.)
+            if !(dist.abs() > reach + u[4]) {
+                section_dual_one_image(t, env, dc, ip, &planes[ip], [0; 3], r, s, out)?;
+            }
+        }
+        return Ok(());
+    }
+    for (ip, pp) in planes.iter().enumerate() {
+        for sh in images_near(env, &seed, r, slack, pp) {
+            section_dual_one_image(t, env, dc, ip, pp, sh, r, s, out)?;
+        }
+    }
+    Ok(())
+}
+
+/// The planes' numbers of the image filter of dual-form cells outside periodic domains, once per
+/// visit: unit normal `n/|n|`, offset `d/|n|` and the bound `8u·|d/|n||` of their rounding's
+/// effect. With them `|u·p − δ|` is within `8u(|p|₁ + |δ|)` of the exact distance of the seed
+/// `p` from the plane: a plane that cuts a cell of radius ≤ `r` passes the test
+/// `|u·p − δ| ≤ r + slack + 8u|p|₁ + 8u|δ|` (with any `slack ≥ 0`).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct NearPlanes {
+    u: Vec<[f64; 5]>,
+}
+
+impl NearPlanes {
+    pub(crate) fn new(planes: &[PreparedPlane]) -> NearPlanes {
+        NearPlanes {
+            u: planes
+                .iter()
+                .map(|pp| {
+                    let n = pp.pl.n;
+                    let un = pp.un;
+                    let du = pp.pl.d / un;
+                    [
+                        n[0] / un,
+                        n[1] / un,
+                        n[2] / un,
+                        du,
+                        8.0 * predicates::U * du.abs(),
+                    ]
+                })
+                .collect(),
+        }
+    }
+}
+
+/// [`section_one_image`] of a dual-form cell (`r`: its radius bound).
+#[allow(clippy::too_many_arguments)]
+fn section_dual_one_image(
+    t: &Tessellation,
+    env: &SectionEnv,
+    dc: &DualCell<'_>,
+    ip: usize,
+    pp: &PreparedPlane,
+    sh: [i32; 3],
+    r: f64,
+    s: &mut PlaneScratch,
+    out: &mut CellSections,
+) -> Result<()> {
+    if let Some(p) = section_dual_image(env, dc, pp, sh, r, s)? {
+        let wall = match s.dwall {
+            Some(w) => w,
+            None => {
+                let w = dc.touches_wall();
+                s.dwall = Some(w);
+                w
+            }
+        };
+        emit_polygon(t, env, ip, pp, p, wall, s, out);
+    }
+    Ok(())
+}
+
+/// Per vertex of the dual-form cell being sectioned: its position in structure-of-arrays form
+/// (the side tests), and its key and finished position, computed on first use.
+#[derive(Debug, Default)]
+struct DualCache {
+    px: Vec<f64>,
+    py: Vec<f64>,
+    pz: Vec<f64>,
+    /// Bit 0: `key[k]` is set; bit 1: `pos[k]` is set.
+    flag: Vec<u8>,
+    key: Vec<DualKey>,
+    pos: Vec<Vec3>,
+    /// `n·x − d` of the current image's vertices.
+    val: Vec<f64>,
+    /// Per 64 vertices: those above the current plane, and those exactly on it.
+    above: Vec<u64>,
+    on: Vec<u64>,
+}
+
+impl DualCache {
+    fn reset(&mut self, dc: &DualCell<'_>) {
+        let nv = dc.n_vertices();
+        self.flag.clear();
+        self.flag.resize(nv, 0);
+        if self.key.len() < nv {
+            self.key.resize(nv, DualKey::default());
+            self.pos.resize(nv, [0.0; 3]);
+        }
+        self.px.clear();
+        self.py.clear();
+        self.pz.clear();
+        for k in 0..nv {
+            let q = dc.rel_position(k);
+            self.px.push(q[0]);
+            self.py.push(q[1]);
+            self.pz.push(q[2]);
+        }
+        self.val.resize(nv, 0.0);
+    }
+
+    /// Computes the key of vertex `k` if it is not known yet.
+    #[inline]
+    fn ensure_key(&mut self, dc: &DualCell<'_>, k: usize) {
+        if self.flag[k] & 1 == 0 {
+            self.key[k] = dc.key(k);
+            self.flag[k] |= 1;
+        }
+    }
+
+    /// The finished position of vertex `k` (absolute, unshifted).
+    #[inline]
+    fn position(&mut self, dc: &DualCell<'_>, k: usize) -> Result<Vec3> {
+        if self.flag[k] & 2 == 0 {
+            self.ensure_key(dc, k);
+            self.pos[k] = dc.position(&self.key[k])?;
+            self.flag[k] |= 2;
+        }
+        Ok(self.pos[k])
+    }
+
+    #[inline]
+    fn is_above(&self, k: usize) -> bool {
+        (self.above[k >> 6] >> (k & 63)) & 1 != 0
+    }
+
+    #[inline]
+    fn is_on(&self, k: usize) -> bool {
+        (self.on[k >> 6] >> (k & 63)) & 1 != 0
+    }
+}
+
+/// [`section_image`] of a dual-form cell (`r`: its radius bound): the same polygon.
+fn section_dual_image(
+    env: &SectionEnv,
+    dc: &DualCell<'_>,
+    pp: &PreparedPlane,
+    shift: [i32; 3],
+    r: f64,
+    s: &mut PlaneScratch,
+) -> Result<Option<SectionPolygon>> {
+    let pl = &pp.pl;
+    let per = env.per;
+    let nv = dc.n_vertices();
+    let seed = dc.seed();
+    let e = match s.derr {
+        Some(e) => e,
+        None => {
+            let e = dc.position_error();
+            s.derr = Some(e);
+            e
+        }
+    };
+    // The image's vertices are x = fl(c + pos) with c = fl(seed + fl(shift∘L)) (c = seed for
+    // the unshifted image) and pos the clipping's cell-relative position: within `e` of the
+    // exact vertex minus the seed, and |pos_a| ≤ r + e. `xmb` bounds |x_a|, |c_a| and
+    // |(shift∘L)_a|; each of the (at most three) roundings is within u·xmb, so every x_a is
+    // within `pos_err` of the exact image vertex, and the filter bound of the stored positions
+    // applies (doubled, as in `section_image`, for the rounding of the bound itself).
+    let (c, shm): (Vec3, f64) = if shift == [0; 3] {
+        (seed, 0.0)
+    } else {
+        let shv: Vec3 = std::array::from_fn(|a| shift[a] as f64 * per[a]);
+        (
+            std::array::from_fn(|a| seed[a] + shv[a]),
+            shv[0].abs().max(shv[1].abs()).max(shv[2].abs()),
+        )
+    };
+    let amax = |v: &Vec3| v[0].abs().max(v[1].abs()).max(v[2].abs());
+    let u = predicates::U;
+    let xmb = (amax(&c) + amax(&seed) + shm + r + e) * (1.0 + 8.0 * u);
+    let pos_err = e + 8.0 * u * xmb;
+    let bound = 2.0 * predicates::stored_plane_filter_bound(pp.l1, pos_err, xmb, pl.d);
+    let n = pl.n;
+    let dcache = &mut s.dc;
+    {
+        let (px, py, pz) = (&dcache.px[..nv], &dcache.py[..nv], &dcache.pz[..nv]);
+        let val = &mut dcache.val[..nv];
+        for k in 0..nv {
+            val[k] = n[0] * (c[0] + px[k]) + n[1] * (c[1] + py[k]) + n[2] * (c[2] + pz[k]) - pl.d;
+        }
+    }
+    // Bit masks of the vertices certainly above and certainly below.
+    let words = nv.div_ceil(64);
+    dcache.above.clear();
+    dcache.on.clear();
+    dcache.on.resize(words, 0);
+    let mut n_above = 0usize;
+    let mut undecided = false;
+    for chunk in dcache.val[..nv].chunks(64) {
+        let (mut a, mut b) = (0u64, 0u64);
+        for (i, &v) in chunk.iter().enumerate() {
+            a |= ((v > bound) as u64) << i;
+            b |= ((v < -bound) as u64) << i;
+        }
+        let full = if chunk.len() == 64 {
+            u64::MAX
         } else {
-            p.boundary = cell.touches_wall;
-            if let Some(inner) = t.inner() {
-                if !p.vertices.iter().all(|v| inner.contains(v)) {
-                    p.boundary = true;
+            (1u64 << chunk.len()) - 1
+        };
+        // Undecided: neither (|val| ≤ bound, or a NaN).
+        undecided |= (a | b) != full;
+        n_above += a.count_ones() as usize;
+        dcache.above.push(a);
+        if undecided {
+            // Marked below for now (bit in `b` kept apart): decided below.
+            dcache.on[dcache.above.len() - 1] = full & !(a | b);
+        }
+    }
+    if undecided {
+        // As `classify`: the exact predicate for the plane, then for its opposite. `on` holds
+        // the undecided vertices on entry and those exactly on the plane on exit.
+        for w in 0..words {
+            let mut m = dcache.on[w];
+            dcache.on[w] = 0;
+            while m != 0 {
+                let k = w * 64 + m.trailing_zeros() as usize;
+                m &= m - 1;
+                dcache.ensure_key(dc, k);
+                let key = dcache.key[k];
+                if dc.plane_side_shifted(&key, &n, pl.d, shift)? > 0 {
+                    dcache.above[w] |= 1u64 << (k & 63);
+                    n_above += 1;
+                } else {
+                    let neg = [-n[0], -n[1], -n[2]];
+                    if dc.plane_side_shifted(&key, &neg, -pl.d, shift)? < 0 {
+                        dcache.on[w] |= 1u64 << (k & 63);
+                    }
                 }
             }
         }
-        out.push(&p);
-        s.pv = p.vertices;
-        s.pt = p.tags;
     }
-    Ok(())
+    if n_above == 0 || n_above == nv {
+        return Ok(None);
+    }
+    // Crossed edges: from each vertex above to its neighbours below. The edge k → adj[r] runs
+    // along face t[r+1] in its loop order (there it goes from above to below: the polygon side
+    // on that face starts here) and the other way along face t[r] (its side ends here).
+    s.dedges.clear();
+    for w in 0..words {
+        let mut m = dcache.above[w];
+        while m != 0 {
+            let k = w * 64 + m.trailing_zeros() as usize;
+            m &= m - 1;
+            let (tk, adj) = dc.vertex(k);
+            for rr in 0..3 {
+                let j = adj[rr];
+                if !dcache.is_above(j as usize) {
+                    s.dedges
+                        .push((tk[rr], tk[if rr == 2 { 0 } else { rr + 1 }], k as u16, j));
+                }
+            }
+        }
+    }
+    let m = s.dedges.len();
+    // The polygon from the crossed face of smallest plane (the finished cell's first crossed
+    // face), each side's end edge in turn: the order of `section_image`.
+    let mut order = std::mem::take(&mut s.order);
+    order.clear();
+    let mut first = 0usize;
+    for i in 1..m {
+        if s.dedges[i].0 < s.dedges[first].0 {
+            first = i;
+        }
+    }
+    let mut cur = first;
+    for _ in 0..m {
+        order.push(cur);
+        let next_face = s.dedges[cur].1;
+        match s.dedges.iter().position(|e| e.0 == next_face) {
+            Some(nx) => cur = nx,
+            None => {
+                s.order = order;
+                return Err(Error::Internal(format!(
+                    "cell {}: open section polygon",
+                    dc.id()
+                )));
+            }
+        }
+        if cur == first {
+            break;
+        }
+    }
+    if order.len() != m || cur != first {
+        s.order = order;
+        return Err(Error::Internal(format!(
+            "cell {}: section polygon is not one cycle",
+            dc.id()
+        )));
+    }
+    let mut verts = std::mem::take(&mut s.pv);
+    let mut tags = std::mem::take(&mut s.pt);
+    verts.clear();
+    tags.clear();
+    let shifted = |v: Vec3| -> Vec3 {
+        if shift == [0; 3] {
+            v
+        } else {
+            std::array::from_fn(|a| v[a] + shift[a] as f64 * per[a])
+        }
+    };
+    // As `polygon_points`.
+    let mut last_on: Option<u16> = None;
+    let mut res = Ok(());
+    for &i in &order {
+        let (fend, fstart, a, below) = s.dedges[i];
+        if undecided && dcache.is_on(below as usize) {
+            if last_on == Some(below) {
+                continue;
+            }
+            last_on = Some(below);
+            match dcache.position(dc, below as usize) {
+                Ok(v) => verts.push(shifted(v)),
+                Err(e) => {
+                    res = Err(e);
+                    break;
+                }
+            }
+            tags.push(PointTag::Vertex(below as u32));
+            continue;
+        }
+        last_on = None;
+        dcache.ensure_key(dc, a as usize);
+        dcache.ensure_key(dc, below as usize);
+        let (p, q) = if dcache.key[a as usize].key() <= dcache.key[below as usize].key() {
+            (a, below)
+        } else {
+            (below, a)
+        };
+        let (vp, vq) = match (
+            dcache.position(dc, p as usize),
+            dcache.position(dc, q as usize),
+        ) {
+            (Ok(vp), Ok(vq)) => (shifted(vp), shifted(vq)),
+            (Err(e), _) | (_, Err(e)) => {
+                res = Err(e);
+                break;
+            }
+        };
+        let dv = sub(&vq, &vp);
+        let den = dot(&pl.n, &dv);
+        let tt = if den != 0.0 {
+            ((pl.d - dot(&pl.n, &vp)) / den).clamp(0.0, 1.0)
+        } else {
+            0.5
+        };
+        verts.push(add(&vp, &scale(&dv, tt)));
+        tags.push(PointTag::Edge(dc.plane_key(fend), dc.plane_key(fstart)));
+    }
+    s.order = order;
+    if let Err(e) = res {
+        s.pv = verts;
+        s.pt = tags;
+        return Err(e);
+    }
+    if verts.len() > 1 {
+        if let (Some(PointTag::Vertex(a)), Some(PointTag::Vertex(b))) = (tags.first(), tags.last())
+        {
+            if a == b {
+                verts.pop();
+                tags.pop();
+            }
+        }
+    }
+    if verts.len() >= 3 {
+        Ok(Some(finish(&pp.unit, dc.id(), shift, verts, tags, false)))
+    } else {
+        s.pv = verts;
+        s.pt = tags;
+        Ok(None)
+    }
 }
 
 /// Streams the sections of all reported cells by all planes, one cell at a time in id order:
@@ -1032,17 +1473,24 @@ where
         .map(|p| Plane::new(p.n, p.d).map(|p| PreparedPlane::new(&p)))
         .collect::<Result<Vec<PreparedPlane>>>()?;
     let env = &SectionEnv::new(t);
+    let near = &NearPlanes::new(planes);
     // Cells whose certified ball misses every plane (image) are not finished: they would give
     // no polygon (see `planes_may_cut`). Sections use the cells' combinatorics and positions
     // only: the kept cells are finished without their measures.
-    t.visit_where_skeleton(
+    // Non-degenerate cells are sectioned in their clipping's dual form (`section_dual_cell`:
+    // the same polygons, without finishing the cell).
+    t.visit_where_dual(
         &Selection::All,
         order,
         |seed, r| planes_may_cut_prepared(env, seed, r, planes),
         |c| {
             with_scratch(|s| {
                 let mut out = CellSections::with_capacity(8);
-                section_cell_prepared(t, env, c, planes, s, &mut out).map(|_| out)
+                match c {
+                    CellForm::Dual(dc) => section_dual_cell(t, env, near, &dc, planes, s, &mut out),
+                    CellForm::Skeleton(c) => section_cell_prepared(t, env, c, planes, s, &mut out),
+                }
+                .map(|_| out)
             })
         },
         |r| match r {
@@ -1231,6 +1679,110 @@ impl SummaryAcc {
 mod tests {
     use super::*;
     use crate::prelude::*;
+
+    /// The dual-form sections (`section_dual_cell`) are those of the finished cells, bit for
+    /// bit, also for planes through vertices and faces of non-degenerate cells (seeds on a grid
+    /// of eighths: bisectors through faces are exact planes, whose face vertices lie exactly on
+    /// them and are corners of the polygons of the other cells at those vertices).
+    #[test]
+    fn dual_sections_equal_finished_cell_sections() {
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) % 128
+        };
+        let mut pts: Vec<Vec3> = Vec::new();
+        while pts.len() < 500 {
+            let p = [
+                0.125 * next() as f64,
+                0.125 * next() as f64,
+                0.125 * next() as f64,
+            ];
+            if !pts.contains(&p) {
+                pts.push(p);
+            }
+        }
+        for periodic in [false, true] {
+            let d = if periodic {
+                Domain::periodic([0.0; 3], [16.0; 3])
+            } else {
+                Domain::walls([0.0; 3], [16.0; 3])
+            };
+            let t = Tessellation::from_points(&pts, d).unwrap();
+            // Bisectors of seeds and their nearest neighbours (through a face of each), axis
+            // planes, random triples.
+            let mut planes = Vec::new();
+            for a in pts.iter().take(12) {
+                let b = pts
+                    .iter()
+                    .filter(|b| *b != a)
+                    .min_by(|p, q| {
+                        let dp = norm(&sub(p, a));
+                        let dq = norm(&sub(q, a));
+                        dp.partial_cmp(&dq).unwrap()
+                    })
+                    .unwrap();
+                let n = sub(b, a);
+                planes.push(Plane::new(n, 0.5 * (dot(b, b) - dot(a, a))).unwrap());
+            }
+            planes.push(Plane::axis(2, 8.0).unwrap());
+            planes.push(Plane::axis(0, 4.0625).unwrap());
+            planes.extend(random_triples(3, &d.bounds, 11).unwrap());
+            let pps: Vec<PreparedPlane> = planes.iter().map(PreparedPlane::new).collect();
+            let env = SectionEnv::new(&t);
+            let mut dual: Vec<(u32, CellSections)> = Vec::new();
+            let mut skeleton = 0usize;
+            t.visit_where_dual(
+                &Selection::All,
+                Order::Id,
+                |_, _| true,
+                |c| match c {
+                    CellForm::Dual(dc) => {
+                        let mut out = CellSections::default();
+                        let mut s = PlaneScratch::default();
+                        let near = NearPlanes::new(&pps);
+                        section_dual_cell(&t, &env, &near, &dc, &pps, &mut s, &mut out).unwrap();
+                        Some((dc.id(), out))
+                    }
+                    CellForm::Skeleton(_) => None,
+                },
+                |r| {
+                    match r {
+                        Some(Some(x)) => dual.push(x),
+                        _ => skeleton += 1,
+                    }
+                    Ok(())
+                },
+            )
+            .unwrap();
+            let (mut polys, mut on) = (0usize, 0usize);
+            for (id, got) in &dual {
+                let c = t.cell(*id).unwrap();
+                let mut want = CellSections::default();
+                let mut s = PlaneScratch::default();
+                section_cell_prepared(&t, &env, &c, &pps, &mut s, &mut want).unwrap();
+                // Debug formatting shows every bit of the numbers (and the sign of zeros).
+                assert_eq!(format!("{got:?}"), format!("{want:?}"), "cell {id}");
+                polys += got.meta.len();
+                on += got
+                    .tags
+                    .iter()
+                    .filter(|g| matches!(g, PointTag::Vertex(_)))
+                    .count();
+            }
+            assert!(
+                dual.len() > 400,
+                "{} dual cells, {skeleton} others",
+                dual.len()
+            );
+            assert!(
+                polys > 500 && on > 10,
+                "{polys} polygons, {on} vertices on planes"
+            );
+        }
+    }
 
     /// The f64 filter of `classify` never disagrees with the exact predicate, also for planes
     /// through vertices; the translated test equals the untranslated one on a translated plane.
