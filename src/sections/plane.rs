@@ -966,7 +966,7 @@ fn section_dual_cell(
         for (ip, u) in near.u.iter().enumerate() {
             let dist = u[0] * seed[0] + u[1] * seed[1] + u[2] * seed[2] - u[3];
             // (A NaN is kept, as in `near_unshifted`.)
-            if !(dist.abs() > reach + u[4]) {
+            if dist.abs() <= reach + u[4] || dist.is_nan() {
                 section_dual_one_image(t, env, dc, ip, &planes[ip], [0; 3], r, s, out)?;
             }
         }
