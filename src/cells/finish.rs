@@ -26,13 +26,92 @@ use crate::geom::{add, cross, dot, norm, polygon_area_vector, scale, Vec3};
 
 const NONE: u32 = u32::MAX;
 
+/// Bits of one image-shift component in a [`PGen`], and its bias.
+const SH_BITS: u32 = 10;
+const SH_BIAS: i32 = 1 << (SH_BITS - 1);
+/// Bits of the three shift components (the low bits of a [`PGen`]).
+const SH_ALL: u32 = 3 * SH_BITS;
+const SH_MASK: u64 = (1 << SH_ALL) - 1;
+/// Bias of the id field (walls −1 … −6 become 7 … 2, seeds `id + 8`).
+const ID_BIAS: i64 = 8;
+/// The smallest packed seed (id 0, any shift).
+const SEED_MIN: u64 = (ID_BIAS as u64) << SH_ALL;
+/// Largest magnitude of a local plane's image shift that [`PGen`] packs: translated key entries
+/// (differences of two such shifts) stay within the field's `−512 … 511`. A cell's planes come
+/// from images within about one period (`|shift| ≤ 3`), so this is never the limit.
+const SH_LIMIT: i32 = SH_BIAS / 2 - 1;
+
+/// A [`GenKey`] packed into one `u64` with the same order: `(id + 8) << 30` above three
+/// 10-bit shift components biased by 512 (most significant first). Valid for `id ≥ −8` and
+/// shift components in `−512 … 511`; ids are `u32` seeds or walls −1 … −6.
+pub(crate) type PGen = u64;
+
+/// Packs `(id, shift)` ([`PGen`]): `None` when a shift component is out of range.
+#[inline]
+pub(crate) fn pack_gen(id: i64, shift: [i32; 3]) -> Option<PGen> {
+    let mut x = (id + ID_BIAS) as u64;
+    for s in shift {
+        if !(-SH_BIAS..SH_BIAS).contains(&s) {
+            return None;
+        }
+        x = (x << SH_BITS) | (s + SH_BIAS) as u64;
+    }
+    Some(x)
+}
+
+/// The id of a packed generator.
+#[inline]
+fn gen_id(x: PGen) -> i64 {
+    (x >> SH_ALL) as i64 - ID_BIAS
+}
+
+/// The image shift of a packed generator.
+#[inline(always)]
+fn gen_shift(x: PGen) -> [i32; 3] {
+    let m = (1u64 << SH_BITS) - 1;
+    [
+        ((x >> (2 * SH_BITS)) & m) as i32 - SH_BIAS,
+        ((x >> SH_BITS) & m) as i32 - SH_BIAS,
+        (x & m) as i32 - SH_BIAS,
+    ]
+}
+
+/// The packed form of `shift` as an offset to add to (or subtract from) a packed seed: the
+/// packing is linear in the fields, so `pack(id, s) − offset(b) = pack(id, s − b)` whenever
+/// every component of `s − b` is in range.
+#[inline]
+fn shift_offset(b: [i32; 3]) -> i64 {
+    ((b[0] as i64) << (2 * SH_BITS)) + ((b[1] as i64) << SH_BITS) + b[2] as i64
+}
+
+/// A [`VertexKey`] with its generators packed ([`PGen`]): the same order, compared as four
+/// `u64`s.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub(crate) struct PKey(pub [PGen; 4]);
+
+impl PKey {
+    /// Packs a key (`None` when a shift is out of range).
+    #[cfg(test)]
+    pub(crate) fn pack(k: &VertexKey) -> Option<PKey> {
+        let g = |i: usize| pack_gen(k.0[i].0, k.0[i].1);
+        Some(PKey([g(0)?, g(1)?, g(2)?, g(3)?]))
+    }
+
+    /// The key.
+    #[inline(always)]
+    pub(crate) fn unpack(&self) -> VertexKey {
+        let g = |x: PGen| (gen_id(x), gen_shift(x));
+        VertexKey([g(self.0[0]), g(self.0[1]), g(self.0[2]), g(self.0[3])])
+    }
+}
+
 /// A perturbed vertex of the finished cell: its final vertex, its key, the shift (relative to
 /// the cell's seed) of the key's frame seed, and for each of the key's four generators (in key
 /// order) the local plane it comes from (`u16::MAX` for the cell's own seed).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub(crate) struct PVert {
     pub fin: u32,
-    pub key: VertexKey,
+    pub key: PKey,
     pub base: [i32; 3],
     pub loc: [u16; 4],
 }
@@ -44,6 +123,17 @@ pub(crate) struct Canon {
     pub v: Vec3,
     pub frame: GenKey,
     pub q: Vec3,
+}
+
+/// What [`canonical_positions`] needs of a local plane, gathered once per cell: the generator's
+/// coordinates (a seed's; zero for walls), whether it is a seed's bisector, and whether the
+/// clipping's own `f64` plane is the canonical plane in the cell's own frame (the condition of
+/// [`entry_plane`]'s shortcut).
+#[derive(Clone, Copy, Debug, Default)]
+struct PlaneInfo {
+    q: Vec3,
+    seed: bool,
+    reuse: bool,
 }
 
 /// Reusable buffers of the finishing phases.
@@ -79,8 +169,13 @@ pub struct FinishScratch {
     order: Vec<u32>,
     cls: Vec<u32>,
     used: Vec<bool>,
-    /// Generator key of each local plane.
-    pkey: Vec<GenKey>,
+    /// Packed generator key of each local plane.
+    pkey: Vec<PGen>,
+    /// Per local plane, what canonical positions read of it (see [`PlaneInfo`]).
+    pinfo: Vec<PlaneInfo>,
+    /// Whether a local plane's image shift is beyond what [`PGen`] packs (never, in practice:
+    /// then [`canonical_positions`] reports an internal error).
+    pub(crate) wide: bool,
 }
 
 fn gen_key(g: Gen) -> GenKey {
@@ -93,52 +188,55 @@ fn gen_key(g: Gen) -> GenKey {
 /// The canonical key of the perturbed vertex `own ∪ planes t` (generators translated so that the
 /// smallest seed has shift zero, then sorted), that smallest seed's shift relative to the cell's
 /// seed, and the local plane of each key entry (`u16::MAX` for the cell's own seed). `pkey[i]` is
-/// the generator key of local plane `i`.
+/// the packed generator key of local plane `i`, `own` the packed cell seed.
 ///
 /// Translating every seed by one shift keeps their lexicographic order, and walls (negative ids)
 /// come first either way: so the entries are sorted before the translation.
-fn vertex_key(own: u32, pkey: &[GenKey], t: [u16; 3]) -> (VertexKey, [i32; 3], [u16; 4]) {
-    let mut k: [(GenKey, u16); 4] = [
-        ((own as i64, [0i32; 3]), u16::MAX),
-        (pkey[t[0] as usize], t[0]),
-        (pkey[t[1] as usize], t[1]),
-        (pkey[t[2] as usize], t[2]),
+#[inline]
+fn vertex_key(own: PGen, pkey: &[PGen], t: [u16; 3]) -> (PKey, [i32; 3], [u16; 4]) {
+    let mut k: [PGen; 4] = [
+        own,
+        pkey[t[0] as usize],
+        pkey[t[1] as usize],
+        pkey[t[2] as usize],
     ];
+    let mut l: [u16; 4] = [u16::MAX, t[0], t[1], t[2]];
     // Sorting network for four (the entries are distinct generators).
     for (i, j) in [(0, 1), (2, 3), (0, 2), (1, 3), (1, 2)] {
-        if k[j].0 < k[i].0 {
+        if k[j] < k[i] {
             k.swap(i, j);
+            l.swap(i, j);
         }
     }
     // The smallest seed is the first entry with a non-negative id (there is one: the own seed).
-    let m = k.iter().position(|e| e.0 .0 >= 0).unwrap_or(0);
-    let base = k[m].0 .1;
+    let m = k.iter().position(|&e| e >= SEED_MIN).unwrap_or(0);
+    let base = gen_shift(k[m]);
     if base != [0; 3] {
-        for (g, _) in k.iter_mut() {
-            if g.0 >= 0 {
-                g.1 = [g.1[0] - base[0], g.1[1] - base[1], g.1[2] - base[2]];
+        let off = shift_offset(base);
+        for g in k.iter_mut() {
+            if *g >= SEED_MIN {
+                *g = (*g as i64 - off) as u64;
             }
         }
     }
-    (
-        VertexKey([k[0].0, k[1].0, k[2].0, k[3].0]),
-        base,
-        [k[0].1, k[1].1, k[2].1, k[3].1],
-    )
+    (PKey(k), base, l)
 }
 
 /// Whether perturbed vertex `key` (frame shift `base` relative to the cell's seed) lies on the
 /// face between the cell's seed and generator `(neighbor, shift)`.
-fn key_on_face(key: &VertexKey, base: [i32; 3], own: u32, neighbor: i64, shift: [i32; 3]) -> bool {
+fn key_on_face(key: &PKey, base: [i32; 3], own: u32, neighbor: i64, shift: [i32; 3]) -> bool {
     let own_k: [i32; 3] = std::array::from_fn(|k| -base[k]);
-    let has = |id: i64, sh: [i32; 3]| key.0.iter().any(|g| g.0 == id && (id < 0 || g.1 == sh));
-    if !has(own as i64, own_k) {
+    let has = |x: Option<PGen>| x.is_some_and(|x| key.0.contains(&x));
+    if !has(pack_gen(own as i64, own_k)) {
         return false;
     }
     if neighbor < 0 {
-        has(neighbor, [0; 3])
+        has(pack_gen(neighbor, [0; 3]))
     } else {
-        has(neighbor, std::array::from_fn(|k| own_k[k] + shift[k]))
+        has(pack_gen(
+            neighbor,
+            std::array::from_fn(|k| own_k[k] + shift[k]),
+        ))
     }
 }
 
@@ -380,13 +478,24 @@ pub(crate) fn merge_classes(cc: &ClipCell, fs: &mut FinishScratch) -> Result<()>
 pub(crate) fn key_groups(cc: &ClipCell, fs: &mut FinishScratch) {
     fs.pverts.clear();
     fs.pkey.clear();
-    fs.pkey.extend(cc.planes.iter().map(|pl| gen_key(pl.gen)));
+    fs.wide = false;
+    for pl in &cc.planes {
+        let (id, sh) = gen_key(pl.gen);
+        if sh.iter().any(|s| s.abs() > SH_LIMIT) {
+            fs.wide = true;
+        }
+        fs.pkey.push(pack_gen(id, sh).unwrap_or(0));
+    }
+    if fs.wide {
+        return;
+    }
+    let own = pack_gen(cc.own as i64, [0; 3]).unwrap_or(0);
     for (k, v) in cc.verts.iter().enumerate() {
         let fin = fs.final_of[k];
         if fin == NONE {
             continue;
         }
-        let (key, base, loc) = vertex_key(cc.own, &fs.pkey, v.t);
+        let (key, base, loc) = vertex_key(own, &fs.pkey, v.t);
         fs.pverts.push(PVert {
             fin,
             key,
@@ -429,10 +538,11 @@ fn seed_coords(cc: &ClipCell, loc: u16) -> Result<Vec3> {
 fn entry_src(cc: &ClipCell, pv: &PVert, i: usize, mi: usize) -> Result<PlaneSrc> {
     let key = &pv.key.0;
     let g = key[i];
-    if g.0 >= 0 {
+    if g >= SEED_MIN {
+        let (gs, ms) = (gen_shift(g), gen_shift(key[mi]));
         Ok(PlaneSrc::Bisector {
             q: seed_coords(cc, pv.loc[i])?,
-            shift: std::array::from_fn(|k| g.1[k] - key[mi].1[k]),
+            shift: std::array::from_fn(|k| gs[k] - ms[k]),
         })
     } else {
         match cc.planes.get(pv.loc[i] as usize).map(|pl| pl.src) {
@@ -464,16 +574,16 @@ fn entry_plane(cc: &ClipCell, pv: &PVert, i: usize, mi: usize, pm: &Vec3) -> Res
             let same = match (pl.gen, pl.src) {
                 (Gen::Seed { id, .. }, _) if id == cc.own => false,
                 (_, PlaneSrc::Bisector { q, .. }) => {
-                    g.0 >= 0 && !q.iter().any(|x| x.to_bits() == (-0.0f64).to_bits())
+                    g >= SEED_MIN && !q.iter().any(|x| x.to_bits() == (-0.0f64).to_bits())
                 }
-                (_, PlaneSrc::Wall { .. }) => g.0 < 0,
+                (_, PlaneSrc::Wall { .. }) => g < SEED_MIN,
             };
             if same {
                 return Ok(*f);
             }
         }
     }
-    if g.0 >= 0 && g.1 == key[mi].1 {
+    if g >= SEED_MIN && (g ^ key[mi]) & SH_MASK == 0 {
         let q = seed_coords(cc, pv.loc[i])?;
         let r = [q[0] - pm[0], q[1] - pm[1], q[2] - pm[2]];
         return Ok(FPlane::bisector_unshifted(
@@ -491,7 +601,7 @@ fn entry_plane(cc: &ClipCell, pv: &PVert, i: usize, mi: usize, pm: &Vec3) -> Res
 /// [`Error::Internal`] for a malformed key (no seed, or generators that are not the cell's).
 pub(crate) fn canonical_of(cc: &ClipCell, pv: &PVert) -> Result<Canon> {
     let key = &pv.key.0;
-    let mi = match key.iter().position(|g| g.0 >= 0) {
+    let mi = match key.iter().position(|&g| g >= SEED_MIN) {
         Some(i) => i,
         None => return Err(internal(cc, "vertex key without a seed")),
     };
@@ -517,7 +627,7 @@ pub(crate) fn canonical_of(cc: &ClipCell, pv: &PVert) -> Result<Canon> {
     };
     Ok(Canon {
         v: canonical_vertex_position_with(&f, srcs, &pm, &cc.period)?,
-        frame: (key[mi].0, pv.base),
+        frame: (gen_id(key[mi]), pv.base),
         q: pm,
     })
 }
@@ -528,12 +638,131 @@ pub(crate) fn canonical_of(cc: &ClipCell, pv: &PVert) -> Result<Canon> {
 /// As [`canonical_of`].
 pub(crate) fn canonical_positions(cc: &ClipCell, fs: &mut FinishScratch) -> Result<()> {
     fs.canon.clear();
-    for i in 0..fs.nfinal {
-        let pv = fs.pverts[fs.gstart[i] as usize];
-        let c = canonical_of(cc, &pv)?;
-        fs.canon.push(c);
+    if fs.wide {
+        return Err(internal(
+            cc,
+            "a plane's image shift is out of the key's range",
+        ));
+    }
+    fs.pinfo.clear();
+    fs.pinfo.extend(cc.planes.iter().map(|pl| {
+        let (q, seed) = match pl.src {
+            PlaneSrc::Bisector { q, .. } => (q, true),
+            PlaneSrc::Wall { .. } => ([0.0; 3], false),
+        };
+        // As in `entry_plane`: the own seed's periodic images are rebuilt, a seed's bisector
+        // is reused unless `q` has a −0 component, a wall is.
+        let reuse = match (pl.gen, pl.src) {
+            (Gen::Seed { id, .. }, _) if id == cc.own => false,
+            (Gen::Seed { .. }, PlaneSrc::Bisector { q, .. }) => {
+                !q.iter().any(|x| x.to_bits() == (-0.0f64).to_bits())
+            }
+            (Gen::Wall(_), PlaneSrc::Wall { .. }) => true,
+            _ => false,
+        };
+        PlaneInfo { q, seed, reuse }
+    }));
+    if fs.merged {
+        for i in 0..fs.nfinal {
+            let pv = fs.pverts[fs.gstart[i] as usize];
+            let c = canonical_with_info(cc, &fs.pinfo, &pv)?;
+            fs.canon.push(c);
+        }
+    } else {
+        // One key per final vertex.
+        for pv in &fs.pverts {
+            let c = canonical_with_info(cc, &fs.pinfo, pv)?;
+            fs.canon.push(c);
+        }
     }
     Ok(())
+}
+
+/// [`seed_coords`] from the gathered [`PlaneInfo`] (the same coordinates and errors).
+#[inline(always)]
+fn info_coords(cc: &ClipCell, info: &[PlaneInfo], l: u16) -> Result<Vec3> {
+    if l == u16::MAX {
+        return Ok(cc.p);
+    }
+    match info.get(l as usize) {
+        Some(e) if e.seed => Ok(e.q),
+        _ => seed_coords(cc, l),
+    }
+}
+
+/// [`entry_plane`] from the gathered [`PlaneInfo`]: the same three cases with the same
+/// conditions and expressions, so the same plane.
+///
+/// # Errors
+/// As [`entry_plane`].
+#[inline(always)]
+fn info_plane(
+    cc: &ClipCell,
+    info: &[PlaneInfo],
+    pv: &PVert,
+    i: usize,
+    mi: usize,
+    pm: &Vec3,
+) -> Result<FPlane> {
+    let key = &pv.key.0;
+    let l = pv.loc[i];
+    if pv.loc[mi] == u16::MAX {
+        if let (Some(e), Some(f)) = (info.get(l as usize), cc.pf.get(l as usize)) {
+            if e.reuse {
+                return Ok(*f);
+            }
+        }
+    }
+    let g = key[i];
+    if g >= SEED_MIN && (g ^ key[mi]) & SH_MASK == 0 {
+        let q = info_coords(cc, info, l)?;
+        let r = [q[0] - pm[0], q[1] - pm[1], q[2] - pm[2]];
+        return Ok(FPlane::bisector_unshifted(
+            &r,
+            r[0] * r[0] + r[1] * r[1] + r[2] * r[2],
+        ));
+    }
+    Ok(canonical_plane(&entry_src(cc, pv, i, mi)?, pm, &cc.period))
+}
+
+/// [`canonical_of`] with the local planes' [`PlaneInfo`] gathered: the same planes, built by the
+/// same expressions ([`entry_plane`]'s three cases), so the same bits; the errors of a
+/// malformed key are those of [`canonical_of`].
+///
+/// # Errors
+/// As [`canonical_of`].
+#[inline]
+fn canonical_with_info(cc: &ClipCell, info: &[PlaneInfo], pv: &PVert) -> Result<Canon> {
+    let key = &pv.key.0;
+    let mi = match key.iter().position(|&g| g >= SEED_MIN) {
+        Some(i) => i,
+        None => return Err(internal(cc, "vertex key without a seed")),
+    };
+    let lm = pv.loc[mi];
+    let pm = info_coords(cc, info, lm)?;
+    let others: [usize; 3] = match mi {
+        0 => [1, 2, 3],
+        1 => [0, 2, 3],
+        2 => [0, 1, 3],
+        _ => [0, 1, 2],
+    };
+    let f = [
+        info_plane(cc, info, pv, others[0], mi, &pm)?,
+        info_plane(cc, info, pv, others[1], mi, &pm)?,
+        info_plane(cc, info, pv, others[2], mi, &pm)?,
+    ];
+    let srcs = || -> Result<[PlaneSrc; 3]> {
+        Ok([
+            entry_src(cc, pv, others[0], mi)?,
+            entry_src(cc, pv, others[1], mi)?,
+            entry_src(cc, pv, others[2], mi)?,
+        ])
+    };
+    Ok(Canon {
+        v: canonical_vertex_position_with(&f, srcs, &pm, &cc.period)?,
+        frame: (gen_id(key[mi]), pv.base),
+        q: pm,
+    })
 }
 
 /// Offset from the image `from` (coordinates `qa`) to the image `to` (coordinates `qb`), both
@@ -557,12 +786,19 @@ fn begin_cell(cc: &ClipCell, fs: &FinishScratch, cell: &mut Cell) {
     cell.face_start.clear();
     cell.face_verts.clear();
     cell.touches_wall = false;
-    cell.vkey_start.push(0);
-    for i in 0..fs.nfinal {
-        let g = &fs.pverts[fs.gstart[i] as usize..fs.gstart[i + 1] as usize];
-        cell.vframe.push(g[0].base);
-        cell.vkeys.extend(g.iter().map(|x| x.key));
-        cell.vkey_start.push(cell.vkeys.len() as u32);
+    cell.vkeys.reserve(fs.pverts.len());
+    for x in &fs.pverts {
+        cell.vkeys.push(x.key.unpack());
+    }
+    if !fs.merged {
+        // One key per final vertex (`pverts[i]` is vertex `i`).
+        cell.vkey_start.extend(0..=fs.nfinal as u32);
+        cell.vframe.extend(fs.pverts.iter().map(|x| x.base));
+    } else {
+        cell.vkey_start.extend_from_slice(&fs.gstart[..=fs.nfinal]);
+        for i in 0..fs.nfinal {
+            cell.vframe.push(fs.pverts[fs.gstart[i] as usize].base);
+        }
     }
 }
 
@@ -660,7 +896,7 @@ pub(crate) fn measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -
                 }
             };
             let mut start = 0usize;
-            let mut best: Option<VertexKey> = None;
+            let mut best: Option<PKey> = None;
             for (j, &i) in fs.order.iter().enumerate() {
                 let k = on_face(fs, i).key;
                 if best.is_none_or(|b| k < b) {
@@ -908,14 +1144,14 @@ mod tests {
         let wall = (-1i64, [0; 3]);
         let pv = PVert {
             fin: 0,
-            key: VertexKey([wall, (-2, [0; 3]), (-3, [0; 3]), (-4, [0; 3])]),
+            key: PKey::pack(&VertexKey([wall, (-2, [0; 3]), (-3, [0; 3]), (-4, [0; 3])])).unwrap(),
             base: [0; 3],
             loc: [0, 1, 2, 3],
         };
         assert!(canonical_of(&cc, &pv).is_err(), "a key without a seed");
         let pv = PVert {
             fin: 0,
-            key: VertexKey([wall, (-3, [0; 3]), (0, [0; 3]), (5, [0; 3])]),
+            key: PKey::pack(&VertexKey([wall, (-3, [0; 3]), (0, [0; 3]), (5, [0; 3])])).unwrap(),
             base: [0; 3],
             loc: [0, 2, u16::MAX, 4],
         };
@@ -966,6 +1202,93 @@ mod tests {
             }
         }
         assert!(shared > 100, "only {shared} shared vertices");
+    }
+
+    /// A small xorshift generator for the invariant tests.
+    fn xorshift(x: &mut u64) -> u64 {
+        *x ^= *x << 13;
+        *x ^= *x >> 7;
+        *x ^= *x << 17;
+        *x
+    }
+
+    fn random_gen(x: &mut u64, lim: i32) -> GenKey {
+        let r = xorshift(x);
+        let id = match r % 4 {
+            0 => -((r >> 8) % 6) as i64 - 1,
+            1 => ((r >> 8) % 5) as i64,
+            2 => u32::MAX as i64 - ((r >> 8) % 3) as i64,
+            _ => ((r >> 8) % (1 << 32)) as i64,
+        };
+        let span = (2 * lim + 1) as u64;
+        let sh = if id < 0 {
+            [0; 3]
+        } else {
+            std::array::from_fn(|k| ((r >> (40 + 7 * k)) % span) as i32 - lim)
+        };
+        (id, sh)
+    }
+
+    /// Packed generators round-trip and compare exactly as the `(id, shift)` tuples, over the
+    /// whole range (walls, seed 0 and `u32::MAX`, shifts to ±511/−512); out-of-range shifts do
+    /// not pack.
+    #[test]
+    fn packed_generators_keep_the_tuple_order() {
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        let mut gens: Vec<GenKey> = (0..4000).map(|_| random_gen(&mut x, 511)).collect();
+        gens.push((0, [-512, -512, -512]));
+        gens.push((u32::MAX as i64, [511; 3]));
+        for a in &gens {
+            let pa = pack_gen(a.0, a.1).unwrap();
+            assert_eq!((gen_id(pa), gen_shift(pa)), *a);
+            assert_eq!(pa >= SEED_MIN, a.0 >= 0);
+        }
+        for w in gens.windows(2) {
+            let (pa, pb) = (
+                pack_gen(w[0].0, w[0].1).unwrap(),
+                pack_gen(w[1].0, w[1].1).unwrap(),
+            );
+            assert_eq!(pa.cmp(&pb), w[0].cmp(&w[1]), "{:?} {:?}", w[0], w[1]);
+        }
+        assert!(pack_gen(3, [0, 512, 0]).is_none());
+        assert!(pack_gen(3, [-513, 0, 0]).is_none());
+        let k = VertexKey([gens[0], gens[1], gens[2], gens[3]]);
+        assert_eq!(PKey::pack(&k).unwrap().unpack(), k);
+    }
+
+    /// `vertex_key` on packed generators is the tuple construction: sort the four entries,
+    /// translate the seeds by the smallest seed's shift (the order does not change).
+    #[test]
+    fn packed_vertex_key_is_the_tuple_key() {
+        let mut x = 0x2545_f491_4f6c_dd1du64;
+        for _ in 0..3000 {
+            let own = (xorshift(&mut x) % 50) as u32;
+            // Distinct generators, none the own seed unshifted.
+            let mut g: Vec<GenKey> = Vec::new();
+            while g.len() < 3 {
+                let c = random_gen(&mut x, SH_LIMIT);
+                if c != (own as i64, [0; 3]) && !g.contains(&c) {
+                    g.push(c);
+                }
+            }
+            let pkey: Vec<PGen> = g.iter().map(|a| pack_gen(a.0, a.1).unwrap()).collect();
+            let own_p = pack_gen(own as i64, [0; 3]).unwrap();
+            let (key, base, loc) = vertex_key(own_p, &pkey, [0, 1, 2]);
+            // The reference.
+            let mut e: Vec<(GenKey, u16)> = vec![((own as i64, [0; 3]), u16::MAX)];
+            e.extend(g.iter().enumerate().map(|(i, a)| (*a, i as u16)));
+            e.sort();
+            let m = e.iter().position(|a| a.0 .0 >= 0).unwrap();
+            let b = e[m].0 .1;
+            for a in e.iter_mut() {
+                if a.0 .0 >= 0 {
+                    a.0 .1 = std::array::from_fn(|k| a.0 .1[k] - b[k]);
+                }
+            }
+            assert_eq!(key.unpack(), VertexKey(std::array::from_fn(|i| e[i].0)));
+            assert_eq!(base, b);
+            assert_eq!(loc, std::array::from_fn(|i| e[i].1));
+        }
     }
 
     #[test]
