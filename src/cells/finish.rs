@@ -1215,7 +1215,7 @@ mod tests {
     fn random_gen(x: &mut u64, lim: i32) -> GenKey {
         let r = xorshift(x);
         let id = match r % 4 {
-            0 => -((r >> 8) % 6) as i64 - 1,
+            0 => -(((r >> 8) % 6) as i64) - 1,
             1 => ((r >> 8) % 5) as i64,
             2 => u32::MAX as i64 - ((r >> 8) % 3) as i64,
             _ => ((r >> 8) % (1 << 32)) as i64,
