@@ -16,9 +16,9 @@
 //! finished as before ([`super::Cell`]).
 
 use super::build::Tessellation;
-use super::cell::{GenKey, VertexKey};
+use super::cell::GenKey;
 use super::clip::ClipCell;
-use super::finish::{canonical_of, gen_key, vertex_key, PVert};
+use super::finish::{canonical_of, gen_key, pack_gen, vertex_key, PKey, PVert};
 use crate::error::{Error, Result};
 use crate::geom::predicates::{FPlane, FVertex, Gen, PlaneSrc, XPlane};
 use crate::geom::{Expansion, Vec3};
@@ -37,9 +37,9 @@ pub(crate) struct DualCell<'a> {
 pub(crate) struct DualKey(PVert);
 
 impl DualKey {
-    /// The vertex key (the finished cell's `vertex_keys(k)[0]`).
+    /// The vertex key (the finished cell's `vertex_keys(k)[0]`), packed (the same order).
     #[inline]
-    pub(crate) fn key(&self) -> &VertexKey {
+    pub(crate) fn key(&self) -> &PKey {
         &self.0.key
     }
 }
@@ -48,7 +48,7 @@ impl Default for DualKey {
     fn default() -> DualKey {
         DualKey(PVert {
             fin: 0,
-            key: VertexKey([(0, [0; 3]); 4]),
+            key: PKey([0; 4]),
             base: [0; 3],
             loc: [0; 4],
         })
@@ -124,24 +124,31 @@ impl<'a> DualCell<'a> {
 
     /// Vertex `k`'s key and frame, as the finish computes them (`finish::key_groups`).
     #[inline]
-    pub(crate) fn key(&self, k: usize) -> DualKey {
+    ///
+    /// # Errors
+    /// A plane's image shift beyond what a packed key holds (as the finish; never expected).
+    pub(crate) fn key(&self, k: usize) -> Result<DualKey> {
         let t = self.cc.verts[k].t;
-        let pkey = [
-            self.plane_key(t[0]),
-            self.plane_key(t[1]),
-            self.plane_key(t[2]),
-        ];
+        let pack = |x: u16| {
+            let (id, sh) = self.plane_key(x);
+            pack_gen(id, sh).ok_or_else(|| {
+                Error::Internal(format!("cell {}: image shift out of range", self.cc.own))
+            })
+        };
+        let pkey = [pack(t[0])?, pack(t[1])?, pack(t[2])?];
+        let own = pack_gen(self.cc.own as i64, [0; 3])
+            .ok_or_else(|| Error::Internal("seed id out of range".into()))?;
         // `vertex_key` reads the generator keys through the local planes: with `pkey` of the
         // three planes and the triple (0, 1, 2) it gives the same key and frame; the entries'
         // planes are mapped back to the cell's.
-        let (key, base, l) = vertex_key(self.cc.own, &pkey, [0, 1, 2]);
+        let (key, base, l) = vertex_key(own, &pkey, [0, 1, 2]);
         let loc = l.map(|i| if i == u16::MAX { i } else { t[i as usize] });
-        DualKey(PVert {
+        Ok(DualKey(PVert {
             fin: k as u32,
             key,
             base,
             loc,
-        })
+        }))
     }
 
     /// The finished cell's position of the vertex of key `k` (absolute): its canonical position
@@ -174,7 +181,7 @@ impl<'a> DualCell<'a> {
         let period = domain.period();
         let base: [i32; 3] = std::array::from_fn(|a| k.0.base[a] + shift[a]);
         // As `Tessellation::vertex_frame`, from the key and frame.
-        let key = &k.0.key;
+        let key = &k.0.key.unpack();
         let m = key
             .0
             .iter()

@@ -1080,18 +1080,19 @@ impl DualCache {
 
     /// Computes the key of vertex `k` if it is not known yet.
     #[inline]
-    fn ensure_key(&mut self, dc: &DualCell<'_>, k: usize) {
+    fn ensure_key(&mut self, dc: &DualCell<'_>, k: usize) -> Result<()> {
         if self.flag[k] & 1 == 0 {
-            self.key[k] = dc.key(k);
+            self.key[k] = dc.key(k)?;
             self.flag[k] |= 1;
         }
+        Ok(())
     }
 
     /// The finished position of vertex `k` (absolute, unshifted).
     #[inline]
     fn position(&mut self, dc: &DualCell<'_>, k: usize) -> Result<Vec3> {
         if self.flag[k] & 2 == 0 {
-            self.ensure_key(dc, k);
+            self.ensure_key(dc, k)?;
             self.pos[k] = dc.position(&self.key[k])?;
             self.flag[k] |= 2;
         }
@@ -1195,7 +1196,7 @@ fn section_dual_image(
             while m != 0 {
                 let k = w * 64 + m.trailing_zeros() as usize;
                 m &= m - 1;
-                dcache.ensure_key(dc, k);
+                dcache.ensure_key(dc, k)?;
                 let key = dcache.key[k];
                 if dc.plane_side_shifted(&key, &n, pl.d, shift)? > 0 {
                     dcache.above[w] |= 1u64 << (k & 63);
@@ -1299,8 +1300,13 @@ fn section_dual_image(
             continue;
         }
         last_on = None;
-        dcache.ensure_key(dc, a as usize);
-        dcache.ensure_key(dc, below as usize);
+        if let Err(e) = dcache
+            .ensure_key(dc, a as usize)
+            .and_then(|_| dcache.ensure_key(dc, below as usize))
+        {
+            res = Err(e);
+            break;
+        }
         let (p, q) = if dcache.key[a as usize].key() <= dcache.key[below as usize].key() {
             (a, below)
         } else {
