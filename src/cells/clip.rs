@@ -16,8 +16,8 @@
 
 use crate::error::{Error, Result};
 use crate::geom::predicates::{
-    exact_vertex, side_dd_vertex, side_exact_sos, side_filtered, vertex_position, DdPlane,
-    DdVertex, FPlane, FVertex, Gen, PlaneSrc, XPlane, U,
+    exact_vertex, point_side_filtered, side_dd_vertex, side_exact_sos, side_filtered,
+    vertex_position, DdPlane, DdVertex, FPlane, FVertex, Gen, PlaneSrc, XPlane, U,
 };
 use crate::geom::Vec3;
 use std::hint::select_unpredictable;
@@ -81,10 +81,18 @@ pub(crate) struct ClipCell {
     /// Bound on every current vertex's position error (the largest over all vertices made
     /// for this cell so far).
     pub e_max: f64,
-    /// Vertex positions, structure of arrays (synchronised with `verts`).
+    /// Filter positions of the vertices, structure of arrays (synchronised with `verts`): the
+    /// vertex's own `pos`, or, once it has needed its double-double form, the tighter position
+    /// from that form (`ferr` gives the error of each).
     px: Vec<f64>,
     py: Vec<f64>,
     pz: Vec<f64>,
+    /// Per vertex: certified bound on |filter position − exact position|.
+    ferr: Vec<f64>,
+    /// Bound on `ferr` over the current vertices (what the rejection pass allows).
+    fe_max: f64,
+    /// Set when a vertex's filter position was tightened (`fe_max` is then recomputed).
+    refined: bool,
     /// Per vertex: certified upper bound on |exact position|².
     vr2: Vec<f64>,
     /// Per vertex: certified bound on |position − exact position|.
@@ -134,6 +142,9 @@ impl Default for ClipCell {
             px: Vec::new(),
             py: Vec::new(),
             pz: Vec::new(),
+            ferr: Vec::new(),
+            fe_max: 0.0,
+            refined: false,
             vr2: Vec::new(),
             verr: Vec::new(),
             vals: Vec::new(),
@@ -496,6 +507,7 @@ impl ClipCell {
                 );
                 let v = DdVertex::new(&a, &b, &c);
                 self.ddv[k] = Some((t, v));
+                self.refine_filter_position(k, &v);
                 v
             }
         };
@@ -533,6 +545,7 @@ impl ClipCell {
         self.r2max = r2;
         self.rmax = r2.sqrt() * (1.0 + 4.0 * U);
         self.e_max = e;
+        self.fe_max = e;
     }
 
     /// Recomputes the radius bound only. `e_max` is kept as the largest error bound of any
@@ -558,6 +571,37 @@ impl ClipCell {
             self.py[k] = v.pos[1];
             self.pz[k] = v.pos[2];
         }
+        self.ferr.clear();
+        self.ferr.extend_from_slice(&self.verr[..n]);
+        self.refined = false;
+    }
+
+    /// Tightens the filter position of vertex `k` from its double-double form `v` (when that
+    /// is tighter than the current one).
+    fn refine_filter_position(&mut self, k: usize, v: &DdVertex) {
+        if let Some((x, err)) = v.position() {
+            if err < self.ferr[k] {
+                self.px[k] = x[0];
+                self.py[k] = x[1];
+                self.pz[k] = x[2];
+                self.ferr[k] = err;
+                self.refined = true;
+            }
+        }
+    }
+
+    /// Recomputes `fe_max` over the current vertices after tightened filter positions.
+    fn update_filter_error(&mut self) {
+        if !self.refined {
+            return;
+        }
+        self.refined = false;
+        let n = self.verts.len();
+        let mut e = 0.0f64;
+        for &b in &self.ferr[..n] {
+            e = if b > e { b } else { e };
+        }
+        self.fe_max = e;
     }
 
     /// Certified classification from the values in `vals` (a certified form of the plane's
@@ -623,10 +667,10 @@ impl ClipCell {
                 gap(self.py[k], lo[1], hi[1]),
                 gap(self.pz[k], lo[2], hi[2]),
             );
-            // dist(v_exact, box) ≥ |gap| − e_max − √3·slack (rounding of the norm covered).
+            // dist(v_exact, box) ≥ |gap| − ferr − √3·slack (rounding of the norm covered).
             if crate::geom::predicates::vertex_ball_may_meet_box(
                 [gx, gy, gz],
-                self.e_max,
+                self.ferr[k],
                 slack,
                 self.vr2[k],
             ) {
@@ -666,10 +710,11 @@ impl ClipCell {
         tol: f64,
     ) -> Result<bool> {
         let l1 = r[0].abs() + r[1].abs() + r[2].abs();
-        let rb = self.rmax + self.e_max;
-        // With n_e = r + δ (|δ|∞ ≤ tol) and exact vertices v_e (|v_e| ≤ rmax, |pos| ≤ rb): the
-        // certified slack of the predicates (its derivation is at the function).
-        let slack = crate::geom::predicates::bisector_rejection_slack(tol, rb, l1, self.e_max, d2);
+        let rb = self.rmax + self.fe_max;
+        // With n_e = r + δ (|δ|∞ ≤ tol) and exact vertices v_e (|v_e| ≤ rmax, filter positions
+        // within `fe_max` of them, so |pos| ≤ rb): the certified slack of the predicates (its
+        // derivation is at the function).
+        let slack = crate::geom::predicates::bisector_rejection_slack(tol, rb, l1, self.fe_max, d2);
         let lo = 0.5 * d2 - slack;
         let [nx, ny, nz] = *r;
         let n = self.px.len();
@@ -751,7 +796,14 @@ impl ClipCell {
         let f = self.pf[e as usize];
         for i in 0..self.nund {
             let k = self.undec[i] as usize;
-            let s = match side_filtered(&self.fvertex(k), &f).or_else(|| self.side_dd(k, e)) {
+            // The filter position with its own error first (a vertex made tight by its
+            // double-double form, or a well-conditioned one beside an ill-conditioned `fe_max`),
+            // then the homogeneous filter, double-double and exact.
+            let x = [self.px[k], self.py[k], self.pz[k]];
+            let s = match point_side_filtered(&x, self.ferr[k], &f)
+                .or_else(|| side_filtered(&self.fvertex(k), &f))
+                .or_else(|| self.side_dd(k, e))
+            {
                 Some(s) => s,
                 None => {
                     let t = self.verts[k].t;
@@ -773,6 +825,7 @@ impl ClipCell {
         }
         self.nund = 0;
         self.outs[..self.nout].sort_unstable();
+        self.update_filter_error();
     }
 
     /// Replaces the removed vertices (`outs`) by the new vertices on plane `e`.
@@ -875,6 +928,7 @@ impl ClipCell {
                 self.px[s] = v.pos[0];
                 self.py[s] = v.pos[1];
                 self.pz[s] = v.pos[2];
+                self.ferr[s] = err;
                 self.vr2[s] = r2;
                 self.verr[s] = err;
                 s
@@ -883,6 +937,7 @@ impl ClipCell {
                 self.px.push(v.pos[0]);
                 self.py.push(v.pos[1]);
                 self.pz.push(v.pos[2]);
+                self.ferr.push(err);
                 self.vr2.push(r2);
                 self.verr.push(err);
                 self.verts.len() - 1
@@ -922,9 +977,10 @@ impl ClipCell {
             let h = self.outs[lo] as usize;
             let v = self.verts[last];
             self.verts[h] = v;
-            self.px[h] = v.pos[0];
-            self.py[h] = v.pos[1];
-            self.pz[h] = v.pos[2];
+            self.px[h] = self.px[last];
+            self.py[h] = self.py[last];
+            self.pz[h] = self.pz[last];
+            self.ferr[h] = self.ferr[last];
             self.vr2[h] = self.vr2[last];
             self.verr[h] = self.verr[last];
             for &nb in &v.adj {
@@ -942,9 +998,11 @@ impl ClipCell {
         self.px.truncate(n);
         self.py.truncate(n);
         self.pz.truncate(n);
+        self.ferr.truncate(n);
         self.vr2.truncate(n);
         self.verr.truncate(n);
         self.e_max = if en > self.e_max { en } else { self.e_max };
+        self.fe_max = if en > self.fe_max { en } else { self.fe_max };
         if stale {
             self.update_radius();
         } else if r2n > self.r2max {

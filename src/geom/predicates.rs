@@ -800,6 +800,65 @@ impl DdVertex {
     }
 }
 
+impl DdVertex {
+    /// A certified `f64` position of the vertex from its double-double form: `Some((pos,
+    /// err))` with `|pos − v| ≤ err` for the exact vertex `v` (Euclidean), or `None` when
+    /// `H_w` is too uncertain. Far tighter than [`vertex_position`] for the vertices of nearly
+    /// parallel planes (its error is a few `u|v|`), so that the clipping's cheap filters
+    /// ([`point_side_filtered`], the rejection pass and the box test) can decide them.
+    ///
+    /// Bound: the double-double `H` is within `k·P` of the exact one (`k = 256u²` inflated, `P`
+    /// the magnitude sums of the terms, as in [`side_dd_vertex`]); rounding `hi + lo` to `f64`
+    /// adds `u|H|` (taken as `2u|fl(H)|`). With those bounds `e_hxyz` (each of `H_x, H_y, H_z`)
+    /// and `e_hw`, the propagation is that of [`vertex_position`].
+    pub fn position(&self) -> Option<([f64; 3], f64)> {
+        let k = 256.0 * U * U * (1.0 + 64.0 * U);
+        let h: [f64; 4] = std::array::from_fn(|i| self.h[i].to_f64());
+        let w = h[3];
+        let e_hw = (k * self.pw + 2.0 * U * w.abs()) * BOUND_INFLATION;
+        let mut e_hxyz = 0.0f64;
+        for i in 0..3 {
+            e_hxyz = e_hxyz.max((k * self.pxyz[i] + 2.0 * U * h[i].abs()) * BOUND_INFLATION);
+        }
+        // (Written so that NaN is never certified.)
+        if !(w.abs() > 2.0 * e_hw) || !e_hxyz.is_finite() {
+            return None;
+        }
+        let v = [h[0] / w, h[1] / w, h[2] / w];
+        let vn1 = v[0].abs() + v[1].abs() + v[2].abs();
+        // As in `vertex_position` (division instead of a reciprocal: `4u·vn1` covers both).
+        let err = (2.0 * (1.75 * e_hxyz + vn1 * e_hw) / w.abs() * (1.0 + 8.0 * U) + 4.0 * U * vn1)
+            * (1.0 + 1e-9)
+            * BOUND_INFLATION;
+        if !err.is_finite() {
+            return None;
+        }
+        Some((v, err))
+    }
+}
+
+/// The side of a vertex given by a position `x` within `err` (Euclidean) of the exact vertex,
+/// against the `f64` plane `e` with its certified bounds: `Some(sign)` when certified, else
+/// `None`. With `n_e = n + δn` (`|δn_k| ≤ en`), `d_e = d + δd` (`|δd| ≤ ed`) and
+/// `v_e = x + δx` (`|δx| ≤ err`): `n_e·v_e − d_e − (n·x − d) = n·δx + δn·x + δn·δx − δd`,
+/// at most `|n|₁·err + en(|x|₁ + 1.75·err) + ed`, and the evaluation of `n·x − d` rounds by at
+/// most `γ₄(mn·|x|₁ + md) ≤ 5u(mn·|x|₁ + md)`.
+#[inline]
+pub fn point_side_filtered(x: &[f64; 3], err: f64, e: &FPlane) -> Option<SideSign> {
+    let val = e.n[0] * x[0] + e.n[1] * x[1] + e.n[2] * x[2] - e.d;
+    let l1 = e.n[0].abs() + e.n[1].abs() + e.n[2].abs();
+    let x1 = x[0].abs() + x[1].abs() + x[2].abs();
+    let bound = (l1 * err + e.en * (x1 + 1.75 * err) + e.ed + 5.0 * U * (e.mn * x1 + e.md))
+        * BOUND_INFLATION;
+    if val > bound {
+        Some(1)
+    } else if val < -bound {
+        Some(-1)
+    } else {
+        None
+    }
+}
+
 /// [`side_dd`] for a cached vertex and plane.
 pub fn side_dd_vertex(v: &DdVertex, e: &DdPlane) -> Option<SideSign> {
     let h = &v.h;
