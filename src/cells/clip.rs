@@ -87,8 +87,11 @@ pub(crate) struct ClipCell {
     px: Vec<f64>,
     py: Vec<f64>,
     pz: Vec<f64>,
-    /// Per vertex: certified bound on |filter position − exact position|.
+    /// Per vertex: certified bound on |filter position − exact position| — kept only once a
+    /// vertex of the cell has been tightened (`has_ferr`; until then it is `verr`, and the cuts
+    /// of ordinary cells do not maintain a second array).
     ferr: Vec<f64>,
+    has_ferr: bool,
     /// Bound on `ferr` over the current vertices (what the rejection pass allows).
     fe_max: f64,
     /// Set when a vertex's filter position was tightened (`fe_max` is then recomputed).
@@ -143,6 +146,7 @@ impl Default for ClipCell {
             py: Vec::new(),
             pz: Vec::new(),
             ferr: Vec::new(),
+            has_ferr: false,
             fe_max: 0.0,
             refined: false,
             vr2: Vec::new(),
@@ -571,16 +575,31 @@ impl ClipCell {
             self.py[k] = v.pos[1];
             self.pz[k] = v.pos[2];
         }
-        self.ferr.clear();
-        self.ferr.extend_from_slice(&self.verr[..n]);
+        self.has_ferr = false;
         self.refined = false;
+    }
+
+    /// The filter position error of vertex `k`.
+    #[inline(always)]
+    fn filter_error(&self, k: usize) -> f64 {
+        if self.has_ferr {
+            self.ferr[k]
+        } else {
+            self.verr[k]
+        }
     }
 
     /// Tightens the filter position of vertex `k` from its double-double form `v` (when that
     /// is tighter than the current one).
     fn refine_filter_position(&mut self, k: usize, v: &DdVertex) {
         if let Some((x, err)) = v.position() {
-            if err < self.ferr[k] {
+            if err < self.filter_error(k) {
+                if !self.has_ferr {
+                    let n = self.verts.len();
+                    self.ferr.clear();
+                    self.ferr.extend_from_slice(&self.verr[..n]);
+                    self.has_ferr = true;
+                }
                 self.px[k] = x[0];
                 self.py[k] = x[1];
                 self.pz[k] = x[2];
@@ -598,7 +617,8 @@ impl ClipCell {
         self.refined = false;
         let n = self.verts.len();
         let mut e = 0.0f64;
-        for &b in &self.ferr[..n] {
+        let errs = if self.has_ferr { &self.ferr } else { &self.verr };
+        for &b in &errs[..n] {
             e = if b > e { b } else { e };
         }
         self.fe_max = e;
@@ -670,7 +690,7 @@ impl ClipCell {
             // dist(v_exact, box) ≥ |gap| − ferr − √3·slack (rounding of the norm covered).
             if crate::geom::predicates::vertex_ball_may_meet_box(
                 [gx, gy, gz],
-                self.ferr[k],
+                self.filter_error(k),
                 slack,
                 self.vr2[k],
             ) {
@@ -800,7 +820,7 @@ impl ClipCell {
             // double-double form, or a well-conditioned one beside an ill-conditioned `fe_max`),
             // then the homogeneous filter, double-double and exact.
             let x = [self.px[k], self.py[k], self.pz[k]];
-            let s = match point_side_filtered(&x, self.ferr[k], &f)
+            let s = match point_side_filtered(&x, self.filter_error(k), &f)
                 .or_else(|| side_filtered(&self.fvertex(k), &f))
                 .or_else(|| self.side_dd(k, e))
             {
@@ -928,7 +948,9 @@ impl ClipCell {
                 self.px[s] = v.pos[0];
                 self.py[s] = v.pos[1];
                 self.pz[s] = v.pos[2];
-                self.ferr[s] = err;
+                if self.has_ferr {
+                    self.ferr[s] = err;
+                }
                 self.vr2[s] = r2;
                 self.verr[s] = err;
                 s
@@ -937,7 +959,9 @@ impl ClipCell {
                 self.px.push(v.pos[0]);
                 self.py.push(v.pos[1]);
                 self.pz.push(v.pos[2]);
-                self.ferr.push(err);
+                if self.has_ferr {
+                    self.ferr.push(err);
+                }
                 self.vr2.push(r2);
                 self.verr.push(err);
                 self.verts.len() - 1
@@ -980,7 +1004,9 @@ impl ClipCell {
             self.px[h] = self.px[last];
             self.py[h] = self.py[last];
             self.pz[h] = self.pz[last];
-            self.ferr[h] = self.ferr[last];
+            if self.has_ferr {
+                self.ferr[h] = self.ferr[last];
+            }
             self.vr2[h] = self.vr2[last];
             self.verr[h] = self.verr[last];
             for &nb in &v.adj {
@@ -998,7 +1024,9 @@ impl ClipCell {
         self.px.truncate(n);
         self.py.truncate(n);
         self.pz.truncate(n);
-        self.ferr.truncate(n);
+        if self.has_ferr {
+            self.ferr.truncate(n);
+        }
         self.vr2.truncate(n);
         self.verr.truncate(n);
         self.e_max = if en > self.e_max { en } else { self.e_max };
