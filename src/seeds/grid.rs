@@ -218,13 +218,12 @@ impl Grid {
             far: None,
         };
         let nblocks = nb[0] * nb[1] * nb[2];
-        let blk: Vec<u32> = xyz
-            .iter()
-            .map(|p| g.block_index(&g.block_of(p)) as u32)
-            .collect();
+        // (No per-seed array of block indices: each is computed twice, in the count and in the
+        // scatter, so that the peak memory of the build is the grid's own arrays and the
+        // caller's points — it sets the peak RSS of large summaries.)
         let mut count = vec![0u32; nblocks + 1];
-        for &b in &blk {
-            count[b as usize + 1] += 1;
+        for p in xyz {
+            count[g.block_index(&g.block_of(p)) + 1] += 1;
         }
         let crowd: f64 = count.iter().map(|&c| c as f64 * c as f64).sum::<f64>() / n;
         let adapt = adapt && xyz.len() > 4 * KD_LEAF;
@@ -241,17 +240,22 @@ impl Grid {
                 .clamp(1.0 / MAX_BLOCKS_PER_SEED, per_block);
             return Self::build_sized(xyz, bounds, per_block, size_for, false).with_far_tree();
         }
-        for i in 0..nblocks {
-            count[i + 1] += count[i];
+        // Exclusive prefix sums in `count[1..]`, shifted: `count[b + 1]` is the fill position
+        // of block `b`, and after the scatter it is block `b`'s end, i.e. `start[b + 1]`.
+        let mut total = 0u32;
+        for c in count.iter_mut().skip(1) {
+            let x = *c;
+            *c = total;
+            total += x;
         }
-        let mut fill = count.clone();
         let mut pts = vec![[0.0; 3]; xyz.len()];
         let mut ids = vec![0u32; xyz.len()];
         let mut pos_of = vec![0u32; xyz.len()];
-        for (i, &b) in blk.iter().enumerate() {
-            let k = fill[b as usize] as usize;
-            fill[b as usize] += 1;
-            pts[k] = xyz[i];
+        for (i, p) in xyz.iter().enumerate() {
+            let b = g.block_index(&g.block_of(p));
+            let k = count[b + 1] as usize;
+            count[b + 1] += 1;
+            pts[k] = *p;
             ids[k] = i as u32;
             pos_of[i] = k as u32;
         }
