@@ -159,9 +159,6 @@ struct Search {
     /// Absolute slack of the distance pruning; coordinate scale of the offsets' errors.
     slack: f64,
     scale: f64,
-    /// Squared reach beyond which a cell counts as far-reaching (`FAR_SHELL` smallest block
-    /// widths): only those test crowded runs as a whole (see `gather_shell`).
-    far2: f64,
 }
 
 /// A run of blocks of one grid row gathered with one image shift.
@@ -180,11 +177,6 @@ const SUMMARY_EXACT_THRESHOLD: f64 = (1u64 << 20) as f64;
 
 /// Distance classes of a shell's candidates (see `shells`).
 const BUCKETS: usize = 32;
-
-/// Seeds in a run of blocks (beyond the first shell, for a cell whose reach exceeds
-/// `FAR_SHELL` block widths) from which the run is first tested as a whole with
-/// [`ClipCell::box_may_clip`] (one pass over the vertices instead of one per seed).
-const RUN_BOX_MIN: usize = 16;
 
 /// What the cell loop ([`Tessellation::run`]) produces per cell: the one place where `visit`
 /// and `visit_numbers` differ.
@@ -980,7 +972,6 @@ impl Tessellation {
             bw_min,
             slack,
             scale,
-            far2: (FAR_SHELL as f64 * bw_min).powi(2),
         };
         let r = self.shells(&mut axis, s, &search);
         s.axis = axis;
@@ -1335,19 +1326,6 @@ impl Tessellation {
                             // and one of the product.
                             tol: 4.0 * U * (2.0 * scale + 2.0 * sl_max) * (1.0 + 1e-6),
                         });
-                        // A crowded run beyond the first shell (a dense part of an unevenly
-                        // filled grid, a cell reaching far): first ask whether any seed in the
-                        // run's box can clip the cell at all (certified; the cell only shrinks,
-                        // so a run that cannot clip now never will, and skipping it leaves the
-                        // sequence of cuts unchanged). The margin covers the rounding of the
-                        // block assignment and of the box's offsets.
-                        if shell >= 2
-                            && b - a >= RUN_BOX_MIN
-                            && reach2 > sr.far2
-                            && !self.run_may_clip(&s.cc, sr, [bx, by, bz], bz_last, &sl)
-                        {
-                            continue;
-                        }
                         // Self images: the six axis images are already the initial box.
                         let self_axis = shift.iter().filter(|&&x| x != 0).count() <= 1;
                         let parts = if self_axis && (a..b).contains(&pos) {
@@ -1375,29 +1353,6 @@ impl Tessellation {
             }
         }
         nc
-    }
-
-    /// Whether a seed image of the run of blocks `b` … `(b[0], b[1], bz_last)` shifted by `sl`
-    /// may clip the cell ([`ClipCell::box_may_clip`] on the run's box with a margin covering
-    /// the rounding of the block assignment and of the box's offsets). Out of line: the
-    /// gatherer's inner loop keeps its code.
-    #[cold]
-    #[inline(never)]
-    fn run_may_clip(
-        &self,
-        cc: &ClipCell,
-        sr: &Search,
-        b: [usize; 3],
-        bz_last: usize,
-        sl: &Vec3,
-    ) -> bool {
-        let g = &self.grid;
-        let p = cc.p;
-        let m = 1e-9 * sr.scale;
-        let bhi = [b[0] + 1, b[1] + 1, bz_last + 1];
-        let lo: Vec3 = std::array::from_fn(|k| (g.block_lo(k, b[k] as i64) + sl[k]) - p[k] - m);
-        let hi: Vec3 = std::array::from_fn(|k| (g.block_lo(k, bhi[k] as i64) + sl[k]) - p[k] + m);
-        cc.box_may_clip(&lo, &hi, sr.slack)
     }
 
     /// The shell loop of [`Tessellation::clip_at`]: gathers the candidates of each shell of
