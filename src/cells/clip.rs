@@ -617,7 +617,11 @@ impl ClipCell {
         self.refined = false;
         let n = self.verts.len();
         let mut e = 0.0f64;
-        let errs = if self.has_ferr { &self.ferr } else { &self.verr };
+        let errs = if self.has_ferr {
+            &self.ferr
+        } else {
+            &self.verr
+        };
         for &b in &errs[..n] {
             e = if b > e { b } else { e };
         }
