@@ -817,11 +817,12 @@ impl DdVertex {
         let w = h[3];
         let e_hw = (k * self.pw + 2.0 * U * w.abs()) * BOUND_INFLATION;
         let mut e_hxyz = 0.0f64;
-        for i in 0..3 {
-            e_hxyz = e_hxyz.max((k * self.pxyz[i] + 2.0 * U * h[i].abs()) * BOUND_INFLATION);
+        for (&p, &x) in self.pxyz.iter().zip(h.iter()) {
+            e_hxyz = e_hxyz.max((k * p + 2.0 * U * x.abs()) * BOUND_INFLATION);
         }
         // (Written so that NaN is never certified.)
-        if !(w.abs() > 2.0 * e_hw) || !e_hxyz.is_finite() {
+        let decided = w.abs() > 2.0 * e_hw;
+        if !decided || !e_hxyz.is_finite() {
             return None;
         }
         let v = [h[0] / w, h[1] / w, h[2] / w];
