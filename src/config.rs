@@ -13,6 +13,12 @@ pub const GRID_MAX_BLOCKS_PER_AXIS: usize = 1 << 10;
 /// (cells). Bounds the memory of streaming runs.
 pub const STREAM_CHUNK: usize = 8192;
 
+/// Memory of one window of an id-order visit of small per-cell products (the numbers of a cells
+/// table), in bytes: the window's cells are computed in grid order and handed out in id order,
+/// so a larger window touches the grid with more locality (random ids spread a window over the
+/// whole grid), at this fixed cost whatever the number of seeds.
+pub const ID_WINDOW_BYTES: usize = 64 << 20;
+
 /// Smallest supported non-zero magnitude of an input coordinate or box bound (same unit as the
 /// coordinates). The predicates evaluate polynomials of degree 5 in coordinate differences;
 /// with |x| ≥ 1e-40 every exact intermediate is a multiple of (2^-52·1e-40)^5 ≈ 1e-280, above

@@ -5,6 +5,7 @@ use crate::run::{run, Cancel};
 use numpy::PyReadonlyArray2;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use vorocosm::cells::stats::CellNumbers;
 use vorocosm::cells::{Cell, Order, Selection};
 use vorocosm::geom::Vec3;
 
@@ -75,7 +76,9 @@ struct CellRecord {
     loops: Vec<u32>,
 }
 
-fn record(c: &Cell, want: CellsWant) -> CellRecord {
+/// The record of cell `c`; its volume, area and counts are the summary's numbers `n` of the same
+/// clipping (the bits of the command line's `cells.csv`), its centroid and faces the full cell's.
+fn record(n: &CellNumbers, c: &Cell, want: CellsWant) -> CellRecord {
     let faces = if want.faces {
         c.faces
             .iter()
@@ -95,13 +98,13 @@ fn record(c: &Cell, want: CellsWant) -> CellRecord {
     };
     CellRecord {
         id: c.id,
-        volume: c.volume,
-        area: c.area,
+        volume: n.volume,
+        area: n.area,
         centroid: c.centroid,
-        n_faces: c.n_faces() as i32,
-        n_vertices: c.n_vertices() as i32,
-        n_edges: c.n_edges as i32,
-        touches_wall: c.touches_wall,
+        n_faces: n.faces as i32,
+        n_vertices: n.vertices as i32,
+        n_edges: n.edges as i32,
+        touches_wall: n.touches_wall,
         faces,
         vertices,
         loops,
@@ -202,10 +205,10 @@ pub fn compute_cells(
     let m = (0..t.len() as u32).filter(|&i| t.is_reported(i)).count();
     let mut out = CellArrays::with_capacity(m, want);
     let periodic = dom.periodic;
-    t.visit(
+    t.visit_with_numbers(
         &Selection::All,
         Order::Id,
-        |c| record(c, want),
+        |n, c| record(n, c, want),
         |r| {
             cancel.check()?;
             out.push(r, want, periodic);

@@ -6,7 +6,7 @@ use super::clip::ClipCell;
 use super::domain::Domain;
 use super::finish::FinishScratch;
 use super::stats::CellNumbers;
-use crate::config::{PROGRESS_MIN_CELLS, STREAM_CHUNK};
+use crate::config::{ID_WINDOW_BYTES, PROGRESS_MIN_CELLS, STREAM_CHUNK};
 use crate::error::{Error, Result};
 use crate::geom::predicates::{Gen, PlaneSrc, U};
 use crate::geom::{Aabb, Similarity, Vec3};
@@ -76,6 +76,8 @@ pub struct Tessellation {
     bound_scale: f64,
     n: usize,
     progress: bool,
+    /// Memory of one window of an id-order visit of small products, bytes (see `run`).
+    id_window_bytes: usize,
     /// The pre-clip radius bounds of `visit_where` (built on its first use).
     reach: std::sync::OnceLock<super::reach::Reach>,
 }
@@ -178,11 +180,21 @@ const SUMMARY_EXACT_THRESHOLD: f64 = (1u64 << 20) as f64;
 /// Distance classes of a shell's candidates (see `shells`).
 const BUCKETS: usize = 32;
 
+/// Cells per window of an id-order visit of small products of `slot` bytes each: the slot, and
+/// the window's permutation and ranks (12 bytes), within `bytes`; never fewer than
+/// [`STREAM_CHUNK`].
+fn id_window(bytes: usize, slot: usize) -> usize {
+    (bytes / (slot + 12)).max(STREAM_CHUNK)
+}
+
 /// What the cell loop ([`Tessellation::run`]) produces per cell: the one place where `visit`
 /// and `visit_numbers` differ.
 trait Produce: Sync {
     /// The value handed to the sink.
     type Out: Send;
+    /// Whether `Out` is small and owns no heap memory (numbers): an id-order visit then
+    /// computes a much larger window of cells in grid order ([`ID_WINDOW_BYTES`]).
+    const SMALL: bool = false;
     /// Computes the value for the seed at grid position `pos`.
     fn produce(&self, t: &Tessellation, pos: usize, s: &mut Scratch) -> Result<Self::Out>;
 }
@@ -195,6 +207,24 @@ impl<T: Send, M: Fn(&Cell) -> T + Sync> Produce for FullCells<M> {
     fn produce(&self, t: &Tessellation, pos: usize, s: &mut Scratch) -> Result<T> {
         t.compute_into(pos, s)?;
         Ok((self.0)(&s.cell))
+    }
+}
+
+/// The full [`Cell`] with the summary's numbers of the same clipping (see
+/// [`Tessellation::visit_with_numbers`]), mapped by the visitor's function.
+struct NumberedCells<M>(M);
+
+impl<T: Send, M: Fn(&CellNumbers, &Cell) -> T + Sync> Produce for NumberedCells<M> {
+    type Out = T;
+    fn produce(&self, t: &Tessellation, pos: usize, s: &mut Scratch) -> Result<T> {
+        t.clip_at(pos, s)?;
+        // The fast numbers before the finish (which rewrites the clipped cell); a degenerate or
+        // ill-conditioned cell takes the finished cell's, as `numbers_at` does.
+        let fast = t.clipped_numbers(s)?;
+        s.cc.finish_into(&mut s.fin, &mut s.cell)?;
+        super::frame::cell_to_user(&t.frame, &mut s.cell);
+        let n = fast.unwrap_or_else(|| CellNumbers::from(&s.cell));
+        Ok((self.0)(&n, &s.cell))
     }
 }
 
@@ -242,10 +272,28 @@ struct Numbers;
 
 impl Produce for Numbers {
     type Out = CellNumbers;
+    const SMALL: bool = true;
     fn produce(&self, t: &Tessellation, pos: usize, s: &mut Scratch) -> Result<CellNumbers> {
         t.numbers_at(pos, s)
     }
 }
+
+/// The summary numbers of the fast path with the cell's seed id and position (user
+/// coordinates): the rows of a cells table.
+struct SeedNumbers;
+
+impl Produce for SeedNumbers {
+    type Out = (u32, Vec3, CellNumbers);
+    const SMALL: bool = true;
+    fn produce(&self, t: &Tessellation, pos: usize, s: &mut Scratch) -> Result<Self::Out> {
+        let n = t.numbers_at(pos, s)?;
+        let g = &t.grid;
+        Ok((g.ids[pos], t.frame.point_to_user(&g.pts[pos]), n))
+    }
+}
+
+/// The first failure of a window (smallest position in the visit order) and its error.
+type FirstError = std::sync::Mutex<Option<(usize, Error)>>;
 
 impl Tessellation {
     /// Validates `seeds` in `domain` and builds the neighbour grid.
@@ -287,6 +335,7 @@ impl Tessellation {
             user_inner: domain.guard.map(|g| g.inner),
             n,
             progress: false,
+            id_window_bytes: ID_WINDOW_BYTES,
             reach: std::sync::OnceLock::new(),
         }
     }
@@ -377,6 +426,17 @@ impl Tessellation {
     /// Shows an indicatif progress bar on stderr for long visits (hidden when not a terminal).
     pub fn with_progress(mut self, on: bool) -> Self {
         self.progress = on;
+        self
+    }
+
+    /// Sets the memory of one window of an id-order visit of small per-cell products
+    /// ([`Tessellation::visit_numbers`], [`Tessellation::visit_seed_numbers`] in
+    /// [`Order::Id`] or a [`Selection::Ids`] not in grid order), in bytes (default
+    /// [`crate::config::ID_WINDOW_BYTES`]; at least [`STREAM_CHUNK`] cells). The cells of a
+    /// window are computed in grid order and handed out in the visit order: a larger window
+    /// touches the neighbour grid with more locality. The output does not depend on it.
+    pub fn with_id_window_bytes(mut self, bytes: usize) -> Self {
+        self.id_window_bytes = bytes;
         self
     }
 
@@ -637,10 +697,13 @@ impl Tessellation {
         )
     }
 
-    /// The one cell loop of every visit: chunks of [`STREAM_CHUNK`] cells computed in parallel
-    /// (rayon, one scratch per thread) by `prod`, handed to `sink` in the visit order. Inside a
-    /// chunk the cells are computed in grid order (neighbouring cells share memory) and put back
-    /// in the visit order.
+    /// The one cell loop of every visit: windows of cells computed in parallel (rayon, one
+    /// scratch per thread) by `prod`, handed to `sink` in the visit order. Inside a window the
+    /// cells are computed in grid order (neighbouring cells share memory) and put back in the
+    /// visit order. A window is [`STREAM_CHUNK`] cells, or for small products
+    /// ([`Produce::SMALL`]) in a visit that is not in grid order, as many cells as fit in
+    /// [`ID_WINDOW_BYTES`] (the ids of random seeds are spread over the whole grid: a small
+    /// window of them touches all of its memory).
     fn run<P, S>(&self, sel: &Selection, order: Order, prod: &P, mut sink: S) -> Result<()>
     where
         P: Produce,
@@ -649,36 +712,67 @@ impl Tessellation {
         let pos = self.selection_positions(sel, order)?;
         let sorted = pos.windows(2).all(|w| w[0] <= w[1]);
         let bar = self.progress_bar(pos.len());
-        let mut perm: Vec<(u32, u32)> = Vec::new();
-        for chunk in pos.chunks(STREAM_CHUNK) {
-            let out: Vec<Result<P::Out>> = if sorted {
-                chunk
+        if sorted {
+            for chunk in pos.chunks(STREAM_CHUNK) {
+                let out: Vec<Result<P::Out>> = chunk
                     .par_iter()
                     .map(|&k| with_scratch(|s| prod.produce(self, k as usize, s)))
-                    .collect()
+                    .collect();
+                for r in out {
+                    sink(r?)?;
+                }
+                if let Some(b) = &bar {
+                    b.inc(chunk.len() as u64);
+                }
+            }
+        } else {
+            let window = if P::SMALL {
+                id_window(self.id_window_bytes, std::mem::size_of::<Option<P::Out>>())
             } else {
+                STREAM_CHUNK
+            };
+            // (grid position, place in the window), sorted; the rank of each place.
+            let mut perm: Vec<(u32, u32)> = Vec::new();
+            let mut rank: Vec<u32> = Vec::new();
+            for chunk in pos.chunks(window) {
                 perm.clear();
                 perm.extend(chunk.iter().enumerate().map(|(i, &k)| (k, i as u32)));
                 perm.sort_unstable();
-                let done: Vec<(u32, Result<P::Out>)> = perm
-                    .par_iter()
-                    .map(|&(k, i)| (i, with_scratch(|s| prod.produce(self, k as usize, s))))
-                    .collect();
-                let mut slots: Vec<Option<Result<P::Out>>> =
-                    (0..chunk.len()).map(|_| None).collect();
-                for (i, r) in done {
-                    slots[i as usize] = Some(r);
+                rank.clear();
+                rank.resize(chunk.len(), 0);
+                for (r, &(_, i)) in perm.iter().enumerate() {
+                    rank[i as usize] = r as u32;
                 }
-                slots
-                    .into_iter()
-                    .map(|r| r.unwrap_or_else(|| Err(Error::Internal("visit lost a cell".into()))))
-                    .collect()
-            };
-            for r in out {
-                sink(r?)?;
-            }
-            if let Some(b) = &bar {
-                b.inc(chunk.len() as u64);
+                let first: FirstError = std::sync::Mutex::new(None);
+                let mut done: Vec<Option<P::Out>> = perm
+                    .par_iter()
+                    .map(
+                        |&(k, i)| match with_scratch(|s| prod.produce(self, k as usize, s)) {
+                            Ok(v) => Some(v),
+                            Err(e) => {
+                                let mut f = first.lock().unwrap_or_else(|p| p.into_inner());
+                                if f.as_ref().is_none_or(|(j, _)| (i as usize) < *j) {
+                                    *f = Some((i as usize, e));
+                                }
+                                None
+                            }
+                        },
+                    )
+                    .collect();
+                for &r in &rank {
+                    match done[r as usize].take() {
+                        Some(v) => sink(v)?,
+                        None => {
+                            let f = first.into_inner().unwrap_or_else(|p| p.into_inner());
+                            return Err(f
+                                .map(|(_, e)| e)
+                                .unwrap_or_else(|| Error::Internal("visit lost a cell".into())));
+                        }
+                    }
+                }
+                if let Some(b) = &bar {
+                    b.inc(chunk.len() as u64);
+                }
             }
         }
         if let Some(b) = bar {
@@ -848,6 +942,22 @@ impl Tessellation {
     /// [`Tessellation::numbers_with`] for the seed at position `pos` of the grid.
     fn numbers_at(&self, pos: usize, s: &mut Scratch) -> Result<CellNumbers> {
         self.clip_at(pos, s)?;
+        if let Some(n) = self.clipped_numbers(s)? {
+            return Ok(n);
+        }
+        // The frame's cell, not the user's: `numbers_to_user` maps the numbers once.
+        s.cc.finish_into(&mut s.fin, &mut s.cell)?;
+        Ok(super::frame::numbers_to_user(
+            &self.frame,
+            CellNumbers::from(&s.cell),
+        ))
+    }
+
+    /// The fast-path numbers of the cell just clipped into `s.cc` (user units), or `None` when
+    /// they must come from the finished cell: a degenerate cell (perturbation splits to merge)
+    /// or an ill-conditioned one.
+    #[inline(always)]
+    fn clipped_numbers(&self, s: &mut Scratch) -> Result<Option<CellNumbers>> {
         // Ill-conditioned vertices (clustered seeds: nearly parallel bisectors) take exact
         // positions in the full cell; from the dual form's f64 positions the volume would be off
         // by ~(position error) × area. The certified bounds of well-conditioned vertices stay
@@ -856,15 +966,10 @@ impl Tessellation {
         let ill = s.cc.max_position_error()
             > SUMMARY_EXACT_THRESHOLD * crate::geom::predicates::U * s.cc.r2max.sqrt();
         if s.cc.degenerate || ill {
-            // The frame's cell, not the user's: `numbers_to_user` maps the numbers once.
-            s.cc.finish_into(&mut s.fin, &mut s.cell)?;
-            return Ok(super::frame::numbers_to_user(
-                &self.frame,
-                CellNumbers::from(&s.cell),
-            ));
+            return Ok(None);
         }
         let (volume, area, faces, vertices, edges, touches_wall) = s.cc.fast_numbers()?;
-        Ok(super::frame::numbers_to_user(
+        Ok(Some(super::frame::numbers_to_user(
             &self.frame,
             CellNumbers {
                 volume,
@@ -874,7 +979,7 @@ impl Tessellation {
                 edges,
                 touches_wall,
             },
-        ))
+        )))
     }
 
     /// Like [`Tessellation::visit`] but hands each cell's [`CellNumbers`] (fast path, no full
@@ -887,6 +992,43 @@ impl Tessellation {
         S: FnMut(CellNumbers) -> Result<()>,
     {
         self.run(sel, order, &Numbers, sink)
+    }
+
+    /// Like [`Tessellation::visit_numbers`], with each cell's seed id and seed position (user
+    /// coordinates): `sink(id, seed, numbers)`. The rows of a cells table (`vorocosm cells
+    /// --out`): an id-order visit computes large windows of cells in grid order, so that it
+    /// runs at about the speed of a spatial-order one.
+    ///
+    /// # Errors
+    /// The first error of a cell or of the sink.
+    pub fn visit_seed_numbers<S>(&self, sel: &Selection, order: Order, mut sink: S) -> Result<()>
+    where
+        S: FnMut(u32, &Vec3, &CellNumbers) -> Result<()>,
+    {
+        self.run(sel, order, &SeedNumbers, |(id, p, n)| sink(id, &p, &n))
+    }
+
+    /// Like [`Tessellation::visit`], with each cell's [`CellNumbers`] from the same clipping:
+    /// exactly the numbers [`Tessellation::visit_numbers`] gives (the fast path's cell-frame
+    /// volume and area for a well-conditioned cell, the full cell's otherwise), so that a table
+    /// of numbers is the same bits whether or not the full cells are also asked for. They agree
+    /// with the cell's `volume` and `area` to rounding (~1e-15 relative), not bit for bit.
+    ///
+    /// # Errors
+    /// The first error of a cell or of the sink.
+    pub fn visit_with_numbers<T, M, S>(
+        &self,
+        sel: &Selection,
+        order: Order,
+        map: M,
+        sink: S,
+    ) -> Result<()>
+    where
+        T: Send,
+        M: Fn(&CellNumbers, &Cell) -> T + Sync,
+        S: FnMut(T) -> Result<()>,
+    {
+        self.run(sel, order, &NumberedCells(map), sink)
     }
 
     fn progress_bar(&self, len: usize) -> Option<indicatif::ProgressBar> {

@@ -6,9 +6,9 @@ use super::progress::Progress;
 use anyhow::bail;
 use std::path::PathBuf;
 use std::time::Instant;
-use vorocosm::cells::stats::{CellNumbers, CellStats};
+use vorocosm::cells::stats::CellStats;
 use vorocosm::cells::{Order, Selection, Tessellation};
-use vorocosm::io::cell_table::{cell_columns, encode_cell, encode_faces, face_columns};
+use vorocosm::io::cell_table::{cell_columns, encode_cell_numbers, encode_faces, face_columns};
 use vorocosm::io::table::{TableFormat, TableWriter};
 
 const EXAMPLES: &str = "\
@@ -21,6 +21,8 @@ Examples:
 Tables: CSV (one header row), ECSV (astropy: units, dtypes and the run's metadata in a YAML
 header) or FITS BINTABLE, by extension or --format. Ids are the input's (--id-column, a column
 named id, or voro++'s first column), else seed rows.
+Rows are in increasing seed id order. The cells table holds the summary's numbers (the same bits
+with or without --faces; volume and area agree with the face rows to ~1e-15 relative).
 Units: x,y,z in the length unit L; volume L³; area L². Tables are written complete or not at all.";
 
 /// Compute exact Voronoi cells.
@@ -127,37 +129,66 @@ pub fn run(a: CellsArgs) -> anyhow::Result<()> {
                 Ok(())
             })?;
         } else {
-            // Rows are encoded in parallel (in the map), written in id order (in the sink).
-            let cproto = cw.as_ref().map(|w| w.encoder());
-            let fproto = fw.as_ref().map(|w| w.encoder());
-            t.visit(
-                &Selection::All,
-                Order::Id,
-                |c| {
-                    let ce = cproto.as_ref().map(|p| {
-                        let mut e = p.clone();
-                        encode_cell(&mut e, c, ids);
-                        e
-                    });
-                    let fe = fproto.as_ref().map(|p| {
-                        let mut e = p.clone();
+            if let (Some(w), None) = (cw.as_mut(), fw.as_ref()) {
+                // The cells table alone: the summary's numbers, no full cell, encoded and
+                // written in id order.
+                t.visit_seed_numbers(&Selection::All, Order::Id, |id, seed, n| {
+                    stats.add(n);
+                    progress.inc(1);
+                    encode_cell_numbers(w.row()?, id, seed, n, ids);
+                    Ok(())
+                })?;
+            } else if cw.is_some() || a.summary {
+                // Faces with the cells table or the summary: the full cell and the same numbers
+                // as without --faces, from one clipping. Rows are encoded in parallel (in the
+                // map), written in id order (in the sink).
+                let cproto = cw.as_ref().map(|w| w.encoder());
+                let fproto = fw.as_ref().map(|w| w.encoder());
+                t.visit_with_numbers(
+                    &Selection::All,
+                    Order::Id,
+                    |n, c| {
+                        let ce = cproto.as_ref().map(|p| {
+                            let mut e = p.clone();
+                            encode_cell_numbers(&mut e, c.id, &c.seed, n, ids);
+                            e
+                        });
+                        let fe = fproto.as_ref().map(|p| {
+                            let mut e = p.clone();
+                            encode_faces(&mut e, c, ids);
+                            e
+                        });
+                        (*n, ce, fe)
+                    },
+                    |(n, ce, fe)| {
+                        stats.add(&n);
+                        progress.inc(1);
+                        if let (Some(w), Some(mut e)) = (cw.as_mut(), ce) {
+                            w.write_encoded(&mut e)?;
+                        }
+                        if let (Some(w), Some(mut e)) = (fw.as_mut(), fe) {
+                            w.write_encoded(&mut e)?;
+                        }
+                        Ok(())
+                    },
+                )?;
+            } else if let Some(w) = fw.as_mut() {
+                // The faces table alone: no numbers needed.
+                let fproto = w.encoder();
+                t.visit(
+                    &Selection::All,
+                    Order::Id,
+                    |c| {
+                        let mut e = fproto.clone();
                         encode_faces(&mut e, c, ids);
                         e
-                    });
-                    (CellNumbers::from(c), ce, fe)
-                },
-                |(n, ce, fe)| {
-                    stats.add(&n);
-                    progress.inc(1);
-                    if let (Some(w), Some(mut e)) = (cw.as_mut(), ce) {
-                        w.write_encoded(&mut e)?;
-                    }
-                    if let (Some(w), Some(mut e)) = (fw.as_mut(), fe) {
-                        w.write_encoded(&mut e)?;
-                    }
-                    Ok(())
-                },
-            )?;
+                    },
+                    |mut e| {
+                        progress.inc(1);
+                        w.write_encoded(&mut e)
+                    },
+                )?;
+            }
             progress.phase("writing the tables", None);
             output::finish_tables(cw.into_iter().chain(fw).collect())?;
         }

@@ -39,7 +39,9 @@
 //! ```
 
 use super::table::{Column, Dtype, Metadata, RowEncoder};
+use crate::cells::stats::CellNumbers;
 use crate::cells::Cell;
+use crate::geom::Vec3;
 
 /// The columns of the cells table.
 pub fn cell_columns(meta: &Metadata) -> Vec<Column> {
@@ -93,7 +95,8 @@ fn count(n: usize) -> u32 {
     u32::try_from(n).unwrap_or(u32::MAX)
 }
 
-/// Encodes the row of `c` (ids: the input's id of each seed, `None` for row numbers).
+/// Encodes the row of `c` (ids: the input's id of each seed, `None` for row numbers), with the
+/// full cell's own volume and area.
 pub fn encode_cell(enc: &mut RowEncoder, c: &Cell, ids: Option<&[i64]>) {
     enc.i64(id_of(ids, c.id))
         .f64(c.seed[0])
@@ -104,6 +107,29 @@ pub fn encode_cell(enc: &mut RowEncoder, c: &Cell, ids: Option<&[i64]>) {
         .u32(count(c.n_faces()))
         .u32(count(c.n_vertices()))
         .u32(count(c.n_edges))
+        .end_row();
+}
+
+/// Encodes the row of the cell of seed `id` at `seed` from its numbers (what `vorocosm cells
+/// --out` writes: [`crate::cells::Tessellation::visit_seed_numbers`], or
+/// [`crate::cells::Tessellation::visit_with_numbers`] beside the faces table; ids as in
+/// [`encode_cell`]).
+pub fn encode_cell_numbers(
+    enc: &mut RowEncoder,
+    id: u32,
+    seed: &Vec3,
+    n: &CellNumbers,
+    ids: Option<&[i64]>,
+) {
+    enc.i64(id_of(ids, id))
+        .f64(seed[0])
+        .f64(seed[1])
+        .f64(seed[2])
+        .f64(n.volume)
+        .f64(n.area)
+        .u32(n.faces)
+        .u32(n.vertices)
+        .u32(n.edges)
         .end_row();
 }
 
