@@ -16,17 +16,18 @@
 //!
 //! Group `cells_out` (one tessellation of 10^5 Poisson seeds per domain, one thread, built
 //! outside the timing): the summary fast path (`summary`, the same-run baseline), the full
-//! `Cell` in id order (`visit`) and what `vorocosm cells --out` / `--faces` do per cell — the
-//! full cell in id order, its CSV row(s) encoded in the visit's map and written in id order to
-//! `/dev/null` (`out`, `faces`). The ratios `visit/summary` and `out/summary` are issue 11's
-//! measure of the full path (goal: within ~1.3×).
+//! `Cell` in id order (`visit`) and what `vorocosm cells --out` / `--faces` do per cell —
+//! `out`: the summary's numbers in id order (windows computed in grid order), each CSV row
+//! encoded and written to `/dev/null`; `faces`: the full cell in id order, its face rows
+//! encoded in the visit's map and written in id order. The ratios `out/summary` and
+//! `visit/summary` are issue 11's measure of the per-cell paths (goal: within ~1.3×).
 
 #[path = "../tests/oracles/mod.rs"]
 mod oracles;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::hint::black_box;
 use vorocosm::cells::stats::{CellNumbers, CellStats};
-use vorocosm::io::cell_table::{cell_columns, encode_cell, encode_faces, face_columns};
+use vorocosm::io::cell_table::{cell_columns, encode_cell_numbers, encode_faces, face_columns};
 use vorocosm::io::table::{Metadata, TableFormat, TableWriter};
 use vorocosm::prelude::*;
 
@@ -76,8 +77,10 @@ fn full_of(t: &Tessellation) -> f64 {
     st.summary().volume_sum
 }
 
-/// The full cells in id order with their CSV rows written to `/dev/null`, as `vorocosm cells
-/// --out` (`faces = false`) or `--faces` does; returns the number of rows.
+/// What `vorocosm cells --out` does (`faces = false`): the summary's numbers in id order
+/// (`visit_seed_numbers`, windows computed in grid order), their CSV rows encoded and written to
+/// `/dev/null`; or `--faces` (`faces = true`): the full cells in id order with their face rows.
+/// Returns the number of rows.
 fn out_of(t: &Tessellation, faces: bool) -> u64 {
     let meta = Metadata::new();
     let cols = if faces {
@@ -86,22 +89,26 @@ fn out_of(t: &Tessellation, faces: bool) -> u64 {
         cell_columns(&meta)
     };
     let mut w = TableWriter::create("/dev/null", Some(TableFormat::Csv), &cols, &meta).unwrap();
-    let proto = w.encoder();
-    t.visit(
-        &Selection::All,
-        Order::Id,
-        |c: &Cell| {
-            let mut e = proto.clone();
-            if faces {
+    if faces {
+        let proto = w.encoder();
+        t.visit(
+            &Selection::All,
+            Order::Id,
+            |c: &Cell| {
+                let mut e = proto.clone();
                 encode_faces(&mut e, c, None);
-            } else {
-                encode_cell(&mut e, c, None);
-            }
-            e
-        },
-        |mut e| w.write_encoded(&mut e),
-    )
-    .unwrap();
+                e
+            },
+            |mut e| w.write_encoded(&mut e),
+        )
+        .unwrap();
+    } else {
+        t.visit_seed_numbers(&Selection::All, Order::Id, |id, p, n| {
+            encode_cell_numbers(w.row()?, id, p, n, None);
+            Ok(())
+        })
+        .unwrap();
+    }
     w.finish().unwrap()
 }
 
