@@ -22,7 +22,7 @@ Tables: CSV (one header row), ECSV (astropy: units, dtypes and the run's metadat
 header) or FITS BINTABLE, by extension or --format. Ids are the input's (--id-column, a column
 named id, or voro++'s first column), else seed rows.
 Rows are in increasing seed id order. The cells table holds the summary's numbers (the same bits
-with or without --faces; volume and area agree with the face rows to ~1e-15 relative).
+with or without --faces; volume and area agree with the face rows to rounding, ~1e-15 relative).
 Units: x,y,z in the length unit L; volume L³; area L². Tables are written complete or not at all.";
 
 /// Compute exact Voronoi cells.
