@@ -144,10 +144,10 @@ fn compute_mesh(
     let periodic = t.domain().periodic;
     let filter = FaceFilter::new(faces_only, periodic, &ids, t.len());
     let mut b = MeshBuilder::new(faces_only, periodic);
-    t.visit(
+    t.visit_with_numbers(
         &Selection::Ids(ids),
         Order::Id,
-        |c| filter.extract(&t, c),
+        |n, c| filter.extract_numbered(&t, n, c),
         |p| {
             cancel.check()?;
             b.push(p?);

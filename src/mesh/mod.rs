@@ -292,6 +292,24 @@ impl FaceFilter {
         })
     }
 
+    /// [`FaceFilter::extract`] with the cell's volume and area taken from its `numbers`
+    /// ([`Tessellation::visit_with_numbers`]): the cells table's numbers (`cells --out`, the
+    /// Python `cells`), so that a mesh's cell volumes are the same bits as the table's.
+    ///
+    /// # Errors
+    /// As [`FaceFilter::extract`].
+    pub fn extract_numbered(
+        &self,
+        t: &Tessellation,
+        numbers: &crate::cells::stats::CellNumbers,
+        cell: &Cell,
+    ) -> Result<CellPiece> {
+        let mut p = self.extract(t, cell)?;
+        p.cell.volume = numbers.volume;
+        p.cell.area = numbers.area;
+        Ok(p)
+    }
+
     /// The weld nodes of vertex `k`: each key with the absolute image (shift relative to the
     /// cell's seed, the seed being in the box) of the key's frame seed.
     fn vertex_nodes(
@@ -674,8 +692,9 @@ pub fn selection_ids(t: &Tessellation, sel: &MeshSelection) -> Result<Vec<u32>> 
     })
 }
 
-/// Builds the welded mesh of the selected cells by streaming them through [`Tessellation::visit`]
-/// (parallel extraction, sequential weld, deterministic for any thread count).
+/// Builds the welded mesh of the selected cells by streaming them through
+/// [`Tessellation::visit_with_numbers`] (parallel extraction, sequential weld, deterministic for
+/// any thread count); cell volumes and areas are the cells table's numbers.
 ///
 /// # Errors
 /// See [`selection_ids`]; [`Error::Internal`] on a broken cell.
@@ -684,10 +703,10 @@ pub fn build_mesh(t: &Tessellation, sel: &MeshSelection, faces_only: bool) -> Re
     let periodic = t.domain().periodic;
     let filter = FaceFilter::new(faces_only, periodic, &ids, t.len());
     let mut b = MeshBuilder::new(faces_only, periodic);
-    t.visit(
+    t.visit_with_numbers(
         &Selection::Ids(ids),
         Order::Id,
-        |c| filter.extract(t, c),
+        |n, c| filter.extract_numbered(t, n, c),
         |p| {
             b.push(p?);
             Ok(())
