@@ -61,7 +61,12 @@ fn check_polyhedra(r: &ReadMesh, t: &Tessellation, ids: &[u32]) {
             "cell {c}: {vol} vs {}",
             volume[c]
         );
-        assert_eq!(volume[c], cell.volume, "volume written exactly");
+        // The cells table's number (`cells --out`), written exactly.
+        let n = t
+            .numbers_with(ids[c], &mut vorocosm::cells::Scratch::default())
+            .unwrap();
+        assert_eq!(volume[c], n.volume, "volume written exactly");
+        assert_eq!(area[c], n.area, "area written exactly");
         let a: f64 = loops.iter().map(|f| newell_area(&r.points, f)).sum();
         assert!(((a - area[c]) / area[c]).abs() < 1e-12);
         total += vol;
