@@ -244,17 +244,7 @@ where
 {
     type Out = Option<T>;
     fn produce(&self, t: &Tessellation, pos: usize, s: &mut Scratch) -> Result<Option<T>> {
-        // A cell certified (before clipping) to miss the region is neither clipped nor built.
-        if let Some(rho) = t.pre_clip_bound(pos) {
-            let (p, r) = t.filter_ball(&t.grid.pts[pos], rho);
-            if !(self.keep)(&p, r) {
-                return Ok(None);
-            }
-        }
-        t.clip_at(pos, s)?;
-        // The filter works in user units: the seed and the clipping's certified radius.
-        let (p, r) = t.filter_ball(&s.cc.p, s.cc.radius_bound());
-        if !(self.keep)(&p, r) {
+        if !clip_if_kept(t, pos, s, &self.keep)? {
             return Ok(None);
         }
         if self.skeleton {
@@ -265,6 +255,24 @@ where
         super::frame::cell_to_user(&t.frame, &mut s.cell);
         Ok(Some((self.map)(&s.cell)))
     }
+}
+
+/// Clips the cell at grid position `pos` unless `keep` rejects it: a cell certified before
+/// clipping to miss the region (its pre-clip ball) is not clipped; after clipping the filter sees
+/// the seed and the clipping's certified radius (user units). `false` when rejected.
+fn clip_if_kept<K>(t: &Tessellation, pos: usize, s: &mut Scratch, keep: &K) -> Result<bool>
+where
+    K: Fn(&Vec3, f64) -> bool,
+{
+    if let Some(rho) = t.pre_clip_bound(pos) {
+        let (p, r) = t.filter_ball(&t.grid.pts[pos], rho);
+        if !keep(&p, r) {
+            return Ok(false);
+        }
+    }
+    t.clip_at(pos, s)?;
+    let (p, r) = t.filter_ball(&s.cc.p, s.cc.radius_bound());
+    Ok(keep(&p, r))
 }
 
 /// The cells a filter keeps, in their dual form when that is the finished polytope (see
@@ -282,16 +290,7 @@ where
 {
     type Out = Option<T>;
     fn produce(&self, t: &Tessellation, pos: usize, s: &mut Scratch) -> Result<Option<T>> {
-        // The filters of `KeptCells`.
-        if let Some(rho) = t.pre_clip_bound(pos) {
-            let (p, r) = t.filter_ball(&t.grid.pts[pos], rho);
-            if !(self.keep)(&p, r) {
-                return Ok(None);
-            }
-        }
-        t.clip_at(pos, s)?;
-        let (p, r) = t.filter_ball(&s.cc.p, s.cc.radius_bound());
-        if !(self.keep)(&p, r) {
+        if !clip_if_kept(t, pos, s, &self.keep)? {
             return Ok(None);
         }
         if s.cc.degenerate || !t.frame.is_identity() {
