@@ -290,10 +290,19 @@ where
 {
     type Out = Option<T>;
     fn produce(&self, t: &Tessellation, pos: usize, s: &mut Scratch) -> Result<Option<T>> {
-        if !clip_if_kept(t, pos, s, &self.keep)? {
-            return Ok(None);
+        if let Some(rho) = t.pre_clip_bound(pos) {
+            let (p, r) = t.filter_ball(&t.grid.pts[pos], rho);
+            if !(self.keep)(&p, r) {
+                return Ok(None);
+            }
         }
+        t.clip_at(pos, s)?;
         if s.cc.degenerate || !t.frame.is_identity() {
+            // The post-clip filter of `clip_if_kept` before finishing the cell.
+            let (p, r) = t.filter_ball(&s.cc.p, s.cc.radius_bound());
+            if !(self.keep)(&p, r) {
+                return Ok(None);
+            }
             s.cc.finish_skeleton_into(&mut s.fin, &mut s.cell)?;
             super::frame::cell_to_user(&t.frame, &mut s.cell);
             return Ok(Some((self.map)(super::dual::CellForm::Skeleton(&s.cell))));
@@ -680,6 +689,12 @@ impl Tessellation {
     /// per vertex on demand the finished cell's key, canonical position and exact plane sides);
     /// the other kept cells are finished without their measures, as `visit_where_skeleton` does.
     /// For visitors that need only a few vertices of each cell (plane sections).
+    ///
+    /// `keep` is tested before the clipping (with the pre-clip bound, when there is one) for
+    /// every cell and after it only for the cells to finish: a dual-form cell is cheap to hand
+    /// over, and its visitor tests its own (post-clip) ball anyway, so `map` may receive dual
+    /// cells the post-clip `keep` would reject (it must treat them as it treats the cells it
+    /// keeps: the plane sections find no image near them and give no polygon).
     ///
     /// # Errors
     /// As [`Tessellation::visit_where`].

@@ -18,7 +18,7 @@
 use super::build::Tessellation;
 use super::cell::GenKey;
 use super::clip::ClipCell;
-use super::finish::{canonical_of, gen_key, pack_gen, vertex_key, PKey, PVert};
+use super::finish::{canonical_of, gen_key, pack_gen, vertex_key, PGen, PKey, PVert};
 use crate::error::{Error, Result};
 use crate::geom::predicates::{FPlane, FVertex, Gen, PlaneSrc, XPlane};
 use crate::geom::{Expansion, Vec3};
@@ -41,6 +41,12 @@ impl DualKey {
     #[inline]
     pub(crate) fn key(&self) -> &PKey {
         &self.0.key
+    }
+
+    /// The packed key's four words (a cache key: equal for the vertex in every cell).
+    #[inline]
+    pub(crate) fn packed(&self) -> &[u64; 4] {
+        &self.0.key.0
     }
 }
 
@@ -127,6 +133,7 @@ impl<'a> DualCell<'a> {
     ///
     /// # Errors
     /// A plane's image shift beyond what a packed key holds (as the finish; never expected).
+    #[cfg(test)]
     pub(crate) fn key(&self, k: usize) -> Result<DualKey> {
         let t = self.cc.verts[k].t;
         let pack = |x: u16| {
@@ -151,16 +158,81 @@ impl<'a> DualCell<'a> {
         }))
     }
 
+    /// Number of local planes (the range of the planes of [`DualCell::vertex`]).
+    #[inline]
+    pub(crate) fn n_planes(&self) -> usize {
+        self.cc.planes.len()
+    }
+
+    /// The packed generator of the cell's own seed (as in [`DualCell::key`]).
+    ///
+    /// # Errors
+    /// A seed id beyond what a packed key holds (never expected).
+    pub(crate) fn own_packed(&self) -> Result<PGen> {
+        pack_gen(self.cc.own as i64, [0; 3])
+            .ok_or_else(|| Error::Internal("seed id out of range".into()))
+    }
+
+    /// [`DualCell::key`] with the packed generators of the local planes kept in `pgen` (one
+    /// entry per local plane, 0 until packed: no packed generator is 0) and the own seed's
+    /// packed generator `own` ([`DualCell::own_packed`]): the same key and frame.
+    ///
+    /// # Errors
+    /// As [`DualCell::key`].
+    #[inline]
+    pub(crate) fn key_with(&self, k: usize, pgen: &mut [PGen], own: PGen) -> Result<DualKey> {
+        let t = self.cc.verts[k].t;
+        for x in t {
+            let g = &mut pgen[x as usize];
+            if *g == 0 {
+                let (id, sh) = self.plane_key(x);
+                *g = pack_gen(id, sh).ok_or_else(|| {
+                    Error::Internal(format!("cell {}: image shift out of range", self.cc.own))
+                })?;
+            }
+        }
+        // `vertex_key` with the cell's planes: the same swaps as with the triple (0, 1, 2) in
+        // `key`, so the same key and frame, and the entries' planes directly.
+        let (key, base, loc) = vertex_key(own, pgen, t);
+        Ok(DualKey(PVert {
+            fin: k as u32,
+            key,
+            base,
+            loc,
+        }))
+    }
+
     /// The finished cell's position of the vertex of key `k` (absolute): its canonical position
     /// plus its frame's origin, as `finish::absolute_positions` computes it.
     ///
     /// # Errors
     /// As `finish::canonical_of` (a malformed key: never expected).
+    #[cfg(test)]
     pub(crate) fn position(&self, k: &DualKey) -> Result<Vec3> {
+        let (v, q) = self.canonical(k)?;
+        Ok(self.absolute(k, &v, &q))
+    }
+
+    /// The canonical position `v` of the vertex of key `k` and the coordinates `q` of its frame
+    /// seed (`finish::canonical_of`): functions of the key alone (the same bits in every cell
+    /// of the vertex).
+    ///
+    /// # Errors
+    /// As `finish::canonical_of` (a malformed key: never expected).
+    #[inline(never)]
+    pub(crate) fn canonical(&self, k: &DualKey) -> Result<(Vec3, Vec3)> {
         let c = canonical_of(self.cc, &k.0)?;
+        Ok((c.v, c.q))
+    }
+
+    /// The finished position (`position`) from the key's [`DualCell::canonical`] `(v, q)`: `q` plus the
+    /// frame's shift (`k`'s, relative to this cell's seed), plus `v`.
+    #[inline]
+    pub(crate) fn absolute(&self, k: &DualKey, v: &Vec3, q: &Vec3) -> Vec3 {
         let per = &self.cc.period;
-        let o: Vec3 = std::array::from_fn(|a| c.q[a] + c.frame.1[a] as f64 * per[a]);
-        Ok([o[0] + c.v[0], o[1] + c.v[1], o[2] + c.v[2]])
+        let base = &k.0.base;
+        let o: Vec3 = std::array::from_fn(|a| q[a] + base[a] as f64 * per[a]);
+        [o[0] + v[0], o[1] + v[1], o[2] + v[2]]
     }
 
     /// Exact side of the vertex of key `k`, translated by `shift` periods, against the plane

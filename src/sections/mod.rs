@@ -10,6 +10,7 @@
 //!   (RA range × Dec band × distance range; 2dFGRS and CfA2 presets).
 //! * [`polygon`]: convex polygon clipping helpers.
 
+mod canon_cache;
 pub mod plane;
 pub mod polygon;
 pub mod power2d;

@@ -29,6 +29,8 @@ use crate::geom::Expansion;
 use crate::geom::{add, dot, norm, polygon_area_vector, polygon_perimeter, scale, sub, Aabb, Vec3};
 use rand::{RngExt, SeedableRng};
 
+use super::canon_cache::{self, CanonCache};
+
 // The polygon types live with the polygon helpers (no plane ↔ polygon import circle); the old
 // paths stay valid.
 pub use super::polygon::{PointTag, SectionPolygon};
@@ -433,6 +435,8 @@ pub struct PlaneScratch {
     /// Crossed edges of the current image: (face the polygon side ends on, face it starts on,
     /// vertex above, vertex below).
     dedges: Vec<(u16, u16, u16, u16)>,
+    /// The record of the cell being sectioned ([`visit_sections_flat`]).
+    out: CellSections,
 }
 
 thread_local! {
@@ -956,7 +960,7 @@ fn section_dual_cell(
     let seed = dc.seed();
     let r = dc.radius_bound();
     let slack = env.slack(&seed, r);
-    s.dc.reset(dc);
+    s.dc.reset(dc, near.owner)?;
     s.derr = None;
     s.dwall = None;
     if !env.periodic {
@@ -988,6 +992,8 @@ fn section_dual_cell(
 #[derive(Clone, Debug, Default)]
 pub(crate) struct NearPlanes {
     u: Vec<[f64; 5]>,
+    /// The visit's id for the canonical-position cache ([`CanonCache`]).
+    owner: u64,
 }
 
 impl NearPlanes {
@@ -1008,6 +1014,7 @@ impl NearPlanes {
                     ]
                 })
                 .collect(),
+            owner: canon_cache::new_owner(),
         }
     }
 }
@@ -1055,10 +1062,20 @@ struct DualCache {
     /// Per 64 vertices: those above the current plane, and those exactly on it.
     above: Vec<u64>,
     on: Vec<u64>,
+    /// Canonical positions across the cells of one visit, and that visit's id.
+    canon: CanonCache,
+    owner: u64,
+    /// Per local plane: its packed generator, 0 until needed; the own seed's (keys).
+    pgen: Vec<u64>,
+    own: u64,
 }
 
 impl DualCache {
-    fn reset(&mut self, dc: &DualCell<'_>) {
+    fn reset(&mut self, dc: &DualCell<'_>, owner: u64) -> Result<()> {
+        self.owner = owner;
+        self.own = dc.own_packed()?;
+        self.pgen.clear();
+        self.pgen.resize(dc.n_planes(), 0);
         let nv = dc.n_vertices();
         self.flag.clear();
         self.flag.resize(nv, 0);
@@ -1076,13 +1093,14 @@ impl DualCache {
             self.pz.push(q[2]);
         }
         self.val.resize(nv, 0.0);
+        Ok(())
     }
 
     /// Computes the key of vertex `k` if it is not known yet.
     #[inline]
     fn ensure_key(&mut self, dc: &DualCell<'_>, k: usize) -> Result<()> {
         if self.flag[k] & 1 == 0 {
-            self.key[k] = dc.key(k)?;
+            self.key[k] = dc.key_with(k, &mut self.pgen, self.own)?;
             self.flag[k] |= 1;
         }
         Ok(())
@@ -1093,7 +1111,11 @@ impl DualCache {
     fn position(&mut self, dc: &DualCell<'_>, k: usize) -> Result<Vec3> {
         if self.flag[k] & 2 == 0 {
             self.ensure_key(dc, k)?;
-            self.pos[k] = dc.position(&self.key[k])?;
+            let key = &self.key[k];
+            let (v, q) = self
+                .canon
+                .get_or_compute(self.owner, key.packed(), || dc.canonical(key))?;
+            self.pos[k] = dc.absolute(key, &v, &q);
             self.flag[k] |= 2;
         }
         Ok(self.pos[k])
@@ -1213,21 +1235,38 @@ fn section_dual_image(
     if n_above == 0 || n_above == nv {
         return Ok(None);
     }
-    // Crossed edges: from each vertex above to its neighbours below. The edge k → adj[r] runs
-    // along face t[r+1] in its loop order (there it goes from above to below: the polygon side
-    // on that face starts here) and the other way along face t[r] (its side ends here).
+    // Crossed edges, from the smaller side: from each vertex above to its neighbours below, or
+    // from each vertex below to its neighbours above (the same edges; their order here does not
+    // matter, the walk below orders them). The edge k → adj[r] runs along face t[r+1] in its
+    // loop order and the other way along face t[r]: from a vertex k above, the polygon side on
+    // face t[r+1] starts on it and the side on face t[r] ends on it; from a vertex k below, the
+    // side on face t[r+1] ends on it and the side on face t[r] starts on it.
     s.dedges.clear();
+    let from_below = 2 * n_above > nv;
     for w in 0..words {
-        let mut m = dcache.above[w];
+        let mut m = if from_below {
+            let valid = if w + 1 < words || nv % 64 == 0 {
+                u64::MAX
+            } else {
+                (1u64 << (nv % 64)) - 1
+            };
+            !dcache.above[w] & valid
+        } else {
+            dcache.above[w]
+        };
         while m != 0 {
             let k = w * 64 + m.trailing_zeros() as usize;
             m &= m - 1;
             let (tk, adj) = dc.vertex(k);
             for rr in 0..3 {
                 let j = adj[rr];
-                if !dcache.is_above(j as usize) {
-                    s.dedges
-                        .push((tk[rr], tk[if rr == 2 { 0 } else { rr + 1 }], k as u16, j));
+                let rn = if rr == 2 { 0 } else { rr + 1 };
+                if dcache.is_above(j as usize) == from_below {
+                    s.dedges.push(if from_below {
+                        (tk[rn], tk[rr], j, k as u16)
+                    } else {
+                        (tk[rr], tk[rn], k as u16, j)
+                    });
                 }
             }
         }
@@ -1491,12 +1530,19 @@ where
         |seed, r| planes_may_cut_prepared(env, seed, r, planes),
         |c| {
             with_scratch(|s| {
-                let mut out = CellSections::with_capacity(8);
-                match c {
+                // Built in this thread's buffers, handed over in exact-size copies (none for a
+                // cell without polygons).
+                let mut out = std::mem::take(&mut s.out);
+                out.meta.clear();
+                out.vertices.clear();
+                out.tags.clear();
+                let res = match c {
                     CellForm::Dual(dc) => section_dual_cell(t, env, near, &dc, planes, s, &mut out),
                     CellForm::Skeleton(c) => section_cell_prepared(t, env, c, planes, s, &mut out),
-                }
-                .map(|_| out)
+                };
+                let rec = res.map(|_| out.clone());
+                s.out = out;
+                rec
             })
         },
         |r| match r {
@@ -1690,6 +1736,38 @@ mod tests {
     /// bit, also for planes through vertices and faces of non-degenerate cells (seeds on a grid
     /// of eighths: bisectors through faces are exact planes, whose face vertices lie exactly on
     /// them and are corners of the polygons of the other cells at those vertices).
+    /// The sections of a visit (dual-form cells, the canonical-position cache shared across
+    /// cells, whose hits test builds check against a recomputation) are those of the finished
+    /// cells, on Poisson seeds with walls, periodic and under an amplify guard.
+    #[test]
+    fn visit_sections_equal_finished_cell_sections() {
+        for case in 0..3 {
+            let inner = Domain::cube(12.0);
+            let d = match case {
+                0 => inner.clone(),
+                1 => Domain::periodic([0.0; 3], [12.0; 3]),
+                _ => inner
+                    .with_amplify(crate::cells::Amplify::volume(1.2))
+                    .unwrap(),
+            };
+            let seeds = SeedSet::poisson(1728, &d.bounds, 5).unwrap();
+            let t = Tessellation::new(seeds, d).unwrap();
+            let mut planes = random_triples(4, &analysis_box(&t), 3).unwrap();
+            planes.push(Plane::new([0.3, -0.2, 0.9], 4.0).unwrap());
+            let got = section_planes(&t, &planes).unwrap();
+            let mut want = Vec::new();
+            let mut s = PlaneScratch::default();
+            for id in 0..t.len() as u32 {
+                if t.is_reported(id) {
+                    let c = t.cell(id).unwrap();
+                    want.extend(section_cell_all(&t, &c, &planes, &mut s).unwrap());
+                }
+            }
+            assert!(got.len() > 1000, "{} polygons", got.len());
+            assert_eq!(format!("{got:?}"), format!("{want:?}"), "case {case}");
+        }
+    }
+
     #[test]
     fn dual_sections_equal_finished_cell_sections() {
         let mut x = 0x9e37_79b9_7f4a_7c15u64;
@@ -1740,16 +1818,26 @@ mod tests {
             let env = SectionEnv::new(&t);
             let mut dual: Vec<(u32, CellSections)> = Vec::new();
             let mut skeleton = 0usize;
+            // One visit: the canonical-position cache is shared by the cells of a thread (its
+            // hits are checked against a recomputation in test builds).
+            let near = NearPlanes::new(&pps);
             t.visit_where_dual(
                 &Selection::All,
                 Order::Id,
                 |_, _| true,
                 |c| match c {
                     CellForm::Dual(dc) => {
+                        // The keys from the packed planes are those of `DualCell::key`.
+                        let (mut pgen, own) = (vec![0; dc.n_planes()], dc.own_packed().unwrap());
+                        for k in 0..dc.n_vertices() {
+                            let (a, b) = (dc.key(k).unwrap(), dc.key_with(k, &mut pgen, own));
+                            assert_eq!(format!("{a:?}"), format!("{:?}", b.unwrap()));
+                        }
                         let mut out = CellSections::default();
-                        let mut s = PlaneScratch::default();
-                        let near = NearPlanes::new(&pps);
-                        section_dual_cell(&t, &env, &near, &dc, &pps, &mut s, &mut out).unwrap();
+                        with_scratch(|s| {
+                            section_dual_cell(&t, &env, &near, &dc, &pps, s, &mut out)
+                        })
+                        .unwrap();
                         Some((dc.id(), out))
                     }
                     CellForm::Skeleton(_) => None,
