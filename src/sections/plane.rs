@@ -707,19 +707,35 @@ fn polygon_points(
         };
         let vp = shifted(&cell.vertices[p as usize]);
         let vq = shifted(&cell.vertices[q as usize]);
-        let dv = sub(&vq, &vp);
-        let den = dot(&pl.n, &dv);
-        let tt = if den != 0.0 {
-            ((pl.d - dot(&pl.n, &vp)) / den).clamp(0.0, 1.0)
-        } else {
-            0.5
-        };
-        verts.push(add(&vp, &scale(&dv, tt)));
+        verts.push(edge_point(pl, &vp, &vq));
         tags.push(PointTag::Edge(
             face_key(cell, s.fe[i].2 as usize),
             face_key(cell, s.fe[inext].2 as usize),
         ));
     }
+    drop_closing_repeat(verts, tags);
+    verts.len() >= 3
+}
+
+/// The point where the plane crosses the edge from `vp` to `vq` (endpoints in canonical order,
+/// on opposite sides): `vp + t·(vq − vp)` with `t` clamped to `[0, 1]` (the midpoint for an edge
+/// parallel to the plane).
+#[inline]
+fn edge_point(pl: &Plane, vp: &Vec3, vq: &Vec3) -> Vec3 {
+    let dv = sub(vq, vp);
+    let den = dot(&pl.n, &dv);
+    let tt = if den != 0.0 {
+        ((pl.d - dot(&pl.n, vp)) / den).clamp(0.0, 1.0)
+    } else {
+        0.5
+    };
+    add(vp, &scale(&dv, tt))
+}
+
+/// Drops the last point of a polygon when it repeats the first (the same cell vertex on the
+/// plane, met at both ends of the walk).
+#[inline]
+fn drop_closing_repeat(verts: &mut Vec<Vec3>, tags: &mut Vec<PointTag>) {
     if verts.len() > 1 {
         if let (Some(PointTag::Vertex(a)), Some(PointTag::Vertex(b))) = (tags.first(), tags.last())
         {
@@ -729,7 +745,6 @@ fn polygon_points(
             }
         }
     }
-    verts.len() >= 3
 }
 
 fn finish(
@@ -1097,28 +1112,40 @@ impl DualCache {
     }
 
     /// Computes the key of vertex `k` if it is not known yet.
-    #[inline]
+    #[inline(always)]
     fn ensure_key(&mut self, dc: &DualCell<'_>, k: usize) -> Result<()> {
         if self.flag[k] & 1 == 0 {
-            self.key[k] = dc.key_with(k, &mut self.pgen, self.own)?;
-            self.flag[k] |= 1;
+            self.compute_key(dc, k)?;
         }
         Ok(())
     }
 
+    #[inline(never)]
+    fn compute_key(&mut self, dc: &DualCell<'_>, k: usize) -> Result<()> {
+        self.key[k] = dc.key_with(k, &mut self.pgen, self.own)?;
+        self.flag[k] |= 1;
+        Ok(())
+    }
+
     /// The finished position of vertex `k` (absolute, unshifted).
-    #[inline]
+    #[inline(always)]
     fn position(&mut self, dc: &DualCell<'_>, k: usize) -> Result<Vec3> {
         if self.flag[k] & 2 == 0 {
-            self.ensure_key(dc, k)?;
-            let key = &self.key[k];
-            let (v, q) = self
-                .canon
-                .get_or_compute(self.owner, key.packed(), || dc.canonical(key))?;
-            self.pos[k] = dc.absolute(key, &v, &q);
-            self.flag[k] |= 2;
+            self.compute_position(dc, k)?;
         }
         Ok(self.pos[k])
+    }
+
+    #[inline(never)]
+    fn compute_position(&mut self, dc: &DualCell<'_>, k: usize) -> Result<()> {
+        self.ensure_key(dc, k)?;
+        let key = &self.key[k];
+        let (v, q) = self
+            .canon
+            .get_or_compute(self.owner, key.packed(), || dc.canonical(key))?;
+        self.pos[k] = dc.absolute(key, &v, &q);
+        self.flag[k] |= 2;
+        Ok(())
     }
 
     #[inline]
@@ -1361,14 +1388,7 @@ fn section_dual_image(
                 break;
             }
         };
-        let dv = sub(&vq, &vp);
-        let den = dot(&pl.n, &dv);
-        let tt = if den != 0.0 {
-            ((pl.d - dot(&pl.n, &vp)) / den).clamp(0.0, 1.0)
-        } else {
-            0.5
-        };
-        verts.push(add(&vp, &scale(&dv, tt)));
+        verts.push(edge_point(pl, &vp, &vq));
         tags.push(PointTag::Edge(dc.plane_key(fend), dc.plane_key(fstart)));
     }
     s.order = order;
@@ -1377,15 +1397,7 @@ fn section_dual_image(
         s.pt = tags;
         return Err(e);
     }
-    if verts.len() > 1 {
-        if let (Some(PointTag::Vertex(a)), Some(PointTag::Vertex(b))) = (tags.first(), tags.last())
-        {
-            if a == b {
-                verts.pop();
-                tags.pop();
-            }
-        }
-    }
+    drop_closing_repeat(&mut verts, &mut tags);
     if verts.len() >= 3 {
         Ok(Some(finish(&pp.unit, dc.id(), shift, verts, tags, false)))
     } else {
