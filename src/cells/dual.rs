@@ -96,11 +96,11 @@ impl<'a> DualCell<'a> {
         (v.t, v.adj)
     }
 
-    /// Vertex `k`'s cell-relative `f64` position (within [`DualCell::position_error`] of the
-    /// exact vertex minus the seed).
+    /// Every vertex's cell-relative `f64` position, in vertex order (each within
+    /// [`DualCell::position_error`] of the exact vertex minus the seed).
     #[inline]
-    pub(crate) fn rel_position(&self, k: usize) -> Vec3 {
-        self.cc.verts[k].pos
+    pub(crate) fn rel_positions(&self) -> impl ExactSizeIterator<Item = Vec3> + '_ {
+        self.cc.verts.iter().map(|v| v.pos)
     }
 
     /// Certified bound on every vertex's `|rel_position − (exact vertex − seed)|`.

@@ -1101,12 +1101,9 @@ impl DualCache {
         self.px.clear();
         self.py.clear();
         self.pz.clear();
-        for k in 0..nv {
-            let q = dc.rel_position(k);
-            self.px.push(q[0]);
-            self.py.push(q[1]);
-            self.pz.push(q[2]);
-        }
+        self.px.extend(dc.rel_positions().map(|q| q[0]));
+        self.py.extend(dc.rel_positions().map(|q| q[1]));
+        self.pz.extend(dc.rel_positions().map(|q| q[2]));
         self.val.resize(nv, 0.0);
         Ok(())
     }
