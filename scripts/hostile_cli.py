@@ -580,6 +580,9 @@ def main():
                   ["--pixels", "100000", "--summary"], ["--sphere", "5,5,5,-1", "--compare", "--summary"],
                   ["--plane", "0,0,0,1", "--compare", "--summary"], ["--galaxies", "10", "--summary"]):
         add("sizes", LAT[:-1] + (extra if extra[0] == "--pixels" else ["40"] + extra))
+    # more slice galaxies than face pixels: refused, not a silently smaller sample
+    add("sizes", LAT + ["--slice", "0,75,3", "--galaxies", "1e7", "--faces-out", W("slice.csv"), "--summary"],
+        no_files=[W("slice.csv")])
     for extra in (["--random-factor", "1e9"], ["--random-factor", "2", "--jackknife", "100000"],
                   ["--random-factor", "0"], ["--random-factor", "nan"]):
         add("sizes", COR + extra + ["--out", W("xi.csv")], no_files=[W("xi.csv")])

@@ -110,6 +110,22 @@ fn slice_sphere_and_thick_modes_run() {
     ]);
     assert_eq!(j["slice"]["galaxies"], 100);
     assert!(j["slice"]["face_pixels"].as_u64().unwrap() > 100);
+    // More galaxies than face pixels: one clear line, not a silently smaller sample.
+    fails(
+        &[
+            "lattice",
+            "--poisson",
+            "200",
+            "--pixels",
+            "30",
+            "--slice",
+            "0,75,3",
+            "--galaxies",
+            "1000000",
+            "--summary",
+        ],
+        "face pixels",
+    );
     let j = run_json(&[
         "lattice",
         "--poisson",

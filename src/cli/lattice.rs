@@ -80,7 +80,8 @@ pub struct LatticeArgs {
         allow_hyphen_values = true
     )]
     pub slice: Option<NumList>,
-    /// Galaxies drawn at random from the slice's face pixels.
+    /// Galaxies drawn at random from the slice's face pixels (more than the slice has is an
+    /// error).
     #[arg(long, value_name = "N", default_value_t = 0, value_parser = super::limits::count::<0>, allow_hyphen_values = true)]
     pub galaxies: usize,
     /// Thick faces: the probability grid P(i,j,k) with Gaussian σ (box units), the paper's way
@@ -523,6 +524,15 @@ pub fn run(a: LatticeArgs) -> anyhow::Result<()> {
                 a.galaxies,
                 a.plane_seed,
             )?;
+            if (rep.galaxies as u64) < a.galaxies as u64 {
+                bail!(
+                    "--galaxies {} asks for more galaxies than the slice has face pixels ({}): \
+                     ask for at most {} or use more --pixels",
+                    a.galaxies,
+                    rep.face_pixels,
+                    rep.face_pixels
+                );
+            }
             summary["slice"] = serde_json::to_value(&rep)?;
             if let Some(p) = &a.faces_out {
                 let mut f = TableWriter::create(
