@@ -436,3 +436,40 @@ fn runs_that_would_exceed_max_in_memory_are_refused() {
     assert!(p(Amount::Total(1), 0).validate().is_err());
     assert!(p(Amount::Total(1), u32::MAX as u64 + 1).validate().is_err());
 }
+
+/// The first-pass cache of a fixed-total run is a memory budget only: no cache, a cache of a
+/// few pieces and the default give the same catalogue, on faces (the engine's fast areas for
+/// the uncached cells) and on edges (the elements' measures), walls and periodic.
+#[test]
+fn fixed_total_catalogue_does_not_depend_on_the_cache_budget() {
+    for periodic in [false, true] {
+        let t = poisson(3000, 10.0, 17, periodic);
+        for on in [Structure::Faces, Structure::Edges] {
+            let p = |cache_bytes| SampleParams {
+                on,
+                amount: Amount::Total(200_000),
+                seed: 5,
+                cache_bytes,
+                ..SampleParams::default()
+            };
+            let full = sample_galaxies(&t, &p(SampleParams::default().cache_bytes)).unwrap();
+            assert_eq!(full.len(), 200_000);
+            for cache in [0u64, 100_000] {
+                let g = sample_galaxies(&t, &p(cache)).unwrap();
+                assert_eq!(
+                    g.len(),
+                    full.len(),
+                    "{on:?} periodic {periodic} cache {cache}"
+                );
+                let same = g.iter().zip(&full).all(|(a, b)| {
+                    a.key == b.key
+                        && a.pos
+                            .iter()
+                            .zip(&b.pos)
+                            .all(|(x, y)| x.to_bits() == y.to_bits())
+                });
+                assert!(same, "{on:?} periodic {periodic} cache {cache}");
+            }
+        }
+    }
+}

@@ -37,7 +37,7 @@
 //! measure intervals. The last piece of positive measure takes what remains, so the total is
 //! exact. So a catalog is byte-identical for any number of threads, and memory is O(one piece
 //! of cells), never the whole face list — except that a fixed-total run keeps, from its first
-//! pass (the total measure M), the elements of up to [`FIXED_TOTAL_CACHE_BYTES`] of leading
+//! pass (the total measure M), the elements of up to [`SampleParams::cache_bytes`] of leading
 //! pieces so that those cells are not computed twice.
 //!
 //! # Thick faces
@@ -133,6 +133,11 @@ pub struct SampleParams {
     /// it stops with [`Error::InvalidParameter`] before it allocates, instead of exhausting
     /// memory; the command line derives it from the memory limit. At most `u32::MAX`.
     pub max_in_memory: u64,
+    /// Bytes of sampled elements a fixed-total run may keep from its first pass so that those
+    /// cells are not computed twice (see [`FIXED_TOTAL_CACHE_BYTES`], the default). A memory
+    /// budget, not a correctness knob: the catalogue is the same for any value (0 computes
+    /// every cell twice). The command line derives it from the memory limit.
+    pub cache_bytes: u64,
 }
 
 /// Default of [`SampleParams::max_in_memory`]: 2^26 galaxies (≈ 6.4 GB of [`Galaxy`] records).
@@ -148,6 +153,7 @@ impl Default for SampleParams {
             walls: false,
             seed: crate::config::DEFAULT_RNG_SEED,
             max_in_memory: DEFAULT_MAX_IN_MEMORY,
+            cache_bytes: FIXED_TOTAL_CACHE_BYTES as u64,
         }
     }
 }
@@ -871,7 +877,7 @@ where
             }
             let piece = total_piece_cells(ids.len(), n_total);
             // The first pass (the total measure) keeps the elements of its first pieces while
-            // they fit in FIXED_TOTAL_CACHE_BYTES, so those cells are computed once.
+            // they fit in `p.cache_bytes`, so those cells are computed once.
             let (m_total, mut cached) = first_pass(t, sel, p, &ids, piece)?;
             if n_total > 0 && (m_total.is_nan() || m_total <= 0.0) {
                 return Err(Error::param(
@@ -988,7 +994,7 @@ where
     Ok(stats)
 }
 
-/// Bytes of sampled elements a fixed-total run keeps from its first pass (the pass that sums
+/// Default of [`SampleParams::cache_bytes`]: bytes of sampled elements a fixed-total run keeps from its first pass (the pass that sums
 /// the total measure) so that those cells are not computed twice: the first pieces, in id
 /// order, up to this budget (≈ 1.9 kB per cell for faces: 10^5 cells fit). Beyond it the first
 /// pass only sums measures (for faces of a whole domain, the engine's fast cell areas) and the
@@ -1030,7 +1036,7 @@ fn piece_elements(
 }
 
 /// The first pass of a fixed-total run: the total measure of the elements of `ids` (pieces
-/// of `piece` cells) and the leading pieces whose elements fit in [`FIXED_TOTAL_CACHE_BYTES`].
+/// of `piece` cells) and the leading pieces whose elements fit in [`SampleParams::cache_bytes`].
 /// Faces of a whole domain (no amplify guard): from the cells' surface areas (Σ areas = twice
 /// the shared-face area plus the wall area; the walls tile the box surface), full cells for
 /// the kept pieces and the engine's fast numbers for the rest; otherwise the sum of the
@@ -1048,7 +1054,7 @@ fn first_pass(
     let mut owned = KahanSum::default();
     let mut at = 0usize;
     for (index, chunk) in ids.chunks(piece).enumerate() {
-        if bytes >= FIXED_TOTAL_CACHE_BYTES {
+        if bytes as u64 >= p.cache_bytes {
             break;
         }
         let (cells, a) = piece_elements(t, p, chunk)?;

@@ -176,22 +176,32 @@ const BYTES_PER_GALAXY_HELD: u64 = 2
         + 2 * std::mem::size_of::<CatalogRow>()
         + 128) as u64;
 
-/// [`SampleParams::max_in_memory`] for this run: the memory left after the tessellation's
-/// `need`, over the bytes of a held galaxy. An in-memory route holds the whole catalogue once;
-/// a streaming run holds one cell's galaxies per worker thread plus a piece of up to
-/// [`MIN_PIECE_CELLS`] cells' rows waiting to be written. No limit detected: the library's
-/// default.
-fn galaxies_in_memory(need: &super::limits::MemoryNeed, in_memory: bool, threads: usize) -> u64 {
+/// [`SampleParams::max_in_memory`] and [`SampleParams::cache_bytes`] for this run, from the
+/// memory left after the tessellation's `need`: a quarter of it (at most the library's
+/// default) for a fixed-total run's first-pass cache, the rest over the bytes of a held
+/// galaxy. An in-memory route holds the whole catalogue once; a streaming run holds one cell's
+/// galaxies per worker thread plus a piece of up to [`MIN_PIECE_CELLS`] cells' rows waiting to
+/// be written. No limit detected: the library's defaults.
+fn galaxies_in_memory(
+    need: &super::limits::MemoryNeed,
+    in_memory: bool,
+    threads: usize,
+) -> (u64, u64) {
     let Some(lim) = super::limits::memory_limit(super::global().max_memory) else {
-        return vorocosm::catalogs::sample::DEFAULT_MAX_IN_MEMORY;
+        return (
+            vorocosm::catalogs::sample::DEFAULT_MAX_IN_MEMORY,
+            vorocosm::catalogs::sample::FIXED_TOTAL_CACHE_BYTES as u64,
+        );
     };
     let free = lim.bytes.saturating_sub(need.total());
+    let cache = (free / 4).min(vorocosm::catalogs::sample::FIXED_TOTAL_CACHE_BYTES as u64);
     let held = if in_memory {
         1
     } else {
         (MIN_PIECE_CELLS + threads) as u64
     };
-    (free / (BYTES_PER_GALAXY_HELD * held)).clamp(1, u32::MAX as u64)
+    let galaxies = ((free - cache) / (BYTES_PER_GALAXY_HELD * held)).clamp(1, u32::MAX as u64);
+    (galaxies, cache)
 }
 
 /// The run's metadata (io Metadata: version, command, RNG seed, domain, amplify, length unit)
@@ -311,7 +321,7 @@ fn run_in_pool(a: CatalogArgs, threads: usize) -> anyhow::Result<()> {
     let need = a.sd.memory_need()?;
     super::common::check_memory(&need)?;
     let in_memory = (route == Route::Paper && photometry.is_some()) || a.lat_bands.is_some();
-    let max_in_memory = galaxies_in_memory(&need, in_memory, threads);
+    let (max_in_memory, cache_bytes) = galaxies_in_memory(&need, in_memory, threads);
     let progress = super::progress::Progress::start();
     let (t, ids, id_column) = a.sd.tessellation_with_ids(&progress)?;
     let ids = ids.as_deref();
@@ -339,6 +349,7 @@ fn run_in_pool(a: CatalogArgs, threads: usize) -> anyhow::Result<()> {
             .sample_seed
             .unwrap_or_else(|| mix(&[a.sd.seed, 0x0063_6174_616c_6f67])),
         max_in_memory,
+        cache_bytes,
     };
     let cp = CatalogParams {
         sample,
