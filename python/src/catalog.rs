@@ -89,7 +89,7 @@ impl Columns {
 
 /// A mock catalog of the tessellation of `points` (the command line's `vorocosm catalog`).
 #[pyfunction]
-#[pyo3(signature = (points, lo, hi, periodic, amplify, threads, on, density, galaxies, thick, walls, survey, observer, zmax, zoa, lf, mag_min, mag_max, abs_min, abs_max, select, target, lat_bands, radio, cosmology, footprint, sample_seed))]
+#[pyo3(signature = (points, lo, hi, periodic, amplify, threads, on, density, galaxies, thick, walls, survey, observer, zmax, zoa, lf, mag_min, mag_max, abs_min, abs_max, select, target, lat_bands, radio, cosmology, footprint, sample_seed, lattice=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn _catalog<'py>(
     py: Python<'py>,
@@ -120,9 +120,10 @@ pub fn _catalog<'py>(
     cosmology: &str,
     footprint: Option<PathBuf>,
     sample_seed: u64,
+    lattice: Option<(String, usize)>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let xyz = points_slice(&points)?;
-    let dom = DomainArgs::from_py(lo, hi, periodic, amplify)?;
+    let dom = DomainArgs::from_py(lo, hi, periodic, amplify)?.with_lattice(lattice)?;
     let kind: SurveyKind = survey.parse().map_err(value_error)?;
     let on: Structure = on.parse().map_err(value_error)?;
     let route: Route = select.parse().map_err(value_error)?;

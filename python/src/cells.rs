@@ -221,7 +221,7 @@ pub fn compute_cells(
 
 /// The Python entry point (the public wrapper is `vorocosm.cells`).
 #[pyfunction]
-#[pyo3(signature = (points, lo, hi, periodic, amplify, threads, faces, polygons))]
+#[pyo3(signature = (points, lo, hi, periodic, amplify, threads, faces, polygons, lattice=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn _cells<'py>(
     py: Python<'py>,
@@ -233,9 +233,10 @@ pub fn _cells<'py>(
     threads: Option<usize>,
     faces: bool,
     polygons: bool,
+    lattice: Option<(String, usize)>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let xyz = points_slice(&points)?;
-    let dom = DomainArgs::from_py(lo, hi, periodic, amplify)?;
+    let dom = DomainArgs::from_py(lo, hi, periodic, amplify)?.with_lattice(lattice)?;
     let want = CellsWant { faces, polygons };
     let n_seeds = xyz.len();
     let a = run(py, threads, |cancel| compute_cells(xyz, &dom, want, cancel))?;

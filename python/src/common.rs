@@ -7,6 +7,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use vorocosm::cells::{Amplify, AmplifyOf, Domain, Tessellation};
 use vorocosm::geom::Vec3;
+use vorocosm::seeds::Lattice;
 use vorocosm::Error;
 
 /// The `(N, 3)` float64 C-contiguous array as seed coordinates, borrowed (no copy).
@@ -42,6 +43,11 @@ pub struct DomainArgs {
     /// the volume, the command line's default; sides × F otherwise); only cells of seeds in the
     /// analysis box are reported.
     pub amplify: Option<Amplify>,
+    /// The seeds are the generated lattice `(kind, k)` of the domain the seeds fill, tessellated
+    /// in its exact integer frame ([`Tessellation::lattice`], the command line's `--lattice KIND
+    /// --per-side K`): every cell the exact polyhedron at any `k` and side. The points handed
+    /// in are then that lattice's rounded coordinates (for ids and counts only).
+    pub lattice: Option<(Lattice, usize)>,
 }
 
 impl DomainArgs {
@@ -60,7 +66,21 @@ impl DomainArgs {
             hi,
             periodic,
             amplify: amplify_arg(amplify)?,
+            lattice: None,
         })
+    }
+
+    /// The same options with the exact lattice `(kind, k)` as the seeds (see
+    /// [`DomainArgs::lattice`]); `None` keeps the points as given.
+    ///
+    /// # Errors
+    /// `ValueError` for an unknown lattice kind.
+    pub fn with_lattice(mut self, lattice: Option<(String, usize)>) -> PyResult<DomainArgs> {
+        if let Some((kind, k)) = lattice {
+            let kind: Lattice = kind.parse().map_err(|e: String| value_error(e))?;
+            self.lattice = Some((kind, k));
+        }
+        Ok(self)
     }
 
     /// The analysis domain (the box the user gave).
@@ -100,7 +120,20 @@ impl DomainArgs {
     /// Any invalid input, with the command line's messages.
     pub fn tessellation(&self, xyz: &[Vec3]) -> vorocosm::Result<Tessellation> {
         // A guarded domain carries its inner box: the tessellation reports those cells only.
-        Tessellation::from_points(xyz, self.domain()?)
+        match self.lattice {
+            Some((kind, k)) => {
+                let t = Tessellation::lattice(kind, k, self.domain()?)?;
+                if t.len() != xyz.len() {
+                    return Err(Error::Internal(format!(
+                        "the lattice has {} seeds but {} points were passed",
+                        t.len(),
+                        xyz.len()
+                    )));
+                }
+                Ok(t)
+            }
+            None => Tessellation::from_points(xyz, self.domain()?),
+        }
     }
 
     /// The amplify factor alone (for metadata), `None` without a guard.
@@ -114,6 +147,11 @@ impl DomainArgs {
         d.set_item("periodic", self.periodic)?;
         d.set_item("amplify", self.amplify_factor())?;
         d.set_item("amplify_of", self.amplify.map(|a| a.of.name()))?;
+        d.set_item(
+            "lattice",
+            self.lattice
+                .map(|(kind, k)| (format!("{kind:?}").to_lowercase(), k)),
+        )?;
         Ok(())
     }
 }

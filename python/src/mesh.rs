@@ -159,7 +159,7 @@ fn compute_mesh(
 
 /// The Python entry point (the public wrapper is `vorocosm.mesh`).
 #[pyfunction]
-#[pyo3(signature = (points, lo, hi, periodic, amplify, threads, select_kind, select_values, select_ids, faces_only))]
+#[pyo3(signature = (points, lo, hi, periodic, amplify, threads, select_kind, select_values, select_ids, faces_only, lattice=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn _mesh<'py>(
     py: Python<'py>,
@@ -173,9 +173,10 @@ pub fn _mesh<'py>(
     select_values: Vec<f64>,
     select_ids: Option<PyReadonlyArray1<'py, i64>>,
     faces_only: bool,
+    lattice: Option<(String, usize)>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let xyz = points_slice(&points)?;
-    let dom = DomainArgs::from_py(lo, hi, periodic, amplify)?;
+    let dom = DomainArgs::from_py(lo, hi, periodic, amplify)?.with_lattice(lattice)?;
     let ids = match &select_ids {
         None => None,
         Some(a) => {

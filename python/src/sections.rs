@@ -170,7 +170,7 @@ fn rows4(a: &PyReadonlyArray2<'_, f64>, what: &str) -> PyResult<Vec<[f64; 4]>> {
 
 /// The Python entry point of plane sections (the public wrapper is `vorocosm.sections`).
 #[pyfunction]
-#[pyo3(signature = (points, lo, hi, periodic, amplify, threads, planes, triples, plane_seed, vertices))]
+#[pyo3(signature = (points, lo, hi, periodic, amplify, threads, planes, triples, plane_seed, vertices, lattice=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn _plane_sections<'py>(
     py: Python<'py>,
@@ -184,9 +184,10 @@ pub fn _plane_sections<'py>(
     triples: Option<usize>,
     plane_seed: u64,
     vertices: bool,
+    lattice: Option<(String, usize)>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let xyz = points_slice(&points)?;
-    let dom = DomainArgs::from_py(lo, hi, periodic, amplify)?;
+    let dom = DomainArgs::from_py(lo, hi, periodic, amplify)?.with_lattice(lattice)?;
     let spec = match (planes, triples) {
         (Some(p), None) => PlaneSpec::Rows(rows4(&p, "planes")?),
         (None, Some(k)) => PlaneSpec::Triples(k, plane_seed),
@@ -218,7 +219,7 @@ pub fn _plane_sections<'py>(
 
 /// The Python entry point of sphere sections (the public wrapper is `vorocosm.sections`).
 #[pyfunction]
-#[pyo3(signature = (points, lo, hi, periodic, amplify, threads, spheres, arcs))]
+#[pyo3(signature = (points, lo, hi, periodic, amplify, threads, spheres, arcs, lattice=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn _sphere_sections<'py>(
     py: Python<'py>,
@@ -230,9 +231,10 @@ pub fn _sphere_sections<'py>(
     threads: Option<usize>,
     spheres: PyReadonlyArray2<'py, f64>,
     arcs: bool,
+    lattice: Option<(String, usize)>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let xyz = points_slice(&points)?;
-    let dom = DomainArgs::from_py(lo, hi, periodic, amplify)?;
+    let dom = DomainArgs::from_py(lo, hi, periodic, amplify)?.with_lattice(lattice)?;
     let rows = rows4(&spheres, "spheres")?;
     let a = run(py, threads, |c| compute_spheres(xyz, &dom, &rows, arcs, c))?;
     let d = PyDict::new(py);

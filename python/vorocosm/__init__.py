@@ -58,6 +58,7 @@ __all__ = [
     "write_mesh",
     "poisson",
     "lattice",
+    "ExactLattice",
     "curve",
     "curve_names",
     "meijer_g",
@@ -115,6 +116,51 @@ def _points(points: Any) -> np.ndarray:
     if a.ndim != 2 or a.shape[1] != 3:
         raise ValueError(f"points must be an (N, 3) array, got shape {a.shape}")
     return a
+
+
+class ExactLattice:
+    """Seeds on the lattice ``kind`` (``"sc"``, ``"bcc"``, ``"fcc"``) with ``k`` cells per side of
+    the box, to be tessellated *exactly*: pass it where :func:`cells`, :func:`sections`,
+    :func:`mesh` and :func:`catalog` take ``points``. The cells are then computed in the
+    lattice's integer frame and scaled to the box (the command line's ``--lattice KIND
+    --per-side K``), so every cell is the exact cube, truncated octahedron or rhombic
+    dodecahedron (with walls: its exact truncated pieces) at any ``k`` and side. Passing
+    ``lattice(kind, k)``'s rounded coordinates instead tessellates those points as given: for
+    ``k`` that is not a power of two they are not a lattice, and their cells have tiny extra faces.
+
+    >>> import vorocosm as vc
+    >>> c = vc.cells(vc.ExactLattice("fcc", 6), periodic=True)       # rhombic dodecahedra
+    >>> sorted(set(c.n_faces.tolist())), bool(abs(c.volumes - 1 / 864).max() < 1e-16)
+    ([12], True)
+    >>> sorted(set(vc.cells(vc.lattice("fcc", 6), periodic=True).n_faces.tolist()))[-1] > 12
+    True
+    """
+
+    __slots__ = ("kind", "k")
+
+    def __init__(self, kind: str, k: int) -> None:
+        kind = str(kind).lower()
+        if kind not in ("sc", "bcc", "fcc"):
+            raise ValueError(f"unknown lattice '{kind}' (expected sc, bcc or fcc)")
+        self.kind = kind
+        self.k = _count(k, "k", 1)
+
+    def __repr__(self) -> str:
+        return f"ExactLattice({self.kind!r}, {self.k})"
+
+    def points(self, box: "BoxLike" = None, *, amplify: Optional[float] = None,
+               amplify_of: str = "volume") -> np.ndarray:
+        """The lattice's seed coordinates in ``box`` (rounded to float64; :func:`lattice`)."""
+        return lattice(self.kind, self.k, box, amplify=amplify, amplify_of=amplify_of)
+
+
+def _seeds(points: Any, box: "BoxLike", amplify: Optional[float], amplify_of: str):
+    """``(points array, lattice argument of the native functions)``: an :class:`ExactLattice`
+    gives its rounded points (for ids and counts) and ``(kind, k)``; anything else is points."""
+    if isinstance(points, ExactLattice):
+        pts = points.points(box, amplify=amplify, amplify_of=amplify_of)
+        return pts, (points.kind, points.k)
+    return _points(points), None
 
 
 def _threads(threads: Optional[int]) -> Optional[int]:
@@ -291,9 +337,10 @@ def cells(
 
     Parameters
     ----------
-    points : array_like, shape (N, 3)
+    points : array_like, shape (N, 3), or ExactLattice
         Seed coordinates; the id of a seed is its row. A float64 C-contiguous array is used
-        without a copy, anything else is converted once.
+        without a copy, anything else is converted once. An :class:`ExactLattice` is
+        tessellated in its exact integer frame (exact lattice cells at any ``k`` and side).
     box : None, float or (lo, hi)
         The analysis box: ``None`` is the unit cube (the command line's default), ``L`` the cube
         ``[0, L]^3``, ``(lo, hi)`` a box given by two corners (numbers or 3-vectors). With
@@ -340,11 +387,11 @@ def cells(
     >>> c.volumes.tolist(), sorted(c.neighbors(0).tolist())   # walls x0, y0, y1, z0, z1; seed 1
     ([0.5, 0.5], [-6, -5, -4, -3, -1, 1])
     """
-    pts = _points(points)
+    pts, lat = _seeds(points, box, amplify, amplify_of)
     lo, hi = _box(box)
     d = _native._cells(
         pts, lo, hi, bool(periodic), _amplify(amplify, amplify_of), _threads(threads), bool(faces),
-        bool(polygons),
+        bool(polygons), lattice=lat,
     )
     d["points"] = pts
     return Cells(d)
@@ -462,7 +509,7 @@ def sections(
     >>> round(float(sph.solid_angle.sum() / (4 * np.pi)), 10)
     1.0
     """
-    pts = _points(points)
+    pts, lat = _seeds(points, box, amplify, amplify_of)
     lo, hi = _box(box)
     given = [planes is not None, triples is not None, spheres is not None]
     if sum(given) != 1:
@@ -470,12 +517,12 @@ def sections(
     common = (pts, lo, hi, bool(periodic), _amplify(amplify, amplify_of), _threads(threads))
     if spheres is not None:
         rows = _rows4(spheres, "spheres")
-        d = _native._sphere_sections(*common, rows, bool(arcs))
+        d = _native._sphere_sections(*common, rows, bool(arcs), lattice=lat)
         d["spheres"] = rows
         return SphereSections(d)
     rows4 = None if planes is None else _rows4(planes, "planes")
     k = None if triples is None else _count(triples, "triples", 1)
-    d = _native._plane_sections(*common, rows4, k, int(plane_seed), bool(vertices))
+    d = _native._plane_sections(*common, rows4, k, int(plane_seed), bool(vertices), lattice=lat)
     return PlaneSections(d)
 
 
@@ -659,12 +706,12 @@ def mesh(
     >>> m.polydata_faces()[:5].tolist()
     [4, 0, 1, 2, 3]
     """
-    pts = _points(points)
+    pts, lat = _seeds(points, box, amplify, amplify_of)
     lo, hi = _box(box)
     kind, vals, ids = _selection(select)
     d = _native._mesh(
         pts, lo, hi, bool(periodic), _amplify(amplify, amplify_of), _threads(threads), kind, vals, ids,
-        bool(faces_only),
+        bool(faces_only), lattice=lat,
     )
     return Mesh(d)
 
@@ -1017,7 +1064,7 @@ def catalog(
     >>> len(a), bool((a.positions == b.positions).all())
     (5000, True)
     """
-    pts = _points(points)
+    pts, lat = _seeds(points, box, amplify, amplify_of)
     lo, hi = _box(box)
     if seed is None:
         sample_seed = _native._default_sample_seed(DEFAULT_RNG_SEED)
@@ -1037,7 +1084,7 @@ def catalog(
         None if lf is None else str(lf), f(mag_min), f(mag_max), float(abs_min),
         float(abs_max), str(select), None if target is None else _count(target, "target", 1),
         f(lat_bands), f(radio), str(cosmology),
-        None if footprint is None else os.fspath(footprint), sample_seed,
+        None if footprint is None else os.fspath(footprint), sample_seed, lattice=lat,
     )
     return Catalog(d)
 

@@ -15,20 +15,23 @@ _Vec3 = List[float]
 def _cells(
     points: _F64_2D, lo: _Vec3, hi: _Vec3, periodic: bool, amplify: Optional[Tuple[float, str]],
     threads: Optional[int], faces: bool, polygons: bool,
+    lattice: Optional[Tuple[str, int]] = None,
 ) -> Dict[str, Any]: ...
 def _plane_sections(
     points: _F64_2D, lo: _Vec3, hi: _Vec3, periodic: bool, amplify: Optional[Tuple[float, str]],
     threads: Optional[int], planes: Optional[_F64_2D], triples: Optional[int],
-    plane_seed: int, vertices: bool,
+    plane_seed: int, vertices: bool, lattice: Optional[Tuple[str, int]] = None,
 ) -> Dict[str, Any]: ...
 def _sphere_sections(
     points: _F64_2D, lo: _Vec3, hi: _Vec3, periodic: bool, amplify: Optional[Tuple[float, str]],
     threads: Optional[int], spheres: _F64_2D, arcs: bool,
+    lattice: Optional[Tuple[str, int]] = None,
 ) -> Dict[str, Any]: ...
 def _mesh(
     points: _F64_2D, lo: _Vec3, hi: _Vec3, periodic: bool, amplify: Optional[Tuple[float, str]],
     threads: Optional[int], select_kind: str, select_values: List[float],
     select_ids: Optional[npt.NDArray[np.int64]], faces_only: bool,
+    lattice: Optional[Tuple[str, int]] = None,
 ) -> Dict[str, Any]: ...
 def _write_mesh(
     path: str, format: Optional[str], points: _F64_2D,
@@ -73,7 +76,7 @@ def _catalog(
     zoa: float, lf: Optional[str], mag_min: Optional[float], mag_max: Optional[float],
     abs_min: float, abs_max: float, select: str, target: Optional[int],
     lat_bands: Optional[float], radio: Optional[float], cosmology: str,
-    footprint: Optional[str], sample_seed: int,
+    footprint: Optional[str], sample_seed: int, lattice: Optional[Tuple[str, int]] = None,
 ) -> Dict[str, Any]: ...
 def _default_sample_seed(seed: int) -> int: ...
 def _bin_edges(rmin: float, rmax: float, nbins: int, log: bool) -> npt.NDArray[np.float64]: ...
