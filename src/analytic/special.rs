@@ -287,7 +287,13 @@ fn p_series(a: f64, x: f64) -> f64 {
 
 /// Continued fraction for Q(a, x)·Γ(a)·eˣ·x⁻ᵃ (modified Lentz), x ≥ a + 1.
 fn q_cf(a: f64, x: f64) -> f64 {
+    q_cf_counted(a, x).0
+}
+
+/// [`q_cf`] and the number of terms it took.
+fn q_cf_counted(a: f64, x: f64) -> (f64, usize) {
     let tiny = 1e-300;
+    let mut terms = MAX_ITER;
     let mut b = x + 1.0 - a;
     let mut c = 1.0 / tiny;
     let mut d = 1.0 / b;
@@ -306,11 +312,15 @@ fn q_cf(a: f64, x: f64) -> f64 {
         d = 1.0 / d;
         let del = d * c;
         h *= del;
-        if (del - 1.0).abs() < 1e-16 {
+        // Within two ulps of 1: `1e-16` (below half an ulp above 1) demanded exactly 1, which
+        // rounding may never give (x ≫ a: `d·c` alternates 1 − 2⁻⁵³ and 1), so the loop ran
+        // all MAX_ITER iterations (~10 ms per call; `fit` on data ~1e300 took seconds).
+        if (del - 1.0).abs() <= 2.0 * f64::EPSILON {
+            terms = i;
             break;
         }
     }
-    h
+    (h, terms)
 }
 
 /// Both ln P(a, x) and ln Q(a, x) (natural logarithms; −∞ for a zero).
@@ -556,6 +566,32 @@ fn normal_quantile(p: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The continued fraction converges in a few terms for x ≫ a (it ran all 200,000 terms
+    /// before: rounding kept `del` one ulp below 1), and still agrees with the asymptotic
+    /// ln Q(a, x) = −x + (a − 1) ln x − ln Γ(a) + ln(1 + (a − 1)/x + …).
+    #[test]
+    fn q_continued_fraction_converges_for_huge_x() {
+        for &(a, x) in &[
+            (5.0, 1e30),
+            (0.5, 3e298),
+            (2.0, 1.5e308),
+            (3.0, 1e8),
+            (0.01, 1e15),
+        ] {
+            let (_, terms) = q_cf_counted(a, x);
+            assert!(terms < 100, "a = {a}, x = {x}: {terms} terms");
+            let lq = ln_gamma_q(a, x);
+            let asym = -x + (a - 1.0) * x.ln() - ln_gamma(a) + ((a - 1.0) / x).ln_1p();
+            assert!(
+                (lq - asym).abs() <= 1e-15 * asym.abs(),
+                "a = {a}, x = {x}: {lq} vs {asym}"
+            );
+        }
+        // moderate arguments converge as before
+        let (_, terms) = q_cf_counted(2.5, 4.0);
+        assert!(terms < 100);
+    }
 
     #[test]
     fn gamma_integers_and_half() {
