@@ -202,17 +202,6 @@ impl<'a> DualCell<'a> {
         }))
     }
 
-    /// The finished cell's position of the vertex of key `k` (absolute): its canonical position
-    /// plus its frame's origin, as `finish::absolute_positions` computes it.
-    ///
-    /// # Errors
-    /// As `finish::canonical_of` (a malformed key: never expected).
-    #[cfg(test)]
-    pub(crate) fn position(&self, k: &DualKey) -> Result<Vec3> {
-        let (v, q) = self.canonical(k)?;
-        Ok(self.absolute(k, &v, &q))
-    }
-
     /// The canonical position `v` of the vertex of key `k` and the coordinates `q` of its frame
     /// seed (`finish::canonical_of`): functions of the key alone (the same bits in every cell
     /// of the vertex).
@@ -225,8 +214,9 @@ impl<'a> DualCell<'a> {
         Ok((c.v, c.q))
     }
 
-    /// The finished position (`position`) from the key's [`DualCell::canonical`] `(v, q)`: `q` plus the
-    /// frame's shift (`k`'s, relative to this cell's seed), plus `v`.
+    /// The finished cell's position of the vertex of key `k` (absolute, as
+    /// `finish::absolute_positions` computes it) from the key's [`DualCell::canonical`]
+    /// `(v, q)`: `q` plus the frame's shift (`k`'s, relative to this cell's seed), plus `v`.
     #[inline]
     pub(crate) fn absolute(&self, k: &DualKey, v: &Vec3, q: &Vec3) -> Vec3 {
         let per = &self.cc.period;

@@ -7,8 +7,8 @@
 //! key alone (`finish::canonical_of`: computed in the frame of the key's smallest seed, from the
 //! key's generators), so a cached value is the same bits as a recomputed one.
 //!
-//! [`CanonCache`] is direct-mapped on a hash of the packed key (`finish::PKey`'s four words); a slot holds the
-//! whole key, so a collision only evicts. It belongs to one visit (one tessellation): the owner
+//! [`CanonCache`] is direct-mapped on a hash of the packed key (`finish::PKey`'s four words); a
+//! slot holds the whole key, so a collision only evicts. It belongs to one visit (one tessellation): the owner
 //! id checked on every access clears it when another visit uses the thread.
 
 use crate::error::Result;

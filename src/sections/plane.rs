@@ -984,10 +984,11 @@ fn section_dual_cell(
             r + slack + 8.0 * predicates::U * (seed[0].abs() + seed[1].abs() + seed[2].abs());
         for (ip, u) in near.u.iter().enumerate() {
             let dist = u[0] * seed[0] + u[1] * seed[1] + u[2] * seed[2] - u[3];
-            // (A NaN is kept, as in `near_unshifted`.)
-            if dist.abs() <= reach + u[4] || dist.is_nan() {
-                section_dual_one_image(t, env, dc, ip, &planes[ip], [0; 3], r, s, out)?;
+            // Rejected only when certainly farther (a NaN is kept, as in `near_unshifted`).
+            if dist.abs() > reach + u[4] {
+                continue;
             }
+            section_dual_one_image(t, env, dc, ip, &planes[ip], [0; 3], r, s, out)?;
         }
         return Ok(());
     }
@@ -1269,7 +1270,7 @@ fn section_dual_image(
     let from_below = 2 * n_above > nv;
     for w in 0..words {
         let mut m = if from_below {
-            let valid = if w + 1 < words || nv % 64 == 0 {
+            let valid = if w + 1 < words || nv.is_multiple_of(64) {
                 u64::MAX
             } else {
                 (1u64 << (nv % 64)) - 1
@@ -1753,7 +1754,7 @@ mod tests {
         for case in 0..3 {
             let inner = Domain::cube(12.0);
             let d = match case {
-                0 => inner.clone(),
+                0 => inner,
                 1 => Domain::periodic([0.0; 3], [12.0; 3]),
                 _ => inner
                     .with_amplify(crate::cells::Amplify::volume(1.2))
