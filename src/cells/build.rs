@@ -80,7 +80,13 @@ pub struct Tessellation {
     id_window_bytes: usize,
     /// The pre-clip radius bounds of `visit_where` (built on its first use).
     reach: std::sync::OnceLock<super::reach::Reach>,
+    /// This tessellation's tag for the finish's cache of canonical positions (unique in the
+    /// process, never 0: see `finish::CanonCache`).
+    tag: u64,
 }
+
+/// The next [`Tessellation`]'s tag.
+static NEXT_TAG: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
 
 /// Per-thread scratch buffers.
 #[derive(Debug, Default)]
@@ -221,7 +227,7 @@ impl<T: Send, M: Fn(&CellNumbers, &Cell) -> T + Sync> Produce for NumberedCells<
         // The fast numbers before the finish (which rewrites the clipped cell); a degenerate or
         // ill-conditioned cell takes the finished cell's, as `numbers_at` does.
         let fast = t.clipped_numbers(s)?;
-        s.cc.finish_into(&mut s.fin, &mut s.cell)?;
+        s.cc.finish_into(&mut s.fin, &mut s.cell, t.tag)?;
         super::frame::cell_to_user(&t.frame, &mut s.cell);
         let n = fast.unwrap_or_else(|| CellNumbers::from(&s.cell));
         Ok((self.0)(&n, &s.cell))
@@ -248,9 +254,9 @@ where
             return Ok(None);
         }
         if self.skeleton {
-            s.cc.finish_skeleton_into(&mut s.fin, &mut s.cell)?;
+            s.cc.finish_skeleton_into(&mut s.fin, &mut s.cell, t.tag)?;
         } else {
-            s.cc.finish_into(&mut s.fin, &mut s.cell)?;
+            s.cc.finish_into(&mut s.fin, &mut s.cell, t.tag)?;
         }
         super::frame::cell_to_user(&t.frame, &mut s.cell);
         Ok(Some((self.map)(&s.cell)))
@@ -294,7 +300,7 @@ where
             return Ok(None);
         }
         if s.cc.degenerate || !t.frame.is_identity() {
-            s.cc.finish_skeleton_into(&mut s.fin, &mut s.cell)?;
+            s.cc.finish_skeleton_into(&mut s.fin, &mut s.cell, t.tag)?;
             super::frame::cell_to_user(&t.frame, &mut s.cell);
             return Ok(Some((self.map)(super::dual::CellForm::Skeleton(&s.cell))));
         }
@@ -373,6 +379,7 @@ impl Tessellation {
             progress: false,
             id_window_bytes: ID_WINDOW_BYTES,
             reach: std::sync::OnceLock::new(),
+            tag: NEXT_TAG.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         }
     }
 
@@ -978,7 +985,7 @@ impl Tessellation {
     /// Computes the cell of the seed at grid position `pos` into `s.cell`.
     fn compute_into(&self, pos: usize, s: &mut Scratch) -> Result<()> {
         self.clip_at(pos, s)?;
-        s.cc.finish_into(&mut s.fin, &mut s.cell)?;
+        s.cc.finish_into(&mut s.fin, &mut s.cell, self.tag)?;
         super::frame::cell_to_user(&self.frame, &mut s.cell);
         Ok(())
     }
@@ -1008,7 +1015,7 @@ impl Tessellation {
             return Ok(n);
         }
         // The frame's cell, not the user's: `numbers_to_user` maps the numbers once.
-        s.cc.finish_into(&mut s.fin, &mut s.cell)?;
+        s.cc.finish_into(&mut s.fin, &mut s.cell, self.tag)?;
         Ok(super::frame::numbers_to_user(
             &self.frame,
             CellNumbers::from(&s.cell),

@@ -136,6 +136,75 @@ struct PlaneInfo {
     reuse: bool,
 }
 
+/// log₂ of the number of slots of a [`CanonCache`].
+const CANON_CACHE_BITS: u32 = 14;
+
+/// A per-thread cache of canonical vertex positions, keyed by the packed vertex key.
+///
+/// A canonical position is a function of the vertex key alone (and of the tessellation whose
+/// seeds, walls and period the key names): every cell of the vertex computes the same bits. So
+/// a position computed in one cell can be handed to the next cell that meets the same key. The
+/// cache is direct-mapped (a slot per hash of the key, the newest key wins) and belongs to one
+/// tessellation at a time ([`CanonCache::bind`] with its tag empties it when the tag changes;
+/// tag `0`, the default, turns it off). Cells visited close in time share vertices when they
+/// are close in space (grid-order visits).
+#[derive(Debug, Default)]
+pub(crate) struct CanonCache {
+    /// The tessellation the entries belong to (`0`: none, the cache is off).
+    tag: u64,
+    /// `2^CANON_CACHE_BITS` slots (empty while off); an all-zero key is an empty slot (no
+    /// vertex key packs to it: its entries are distinct generators).
+    slots: Vec<(PKey, Vec3)>,
+}
+
+impl CanonCache {
+    /// Binds the cache to the tessellation `tag` (`0`: off), emptying it if it held another's.
+    pub(crate) fn bind(&mut self, tag: u64) {
+        if self.tag != tag {
+            self.tag = tag;
+            self.slots.clear();
+            if tag != 0 {
+                self.slots
+                    .resize(1 << CANON_CACHE_BITS, (PKey([0; 4]), [0.0; 3]));
+            }
+        }
+    }
+
+    /// The slot of `key`.
+    #[inline(always)]
+    fn slot(key: &PKey) -> usize {
+        let k = &key.0;
+        let h = k[0].wrapping_mul(0x9E37_79B9_7F4A_7C15)
+            ^ k[1].wrapping_mul(0xC2B2_AE3D_27D4_EB4F)
+            ^ k[2].wrapping_mul(0x1656_67B1_9E37_79F9)
+            ^ k[3].wrapping_mul(0xD6E8_FEB8_6659_FD93);
+        (h >> (64 - CANON_CACHE_BITS)) as usize
+    }
+
+    /// The canonical position of `key`: the cached bits, or `compute()`'s (then cached).
+    ///
+    /// # Errors
+    /// Those of `compute` (nothing is cached then).
+    #[inline(always)]
+    pub(crate) fn get_or_compute<E>(
+        &mut self,
+        key: &PKey,
+        compute: impl FnOnce() -> std::result::Result<Vec3, E>,
+    ) -> std::result::Result<Vec3, E> {
+        if self.slots.is_empty() {
+            return compute();
+        }
+        let i = Self::slot(key);
+        let e = &mut self.slots[i];
+        if e.0 == *key {
+            return Ok(e.1);
+        }
+        let v = compute()?;
+        *e = (*key, v);
+        Ok(v)
+    }
+}
+
 /// Reusable buffers of the finishing phases.
 #[derive(Debug, Default)]
 pub struct FinishScratch {
@@ -176,6 +245,8 @@ pub struct FinishScratch {
     /// Whether a local plane's image shift is beyond what [`PGen`] packs (never, in practice:
     /// then [`canonical_positions`] reports an internal error).
     pub(crate) wide: bool,
+    /// Canonical positions of recently finished cells' vertices (see [`CanonCache`]).
+    cache: CanonCache,
 }
 
 pub(crate) fn gen_key(g: Gen) -> GenKey {
@@ -600,24 +671,55 @@ fn entry_plane(cc: &ClipCell, pv: &PVert, i: usize, mi: usize, pm: &Vec3) -> Res
 /// # Errors
 /// [`Error::Internal`] for a malformed key (no seed, or generators that are not the cell's).
 pub(crate) fn canonical_of(cc: &ClipCell, pv: &PVert) -> Result<Canon> {
-    let key = &pv.key.0;
-    let mi = match key.iter().position(|&g| g >= SEED_MIN) {
+    let (mi, others) = key_frame(cc, pv)?;
+    let pm = seed_coords(cc, pv.loc[mi])?;
+    let f = [
+        entry_plane(cc, pv, others[0], mi, &pm)?,
+        entry_plane(cc, pv, others[1], mi, &pm)?,
+        entry_plane(cc, pv, others[2], mi, &pm)?,
+    ];
+    Ok(Canon {
+        v: position_from_planes(cc, pv, mi, others, &pm, &f)?,
+        frame: (gen_id(pv.key.0[mi]), pv.base),
+        q: pm,
+    })
+}
+
+/// The frame entry of `pv`'s key (its smallest seed) and the other three entries in key order:
+/// the head shared by [`canonical_of`] and [`canonical_with_info`].
+///
+/// # Errors
+/// [`Error::Internal`] for a key without a seed.
+#[inline(always)]
+fn key_frame(cc: &ClipCell, pv: &PVert) -> Result<(usize, [usize; 3])> {
+    let mi = match pv.key.0.iter().position(|&g| g >= SEED_MIN) {
         Some(i) => i,
         None => return Err(internal(cc, "vertex key without a seed")),
     };
-    let pm = seed_coords(cc, pv.loc[mi])?;
-    // The other three entries, in key order.
     let others: [usize; 3] = match mi {
         0 => [1, 2, 3],
         1 => [0, 2, 3],
         2 => [0, 1, 3],
         _ => [0, 1, 2],
     };
-    let f = [
-        entry_plane(cc, pv, others[0], mi, &pm)?,
-        entry_plane(cc, pv, others[1], mi, &pm)?,
-        entry_plane(cc, pv, others[2], mi, &pm)?,
-    ];
+    Ok((mi, others))
+}
+
+/// The canonical position of `pv` in the frame `pm` of key entry `mi` from the `f64` planes `f`
+/// of the `others` entries (in key order), the exact sources built only when the position
+/// needs them: the tail shared by [`canonical_of`] and [`canonical_with_info`].
+///
+/// # Errors
+/// As [`entry_src`].
+#[inline(always)]
+fn position_from_planes(
+    cc: &ClipCell,
+    pv: &PVert,
+    mi: usize,
+    others: [usize; 3],
+    pm: &Vec3,
+    f: &[FPlane; 3],
+) -> Result<Vec3> {
     let srcs = || -> Result<[PlaneSrc; 3]> {
         Ok([
             entry_src(cc, pv, others[0], mi)?,
@@ -625,11 +727,7 @@ pub(crate) fn canonical_of(cc: &ClipCell, pv: &PVert) -> Result<Canon> {
             entry_src(cc, pv, others[2], mi)?,
         ])
     };
-    Ok(Canon {
-        v: canonical_vertex_position_with(&f, srcs, &pm, &cc.period)?,
-        frame: (gen_id(key[mi]), pv.base),
-        q: pm,
-    })
+    canonical_vertex_position_with(f, srcs, pm, &cc.period)
 }
 
 /// Phase 5: the canonical position of every final vertex (from its group's first key).
@@ -662,16 +760,17 @@ pub(crate) fn canonical_positions(cc: &ClipCell, fs: &mut FinishScratch) -> Resu
         };
         PlaneInfo { q, seed, reuse }
     }));
+    let cache = &mut fs.cache;
     if fs.merged {
         for i in 0..fs.nfinal {
             let pv = fs.pverts[fs.gstart[i] as usize];
-            let c = canonical_with_info(cc, &fs.pinfo, &pv)?;
+            let c = canonical_with_info(cc, &fs.pinfo, cache, &pv)?;
             fs.canon.push(c);
         }
     } else {
         // One key per final vertex.
         for pv in &fs.pverts {
-            let c = canonical_with_info(cc, &fs.pinfo, pv)?;
+            let c = canonical_with_info(cc, &fs.pinfo, cache, pv)?;
             fs.canon.push(c);
         }
     }
@@ -732,35 +831,25 @@ fn info_plane(
 /// # Errors
 /// As [`canonical_of`].
 #[inline]
-fn canonical_with_info(cc: &ClipCell, info: &[PlaneInfo], pv: &PVert) -> Result<Canon> {
-    let key = &pv.key.0;
-    let mi = match key.iter().position(|&g| g >= SEED_MIN) {
-        Some(i) => i,
-        None => return Err(internal(cc, "vertex key without a seed")),
-    };
-    let lm = pv.loc[mi];
-    let pm = info_coords(cc, info, lm)?;
-    let others: [usize; 3] = match mi {
-        0 => [1, 2, 3],
-        1 => [0, 2, 3],
-        2 => [0, 1, 3],
-        _ => [0, 1, 2],
-    };
-    let f = [
-        info_plane(cc, info, pv, others[0], mi, &pm)?,
-        info_plane(cc, info, pv, others[1], mi, &pm)?,
-        info_plane(cc, info, pv, others[2], mi, &pm)?,
-    ];
-    let srcs = || -> Result<[PlaneSrc; 3]> {
-        Ok([
-            entry_src(cc, pv, others[0], mi)?,
-            entry_src(cc, pv, others[1], mi)?,
-            entry_src(cc, pv, others[2], mi)?,
-        ])
-    };
+fn canonical_with_info(
+    cc: &ClipCell,
+    info: &[PlaneInfo],
+    cache: &mut CanonCache,
+    pv: &PVert,
+) -> Result<Canon> {
+    let (mi, others) = key_frame(cc, pv)?;
+    let pm = info_coords(cc, info, pv.loc[mi])?;
+    let v = cache.get_or_compute(&pv.key, || {
+        let f = [
+            info_plane(cc, info, pv, others[0], mi, &pm)?,
+            info_plane(cc, info, pv, others[1], mi, &pm)?,
+            info_plane(cc, info, pv, others[2], mi, &pm)?,
+        ];
+        position_from_planes(cc, pv, mi, others, &pm, &f)
+    })?;
     Ok(Canon {
-        v: canonical_vertex_position_with(&f, srcs, &pm, &cc.period)?,
-        frame: (gen_id(key[mi]), pv.base),
+        v,
+        frame: (gen_id(pv.key.0[mi]), pv.base),
         q: pm,
     })
 }
@@ -989,7 +1078,8 @@ impl ClipCell {
     ///
     /// # Errors
     /// As [`ClipCell::finish_into`].
-    fn topology_and_positions(&mut self, fs: &mut FinishScratch) -> Result<()> {
+    fn topology_and_positions(&mut self, fs: &mut FinishScratch, tess: u64) -> Result<()> {
+        fs.cache.bind(tess);
         face_loops(self, fs)?;
         zero_edge_merges(self, fs)?;
         merge_classes(self, fs)?;
@@ -999,7 +1089,7 @@ impl ClipCell {
 
     /// [`ClipCell::finish_into`] without the measures (see [`skeleton`]): the output cell's
     /// combinatorics, keys and vertex positions, identical to the full cell's; volume, areas,
-    /// centroid and face normals are `NaN`.
+    /// centroid and face normals are `NaN`. `tess` as in [`ClipCell::finish_into`].
     ///
     /// # Errors
     /// As [`ClipCell::finish_into`].
@@ -1007,19 +1097,27 @@ impl ClipCell {
         &mut self,
         fs: &mut FinishScratch,
         cell: &mut Cell,
+        tess: u64,
     ) -> Result<()> {
-        self.topology_and_positions(fs)?;
+        self.topology_and_positions(fs, tess)?;
         skeleton(self, fs, cell);
         Ok(())
     }
 
     /// Builds the output cell into `cell` (its buffers reused), running the phases of this
-    /// module in order.
+    /// module in order. `tess` tags the tessellation the cell belongs to (see [`CanonCache`]:
+    /// `fs` may reuse the canonical positions of earlier cells with the same tag; `0` reuses
+    /// none). Cells of different tessellations must not share a non-zero tag.
     ///
     /// # Errors
     /// [`Error::Internal`] on a broken invariant of the dual form or a malformed vertex key.
-    pub(crate) fn finish_into(&mut self, fs: &mut FinishScratch, cell: &mut Cell) -> Result<()> {
-        self.topology_and_positions(fs)?;
+    pub(crate) fn finish_into(
+        &mut self,
+        fs: &mut FinishScratch,
+        cell: &mut Cell,
+        tess: u64,
+    ) -> Result<()> {
+        self.topology_and_positions(fs, tess)?;
         measures(self, fs, cell)
     }
 
@@ -1030,7 +1128,7 @@ impl ClipCell {
     #[cfg(test)]
     pub(crate) fn finish(&mut self) -> Result<Cell> {
         let mut cell = Cell::default();
-        self.finish_into(&mut FinishScratch::default(), &mut cell)?;
+        self.finish_into(&mut FinishScratch::default(), &mut cell, 0)?;
         Ok(cell)
     }
 }
@@ -1124,7 +1222,7 @@ mod tests {
             assert!(cc.degenerate);
             let mut fs = FinishScratch::default();
             let mut c = Cell::default();
-            cc.finish_into(&mut fs, &mut c).unwrap();
+            cc.finish_into(&mut fs, &mut c, 0).unwrap();
             assert_eq!((c.n_faces(), c.n_vertices(), c.n_edges), (6, 8, 12));
             assert_eq!(c.volume, 1.0);
             assert!(c.faces.iter().all(|f| f.neighbor < 0));
@@ -1232,6 +1330,46 @@ mod tests {
     /// Packed generators round-trip and compare exactly as the `(id, shift)` tuples, over the
     /// whole range (walls, seed 0 and `u32::MAX`, shifts to ±511/−512); out-of-range shifts do
     /// not pack.
+    #[test]
+    fn canon_cache_is_off_until_bound_and_forgets_on_rebind() {
+        let key = PKey([1, 2, 3, 4]);
+        let other = PKey([1, 2, 3, 5]);
+        let mut c = CanonCache::default();
+        let mut calls = 0;
+        let mut get = |c: &mut CanonCache, k: &PKey, v: f64| {
+            c.get_or_compute(k, || -> Result<Vec3> {
+                calls += 1;
+                Ok([v; 3])
+            })
+            .unwrap()
+        };
+        // Off (tag 0): always computed.
+        assert_eq!(get(&mut c, &key, 1.0), [1.0; 3]);
+        assert_eq!(get(&mut c, &key, 2.0), [2.0; 3]);
+        c.bind(7);
+        assert_eq!(get(&mut c, &key, 3.0), [3.0; 3]);
+        assert_eq!(get(&mut c, &key, 4.0), [3.0; 3], "cached");
+        assert_eq!(get(&mut c, &other, 5.0), [5.0; 3], "another key");
+        c.bind(7);
+        assert_eq!(
+            get(&mut c, &key, 6.0),
+            [3.0; 3],
+            "the same tag keeps the entries"
+        );
+        c.bind(8);
+        assert_eq!(get(&mut c, &key, 7.0), [7.0; 3], "another tag forgets them");
+        c.bind(0);
+        assert_eq!(get(&mut c, &key, 8.0), [8.0; 3]);
+        assert_eq!(get(&mut c, &key, 9.0), [9.0; 3], "off again");
+        // An error is returned and not cached.
+        c.bind(9);
+        assert!(c
+            .get_or_compute(&key, || Err(Error::Internal("x".into())))
+            .is_err());
+        assert_eq!(get(&mut c, &key, 10.0), [10.0; 3]);
+        assert_eq!(calls, 8);
+    }
+
     #[test]
     fn packed_generators_keep_the_tuple_order() {
         let mut x = 0x9e37_79b9_7f4a_7c15u64;

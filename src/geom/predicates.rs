@@ -494,6 +494,13 @@ pub fn homogeneous(a: &FPlane, b: &FPlane, c: &FPlane) -> ([f64; 4], f64, f64) {
 #[inline]
 pub fn homogeneous_tight(a: &FPlane, b: &FPlane, c: &FPlane) -> ([f64; 4], f64, f64) {
     let (h, _, _) = homogeneous(a, b, c);
+    let (e_hxyz, e_hw) = homogeneous_tight_bounds(a, b, c);
+    (h, e_hxyz, e_hw)
+}
+
+/// The bounds `(e_hxyz, e_hw)` of [`homogeneous_tight`] without `H` (for callers that have it).
+#[inline]
+pub fn homogeneous_tight_bounds(a: &FPlane, b: &FPlane, c: &FPlane) -> (f64, f64) {
     let abs3 = |n: &[f64; 3], e: f64| [n[0].abs() + e, n[1].abs() + e, n[2].abs() + e];
     let acr = |x: &[f64; 3], y: &[f64; 3]| {
         [
@@ -519,7 +526,7 @@ pub fn homogeneous_tight(a: &FPlane, b: &FPlane, c: &FPlane) -> ([f64; 4], f64, 
     for k in 0..3 {
         e_hxyz = e_hxyz.max((px1[k] * hi - px0[k] * lo + g6 * px0[k]) * BOUND_INFLATION);
     }
-    (h, e_hxyz, e_hw)
+    (e_hxyz, e_hw)
 }
 
 /// The position of the vertex of planes `a, b, c` with a certified bound on its error and a
@@ -632,7 +639,7 @@ pub fn canonical_vertex_position_with<E>(
     if err_of(e_hxyz, e_hw) <= CANONICAL_POSITION_BOUND * vn {
         return Ok(v);
     }
-    let (_, e_hxyz, e_hw) = homogeneous_tight(&f[0], &f[1], &f[2]);
+    let (e_hxyz, e_hw) = homogeneous_tight_bounds(&f[0], &f[1], &f[2]);
     let err = err_of(e_hxyz, e_hw);
     if err <= CANONICAL_POSITION_BOUND * vn {
         return Ok(v);

@@ -38,7 +38,7 @@
 //! # std::fs::remove_file(&path).unwrap();
 //! ```
 
-use super::table::{Column, Dtype, Metadata, RowEncoder};
+use super::table::{push_f64, push_i64, Column, Dtype, Metadata, RowEncoder};
 use crate::cells::stats::CellNumbers;
 use crate::cells::Cell;
 use crate::geom::Vec3;
@@ -133,20 +133,55 @@ pub fn encode_cell_numbers(
         .end_row();
 }
 
+/// The dtypes of [`face_columns`].
+const FACE_DTYPES: [Dtype; 7] = [
+    Dtype::I64,
+    Dtype::I64,
+    Dtype::F64,
+    Dtype::U32,
+    Dtype::F64,
+    Dtype::F64,
+    Dtype::F64,
+];
+
 /// Encodes the face rows of `c` (ids as in [`encode_cell`]; walls stay −1 … −6).
 pub fn encode_faces(enc: &mut RowEncoder, c: &Cell, ids: Option<&[i64]>) {
     let me = id_of(ids, c.id);
-    for (i, f) in c.faces.iter().enumerate() {
-        let nb = if f.neighbor >= 0 {
-            match u32::try_from(f.neighbor) {
+    let neighbor = |nb: i64| {
+        if nb >= 0 {
+            match u32::try_from(nb) {
                 Ok(s) => id_of(ids, s),
-                Err(_) => f.neighbor,
+                Err(_) => nb,
             }
         } else {
-            f.neighbor
-        };
+            nb
+        }
+    };
+    // Text tables: the rows written straight into the encoder's buffer, the same bytes as the
+    // per-value path below (which checks each value's column).
+    let text = enc.text_rows(&FACE_DTYPES, c.faces.len() as u64, |d, buf| {
+        buf.reserve(c.faces.len() * 128);
+        for (i, f) in c.faces.iter().enumerate() {
+            push_i64(buf, me);
+            buf.push(d);
+            push_i64(buf, neighbor(f.neighbor));
+            buf.push(d);
+            push_f64(buf, f.area);
+            buf.push(d);
+            push_i64(buf, i64::from(count(c.face_vertices(i).len())));
+            for x in f.normal {
+                buf.push(d);
+                push_f64(buf, x);
+            }
+            buf.push(b'\n');
+        }
+    });
+    if text {
+        return;
+    }
+    for (i, f) in c.faces.iter().enumerate() {
         enc.i64(me)
-            .i64(nb)
+            .i64(neighbor(f.neighbor))
             .f64(f.area)
             .u32(count(c.face_vertices(i).len()))
             .f64(f.normal[0])
@@ -164,4 +199,90 @@ pub(crate) fn csv_encoder(columns: &[Column]) -> RowEncoder {
 /// The bytes encoded so far.
 pub(crate) fn encoded_bytes(enc: &RowEncoder) -> &[u8] {
     enc.bytes()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cells::Face;
+
+    #[test]
+    fn face_dtypes_are_the_face_columns() {
+        let d: Vec<Dtype> = face_columns(&Metadata::default())
+            .iter()
+            .map(|c| c.dtype)
+            .collect();
+        assert_eq!(d, FACE_DTYPES);
+    }
+
+    /// The text fast path of `encode_faces` writes the bytes of the per-value encoder.
+    #[test]
+    fn face_rows_are_the_per_value_rows() {
+        let vals = [
+            0.0,
+            -0.0,
+            1.0,
+            -3.0,
+            0.1,
+            -1.0 / 3.0,
+            1e-7,
+            2.5e20,
+            1e16,
+            123456.0,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MIN_POSITIVE,
+            0.577_350_269_189_625_8,
+        ];
+        let mut c = Cell {
+            id: 7,
+            ..Cell::default()
+        };
+        c.face_start.push(0);
+        for (i, &x) in vals.iter().enumerate() {
+            let nb = [-6, -1, 0, 3, 4_000_000_000][i % 5];
+            c.faces.push(Face {
+                neighbor: nb,
+                shift: [0; 3],
+                area: x,
+                normal: [vals[(i + 1) % vals.len()], vals[(i + 5) % vals.len()], -x],
+            });
+            c.face_verts.extend(std::iter::repeat_n(0, 3 + i));
+            c.face_start.push(c.face_verts.len() as u32);
+        }
+        let ids: Vec<i64> = (0..10).map(|k| 1000 + k).collect();
+        for ids in [None, Some(&ids[..])] {
+            for delim in [b',', b' '] {
+                let cols = face_columns(&Metadata::default());
+                let mut fast = RowEncoder::standalone_csv(&cols);
+                let mut slow = RowEncoder::standalone_csv(&cols);
+                if delim == b' ' {
+                    fast = RowEncoder::standalone_text(&cols, b' ');
+                    slow = RowEncoder::standalone_text(&cols, b' ');
+                }
+                encode_faces(&mut fast, &c, ids);
+                let me = id_of(ids, c.id);
+                for (i, f) in c.faces.iter().enumerate() {
+                    let nb = match u32::try_from(f.neighbor) {
+                        Ok(s) => id_of(ids, s),
+                        Err(_) => f.neighbor,
+                    };
+                    slow.i64(me)
+                        .i64(nb)
+                        .f64(f.area)
+                        .u32(count(c.face_vertices(i).len()))
+                        .f64(f.normal[0])
+                        .f64(f.normal[1])
+                        .f64(f.normal[2])
+                        .end_row();
+                }
+                assert_eq!(
+                    String::from_utf8_lossy(fast.bytes()),
+                    String::from_utf8_lossy(slow.bytes())
+                );
+                assert_eq!(fast.rows(), slow.rows());
+            }
+        }
+    }
 }

@@ -615,7 +615,7 @@ pub fn float_token(x: f64) -> String {
     }
 }
 
-fn push_i64(buf: &mut Vec<u8>, x: i64) {
+pub(crate) fn push_i64(buf: &mut Vec<u8>, x: i64) {
     let mut b = itoa::Buffer::new();
     buf.extend_from_slice(b.format(x).as_bytes());
 }
@@ -1092,9 +1092,41 @@ impl RowEncoder {
         }
     }
 
+    /// A text encoder with delimiter `delim` not attached to a writer (tests).
+    #[cfg(test)]
+    pub(crate) fn standalone_text(columns: &[Column], delim: u8) -> RowEncoder {
+        RowEncoder {
+            enc: Encoding::Text(delim),
+            ..RowEncoder::standalone_csv(columns)
+        }
+    }
+
     /// The encoded bytes not yet written.
     pub(crate) fn bytes(&self) -> &[u8] {
         &self.buf
+    }
+
+    /// Whole text rows appended by `f` straight into the buffer, for a text encoder at the
+    /// start of a row whose columns have the dtypes `want`: `f` gets the delimiter and the
+    /// buffer and must append `rows` complete rows, each value as the per-value methods write
+    /// it ([`push_f64`], [`push_i64`]; `u32` as `i64`), values separated by the delimiter, each
+    /// row ending in `\n`. Returns `false`, and calls nothing, for any other encoder (binary,
+    /// other columns, a row begun).
+    #[inline]
+    pub(crate) fn text_rows(
+        &mut self,
+        want: &[Dtype],
+        rows: u64,
+        f: impl FnOnce(u8, &mut Vec<u8>),
+    ) -> bool {
+        match self.enc {
+            Encoding::Text(d) if self.col == 0 && *self.dtypes == *want => {
+                f(d, &mut self.buf);
+                self.rows += rows;
+                true
+            }
+            _ => false,
+        }
     }
 
     fn clone_empty(&self) -> RowEncoder {
