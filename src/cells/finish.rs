@@ -22,7 +22,7 @@ use crate::error::{Error, Result};
 use crate::geom::predicates::{
     canonical_plane, canonical_vertex_position_with, FPlane, Gen, PlaneSrc,
 };
-use crate::geom::{add, cross, dot, norm, polygon_area_vector, scale, Vec3};
+use crate::geom::{add, cross, dot, norm, polygon_area_vector, scale, sub, Vec3};
 
 const NONE: u32 = u32::MAX;
 
@@ -955,20 +955,33 @@ pub(crate) fn measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -
                 }
             }
             let n = ids.len();
-            if own_is_frame {
+            let av = if own_is_frame {
                 // In the cell's own frame the positions are `rel` (the same expression).
-                for j in 0..n {
+                let rel = &fs.rel;
+                area_vector_by(n, |j| {
                     let at = if s0 + j < n { s0 + j } else { s0 + j - n };
-                    fs.fpts.push(fs.rel[ids[at] as usize]);
-                }
+                    rel[ids[at] as usize]
+                })
             } else {
-                for j in 0..n {
+                let canon = &fs.canon;
+                area_vector_by(n, |j| {
                     let at = if j <= s0 { s0 - j } else { s0 + n - j };
-                    let c = &fs.canon[ids[at] as usize];
+                    let c = &canon[ids[at] as usize];
                     let o = frame_offset(&cc.period, &c.frame, &c.q, &frame, &qf);
-                    fs.fpts.push(add(&c.v, &o));
-                }
-            }
+                    add(&c.v, &o)
+                })
+            };
+            face_done(
+                cc,
+                cell,
+                x,
+                ids,
+                av,
+                own_is_frame,
+                &mut area,
+                &mut halfedges,
+            );
+            continue;
         } else {
             fs.order.clear();
             fs.order.extend_from_slice(ids);
@@ -1010,26 +1023,16 @@ pub(crate) fn measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -
             }
         }
         let av = polygon_area_vector(&fs.fpts);
-        let a = norm(&av);
-        let normal = if a > 0.0 {
-            scale(&av, if own_is_frame { 1.0 / a } else { -1.0 / a })
-        } else {
-            let n = cc.pf[x].n;
-            scale(&n, 1.0 / norm(&n))
-        };
-        area += a;
-        halfedges += ids.len();
-        if neighbor < 0 {
-            cell.touches_wall = true;
-        }
-        cell.faces.push(Face {
-            neighbor,
-            shift,
-            area: a,
-            normal,
-        });
-        cell.face_verts.extend_from_slice(ids);
-        cell.face_start.push(cell.face_verts.len() as u32);
+        face_done(
+            cc,
+            cell,
+            x,
+            ids,
+            av,
+            own_is_frame,
+            &mut area,
+            &mut halfedges,
+        );
     }
     cell.volume = vol / 6.0;
     // Centroid of the tetrahedra: Σ (v0+vk+vk+1)/4 · 6V_t / (6V) (the seed is the origin).
@@ -1042,6 +1045,61 @@ pub(crate) fn measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -
     cell.n_edges = halfedges / 2;
     absolute_positions(cc, fs, cell);
     Ok(())
+}
+
+/// [`polygon_area_vector`] of the `n` points `pt(0), …, pt(n − 1)`, each point evaluated
+/// once: the same operations in the same order, so the same bits.
+#[inline(always)]
+fn area_vector_by(n: usize, pt: impl Fn(usize) -> Vec3) -> Vec3 {
+    let mut a = [0.0; 3];
+    if n < 3 {
+        return a;
+    }
+    let o = pt(0);
+    let mut u = sub(&pt(1), &o);
+    for k in 1..n - 1 {
+        let w = sub(&pt(k + 1), &o);
+        a = add(&a, &cross(&u, &w));
+        u = w;
+    }
+    scale(&a, 0.5)
+}
+
+/// The end of a face in [`measures`]: its area and normal from the area vector `av` (in the
+/// frame of the smaller seed: outward when `own_is_frame`), appended to `cell`.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn face_done(
+    cc: &ClipCell,
+    cell: &mut Cell,
+    x: usize,
+    ids: &[u32],
+    av: Vec3,
+    own_is_frame: bool,
+    area: &mut f64,
+    halfedges: &mut usize,
+) {
+    let (neighbor, shift) = gen_key(cc.planes[x].gen);
+    let a = norm(&av);
+    let normal = if a > 0.0 {
+        scale(&av, if own_is_frame { 1.0 / a } else { -1.0 / a })
+    } else {
+        let n = cc.pf[x].n;
+        scale(&n, 1.0 / norm(&n))
+    };
+    *area += a;
+    *halfedges += ids.len();
+    if neighbor < 0 {
+        cell.touches_wall = true;
+    }
+    cell.faces.push(Face {
+        neighbor,
+        shift,
+        area: a,
+        normal,
+    });
+    cell.face_verts.extend_from_slice(ids);
+    cell.face_start.push(cell.face_verts.len() as u32);
 }
 
 /// Phase 6 without the measures (for visitors that need only the combinatorics and the
