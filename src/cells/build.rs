@@ -180,6 +180,11 @@ const SUMMARY_EXACT_THRESHOLD: f64 = (1u64 << 20) as f64;
 /// Distance classes of a shell's candidates (see `shells`).
 const BUCKETS: usize = 32;
 
+/// Fewest candidates within the reach of a run of blocks (beyond a cell's first shell) that the
+/// gather tests as a whole against the cell (`ClipCell::box_may_clip`, one pass over the
+/// vertices, against one per candidate), see `Tessellation::gather_shell`.
+const RUN_BOX_MIN: usize = 16;
+
 /// Cells per window of an id-order visit of small products of `slot` bytes each: the slot, and
 /// the window's permutation and ranks (12 bytes), within `bytes`; never fewer than
 /// [`STREAM_CHUNK`].
@@ -1417,7 +1422,16 @@ impl Tessellation {
 
     /// Gathers the candidates of shell `shell` (the surface of the (2·shell+1)³ cube of blocks
     /// around the seed's block; for shell 1 the whole cube) within `reach2` into `s.cand`, with
-    /// their runs in `s.segs`. Returns their number.
+    /// their runs in `s.segs`. Returns their number and the largest `d2` within `reach2` of the
+    /// seeds left out (see below; 0 when none).
+    ///
+    /// Beyond the first shell, the candidates of a run (blocks of one row with one image
+    /// shift), when at least [`RUN_BOX_MIN`] of them are within the reach and their bounding
+    /// box certainly cannot clip the cell (`ClipCell::box_may_clip`: no vertex ball meets it,
+    /// and the cell only shrinks), are left out: each of them would have been rejected by its
+    /// own pass over the vertices. Their distances still count in the shell's distance classes
+    /// (the returned maximum), so the classes, hence the order of the other candidates and the
+    /// sequence of cuts, are those of the full gather (bit-identical cells).
     #[inline(never)]
     fn gather_shell(
         &self,
@@ -1426,7 +1440,7 @@ impl Tessellation {
         sr: &Search,
         shell: i64,
         reach2: f64,
-    ) -> usize {
+    ) -> (usize, f64) {
         let g = &self.grid;
         let p = s.cc.p;
         let (pos, pb, nb, periodic, scale) = (sr.pos, sr.pb, sr.nb, sr.periodic, sr.scale);
@@ -1467,6 +1481,7 @@ impl Tessellation {
             }
         }
         let mut nc = 0usize;
+        let mut dmax_out = 0.0f64;
         s.segs.clear();
         let w = (2 * shell + 1) as usize;
         let (nb1, nb2) = (g.nb[1], g.nb[2]);
@@ -1522,6 +1537,9 @@ impl Tessellation {
                         let shift = [sx, sy, sz];
                         let sl: Vec3 = std::array::from_fn(|k| shift[k] as f64 * self.period[k]);
                         let sl_max = sl[0].abs().max(sl[1].abs()).max(sl[2].abs());
+                        // Self images: the six axis images are already the initial box.
+                        let self_axis = shift.iter().filter(|&&x| x != 0).count() <= 1;
+                        let has_self = self_axis && (a..b).contains(&pos);
                         let seg = s.segs.len() as u32;
                         s.segs.push(Seg {
                             shift,
@@ -1530,9 +1548,7 @@ impl Tessellation {
                             // and one of the product.
                             tol: 4.0 * U * (2.0 * scale + 2.0 * sl_max) * (1.0 + 1e-6),
                         });
-                        // Self images: the six axis images are already the initial box.
-                        let self_axis = shift.iter().filter(|&&x| x != 0).count() <= 1;
-                        let parts = if self_axis && (a..b).contains(&pos) {
+                        let parts = if has_self {
                             [(a, pos), (pos + 1, b)]
                         } else {
                             [(a, b), (b, b)]
@@ -1550,13 +1566,36 @@ impl Tessellation {
                                 out[m] = (d2, (a + i) as u32, seg);
                                 m += (d2 <= reach2) as usize;
                             }
+                            if shell > 1 && m >= RUN_BOX_MIN {
+                                let out = &out[..m];
+                                let (mut lo, mut hi) =
+                                    (g.pts[out[0].1 as usize], g.pts[out[0].1 as usize]);
+                                for c in out {
+                                    let q = &g.pts[c.1 as usize];
+                                    for k in 0..3 {
+                                        lo[k] = if q[k] < lo[k] { q[k] } else { lo[k] };
+                                        hi[k] = if q[k] > hi[k] { q[k] } else { hi[k] };
+                                    }
+                                }
+                                // The candidates' bounding box, cell-relative, grown by a
+                                // margin far above the rounding of these sums.
+                                let mg = 1e-9 * (scale + sl_max);
+                                let lo: Vec3 = std::array::from_fn(|k| (lo[k] + sl[k]) - p[k] - mg);
+                                let hi: Vec3 = std::array::from_fn(|k| (hi[k] + sl[k]) - p[k] + mg);
+                                if !s.cc.box_may_clip(&lo, &hi, sr.slack) {
+                                    for c in out {
+                                        dmax_out = if c.0 > dmax_out { c.0 } else { dmax_out };
+                                    }
+                                    continue;
+                                }
+                            }
                             nc += m;
                         }
                     }
                 }
             }
         }
-        nc
+        (nc, dmax_out)
     }
 
     /// The shell loop of [`Tessellation::clip_at`]: gathers the candidates of each shell of
@@ -1600,13 +1639,15 @@ impl Tessellation {
                     return self.tree_search(far, sr.pos, s, Some(shell - 1), sr.exact_order);
                 }
             }
-            let nc = self.gather_shell(axis, s, sr, shell, reach2);
+            let (nc, dmax_out) = self.gather_shell(axis, s, sr, shell, reach2);
             // Nearest first, up to buckets: the candidates are distributed into BUCKETS
             // equal-width classes of d2 (a counting sort, no comparisons) and visited class by
             // class, in gather order inside a class. The visit stops at the first class whose
             // lower bound exceeds the reach (with a margin for the rounding of the class
             // index); candidates beyond the reach inside a class are skipped.
-            let mut dmax = 0.0f64;
+            // (Runs left out by the gather count with their distances: the classes are those
+            // of every candidate within the reach.)
+            let mut dmax = dmax_out;
             for c in &s.cand[..nc] {
                 dmax = if c.0 > dmax { c.0 } else { dmax };
             }
