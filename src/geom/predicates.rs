@@ -83,13 +83,7 @@ pub fn stored_vertex_plane_side(x: &[f64; 3], pos_err: f64, n: &[f64; 3], d: f64
     let l1 = n[0].abs() + n[1].abs() + n[2].abs();
     let xm = x[0].abs().max(x[1].abs()).max(x[2].abs());
     let bound = stored_plane_filter_bound(l1, pos_err, xm, d);
-    if val > bound {
-        Some(1)
-    } else if val < -bound {
-        Some(-1)
-    } else {
-        None
-    }
+    certified_sign(val, bound)
 }
 
 /// The bound on the error of `fl(n·x − d)` for an output vertex `x` (`xm = max |x_k|`, or a
@@ -123,6 +117,19 @@ pub fn vertex_ball_may_meet_box(gap: [f64; 3], e_max: f64, slack: f64, vr2: f64)
         - e_max
         - 1.75 * slack;
     d <= 0.0 || d * d * (1.0 - 4.0 * U) <= vr2
+}
+
+/// The sign of a value computed as `val` within `bound` of the exact one: `Some(±1)` when
+/// `|val| > bound` proves it, else `None` (an exact zero is never certified).
+#[inline(always)]
+pub fn certified_sign(val: f64, bound: f64) -> Option<SideSign> {
+    if val > bound {
+        Some(1)
+    } else if val < -bound {
+        Some(-1)
+    } else {
+        None
+    }
 }
 
 /// `γ_k = k u / (1 − k u)`, the classic bound on k chained roundings; slightly enlarged.
@@ -742,13 +749,7 @@ pub type SideSign = i8;
 pub fn side_filtered(v: &FVertex, e: &FPlane) -> Option<SideSign> {
     let val = e.n[0] * v.h[0] + e.n[1] * v.h[1] + e.n[2] * v.h[2] - e.d * v.h[3];
     let bound = (e.en * v.a1 + e.mn * v.bn + e.ed * v.a3 + e.md * v.bd) * BOUND_INFLATION;
-    if val > bound {
-        Some(1)
-    } else if val < -bound {
-        Some(-1)
-    } else {
-        None
-    }
+    certified_sign(val, bound)
 }
 
 /// The second stage of the side test, between the `f64` filter and the exact evaluation: the
@@ -851,13 +852,7 @@ pub fn point_side_filtered(x: &[f64; 3], err: f64, e: &FPlane) -> Option<SideSig
     let x1 = x[0].abs() + x[1].abs() + x[2].abs();
     let bound = (l1 * err + e.en * (x1 + 1.75 * err) + e.ed + 5.0 * U * (e.mn * x1 + e.md))
         * BOUND_INFLATION;
-    if val > bound {
-        Some(1)
-    } else if val < -bound {
-        Some(-1)
-    } else {
-        None
-    }
+    certified_sign(val, bound)
 }
 
 /// [`side_dd`] for a cached vertex and plane.
