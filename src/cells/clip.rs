@@ -685,18 +685,30 @@ impl ClipCell {
                 0.0
             }
         };
+        // dist(v_exact, box) ≥ |gap| − ferr − √3·slack (rounding of the norm covered), against
+        // the vertex's radius, without square roots.
+        let (px, py, pz) = (&self.px[..n], &self.py[..n], &self.pz[..n]);
+        let (vr2, errs) = (
+            &self.vr2[..n],
+            if self.has_ferr {
+                &self.ferr[..n]
+            } else {
+                &self.verr[..n]
+            },
+        );
+        let ts = 1.75 * slack;
         for k in 0..n {
             let (gx, gy, gz) = (
-                gap(self.px[k], lo[0], hi[0]),
-                gap(self.py[k], lo[1], hi[1]),
-                gap(self.pz[k], lo[2], hi[2]),
+                gap(px[k], lo[0], hi[0]),
+                gap(py[k], lo[1], hi[1]),
+                gap(pz[k], lo[2], hi[2]),
             );
-            // dist(v_exact, box) ≥ |gap| − ferr − √3·slack (rounding of the norm covered).
-            if crate::geom::predicates::vertex_ball_may_meet_box(
-                [gx, gy, gz],
-                self.filter_error(k),
-                slack,
-                self.vr2[k],
+            let g2 = gx * gx + gy * gy + gz * gz;
+            if crate::geom::predicates::vertex_ball_may_meet_box_sq(
+                g2,
+                errs[k] + ts,
+                self.rmax,
+                vr2[k],
             ) {
                 return true;
             }

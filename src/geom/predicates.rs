@@ -119,6 +119,18 @@ pub fn vertex_ball_may_meet_box(gap: [f64; 3], e_max: f64, slack: f64, vr2: f64)
     d <= 0.0 || d * d * (1.0 - 4.0 * U) <= vr2
 }
 
+/// [`vertex_ball_may_meet_box`] without the square root, for a whole cell's vertices: `g2` is
+/// `fl(|gap|²)`, `t` the vertex's position error plus `1.75·slack`, `rmax` a bound on the
+/// radius of every vertex ball (`√vr2 ≤ rmax`). The ball misses the box when
+/// `|gap|(1 − 4u) − t > √vr2`, which follows from `|gap|²(1 − 4u)² > vr2 + t(2·rmax + t)`
+/// (`≥ (√vr2 + t)²`); the factors cover the rounding of `g2` (its gaps and sum) and of the
+/// right side. `false` certifies that the ball misses the box; it is `true` in a few more
+/// cases than the square-root form (when `t` is not negligible beside `rmax`).
+#[inline(always)]
+pub fn vertex_ball_may_meet_box_sq(g2: f64, t: f64, rmax: f64, vr2: f64) -> bool {
+    g2 * (1.0 - 16.0 * U) <= (vr2 + t * (2.0 * rmax + t)) * (1.0 + 8.0 * U)
+}
+
 /// The sign of a value computed as `val` within `bound` of the exact one: `Some(±1)` when
 /// `|val| > bound` proves it, else `None` (an exact zero is never certified).
 #[inline(always)]
