@@ -177,6 +177,63 @@ struct Seg {
 /// takes the full cell (exact positions for ill-conditioned vertices).
 const SUMMARY_EXACT_THRESHOLD: f64 = (1u64 << 20) as f64;
 
+/// Fewest seeds of a k-d tree node that the tree search first tests as a whole against the
+/// cell (`ClipCell::box_may_clip`) before descending into it.
+const NODE_BOX_MIN: usize = 2 * KD_LEAF;
+
+/// Fewest candidates within the reach of a k-d tree leaf for which the tree search first tests
+/// the leaf's box against the cell (one pass over the vertices instead of one per candidate).
+const LEAF_BOX_MIN: usize = 6;
+
+/// A binary heap whose greatest element may be held apart: a push of an element greater than
+/// every other keeps it out of the heap until it is popped (the k-d tree search pops a node
+/// and pushes its children, the nearer of which is often the next node: one heap push and pop
+/// fewer). Pops give the same sequence as the heap alone (the greatest element each time).
+struct HeldHeap<'a, T: Ord + Copy> {
+    heap: &'a mut std::collections::BinaryHeap<T>,
+    held: Option<T>,
+}
+
+impl<'a, T: Ord + Copy> HeldHeap<'a, T> {
+    /// The empty heap on `heap`'s buffer.
+    fn new(heap: &'a mut std::collections::BinaryHeap<T>) -> Self {
+        heap.clear();
+        HeldHeap { heap, held: None }
+    }
+
+    #[inline]
+    fn peek(&self) -> Option<&T> {
+        match (&self.held, self.heap.peek()) {
+            (Some(h), Some(t)) => Some(if h >= t { h } else { t }),
+            (Some(h), None) => Some(h),
+            (None, t) => t,
+        }
+    }
+
+    #[inline]
+    fn pop(&mut self) -> Option<T> {
+        match self.held {
+            Some(h) if self.heap.peek().is_none_or(|t| h >= *t) => {
+                self.held = None;
+                Some(h)
+            }
+            _ => self.heap.pop(),
+        }
+    }
+
+    #[inline]
+    fn push(&mut self, x: T) {
+        match self.held {
+            None => self.held = Some(x),
+            Some(h) if x > h => {
+                self.heap.push(h);
+                self.held = Some(x);
+            }
+            Some(_) => self.heap.push(x),
+        }
+    }
+}
+
 /// Distance classes of a shell's candidates (see `shells`).
 const BUCKETS: usize = 32;
 
@@ -1266,11 +1323,9 @@ impl Tessellation {
             (d2 * (1.0 - 1e-12) - 4.0 * slack * slack).max(0.0)
         };
         let key = |d2: f64| d2.to_bits();
-        let heap = &mut s.heap;
-        heap.clear();
+        let heap = &mut HeldHeap::new(&mut s.heap);
         let mut ring: i64 = 0;
-        let push_ring = |heap: &mut std::collections::BinaryHeap<Reverse<(u64, u32, [i16; 3])>>,
-                         r: i64| {
+        let push_ring = |heap: &mut HeldHeap<Reverse<(u64, u32, [i16; 3])>>, r: i64| {
             for sx in -r..=r {
                 for sy in -r..=r {
                     for sz in -r..=r {
@@ -1357,7 +1412,7 @@ impl Tessellation {
             if n.left != u32::MAX {
                 // A large group: first ask whether any of it can clip the cell at all (the reach
                 // 2R is weak beside a dense cluster, whose seeds are nearly all within it).
-                if (n.end - n.start) as usize >= 4 * KD_LEAF {
+                if (n.end - n.start) as usize >= NODE_BOX_MIN {
                     let lo: Vec3 = std::array::from_fn(|k| (n.lo[k] + sl[k]) - p[k]);
                     let hi: Vec3 = std::array::from_fn(|k| (n.hi[k] + sl[k]) - p[k]);
                     if !s.cc.box_may_clip(&lo, &hi, slack) {
@@ -1392,6 +1447,14 @@ impl Tessellation {
                 }
             }
             let buf = &mut buf[..m];
+            if m >= LEAF_BOX_MIN {
+                // Several candidates: first whether the leaf's box can clip the cell at all.
+                let lo: Vec3 = std::array::from_fn(|k| (n.lo[k] + sl[k]) - p[k]);
+                let hi: Vec3 = std::array::from_fn(|k| (n.hi[k] + sl[k]) - p[k]);
+                if !s.cc.box_may_clip(&lo, &hi, slack) {
+                    continue;
+                }
+            }
             if exact_order {
                 for &(d2, k) in buf.iter() {
                     pheap.push(Reverse((key(d2), k, sh)));
