@@ -46,8 +46,10 @@ pub const FAR_SHELL: i64 = 3;
 pub const MAX_BLOCKS_PER_SEED: f64 = 4.0;
 
 /// A node of the k-d tree: the tight bounding box of its seeds `start..end` (positions in the
-/// grid's arrays) and its children (`left == u32::MAX` for a leaf).
+/// grid's arrays) and its children (`left == u32::MAX` for a leaf). Aligned to a cache line
+/// (its size): a node read by the search is one line, not two.
 #[derive(Clone, Copy, Debug)]
+#[repr(align(64))]
 pub struct KdNode {
     /// Lower corner of the seeds' bounding box.
     pub lo: Vec3,
