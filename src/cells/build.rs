@@ -183,8 +183,70 @@ struct Seg {
 /// takes the full cell (exact positions for ill-conditioned vertices).
 const SUMMARY_EXACT_THRESHOLD: f64 = (1u64 << 20) as f64;
 
+/// Fewest seeds of a k-d tree node that the tree search first tests as a whole against the
+/// cell (`ClipCell::box_may_clip`) before descending into it.
+const NODE_BOX_MIN: usize = 2 * KD_LEAF;
+
+/// Fewest candidates within the reach of a k-d tree leaf for which the tree search first tests
+/// the leaf's box against the cell (one pass over the vertices instead of one per candidate).
+const LEAF_BOX_MIN: usize = 6;
+
+/// A binary heap whose greatest element may be held apart: a push of an element greater than
+/// every other keeps it out of the heap until it is popped (the k-d tree search pops a node
+/// and pushes its children, the nearer of which is often the next node: one heap push and pop
+/// fewer). Pops give the same sequence as the heap alone (the greatest element each time).
+struct HeldHeap<'a, T: Ord + Copy> {
+    heap: &'a mut std::collections::BinaryHeap<T>,
+    held: Option<T>,
+}
+
+impl<'a, T: Ord + Copy> HeldHeap<'a, T> {
+    /// The empty heap on `heap`'s buffer.
+    fn new(heap: &'a mut std::collections::BinaryHeap<T>) -> Self {
+        heap.clear();
+        HeldHeap { heap, held: None }
+    }
+
+    #[inline]
+    fn peek(&self) -> Option<&T> {
+        match (&self.held, self.heap.peek()) {
+            (Some(h), Some(t)) => Some(if h >= t { h } else { t }),
+            (Some(h), None) => Some(h),
+            (None, t) => t,
+        }
+    }
+
+    #[inline]
+    fn pop(&mut self) -> Option<T> {
+        match self.held {
+            Some(h) if self.heap.peek().is_none_or(|t| h >= *t) => {
+                self.held = None;
+                Some(h)
+            }
+            _ => self.heap.pop(),
+        }
+    }
+
+    #[inline]
+    fn push(&mut self, x: T) {
+        match self.held {
+            None => self.held = Some(x),
+            Some(h) if x > h => {
+                self.heap.push(h);
+                self.held = Some(x);
+            }
+            Some(_) => self.heap.push(x),
+        }
+    }
+}
+
 /// Distance classes of a shell's candidates (see `shells`).
 const BUCKETS: usize = 32;
+
+/// Fewest candidates within the reach of a run of blocks (beyond a cell's first shell) that the
+/// gather tests as a whole against the cell (`ClipCell::box_may_clip`, one pass over the
+/// vertices, against one per candidate), see `Tessellation::gather_shell`.
+const RUN_BOX_MIN: usize = 16;
 
 /// Cells per window of an id-order visit of small products of `slot` bytes each: the slot, and
 /// the window's permutation and ranks (12 bytes), within `bytes`; never fewer than
@@ -1283,11 +1345,9 @@ impl Tessellation {
             (d2 * (1.0 - 1e-12) - 4.0 * slack * slack).max(0.0)
         };
         let key = |d2: f64| d2.to_bits();
-        let heap = &mut s.heap;
-        heap.clear();
+        let heap = &mut HeldHeap::new(&mut s.heap);
         let mut ring: i64 = 0;
-        let push_ring = |heap: &mut std::collections::BinaryHeap<Reverse<(u64, u32, [i16; 3])>>,
-                         r: i64| {
+        let push_ring = |heap: &mut HeldHeap<Reverse<(u64, u32, [i16; 3])>>, r: i64| {
             for sx in -r..=r {
                 for sy in -r..=r {
                     for sz in -r..=r {
@@ -1374,7 +1434,7 @@ impl Tessellation {
             if n.left != u32::MAX {
                 // A large group: first ask whether any of it can clip the cell at all (the reach
                 // 2R is weak beside a dense cluster, whose seeds are nearly all within it).
-                if (n.end - n.start) as usize >= 4 * KD_LEAF {
+                if (n.end - n.start) as usize >= NODE_BOX_MIN {
                     let lo: Vec3 = std::array::from_fn(|k| (n.lo[k] + sl[k]) - p[k]);
                     let hi: Vec3 = std::array::from_fn(|k| (n.hi[k] + sl[k]) - p[k]);
                     if !s.cc.box_may_clip(&lo, &hi, slack) {
@@ -1409,6 +1469,14 @@ impl Tessellation {
                 }
             }
             let buf = &mut buf[..m];
+            if m >= LEAF_BOX_MIN {
+                // Several candidates: first whether the leaf's box can clip the cell at all.
+                let lo: Vec3 = std::array::from_fn(|k| (n.lo[k] + sl[k]) - p[k]);
+                let hi: Vec3 = std::array::from_fn(|k| (n.hi[k] + sl[k]) - p[k]);
+                if !s.cc.box_may_clip(&lo, &hi, slack) {
+                    continue;
+                }
+            }
             if exact_order {
                 for &(d2, k) in buf.iter() {
                     pheap.push(Reverse((key(d2), k, sh)));
@@ -1439,7 +1507,16 @@ impl Tessellation {
 
     /// Gathers the candidates of shell `shell` (the surface of the (2·shell+1)³ cube of blocks
     /// around the seed's block; for shell 1 the whole cube) within `reach2` into `s.cand`, with
-    /// their runs in `s.segs`. Returns their number.
+    /// their runs in `s.segs`. Returns their number and the largest `d2` within `reach2` of the
+    /// seeds left out (see below; 0 when none).
+    ///
+    /// Beyond the first shell, the candidates of a run (blocks of one row with one image
+    /// shift), when at least [`RUN_BOX_MIN`] of them are within the reach and their bounding
+    /// box certainly cannot clip the cell (`ClipCell::box_may_clip`: no vertex ball meets it,
+    /// and the cell only shrinks), are left out: each of them would have been rejected by its
+    /// own pass over the vertices. Their distances still count in the shell's distance classes
+    /// (the returned maximum), so the classes, hence the order of the other candidates and the
+    /// sequence of cuts, are those of the full gather (bit-identical cells).
     #[inline(never)]
     fn gather_shell(
         &self,
@@ -1448,7 +1525,7 @@ impl Tessellation {
         sr: &Search,
         shell: i64,
         reach2: f64,
-    ) -> usize {
+    ) -> (usize, f64) {
         let g = &self.grid;
         let p = s.cc.p;
         let (pos, pb, nb, periodic, scale) = (sr.pos, sr.pb, sr.nb, sr.periodic, sr.scale);
@@ -1489,6 +1566,7 @@ impl Tessellation {
             }
         }
         let mut nc = 0usize;
+        let mut dmax_out = 0.0f64;
         s.segs.clear();
         let w = (2 * shell + 1) as usize;
         let (nb1, nb2) = (g.nb[1], g.nb[2]);
@@ -1544,6 +1622,9 @@ impl Tessellation {
                         let shift = [sx, sy, sz];
                         let sl: Vec3 = std::array::from_fn(|k| shift[k] as f64 * self.period[k]);
                         let sl_max = sl[0].abs().max(sl[1].abs()).max(sl[2].abs());
+                        // Self images: the six axis images are already the initial box.
+                        let self_axis = shift.iter().filter(|&&x| x != 0).count() <= 1;
+                        let has_self = self_axis && (a..b).contains(&pos);
                         let seg = s.segs.len() as u32;
                         s.segs.push(Seg {
                             shift,
@@ -1552,9 +1633,7 @@ impl Tessellation {
                             // and one of the product.
                             tol: 4.0 * U * (2.0 * scale + 2.0 * sl_max) * (1.0 + 1e-6),
                         });
-                        // Self images: the six axis images are already the initial box.
-                        let self_axis = shift.iter().filter(|&&x| x != 0).count() <= 1;
-                        let parts = if self_axis && (a..b).contains(&pos) {
+                        let parts = if has_self {
                             [(a, pos), (pos + 1, b)]
                         } else {
                             [(a, b), (b, b)]
@@ -1572,13 +1651,36 @@ impl Tessellation {
                                 out[m] = (d2, (a + i) as u32, seg);
                                 m += (d2 <= reach2) as usize;
                             }
+                            if shell > 1 && m >= RUN_BOX_MIN {
+                                let out = &out[..m];
+                                let (mut lo, mut hi) =
+                                    (g.pts[out[0].1 as usize], g.pts[out[0].1 as usize]);
+                                for c in out {
+                                    let q = &g.pts[c.1 as usize];
+                                    for k in 0..3 {
+                                        lo[k] = if q[k] < lo[k] { q[k] } else { lo[k] };
+                                        hi[k] = if q[k] > hi[k] { q[k] } else { hi[k] };
+                                    }
+                                }
+                                // The candidates' bounding box, cell-relative, grown by a
+                                // margin far above the rounding of these sums.
+                                let mg = 1e-9 * (scale + sl_max);
+                                let lo: Vec3 = std::array::from_fn(|k| (lo[k] + sl[k]) - p[k] - mg);
+                                let hi: Vec3 = std::array::from_fn(|k| (hi[k] + sl[k]) - p[k] + mg);
+                                if !s.cc.box_may_clip(&lo, &hi, sr.slack) {
+                                    for c in out {
+                                        dmax_out = if c.0 > dmax_out { c.0 } else { dmax_out };
+                                    }
+                                    continue;
+                                }
+                            }
                             nc += m;
                         }
                     }
                 }
             }
         }
-        nc
+        (nc, dmax_out)
     }
 
     /// The shell loop of [`Tessellation::clip_at`]: gathers the candidates of each shell of
@@ -1622,13 +1724,15 @@ impl Tessellation {
                     return self.tree_search(far, sr.pos, s, Some(shell - 1), sr.exact_order);
                 }
             }
-            let nc = self.gather_shell(axis, s, sr, shell, reach2);
+            let (nc, dmax_out) = self.gather_shell(axis, s, sr, shell, reach2);
             // Nearest first, up to buckets: the candidates are distributed into BUCKETS
             // equal-width classes of d2 (a counting sort, no comparisons) and visited class by
             // class, in gather order inside a class. The visit stops at the first class whose
             // lower bound exceeds the reach (with a margin for the rounding of the class
             // index); candidates beyond the reach inside a class are skipped.
-            let mut dmax = 0.0f64;
+            // (Runs left out by the gather count with their distances: the classes are those
+            // of every candidate within the reach.)
+            let mut dmax = dmax_out;
             for c in &s.cand[..nc] {
                 dmax = if c.0 > dmax { c.0 } else { dmax };
             }
