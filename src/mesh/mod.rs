@@ -47,7 +47,7 @@
 use crate::cells::{Cell, Order, Selection, Tessellation, VertexKey};
 use crate::error::{Error, Result};
 use crate::geom::{norm, sub, Aabb, Vec3};
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 
 /// Which cells to write.
 #[derive(Clone, Debug, PartialEq)]

@@ -14,8 +14,9 @@
 use crate::error::Result;
 use crate::geom::Vec3;
 
-/// Number of slots (a power of two): 4096 × 80 bytes.
-const SLOTS_LOG2: u32 = 12;
+/// Number of slots (a power of two): 16384 × 80 bytes = 1.3 MB per thread (hit rate on the
+/// 123-plane run: 2¹² 44 %, 2¹⁴ 50 %, 2¹⁶ 61 %).
+const SLOTS_LOG2: u32 = 14;
 
 /// One cached entry: the key (all zero: empty, no packed key is zero) and its value.
 #[derive(Clone, Copy, Debug)]
