@@ -943,7 +943,7 @@ pub(crate) fn measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -
         };
         let own_is_frame = frame == own_key;
         fs.fpts.clear();
-        if !fs.merged {
+        let av = if !fs.merged {
             // One key per vertex (`pverts[i]` is vertex `i`): the loop in the frame's
             // orientation from its smallest key, read off `ids` cyclically (forwards when the
             // cell's seed is the frame, else backwards).
@@ -954,8 +954,7 @@ pub(crate) fn measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -
                     s0 = j;
                 }
             }
-            let n = ids.len();
-            let av = if own_is_frame {
+            if own_is_frame {
                 // In the cell's own frame the positions are `rel` (the same expression).
                 let rel = &fs.rel;
                 area_vector_by(n, |j| {
@@ -970,18 +969,7 @@ pub(crate) fn measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -
                     let o = frame_offset(&cc.period, &c.frame, &c.q, &frame, &qf);
                     add(&c.v, &o)
                 })
-            };
-            face_done(
-                cc,
-                cell,
-                x,
-                ids,
-                av,
-                own_is_frame,
-                &mut area,
-                &mut halfedges,
-            );
-            continue;
+            }
         } else {
             fs.order.clear();
             fs.order.extend_from_slice(ids);
@@ -1021,8 +1009,8 @@ pub(crate) fn measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -
                     &frame_offset(&cc.period, &c.frame, &c.q, &frame, &qf),
                 ));
             }
-        }
-        let av = polygon_area_vector(&fs.fpts);
+            polygon_area_vector(&fs.fpts)
+        };
         face_done(
             cc,
             cell,

@@ -147,16 +147,7 @@ const FACE_DTYPES: [Dtype; 7] = [
 /// Encodes the face rows of `c` (ids as in [`encode_cell`]; walls stay −1 … −6).
 pub fn encode_faces(enc: &mut RowEncoder, c: &Cell, ids: Option<&[i64]>) {
     let me = id_of(ids, c.id);
-    let neighbor = |nb: i64| {
-        if nb >= 0 {
-            match u32::try_from(nb) {
-                Ok(s) => id_of(ids, s),
-                Err(_) => nb,
-            }
-        } else {
-            nb
-        }
-    };
+    let neighbor = |nb: i64| neighbor_id(ids, nb);
     // Text tables: the rows written straight into the encoder's buffer, the same bytes as the
     // per-value path below (which checks each value's column).
     let text = enc.text_rows(&FACE_DTYPES, c.faces.len() as u64, |d, buf| {
@@ -176,12 +167,25 @@ pub fn encode_faces(enc: &mut RowEncoder, c: &Cell, ids: Option<&[i64]>) {
             buf.push(b'\n');
         }
     });
-    if text {
-        return;
+    if !text {
+        encode_faces_by_value(enc, c, ids);
     }
+}
+
+/// The id written for a face's neighbour: a seed through `ids`, a wall (< 0) as it is.
+fn neighbor_id(ids: Option<&[i64]>, nb: i64) -> i64 {
+    match u32::try_from(nb) {
+        Ok(s) => id_of(ids, s),
+        Err(_) => nb,
+    }
+}
+
+/// [`encode_faces`]'s per-value path (every encoder; each value checked against its column).
+fn encode_faces_by_value(enc: &mut RowEncoder, c: &Cell, ids: Option<&[i64]>) {
+    let me = id_of(ids, c.id);
     for (i, f) in c.faces.iter().enumerate() {
         enc.i64(me)
-            .i64(neighbor(f.neighbor))
+            .i64(neighbor_id(ids, f.neighbor))
             .f64(f.area)
             .u32(count(c.face_vertices(i).len()))
             .f64(f.normal[0])
@@ -262,21 +266,7 @@ mod tests {
                     slow = RowEncoder::standalone_text(&cols, b' ');
                 }
                 encode_faces(&mut fast, &c, ids);
-                let me = id_of(ids, c.id);
-                for (i, f) in c.faces.iter().enumerate() {
-                    let nb = match u32::try_from(f.neighbor) {
-                        Ok(s) => id_of(ids, s),
-                        Err(_) => f.neighbor,
-                    };
-                    slow.i64(me)
-                        .i64(nb)
-                        .f64(f.area)
-                        .u32(count(c.face_vertices(i).len()))
-                        .f64(f.normal[0])
-                        .f64(f.normal[1])
-                        .f64(f.normal[2])
-                        .end_row();
-                }
+                encode_faces_by_value(&mut slow, &c, ids);
                 assert_eq!(
                     String::from_utf8_lossy(fast.bytes()),
                     String::from_utf8_lossy(slow.bytes())
