@@ -263,8 +263,32 @@ trait Produce: Sync {
     /// Whether `Out` is small and owns no heap memory (numbers): an id-order visit then
     /// computes a much larger window of cells in grid order ([`ID_WINDOW_BYTES`]).
     const SMALL: bool = false;
+    /// Whether [`Produce::bytes`] measures the products (owned buffers, e.g. encoded rows): an
+    /// id-order visit then sizes its windows so that their products fit in the window bytes.
+    const SIZED: bool = false;
+    /// The memory a product holds beyond its own `size_of` (heap bytes), when `SIZED`.
+    fn bytes(&self, _out: &Self::Out) -> usize {
+        0
+    }
     /// Computes the value for the seed at grid position `pos`.
     fn produce(&self, t: &Tessellation, pos: usize, s: &mut Scratch) -> Result<Self::Out>;
+}
+
+/// A producer whose products are measured by `bytes` ([`Produce::SIZED`]).
+struct Budgeted<P, B> {
+    prod: P,
+    bytes: B,
+}
+
+impl<P: Produce, B: Fn(&P::Out) -> usize + Sync> Produce for Budgeted<P, B> {
+    type Out = P::Out;
+    const SIZED: bool = true;
+    fn bytes(&self, out: &P::Out) -> usize {
+        (self.bytes)(out)
+    }
+    fn produce(&self, t: &Tessellation, pos: usize, s: &mut Scratch) -> Result<P::Out> {
+        self.prod.produce(t, pos, s)
+    }
 }
 
 /// The full [`Cell`], mapped by the visitor's function.
@@ -545,7 +569,8 @@ impl Tessellation {
 
     /// Sets the memory of one window of an id-order visit of small per-cell products
     /// ([`Tessellation::visit_numbers`], [`Tessellation::visit_seed_numbers`] in
-    /// [`Order::Id`] or a [`Selection::Ids`] not in grid order), in bytes (default
+    /// [`Order::Id`] or a [`Selection::Ids`] not in grid order) or of measured ones
+    /// ([`Tessellation::visit_sized`], [`Tessellation::visit_with_numbers_sized`]), in bytes (default
     /// [`crate::config::ID_WINDOW_BYTES`]; at least [`STREAM_CHUNK`] cells). The cells of a
     /// window are computed in grid order and handed out in the visit order: a larger window
     /// touches the neighbour grid with more locality. The output does not depend on it.
@@ -680,6 +705,39 @@ impl Tessellation {
         S: FnMut(T) -> Result<()>,
     {
         self.run(sel, order, &FullCells(map), sink)
+    }
+
+    /// As [`Tessellation::visit`], for products that are compact owned buffers (encoded table
+    /// rows) whose heap bytes `bytes(&product)` measures: an id-order visit (or a
+    /// [`Selection::Ids`] not in grid order) then computes windows of about
+    /// [`Tessellation::with_id_window_bytes`] bytes of products in grid order, instead of
+    /// [`STREAM_CHUNK`] cells, and hands them out in the visit order. Each window's number of cells
+    /// is set from the bytes per cell of the window before it (the first is [`STREAM_CHUNK`]
+    /// cells), so the memory of a window exceeds the budget only by the ratio of two
+    /// consecutive windows' mean product sizes. Neighbouring cells then share more of their
+    /// work (memory, canonical vertex positions); the products are the same.
+    ///
+    /// # Errors
+    /// As [`Tessellation::visit`].
+    pub fn visit_sized<T, M, B, S>(
+        &self,
+        sel: &Selection,
+        order: Order,
+        map: M,
+        bytes: B,
+        sink: S,
+    ) -> Result<()>
+    where
+        T: Send,
+        M: Fn(&Cell) -> T + Sync,
+        B: Fn(&T) -> usize + Sync,
+        S: FnMut(T) -> Result<()>,
+    {
+        let prod = Budgeted {
+            prod: FullCells(map),
+            bytes,
+        };
+        self.run(sel, order, &prod, sink)
     }
 
     /// Like [`Tessellation::visit`], but a cell is finished (and mapped) only when
@@ -872,15 +930,21 @@ impl Tessellation {
                 }
             }
         } else {
-            let window = if P::SMALL {
-                id_window(self.id_window_bytes, std::mem::size_of::<Option<P::Out>>())
+            let slot = std::mem::size_of::<Option<P::Out>>();
+            // Cells of the next window: fixed for small products, from the bytes per cell of the
+            // previous window for measured ones (the first is `STREAM_CHUNK` cells).
+            let mut window = if P::SMALL {
+                id_window(self.id_window_bytes, slot)
             } else {
                 STREAM_CHUNK
             };
             // (grid position, place in the window), sorted; the rank of each place.
             let mut perm: Vec<(u32, u32)> = Vec::new();
             let mut rank: Vec<u32> = Vec::new();
-            for chunk in pos.chunks(window) {
+            let mut at = 0;
+            while at < pos.len() {
+                let chunk = &pos[at..pos.len().min(at + window)];
+                at += chunk.len();
                 perm.clear();
                 perm.extend(chunk.iter().enumerate().map(|(i, &k)| (k, i as u32)));
                 perm.sort_unstable();
@@ -905,9 +969,15 @@ impl Tessellation {
                         },
                     )
                     .collect();
+                let mut heap = 0usize;
                 for &r in &rank {
                     match done[r as usize].take() {
-                        Some(v) => sink(v)?,
+                        Some(v) => {
+                            if P::SIZED {
+                                heap = heap.saturating_add(prod.bytes(&v));
+                            }
+                            sink(v)?
+                        }
                         None => {
                             let f = first.into_inner().unwrap_or_else(|p| p.into_inner());
                             return Err(f
@@ -915,6 +985,9 @@ impl Tessellation {
                                 .unwrap_or_else(|| Error::Internal("visit lost a cell".into())));
                         }
                     }
+                }
+                if P::SIZED {
+                    window = id_window(self.id_window_bytes, slot + heap.div_ceil(chunk.len()));
                 }
                 if let Some(b) = &bar {
                     b.inc(chunk.len() as u64);
@@ -1175,6 +1248,32 @@ impl Tessellation {
         S: FnMut(T) -> Result<()>,
     {
         self.run(sel, order, &NumberedCells(map), sink)
+    }
+
+    /// [`Tessellation::visit_with_numbers`] with the windows of [`Tessellation::visit_sized`]
+    /// (products measured by `bytes`).
+    ///
+    /// # Errors
+    /// As [`Tessellation::visit_with_numbers`].
+    pub fn visit_with_numbers_sized<T, M, B, S>(
+        &self,
+        sel: &Selection,
+        order: Order,
+        map: M,
+        bytes: B,
+        sink: S,
+    ) -> Result<()>
+    where
+        T: Send,
+        M: Fn(&CellNumbers, &Cell) -> T + Sync,
+        B: Fn(&T) -> usize + Sync,
+        S: FnMut(T) -> Result<()>,
+    {
+        let prod = Budgeted {
+            prod: NumberedCells(map),
+            bytes,
+        };
+        self.run(sel, order, &prod, sink)
     }
 
     fn progress_bar(&self, len: usize) -> Option<indicatif::ProgressBar> {

@@ -9,7 +9,7 @@ use std::time::Instant;
 use vorocosm::cells::stats::CellStats;
 use vorocosm::cells::{Order, Selection, Tessellation};
 use vorocosm::io::cell_table::{cell_columns, encode_cell_numbers, encode_faces, face_columns};
-use vorocosm::io::table::{TableFormat, TableWriter};
+use vorocosm::io::table::{RowEncoder, TableFormat, TableWriter};
 
 const EXAMPLES: &str = "\
 Examples:
@@ -72,6 +72,14 @@ pub fn require_cells(t: &Tessellation, n: u64) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+/// A bound on the heap bytes of a cell's encoded rows (the window budget of the id-order visit):
+/// the buffer starts with room for one row (25 bytes per column), the face rows reserve 128
+/// bytes per row, and it grows by doubling.
+fn encoder_bytes(e: &RowEncoder) -> usize {
+    let rows = usize::try_from(e.rows()).unwrap_or(usize::MAX);
+    (2 * e.len()).max(rows.saturating_mul(128)).max(512)
 }
 
 /// Runs the sub-command.
@@ -144,7 +152,7 @@ pub fn run(a: CellsArgs) -> anyhow::Result<()> {
                 // map), written in id order (in the sink).
                 let cproto = cw.as_ref().map(|w| w.encoder());
                 let fproto = fw.as_ref().map(|w| w.encoder());
-                t.visit_with_numbers(
+                t.visit_with_numbers_sized(
                     &Selection::All,
                     Order::Id,
                     |n, c| {
@@ -159,6 +167,9 @@ pub fn run(a: CellsArgs) -> anyhow::Result<()> {
                             e
                         });
                         (*n, ce, fe)
+                    },
+                    |(_, ce, fe)| {
+                        ce.as_ref().map_or(0, encoder_bytes) + fe.as_ref().map_or(0, encoder_bytes)
                     },
                     |(n, ce, fe)| {
                         stats.add(&n);
@@ -175,7 +186,7 @@ pub fn run(a: CellsArgs) -> anyhow::Result<()> {
             } else if let Some(w) = fw.as_mut() {
                 // The faces table alone: no numbers needed.
                 let fproto = w.encoder();
-                t.visit(
+                t.visit_sized(
                     &Selection::All,
                     Order::Id,
                     |c| {
@@ -183,6 +194,7 @@ pub fn run(a: CellsArgs) -> anyhow::Result<()> {
                         encode_faces(&mut e, c, ids);
                         e
                     },
+                    encoder_bytes,
                     |mut e| {
                         progress.inc(1);
                         w.write_encoded(&mut e)
