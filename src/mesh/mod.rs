@@ -196,18 +196,28 @@ impl Mesh {
     }
 }
 
-/// A vertex of a cell as the weld sees it: its keys with their absolute image, and its position.
-#[derive(Clone, Debug)]
-struct PieceVertex {
-    keys: Vec<(VertexKey, [i32; 3])>,
-    pos: Vec3,
+impl CellPiece {
+    /// The heap memory of the piece (bytes): its vectors' capacities, and 16 bytes of allocator
+    /// overhead per vector.
+    fn heap_bytes(&self) -> usize {
+        16 * 4
+            + self.verts.capacity() * std::mem::size_of::<(Vec3, u32)>()
+            + self.keys.capacity() * std::mem::size_of::<(VertexKey, [i32; 3])>()
+            + self.faces.capacity() * std::mem::size_of::<(i64, f64, u32)>()
+            + self.loops.capacity() * 4
+    }
 }
 
 /// What the parallel map extracts from a cell: the faces to write and the vertices they use.
 #[derive(Clone, Debug)]
 pub struct CellPiece {
     cell: MeshCell,
-    verts: Vec<PieceVertex>,
+    /// The vertices as the weld sees them: position, and the end of the vertex's weld nodes in
+    /// `keys` (they start where the previous vertex's end).
+    verts: Vec<(Vec3, u32)>,
+    /// The weld nodes of the vertices: each key with its absolute image
+    /// ([`FaceFilter::vertex_nodes`]).
+    keys: Vec<(VertexKey, [i32; 3])>,
     /// (neighbor, area, start in `loops`).
     faces: Vec<(i64, f64, u32)>,
     loops: Vec<u32>,
@@ -260,6 +270,7 @@ impl FaceFilter {
     pub fn extract(&self, t: &Tessellation, cell: &Cell) -> Result<CellPiece> {
         let mut local = vec![u32::MAX; cell.n_vertices()];
         let mut verts = Vec::new();
+        let mut keys = Vec::new();
         let mut faces = Vec::new();
         let mut loops = Vec::new();
         for (f, face) in cell.faces.iter().enumerate() {
@@ -271,10 +282,8 @@ impl FaceFilter {
                 let k = k as usize;
                 if local[k] == u32::MAX {
                     local[k] = verts.len() as u32;
-                    verts.push(PieceVertex {
-                        keys: self.vertex_nodes(t, cell, k)?,
-                        pos: cell.vertices[k],
-                    });
+                    self.vertex_nodes(t, cell, k, &mut keys)?;
+                    verts.push((cell.vertices[k], keys.len() as u32));
                 }
                 loops.push(local[k]);
             }
@@ -287,6 +296,7 @@ impl FaceFilter {
                 n_faces: cell.n_faces() as u32,
             },
             verts,
+            keys,
             faces,
             loops,
         })
@@ -310,19 +320,20 @@ impl FaceFilter {
         Ok(p)
     }
 
-    /// The weld nodes of vertex `k`: each key with the absolute image (shift relative to the
-    /// cell's seed, the seed being in the box) of the key's frame seed.
+    /// The weld nodes of vertex `k`, appended to `out`: each key with the absolute image (shift
+    /// relative to the cell's seed, the seed being in the box) of the key's frame seed.
     fn vertex_nodes(
         &self,
         t: &Tessellation,
         cell: &Cell,
         k: usize,
-    ) -> Result<Vec<(VertexKey, [i32; 3])>> {
+        out: &mut Vec<(VertexKey, [i32; 3])>,
+    ) -> Result<()> {
         let keys = cell.vertex_keys(k);
         if !self.periodic {
-            return Ok(keys.iter().map(|&key| (key, [0; 3])).collect());
+            out.extend(keys.iter().map(|&key| (key, [0; 3])));
+            return Ok(());
         }
-        let mut out = Vec::with_capacity(keys.len());
         for (j, &key) in keys.iter().enumerate() {
             if j == 0 {
                 out.push((key, cell.vframe[k]));
@@ -357,7 +368,7 @@ impl FaceFilter {
             };
             out.push((key, frame));
         }
-        Ok(out)
+        Ok(())
     }
 
     /// Spread of the distances from vertex `k` to the seed generators of `key` placed at image
@@ -498,10 +509,13 @@ impl MeshBuilder {
     /// documented `cells` order; any order gives a valid mesh).
     pub fn push(&mut self, piece: CellPiece) {
         let mut node = Vec::with_capacity(piece.verts.len());
-        for v in &piece.verts {
-            let first = self.intern(v.keys[0], v.pos);
-            for &key in &v.keys[1..] {
-                let other = self.intern(key, v.pos);
+        let mut from = 0;
+        for &(pos, end) in &piece.verts {
+            let keys = &piece.keys[from..end as usize];
+            from = end as usize;
+            let first = self.intern(keys[0], pos);
+            for &key in &keys[1..] {
+                let other = self.intern(key, pos);
                 let (ra, rb) = (self.find(first), self.find(other));
                 if ra != rb {
                     let (lo, hi) = if ra < rb { (ra, rb) } else { (rb, ra) };
@@ -703,10 +717,11 @@ pub fn build_mesh(t: &Tessellation, sel: &MeshSelection, faces_only: bool) -> Re
     let periodic = t.domain().periodic;
     let filter = FaceFilter::new(faces_only, periodic, &ids, t.len());
     let mut b = MeshBuilder::new(faces_only, periodic);
-    t.visit_with_numbers(
+    t.visit_with_numbers_sized(
         &Selection::Ids(ids),
         Order::Id,
         |n, c| filter.extract_numbered(t, n, c),
+        |p| p.as_ref().map_or(0, CellPiece::heap_bytes),
         |p| {
             b.push(p?);
             Ok(())
