@@ -63,3 +63,68 @@ fn inverse_incomplete_gamma() {
         }
     }
 }
+
+/// Large shapes (1e4 … 1e300) against an independent 50-digit quadrature
+/// (`scripts/analytic_large_shape.py`): the transition region x ≈ a (Temme's expansion; the
+/// series and the continued fraction returned wrong values there from a ≈ 4e8), a ulp or seven
+/// from a (far tails at a = 1e50, 1e300), and λ = x/a from 0.3 to 4 (the series and the
+/// continued fraction, whose cost must not grow with a).
+#[test]
+fn incomplete_gamma_large_shapes_match_quadrature() {
+    let f: serde_json::Value =
+        serde_json::from_str(include_str!("../fixtures/analytic/large_shape.json")).unwrap();
+    let mut worst: f64 = 0.0;
+    let start = std::time::Instant::now();
+    let pts = f["points"].as_array().unwrap();
+    assert!(pts.len() > 100);
+    for e in pts {
+        let a = e["a"].as_f64().unwrap();
+        let x = e["x"].as_f64().unwrap();
+        let (lp, lq) = ln_gamma_pq(a, x);
+        for (v, key) in [(lp, "ln_p"), (lq, "ln_q")] {
+            let r = e[key].as_f64().unwrap();
+            // Relative error of the tail (= absolute error of its logarithm when |ln| ≤ 1),
+            // relative error of the logarithm for far tails.
+            let err = (v - r).abs() / r.abs().max(1.0);
+            assert!(err < 1e-13, "a={a} x={x} {key}: {v} vs {r}");
+            worst = worst.max(err);
+        }
+        let (p, q) = (gamma_p(a, x), gamma_q(a, x));
+        assert!(
+            (p - lp.exp()).abs() <= 1e-14 * lp.exp().max(1e-300),
+            "P a={a} x={x}"
+        );
+        assert!(
+            (q - lq.exp()).abs() <= 1e-14 * lq.exp().max(1e-300),
+            "Q a={a} x={x}"
+        );
+    }
+    // Not a timing test: a guard against the series running all its terms again (200,000
+    // terms per call took ~1 ms; 144 points in well under that each is seconds to spare).
+    assert!(start.elapsed().as_secs_f64() < 5.0);
+    eprintln!("large shapes: worst relative error {worst:e}");
+}
+
+/// Quantiles at large shapes: the inverse returns the y whose tail is the target.
+#[test]
+fn inverse_incomplete_gamma_large_shapes() {
+    for &a in &[1e4, 1e7, 1e10, 1e16] {
+        for &ln_t in &[-1e-9, -0.7, -5.0, -700.0] {
+            for upper in [false, true] {
+                let y = gamma_tail_inv(a, ln_t, upper);
+                let (lp, lq) = ln_gamma_pq(a, y);
+                let got = if upper { lq } else { lp };
+                // The inverse stops within 4 ulps of y; at a = 1e16 one ulp of y (2) moves the
+                // tail's logarithm by ~1.6e-8, so the tolerance adds 8 ulps of y times the
+                // slope d ln T / dy = density / T.
+                let slope = (ln_gamma_density(a, y) - got).exp();
+                let ulp = f64::from_bits(y.to_bits() + 1) - y;
+                let tol = 1e-10 * ln_t.abs().max(1e-3) + 8.0 * ulp * slope;
+                assert!(
+                    (got - ln_t).abs() <= tol,
+                    "a={a} ln_t={ln_t} upper={upper}: y={y}, got {got} (tol {tol:e})"
+                );
+            }
+        }
+    }
+}

@@ -314,3 +314,31 @@ fn fit_errors_exit_2() {
         let _ = std::fs::remove_file(p);
     }
 }
+
+/// Kiang's survival function at very large c (the gamma shape): the distribution narrows to
+/// x = 1, where SF(1; c) = Q(c, c) = ½ − 1/(3√(2πc)) + …. Before Temme's expansion the series
+/// ran out of terms: c = 1e10 gave 0.5227, c = 1e12 0.9207, and c = 1e300 was refused.
+#[test]
+fn kiang_sf_at_huge_shapes() {
+    // mpmath: Q(1e10, 1e10) = 0.49999867019239866115
+    for (c, want) in [
+        ("1e10", 0.499_998_670_192_398_7),
+        (
+            "1e12",
+            0.5 - 1.0 / (3.0 * (2.0 * std::f64::consts::PI * 1e12).sqrt()),
+        ),
+        ("1e300", 0.5),
+    ] {
+        let (code, out, err) = run(&[
+            "curve",
+            "kiang-sf",
+            "--param",
+            &format!("c={c}"),
+            "--at",
+            "1",
+        ]);
+        assert_eq!(code, 0, "c={c}: {err}");
+        let v = json(&out)["points"][0]["value"].as_f64().unwrap();
+        assert!((v - want).abs() < 1e-15, "c={c}: {v} vs {want}");
+    }
+}

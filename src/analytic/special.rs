@@ -3,14 +3,17 @@
 //!
 //! Accuracy (measured against mpmath at 30 digits, see `tests/analytic_special.rs`):
 //! * [`ln_gamma`] and [`ln_gamma_complex`]: absolute error ≲ 4e-15 × max(1, |ln Γ|).
-//! * [`gamma_p`], [`gamma_q`]: relative error ≲ 1e-13 for shapes 1e-2 … 1e4.
+//! * [`gamma_p`], [`gamma_q`]: relative error ≲ 1e-13 for shapes 1e-2 … 1e4; for shapes
+//!   1e4 … 1e300 ≲ 1e-15 (against a 50-digit quadrature, `tests/analytic_special.rs`).
 //! * [`ln_gamma_q`]: relative error of the logarithm ≲ 1e-14 even where Q underflows (e.g.
 //!   ln Q(5, 6858.7) = −6826.55…).
 //!
 //! Methods: Stirling's series with upward recurrence and reflection for ln Γ; for P and Q the
 //! power series (x < a + 1) or Lentz's continued fraction (x ≥ a + 1), both multiplied by the
 //! prefactor xᵃ e⁻ˣ / Γ(a + 1) computed as exp(a·log1pmx((x − a)/a) − Stirling correction) so
-//! that large shapes keep their accuracy (Temme's form of the prefactor).
+//! that large shapes keep their accuracy (Temme's form of the prefactor). For shapes ≥ 1e4 near
+//! the transition (0.3 ≲ x/a ≲ 2.2), where the series and the fraction need ~9√a terms,
+//! Temme's uniform asymptotic expansion with four terms (DLMF 8.12.3–8.12.13).
 
 use num_complex::Complex;
 use std::f64::consts::PI;
@@ -323,6 +326,162 @@ fn q_cf_counted(a: f64, x: f64) -> (f64, usize) {
     (h, terms)
 }
 
+/// Shapes from which P and Q near the transition x ≈ a come from Temme's uniform expansion
+/// ([`temme_ln_pq`]). There the series and the continued fraction need ~9√a terms (at a = 1e10
+/// more than [`MAX_ITER`]: they returned wrong values), and the expansion's first omitted term,
+/// c₄(η)/a⁴, is below 1e-19.
+const TEMME_MIN_SHAPE: f64 = 1e4;
+
+/// Largest ½η² = λ − 1 − ln λ (λ = x/a) for which the expansion is used: |η| ≤ 1, i.e.
+/// 0.30 ≲ λ ≲ 2.2, inside the radius 2√π of the Maclaurin series of the c_k. Beyond, the
+/// power series (λ < 0.3: ratio < 0.3 per term) or the continued fraction converge quickly.
+const TEMME_MAX_HALF_ETA2: f64 = 0.5;
+
+/// Maclaurin coefficients in η of Temme's c₀ … c₃ (DLMF 8.12.9–8.12.12), computed exactly in
+/// rational arithmetic from λ − 1 = η + η²/3 + η³/36 − … (DLMF 8.12.13) and the recurrence
+/// c_k = c′_{k−1}/η + (−1)^k g_k/(λ − 1), g = 1, 1/12, 1/288, −139/51840, then rounded
+/// (`scripts/temme_coefficients.py`). At |η| ≤ 1 the terms left out are below 1e-18 of c₀ (and
+/// c_k is divided by a^k ≥ 1e4k).
+const TEMME_C: [&[f64]; 4] = [
+    &[
+        -0.3333333333333333,
+        0.08333333333333333,
+        -0.014814814814814815,
+        0.0011574074074074073,
+        0.0003527336860670194,
+        -0.0001787551440329218,
+        3.919263178522438e-05,
+        -2.185448510679992e-06,
+        -1.85406221071516e-06,
+        8.296711340953087e-07,
+        -1.7665952736826078e-07,
+        6.707853543401498e-09,
+        1.0261809784240309e-08,
+        -4.382036018453353e-09,
+        9.14769958223679e-10,
+        -2.5514193994946248e-11,
+        -5.830772132550426e-11,
+        2.4361948020667415e-11,
+        -5.0276692801141755e-12,
+        1.1004392031956135e-13,
+        3.371763262400985e-13,
+        -1.392388722418162e-13,
+        2.8534893807047445e-14,
+        -5.139111834242572e-16,
+        -1.9752288294349442e-15,
+        8.099521156704561e-16,
+        -1.6522531216398162e-16,
+        2.5305430097478883e-18,
+        1.1686939738559576e-17,
+        -4.770037049820485e-18,
+        9.699126059056237e-19,
+        -1.2932565538038175e-20,
+    ],
+    &[
+        -0.001851851851851852,
+        -0.003472222222222222,
+        0.0026455026455026454,
+        -0.0009902263374485596,
+        0.00020576131687242798,
+        -4.018775720164609e-07,
+        -1.8098550334489977e-05,
+        7.64916091608111e-06,
+        -1.6120900894563446e-06,
+        4.647127802807434e-09,
+        1.378633446915721e-07,
+        -5.752545603517705e-08,
+        1.1951628599778148e-08,
+        -1.7543241719747647e-11,
+        -1.0091543710600413e-09,
+        4.162792991842583e-10,
+        -8.56390702649298e-11,
+        6.067215101604758e-14,
+        7.1624989648114856e-12,
+        -2.933186643771437e-12,
+        5.996696365683689e-13,
+        -2.1671786527323313e-16,
+        -4.978339972369262e-14,
+        2.0291628823713425e-14,
+    ],
+    &[
+        0.004133597883597883,
+        -0.0026813271604938273,
+        0.0007716049382716049,
+        2.0093878600823047e-06,
+        -0.0001073665322636516,
+        5.2923448829120125e-05,
+        -1.2760635188618728e-05,
+        3.423578734096138e-08,
+        1.3721957309062934e-06,
+        -6.298992138380055e-07,
+        1.4280614206064242e-07,
+        -2.0477098421990866e-10,
+        -1.409252991086752e-08,
+        6.228974084922022e-09,
+        -1.3670488396617114e-09,
+        9.428356159014678e-13,
+    ],
+    &[
+        0.0006494341563786008,
+        0.00022947209362139917,
+        -0.0004691894943952557,
+        0.00026772063206283885,
+        -7.561801671883977e-05,
+        -2.396505113867297e-07,
+        1.1082654115347302e-05,
+        -5.6749528269915965e-06,
+    ],
+];
+
+/// ln(½ erfc(√t)) + t for t ≥ 0, from ½ erfc(√t) = ½ Q(½, t), with the prefactor's −t left
+/// out where the continued fraction is used (no cancellation for huge t).
+fn ln_half_erfc_scaled(t: f64) -> f64 {
+    if t < 1.5 {
+        -std::f64::consts::LN_2 + ln_gamma_pq(0.5, t).1 + t
+    } else {
+        // ln Q(½, t) = ln_prefactor(½, t) + ln ½ + ln cf, ln_prefactor(½, t) = ½ ln t − t − ln Γ(3/2).
+        -std::f64::consts::LN_2 + 0.5 * t.ln() - ln_gamma(1.5) - std::f64::consts::LN_2
+            + q_cf(0.5, t).ln()
+    }
+}
+
+/// ln P(a, x) and ln Q(a, x) by Temme's uniform asymptotic expansion (DLMF 8.12.3–8.12.7),
+/// for `a` ≥ [`TEMME_MIN_SHAPE`] and `half_eta2` = ½η² = −log1pmx(μ) ≤ [`TEMME_MAX_HALF_ETA2`]
+/// with μ = (x − a)/a:
+///
+/// Q = ½ erfc(y) + S,  P = ½ erfc(−y) − S,  S = e^{−y²}/√(2πa) · Σₖ c_k(η) a^{−k},
+///
+/// y = η√(a/2), y² = a·½η². Here ½ erfc(|y|) = ½ Q(½, y²) (its logarithm stays finite far below
+/// the smallest double), and Σ < 0 (c₀ ∈ [−0.41, −0.25] for |η| ≤ 1), so the tail that is the
+/// smaller one is ½ erfc(|y|) ∓ |S|, summed in logarithms without overflow or underflow.
+fn temme_ln_pq(a: f64, mu: f64, half_eta2: f64) -> (f64, f64) {
+    let eta = (2.0 * half_eta2).sqrt().copysign(mu);
+    let poly = |c: &[f64]| c.iter().rev().fold(0.0, |acc, &v| acc * eta + v);
+    let inv_a = 1.0 / a;
+    let sum = poly(TEMME_C[0])
+        + inv_a * (poly(TEMME_C[1]) + inv_a * (poly(TEMME_C[2]) + inv_a * poly(TEMME_C[3])));
+    debug_assert!(sum < 0.0, "Temme sum {sum} at a = {a}, eta = {eta}");
+    let y2 = a * half_eta2;
+    // ln ½ erfc(|y|) and ln |S|, both without their common −y² (at a = 1e50 and x one ulp from
+    // a, y² ≈ 2e18, whose ulp is 256: the difference of the two logarithms must not contain it).
+    let ln_half_erfc = ln_half_erfc_scaled(y2);
+    let ln_s = (-sum).ln() - 0.5 * (2.0 * PI * a).ln();
+    let r = (ln_s - ln_half_erfc).exp();
+    // The smaller tail: Q = ½ erfc(y) − |S| for x ≥ a, P = ½ erfc(−y) + |S| below.
+    let small = -y2 + ln_half_erfc + if mu >= 0.0 { (-r).ln_1p() } else { r.ln_1p() };
+    let v = small.exp();
+    let other = if v < 0.5 {
+        (-v).ln_1p()
+    } else {
+        (1.0 - v).ln()
+    };
+    if mu >= 0.0 {
+        (other, small)
+    } else {
+        (small, other)
+    }
+}
+
 /// Both ln P(a, x) and ln Q(a, x) (natural logarithms; −∞ for a zero).
 ///
 /// `a > 0`, `x ≥ 0`. Each logarithm is accurate even when its value is far below the
@@ -333,6 +492,13 @@ pub fn ln_gamma_pq(a: f64, x: f64) -> (f64, f64) {
     }
     if x.is_infinite() {
         return (0.0, f64::NEG_INFINITY);
+    }
+    if a >= TEMME_MIN_SHAPE {
+        let mu = (x - a) / a;
+        let half_eta2 = -log1pmx(mu);
+        if half_eta2 <= TEMME_MAX_HALF_ETA2 {
+            return temme_ln_pq(a, mu, half_eta2);
+        }
     }
     if x < a + 1.0 {
         // P(a,x) = xᵃ e⁻ˣ/Γ(a+1) · series.
@@ -362,10 +528,15 @@ pub fn gamma_p(a: f64, x: f64) -> f64 {
     if x <= 0.0 {
         return 0.0;
     }
-    if x < a + 1.0 {
+    if x < a + 1.0 && a < TEMME_MIN_SHAPE {
         (ln_prefactor(a, x) + p_series(a, x).ln()).exp()
     } else {
-        1.0 - ln_gamma_pq(a, x).1.exp()
+        let (lp, lq) = ln_gamma_pq(a, x);
+        if x < a {
+            lp.exp()
+        } else {
+            -lq.exp_m1()
+        }
     }
 }
 
