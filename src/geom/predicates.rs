@@ -107,25 +107,14 @@ pub fn bisector_rejection_slack(tol: f64, rb: f64, l1: f64, e_max: f64, d2: f64)
     2.0 * (1.75 * tol * (rb + l1 + tol) + l1 * (e_max + 8.0 * U * rb) + 4.0 * U * d2)
 }
 
-/// Whether an exact vertex may lie in the closed ball of squared radius `vr2` around the
-/// point whose `f64` position is `gap` away from a box per axis (`gap_k ≥ 0`): the certified
-/// lower bound `|gap| − e_max − 1.75·slack` of the distance (rounding of the norm covered)
-/// against `vr2`. `false` certifies that the vertex's ball misses the box.
-#[inline(always)]
-pub fn vertex_ball_may_meet_box(gap: [f64; 3], e_max: f64, slack: f64, vr2: f64) -> bool {
-    let d = (gap[0] * gap[0] + gap[1] * gap[1] + gap[2] * gap[2]).sqrt() * (1.0 - 4.0 * U)
-        - e_max
-        - 1.75 * slack;
-    d <= 0.0 || d * d * (1.0 - 4.0 * U) <= vr2
-}
-
-/// [`vertex_ball_may_meet_box`] without the square root, for a whole cell's vertices: `g2` is
+/// Whether an exact vertex may lie in the closed ball of squared radius `vr2` around a point
+/// `|gap|` away from a box, without square roots, for a whole cell's vertices: `g2` is
 /// `fl(|gap|²)`, `t` the vertex's position error plus `1.75·slack`, `rmax` a bound on the
 /// radius of every vertex ball (`√vr2 ≤ rmax`). The ball misses the box when
 /// `|gap|(1 − 4u) − t > √vr2`, which follows from `|gap|²(1 − 4u)² > vr2 + t(2·rmax + t)`
 /// (`≥ (√vr2 + t)²`); the factors cover the rounding of `g2` (its gaps and sum) and of the
 /// right side. `false` certifies that the ball misses the box; it is `true` in a few more
-/// cases than the square-root form (when `t` is not negligible beside `rmax`).
+/// cases than the square-root test itself (when `t` is not negligible beside `rmax`).
 #[inline(always)]
 pub fn vertex_ball_may_meet_box_sq(g2: f64, t: f64, rmax: f64, vr2: f64) -> bool {
     g2 * (1.0 - 16.0 * U) <= (vr2 + t * (2.0 * rmax + t)) * (1.0 + 8.0 * U)
