@@ -100,8 +100,8 @@ pub(crate) struct ClipCell {
     vr2: Vec<f64>,
     /// Per vertex: certified bound on |position − exact position|.
     verr: Vec<f64>,
-    /// `n·pos` of the plane being tested.
-    vals: Vec<f64>,
+    /// `n·pos` of the plane being tested (fixed capacity: no resize per plane).
+    vals: Box<[f64; IDX]>,
     /// Per vertex: equal to `stamp` when removed by the current cut.
     mark: Box<[u32; IDX]>,
     stamp: u32,
@@ -151,7 +151,7 @@ impl Default for ClipCell {
             refined: false,
             vr2: Vec::new(),
             verr: Vec::new(),
-            vals: Vec::new(),
+            vals: boxed(0.0),
             mark: boxed(0),
             stamp: 0,
             outs: Vec::new(),
@@ -180,6 +180,29 @@ fn boxed<T: Copy>(v: T) -> Box<[T; IDX]> {
         .into_boxed_slice()
         .try_into()
         .unwrap_or_else(|_| unreachable!("length is IDX"))
+}
+
+/// The rejection pass of [`ClipCell::clip_bisector`]: `vals[k] = n·pos_k` (in this order of
+/// operations) and the number of values at or above `lo`. (A function of its slices: the
+/// compiler knows that `vals` does not overlap the columns, so the loop needs no run-time
+/// overlap test.)
+#[inline(always)]
+fn rejection_pass(
+    (px, py, pz): (&[f64], &[f64], &[f64]),
+    normal: &Vec3,
+    lo: f64,
+    vals: &mut [f64],
+) -> usize {
+    let [nx, ny, nz] = *normal;
+    let n = vals.len();
+    let (px, py, pz) = (&px[..n], &py[..n], &pz[..n]);
+    let mut hit = 0usize;
+    for k in 0..n {
+        let v = nx * px[k] + ny * py[k] + nz * pz[k];
+        vals[k] = v;
+        hit += (v >= lo) as usize;
+    }
+    hit
 }
 
 /// The eight box corners as plane triples `(x-plane, y-plane, z-plane)` with x-lo/x-hi = 0/1,
@@ -754,15 +777,12 @@ impl ClipCell {
         let lo = 0.5 * d2 - slack;
         let [nx, ny, nz] = *r;
         let n = self.px.len();
-        self.vals.resize(n, 0.0);
-        let (px, py, pz) = (&self.px[..n], &self.py[..n], &self.pz[..n]);
-        let vals = &mut self.vals[..n];
-        let mut hit = 0usize;
-        for k in 0..n {
-            let v = nx * px[k] + ny * py[k] + nz * pz[k];
-            vals[k] = v;
-            hit += (v >= lo) as usize;
-        }
+        let hit = rejection_pass(
+            (&self.px[..n], &self.py[..n], &self.pz[..n]),
+            &[nx, ny, nz],
+            lo,
+            &mut self.vals[..n],
+        );
         if hit == 0 {
             return Ok(false);
         }
