@@ -169,7 +169,8 @@ struct Search {
     scale: f64,
 }
 
-/// A run of blocks of one grid row gathered with one image shift.
+/// The image shift of runs of blocks gathered with it (consecutive runs of one shift share
+/// one record).
 #[derive(Clone, Copy, Debug, Default)]
 struct Seg {
     shift: [i32; 3],
@@ -1568,6 +1569,8 @@ impl Tessellation {
         let mut nc = 0usize;
         let mut dmax_out = 0.0f64;
         s.segs.clear();
+        // The record of the last image shift (shift, index, offset, its largest component).
+        let mut cur: Option<([i32; 3], u32, Vec3, f64)> = None;
         let w = (2 * shell + 1) as usize;
         let (nb1, nb2) = (g.nb[1], g.nb[2]);
         for ix in 0..w {
@@ -1620,25 +1623,38 @@ impl Tessellation {
                             continue;
                         }
                         let shift = [sx, sy, sz];
-                        let sl: Vec3 = std::array::from_fn(|k| shift[k] as f64 * self.period[k]);
-                        let sl_max = sl[0].abs().max(sl[1].abs()).max(sl[2].abs());
+                        // One record per image shift while consecutive runs share it (every
+                        // run of a domain with walls): the same values as one per run.
+                        let (seg, sl, sl_max) = match cur {
+                            Some((sh, seg, sl, sl_max)) if sh == shift => (seg, sl, sl_max),
+                            _ => {
+                                let sl: Vec3 =
+                                    std::array::from_fn(|k| shift[k] as f64 * self.period[k]);
+                                let sl_max = sl[0].abs().max(sl[1].abs()).max(sl[2].abs());
+                                let seg = s.segs.len() as u32;
+                                s.segs.push(Seg {
+                                    shift,
+                                    sl,
+                                    // Error of each component of the offset: two roundings of
+                                    // sums and one of the product.
+                                    tol: 4.0 * U * (2.0 * scale + 2.0 * sl_max) * (1.0 + 1e-6),
+                                });
+                                cur = Some((shift, seg, sl, sl_max));
+                                (seg, sl, sl_max)
+                            }
+                        };
                         // Self images: the six axis images are already the initial box.
                         let self_axis = shift.iter().filter(|&&x| x != 0).count() <= 1;
                         let has_self = self_axis && (a..b).contains(&pos);
-                        let seg = s.segs.len() as u32;
-                        s.segs.push(Seg {
-                            shift,
-                            sl,
-                            // Error of each component of the offset: two roundings of sums
-                            // and one of the product.
-                            tol: 4.0 * U * (2.0 * scale + 2.0 * sl_max) * (1.0 + 1e-6),
-                        });
                         let parts = if has_self {
                             [(a, pos), (pos + 1, b)]
                         } else {
                             [(a, b), (b, b)]
                         };
                         for (a, b) in parts {
+                            if a == b {
+                                continue;
+                            }
                             let len = b - a;
                             if s.cand.len() < nc + len {
                                 s.cand.resize(2 * (nc + len) + 64, (0.0, 0, 0));
