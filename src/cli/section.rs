@@ -28,6 +28,38 @@ the input's (--id-column, a column named id, voro++'s first column), else seed r
 
 Units: areas L², perimeters L, solid angles sr (L = --length-unit). A plane is n·x = d.";
 
+/// Cells between two advances of the progress bar (one `inc` per cell was ~100 instructions:
+/// 1 % of a one-plane run, whose cells mostly cost only the visit's filter).
+const TICK_CELLS: u64 = 1024;
+
+/// Counts the visited cells and advances the bar every [`TICK_CELLS`] of them.
+struct Ticker<'a> {
+    progress: &'a Progress,
+    n: u64,
+}
+
+impl<'a> Ticker<'a> {
+    fn new(progress: &'a Progress) -> Ticker<'a> {
+        Ticker { progress, n: 0 }
+    }
+
+    #[inline]
+    fn tick(&mut self) {
+        self.n += 1;
+        if self.n == TICK_CELLS {
+            self.flush();
+        }
+    }
+
+    /// Advances the bar by the cells counted since the last advance.
+    fn flush(&mut self) {
+        if self.n > 0 {
+            self.progress.inc(self.n);
+            self.n = 0;
+        }
+    }
+}
+
 /// Exact plane or sphere sections of the Voronoi cells.
 #[derive(clap::Args, Debug)]
 #[command(after_help = EXAMPLES)]
@@ -128,8 +160,9 @@ pub fn run(a: SectionArgs) -> anyhow::Result<()> {
             progress.phase("sphere sections", Some(n_cells));
             let mut omega = vec![0.0; spheres.len()];
             let mut regions = 0usize;
+            let mut tick = Ticker::new(&progress);
             visit_sphere_sections(&t, &spheres, Order::Id, |regs| {
-                progress.inc(1);
+                tick.tick();
                 for r in regs {
                     omega[r.sphere] += r.solid_angle;
                     regions += 1;
@@ -139,6 +172,7 @@ pub fn run(a: SectionArgs) -> anyhow::Result<()> {
                 }
                 Ok(())
             })?;
+            tick.flush();
             if let Some(w) = w {
                 w.finish().context("the sections table")?;
             }
@@ -192,8 +226,9 @@ pub fn run(a: SectionArgs) -> anyhow::Result<()> {
             Order::Id
         };
         progress.phase(&format!("sections by {} planes", planes.len()), Some(n_cells));
+        let mut tick = Ticker::new(&progress);
         visit_sections_flat(&t, &planes, order, |cs| {
-            progress.inc(1);
+            tick.tick();
             for (p, verts, _) in cs.iter() {
                 acc.add_meta(p);
                 if let Some(w) = w.as_mut() {
@@ -205,6 +240,7 @@ pub fn run(a: SectionArgs) -> anyhow::Result<()> {
             }
             Ok(())
         })?;
+        tick.flush();
         progress.phase("writing the tables", None);
         output::finish_tables(w.into_iter().chain(pw).collect())?;
         if a.summary {
