@@ -1,19 +1,25 @@
 //! Criterion bench of plane sections: the paper's stereology run — Poisson seeds at unit
 //! density in a cube with the amplify guard 1.2 (of the volume, as `section --amplify 1.2`) and
 //! 41 random triples of perpendicular planes (123 planes) through the inner box — and one
-//! plane, each against the fast path (`visit_numbers`, what `cells --summary` runs) on the same
-//! seeds in the same run, and against the full per-cell path (`visit`, what `cells --out` runs).
+//! plane, each against what the CLI's denominators run on the same seeds in the same run: the
+//! fast path (`visit_numbers`, what `cells --summary` runs) and the cells table's numbers
+//! (`visit_seed_numbers` in id order, what `cells --out` runs since session 7; the full cell of
+//! `visit` is no longer on that path).
 //!
 //! `cargo bench --bench sections` runs 100,000 seeds; `VOROCOSM_BENCH_SEEDS=300000` the paper's
 //! size (heavy: do it on an idle machine). Groups: `sections/summary/<N>`,
-//! `sections/full_cells/<N>`, `sections/triples_41/<N>`, `sections/one_plane/<N>`. Figures of
-//! merit: triples_41 / summary ≤ 1.3 and one_plane / full_cells ≤ 0.1. One-shot ratios are also
-//! printed on stderr before the criterion runs.
+//! `sections/out_numbers/<N>`, `sections/triples_41/<N>`, `sections/one_plane/<N>`. Figures of
+//! merit: triples_41 / summary ≤ 1.3 and one_plane / out_numbers ≤ 0.1. One-shot ratios are
+//! also printed on stderr before the criterion runs.
+//!
+//! The seeds and the neighbour grid are built once, outside every timing (the CLI's runs include
+//! them: a fixed cost that weighs most in the one-plane run). The sections' pre-clip radius
+//! bounds (`cells/reach.rs`) are computed once per tessellation, on its first section visit: the
+//! one-shot `one_plane` time includes them, the criterion iterations do not.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;
 use std::time::Instant;
-use vorocosm::cells::stats::CellNumbers;
 use vorocosm::prelude::*;
 use vorocosm::sections::plane::{random_triples, visit_sections_flat, Plane};
 
@@ -39,17 +45,14 @@ fn summary(t: &Tessellation) -> f64 {
     v
 }
 
-fn full_cells(t: &Tessellation) -> f64 {
+fn out_numbers(t: &Tessellation) -> f64 {
     let mut v = 0.0;
-    t.visit(
-        &Selection::All,
-        Order::Spatial,
-        |c: &Cell| CellNumbers::from(c),
-        |c| {
-            v += c.volume;
-            Ok(())
-        },
-    )
+    t.visit_seed_numbers(&Selection::All, Order::Id, |id, seed, c| {
+        // The row's id and seed, unencoded (`cells --out` also encodes and writes the rows).
+        black_box((id, seed));
+        v += c.volume;
+        Ok(())
+    })
     .unwrap();
     v
 }
@@ -81,16 +84,17 @@ fn bench(c: &mut Criterion) {
         black_box(summary(&t));
     });
     let f = time(|| {
-        black_box(full_cells(&t));
+        black_box(out_numbers(&t));
+    });
+    // First: this visit also computes the tessellation's pre-clip bounds.
+    let o = time(|| {
+        black_box(sections(&t, &one));
     });
     let b = time(|| {
         black_box(sections(&t, &planes));
     });
-    let o = time(|| {
-        black_box(sections(&t, &one));
-    });
     eprintln!(
-        "sections bench, one shot: {n} seeds: summary {a:.3} s, full cells {f:.3} s, {} planes {b:.3} s (/summary {:.3}), one plane {o:.3} s (/full cells {:.3})",
+        "sections bench, one shot: {n} seeds: summary {a:.3} s, cells-table numbers {f:.3} s, {} planes {b:.3} s (/summary {:.3}), one plane (with the pre-clip bounds) {o:.3} s (/cells-table numbers {:.3})",
         planes.len(),
         b / a,
         o / f
@@ -100,8 +104,8 @@ fn bench(c: &mut Criterion) {
     g.bench_with_input(BenchmarkId::new("summary", n), &n, |bch, _| {
         bch.iter(|| black_box(summary(&t)))
     });
-    g.bench_with_input(BenchmarkId::new("full_cells", n), &n, |bch, _| {
-        bch.iter(|| black_box(full_cells(&t)))
+    g.bench_with_input(BenchmarkId::new("out_numbers", n), &n, |bch, _| {
+        bch.iter(|| black_box(out_numbers(&t)))
     });
     g.bench_with_input(BenchmarkId::new("triples_41", n), &n, |bch, _| {
         bch.iter(|| black_box(sections(&t, &planes)))
