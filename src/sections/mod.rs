@@ -12,6 +12,7 @@
 
 mod canon_cache;
 pub mod plane;
+mod plane_reach;
 pub mod polygon;
 pub mod power2d;
 pub mod slice;

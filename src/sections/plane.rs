@@ -30,6 +30,11 @@ use crate::geom::{add, dot, norm, polygon_area_vector, polygon_perimeter, scale,
 use rand::{RngExt, SeedableRng};
 
 use super::canon_cache::{self, CanonCache};
+use super::plane_reach::PlaneReach;
+
+/// Plane sections with at most this many planes (outside periodic domains) test each cell
+/// against the nearest-seed distances along the planes ([`PlaneReach`]) before clipping it.
+const MAX_REACH_PLANES: usize = 3;
 
 // The polygon types live with the polygon helpers (no plane ↔ polygon import circle); the old
 // paths stay valid.
@@ -980,12 +985,9 @@ fn section_dual_cell(
     s.dwall = None;
     if !env.periodic {
         // One image: the planes within reach of the ball (see `NearPlanes`).
-        let reach =
-            r + slack + 8.0 * predicates::U * (seed[0].abs() + seed[1].abs() + seed[2].abs());
+        let reach = NearPlanes::reach(&seed, r, slack);
         for (ip, u) in near.u.iter().enumerate() {
-            let dist = u[0] * seed[0] + u[1] * seed[1] + u[2] * seed[2] - u[3];
-            // Rejected only when certainly farther (a NaN is kept, as in `near_unshifted`).
-            if dist.abs() > reach + u[4] {
+            if NearPlanes::far(u, &seed, reach) {
                 continue;
             }
             section_dual_one_image(t, env, dc, ip, &planes[ip], [0; 3], r, s, out)?;
@@ -1032,6 +1034,45 @@ impl NearPlanes {
                 .collect(),
             owner: canon_cache::new_owner(),
         }
+    }
+
+    /// The test's bound `r + slack + 8u|p|₁` for a ball of radius `r` around `seed`, without
+    /// the plane's term.
+    #[inline]
+    fn reach(seed: &Vec3, r: f64, slack: f64) -> f64 {
+        r + slack + 8.0 * predicates::U * (seed[0].abs() + seed[1].abs() + seed[2].abs())
+    }
+
+    /// Whether the plane of `u` is certainly farther than `reach` ([`NearPlanes::reach`]) from
+    /// `seed`: rejected only when certainly farther (a NaN is kept, as in `near_unshifted`).
+    #[inline]
+    fn far(u: &[f64; 5], seed: &Vec3, reach: f64) -> bool {
+        let dist = u[0] * seed[0] + u[1] * seed[1] + u[2] * seed[2] - u[3];
+        dist.abs() > reach + u[4]
+    }
+
+    /// [`planes_may_cut_prepared`] of the same planes outside periodic domains by this test (no
+    /// division per plane): `true` for every ball a plane cuts (so for every cell with a polygon,
+    /// when `r` bounds its radius); a ball kept here and not there, or there and not here, is
+    /// within rounding of a plane's reach and gives no polygon either way.
+    /// With `reaches` (one per plane, or none), a plane near the ball must also pass its
+    /// [`PlaneReach`] test (the nearest-seed distances along the plane).
+    #[inline]
+    fn may_cut_unshifted(
+        &self,
+        env: &SectionEnv,
+        reaches: &[Option<PlaneReach>],
+        seed: &Vec3,
+        r: f64,
+    ) -> bool {
+        let reach = Self::reach(seed, r, env.slack(seed, r));
+        self.u.iter().enumerate().any(|(ip, u)| {
+            !Self::far(u, seed, reach)
+                && reaches
+                    .get(ip)
+                    .and_then(Option::as_ref)
+                    .is_none_or(|pr| pr.may_meet(seed, r))
+        })
     }
 }
 
@@ -1529,6 +1570,17 @@ where
         .collect::<Result<Vec<PreparedPlane>>>()?;
     let env = &SectionEnv::new(t);
     let near = &NearPlanes::new(planes);
+    // Few planes in walls: the cells that may meet them, from the seeds near each plane (see
+    // `PlaneReach`); the rest need no clipping. (Many planes reach most cells anyway.)
+    let reaches: &Vec<Option<PlaneReach>> = &if !env.periodic
+        && planes.len() <= MAX_REACH_PLANES
+        && t.frame().is_identity()
+        && !t.uses_kd_tree()
+    {
+        planes.iter().map(|pp| PlaneReach::new(t, &pp.pl)).collect()
+    } else {
+        Vec::new()
+    };
     // Cells whose certified ball misses every plane (image) are not finished: they would give
     // no polygon (see `planes_may_cut`). Sections use the cells' combinatorics and positions
     // only: the kept cells are finished without their measures.
@@ -1537,7 +1589,13 @@ where
     t.visit_where_dual(
         &Selection::All,
         order,
-        |seed, r| planes_may_cut_prepared(env, seed, r, planes),
+        |seed, r| {
+            if env.periodic {
+                planes_may_cut_prepared(env, seed, r, planes)
+            } else {
+                near.may_cut_unshifted(env, reaches, seed, r)
+            }
+        },
         |c| {
             with_scratch(|s| {
                 // Built in this thread's buffers, handed over in exact-size copies (none for a
