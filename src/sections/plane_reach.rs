@@ -253,13 +253,15 @@ mod tests {
             let seeds = SeedSet::poisson(1728, &d.bounds, 9 + case).unwrap();
             let t = Tessellation::new(seeds, d).unwrap();
             let b = t.domain().bounds;
+            // Planes must cut the analysis box (the inner box under an amplify guard).
+            let ab = crate::sections::plane::analysis_box(&t);
             let c: Vec3 = std::array::from_fn(|k| 0.5 * (b.lo[k] + b.hi[k]));
             let mut sets = vec![
                 vec![Plane::axis(2, c[2]).unwrap()],
                 vec![Plane::through([0.3, -0.5, 0.8], &c).unwrap()],
-                vec![Plane::axis(0, b.lo[0] + 0.01).unwrap()],
+                vec![Plane::axis(0, ab.lo[0] + 0.01).unwrap()],
             ];
-            sets.push(random_triples(1, &crate::sections::plane::analysis_box(&t), 4).unwrap());
+            sets.push(random_triples(1, &ab, 4).unwrap());
             let mut s = PlaneScratch::default();
             let mut rejected = 0usize;
             for planes in &sets {
