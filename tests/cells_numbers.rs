@@ -6,6 +6,8 @@
 use vorocosm::cells::stats::CellNumbers;
 use vorocosm::prelude::*;
 
+mod common;
+
 fn poisson(n: usize, periodic: bool) -> Tessellation {
     let side = (n as f64).cbrt();
     let d = if periodic {
@@ -31,18 +33,9 @@ fn reference(t: &Tessellation) -> Vec<CellNumbers> {
         .collect()
 }
 
-/// A deterministic shuffle (xorshift), with some ids repeated.
+/// A deterministic shuffle, with some ids repeated.
 fn shuffled(n: u32) -> Vec<u32> {
-    let mut v: Vec<u32> = (0..n).collect();
-    v.extend((0..n).step_by(7));
-    let mut x = 0x9e37_79b9_7f4a_7c15u64;
-    for i in (1..v.len()).rev() {
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        v.swap(i, (x % (i as u64 + 1)) as usize);
-    }
-    v
+    common::shuffled(n, 7, 0x9e37_79b9_7f4a_7c15u64)
 }
 
 #[test]

@@ -5,6 +5,8 @@
 
 use vorocosm::prelude::*;
 
+mod common;
+
 fn poisson(n: usize, periodic: bool) -> Tessellation {
     let side = (n as f64).cbrt();
     let d = if periodic {
@@ -31,18 +33,9 @@ fn bytes(d: &(u32, Vec<u64>)) -> usize {
     d.1.capacity() * 8
 }
 
-/// A deterministic shuffle (xorshift), with some ids repeated.
+/// A deterministic shuffle, with some ids repeated.
 fn shuffled(n: u32) -> Vec<u32> {
-    let mut v: Vec<u32> = (0..n).collect();
-    v.extend((0..n).step_by(5));
-    let mut x = 0x2545_f491_4f6c_dd1du64;
-    for i in (1..v.len()).rev() {
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        v.swap(i, (x % (i as u64 + 1)) as usize);
-    }
-    v
+    common::shuffled(n, 5, 0x2545_f491_4f6c_dd1du64)
 }
 
 fn collect_plain(t: &Tessellation, sel: &Selection) -> Vec<(u32, Vec<u64>)> {
