@@ -26,7 +26,9 @@ MODES=${6:-summary}
 PY=${PYTHON:-python3}
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 WORK=${VOROPP_WORK:-${TMPDIR:-/tmp}/vorocosm-voropp}
-BIN="$ROOT/target/release/vorocosm"
+# PROFILE=dist times the whole-program-optimised build (Cargo.toml's [profile.dist]).
+PROFILE=${PROFILE:-release}
+BIN="$ROOT/target/$PROFILE/vorocosm"
 mkdir -p "$WORK"
 if [ ! -x "$WORK/voropp_bench" ] || [ "$ROOT/scripts/voropp_bench.cc" -nt "$WORK/voropp_bench" ]; then
   if [ ! -d "$WORK/pyvoro-1.3.2/src" ]; then
@@ -37,7 +39,7 @@ if [ ! -x "$WORK/voropp_bench" ] || [ "$ROOT/scripts/voropp_bench.cc" -nt "$WORK
     "$ROOT/scripts/voropp_bench.cc" "$WORK/pyvoro-1.3.2/src/voro++.cc"
 fi
 # Always through cargo (a no-op when up to date): a stale binary would time old code.
-(cd "$ROOT" && cargo build --release --quiet --bin vorocosm)
+(cd "$ROOT" && cargo build --profile "$PROFILE" --quiet --bin vorocosm)
 SDSS=${VOROCOSM_SDSS:-$ROOT/../shared/data/sdss-dr7-vollim.fits}
 if [ "$KIND" = sdss ] && [ ! -f "$SDSS" ]; then
   echo "{\"skipped\": \"SDSS sample not found at $SDSS\"}"
