@@ -1,7 +1,9 @@
 //! Id-order visits of measured products ([`Tessellation::visit_sized`],
 //! [`Tessellation::visit_with_numbers_sized`]: encoded face rows, mesh pieces) compute windows of
 //! cells sized by a byte budget in grid order and hand them out in the visit order: the same
-//! products in the same order as [`Tessellation::visit`], whatever the budget.
+//! products in the same order as [`Tessellation::visit`], whatever the budget. Their faces-only
+//! forms ([`Tessellation::visit_faces_sized`], [`Tessellation::visit_faces_with_numbers_sized`])
+//! hand out the full cells' faces bit for bit.
 
 use vorocosm::prelude::*;
 
@@ -126,4 +128,92 @@ fn a_failing_sink_stops_a_sized_visit() {
     });
     assert!(r.is_err());
     assert_eq!(seen, 15_000);
+}
+
+/// What a visitor of the faces keeps of a cell: every bit of its faces, their loops, its
+/// surface area, edges and wall flag.
+fn face_digest(c: &Cell) -> (u32, Vec<u64>) {
+    let mut v: Vec<u64> = Vec::new();
+    for (i, f) in c.faces.iter().enumerate() {
+        v.push(f.neighbor as u64);
+        v.extend(f.shift.iter().map(|&s| s as u64));
+        v.push(f.area.to_bits());
+        v.extend(f.normal.iter().map(|x| x.to_bits()));
+        v.extend(c.face_vertices(i).iter().map(|&k| u64::from(k)));
+    }
+    v.push(c.area.to_bits());
+    v.push(c.n_edges as u64);
+    v.push(u64::from(c.touches_wall));
+    (c.id, v)
+}
+
+/// Poisson walls and periodic, an FCC lattice (every cell merged from perturbation splits) and
+/// amplified seeds (an analysis box: the frame and the reported subset).
+fn face_cases() -> Vec<Tessellation> {
+    let d = Domain::walls([0.0; 3], [9.0; 3]);
+    let amplified = Tessellation::new(SeedSet::poisson(900, &d.bounds, 5).unwrap(), d)
+        .unwrap()
+        .with_inner(Aabb {
+            lo: [1.5; 3],
+            hi: [7.5; 3],
+        })
+        .unwrap();
+    vec![
+        poisson(6_000, false).with_id_window_bytes(2_000 * 1_600),
+        poisson(6_000, true),
+        Tessellation::lattice(Lattice::Fcc, 5, Domain::periodic([0.0; 3], [1.0; 3])).unwrap(),
+        Tessellation::lattice(Lattice::Bcc, 4, Domain::walls([0.0; 3], [2.0; 3])).unwrap(),
+        amplified,
+    ]
+}
+
+#[test]
+fn faces_only_visits_hand_out_the_full_cells_faces() {
+    for t in face_cases() {
+        let mut want = Vec::new();
+        t.visit(&Selection::All, Order::Id, face_digest, |d| {
+            want.push(d);
+            Ok(())
+        })
+        .unwrap();
+        let mut got = Vec::new();
+        t.visit_faces_sized(&Selection::All, Order::Id, face_digest, bytes, |d| {
+            got.push(d);
+            Ok(())
+        })
+        .unwrap();
+        assert!(!want.is_empty());
+        assert!(got == want);
+        // The faces-only cell says what it does not hold.
+        t.visit_faces_sized(
+            &Selection::All,
+            Order::Id,
+            |c| c.vertices.is_empty() && c.vkeys.is_empty() && c.volume.is_nan(),
+            |_| 0,
+            |empty| {
+                assert!(empty);
+                Ok(())
+            },
+        )
+        .unwrap();
+        let key = |n: &vorocosm::cells::stats::CellNumbers, c: &Cell| {
+            let (id, mut v) = face_digest(c);
+            v.extend([n.volume, n.area].map(f64::to_bits));
+            v.extend([n.faces, n.vertices, n.edges].map(u64::from));
+            (id, v)
+        };
+        let mut want = Vec::new();
+        t.visit_with_numbers(&Selection::All, Order::Id, key, |d| {
+            want.push(d);
+            Ok(())
+        })
+        .unwrap();
+        let mut got = Vec::new();
+        t.visit_faces_with_numbers_sized(&Selection::All, Order::Id, key, bytes, |d| {
+            got.push(d);
+            Ok(())
+        })
+        .unwrap();
+        assert!(got == want);
+    }
 }

@@ -303,6 +303,46 @@ impl<T: Send, M: Fn(&Cell) -> T + Sync> Produce for FullCells<M> {
     }
 }
 
+/// The [`Cell`] with its faces only (`ClipCell::finish_faces_into`), mapped by the visitor's
+/// function.
+struct FaceCells<M>(M);
+
+impl<T: Send, M: Fn(&Cell) -> T + Sync> Produce for FaceCells<M> {
+    type Out = T;
+    fn produce(&self, t: &Tessellation, pos: usize, s: &mut Scratch) -> Result<T> {
+        t.clip_at(pos, s)?;
+        s.cc.finish_faces_into(&mut s.fin, &mut s.cell, t.tag)?;
+        super::frame::cell_to_user(&t.frame, &mut s.cell);
+        Ok((self.0)(&s.cell))
+    }
+}
+
+/// The [`Cell`] with its faces only and the summary's numbers of the same clipping (see
+/// [`Tessellation::visit_faces_with_numbers_sized`]): a cell whose numbers need the finished
+/// cell (degenerate or ill-conditioned) is finished in full.
+struct NumberedFaceCells<M>(M);
+
+impl<T: Send, M: Fn(&CellNumbers, &Cell) -> T + Sync> Produce for NumberedFaceCells<M> {
+    type Out = T;
+    fn produce(&self, t: &Tessellation, pos: usize, s: &mut Scratch) -> Result<T> {
+        t.clip_at(pos, s)?;
+        let fast = t.clipped_numbers(s)?;
+        let n = match fast {
+            Some(n) => {
+                s.cc.finish_faces_into(&mut s.fin, &mut s.cell, t.tag)?;
+                super::frame::cell_to_user(&t.frame, &mut s.cell);
+                n
+            }
+            None => {
+                s.cc.finish_into(&mut s.fin, &mut s.cell, t.tag)?;
+                super::frame::cell_to_user(&t.frame, &mut s.cell);
+                CellNumbers::from(&s.cell)
+            }
+        };
+        Ok((self.0)(&n, &s.cell))
+    }
+}
+
 /// The full [`Cell`] with the summary's numbers of the same clipping (see
 /// [`Tessellation::visit_with_numbers`]), mapped by the visitor's function.
 struct NumberedCells<M>(M);
@@ -736,6 +776,35 @@ impl Tessellation {
     {
         let prod = Budgeted {
             prod: FullCells(map),
+            bytes,
+        };
+        self.run(sel, order, &prod, sink)
+    }
+
+    /// As [`Tessellation::visit_sized`], for visitors of the faces only (face tables): `map`
+    /// sees a cell whose faces (neighbours, shifts, areas, normals), face loops
+    /// (`face_start`, `face_verts`), surface area, edge count and wall flag are the full
+    /// cell's, bit for bit, while its vertices, keys and frames are empty and its volume and
+    /// centroid `NaN` (not computed: the finish skips them).
+    ///
+    /// # Errors
+    /// As [`Tessellation::visit`].
+    pub fn visit_faces_sized<T, M, B, S>(
+        &self,
+        sel: &Selection,
+        order: Order,
+        map: M,
+        bytes: B,
+        sink: S,
+    ) -> Result<()>
+    where
+        T: Send,
+        M: Fn(&Cell) -> T + Sync,
+        B: Fn(&T) -> usize + Sync,
+        S: FnMut(T) -> Result<()>,
+    {
+        let prod = Budgeted {
+            prod: FaceCells(map),
             bytes,
         };
         self.run(sel, order, &prod, sink)
@@ -1272,6 +1341,34 @@ impl Tessellation {
     {
         let prod = Budgeted {
             prod: NumberedCells(map),
+            bytes,
+        };
+        self.run(sel, order, &prod, sink)
+    }
+
+    /// [`Tessellation::visit_with_numbers_sized`] for visitors of the faces only: `map` sees the
+    /// numbers of [`Tessellation::visit_with_numbers`] and a cell as in
+    /// [`Tessellation::visit_faces_sized`] (a cell whose numbers come from its finished form —
+    /// a degenerate or ill-conditioned one — is finished in full; its faces are the same).
+    ///
+    /// # Errors
+    /// As [`Tessellation::visit_with_numbers`].
+    pub fn visit_faces_with_numbers_sized<T, M, B, S>(
+        &self,
+        sel: &Selection,
+        order: Order,
+        map: M,
+        bytes: B,
+        sink: S,
+    ) -> Result<()>
+    where
+        T: Send,
+        M: Fn(&CellNumbers, &Cell) -> T + Sync,
+        B: Fn(&T) -> usize + Sync,
+        S: FnMut(T) -> Result<()>,
+    {
+        let prod = Budgeted {
+            prod: NumberedFaceCells(map),
             bytes,
         };
         self.run(sel, order, &prod, sink)

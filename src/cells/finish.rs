@@ -272,15 +272,20 @@ pub(crate) fn vertex_key(own: PGen, pkey: &[PGen], t: [u16; 3]) -> (PKey, [i32; 
         pkey[t[2] as usize],
     ];
     let mut l: [u16; 4] = [u16::MAX, t[0], t[1], t[2]];
-    // Sorting network for four (the entries are distinct generators).
+    // Sorting network for four (the entries are distinct generators), each exchange by
+    // selects rather than a branch (the branch mispredicts: the order is data).
     for (i, j) in [(0, 1), (2, 3), (0, 2), (1, 3), (1, 2)] {
-        if k[j] < k[i] {
-            k.swap(i, j);
-            l.swap(i, j);
-        }
+        let (a, b, la, lb) = (k[i], k[j], l[i], l[j]);
+        let swap = b < a;
+        k[i] = if swap { b } else { a };
+        k[j] = if swap { a } else { b };
+        l[i] = if swap { lb } else { la };
+        l[j] = if swap { la } else { lb };
     }
-    // The smallest seed is the first entry with a non-negative id (there is one: the own seed).
-    let m = k.iter().position(|&e| e >= SEED_MIN).unwrap_or(0);
+    // The smallest seed is the first entry with a non-negative id (there is one: the own seed),
+    // i.e. the number of walls, which sort first.
+    let walls = k.iter().filter(|&&e| e < SEED_MIN).count();
+    let m = if walls < 4 { walls } else { 0 };
     let base = gen_shift(k[m]);
     if base != [0; 3] {
         let off = shift_offset(base);
@@ -392,11 +397,24 @@ pub(crate) fn face_loops(cc: &ClipCell, fs: &mut FinishScratch) -> Result<()> {
             fs.loop_verts.push(k);
             len += 1;
             let v = &cc.verts[k as usize];
-            let r = match v.t.iter().position(|&p| p as usize == x) {
-                Some(r) => r,
-                None => return Err(internal(cc, "broken face fan")),
+            // The first r with t[r] = x, by selects (a branch on it mispredicts).
+            let e = [
+                v.t[0] as usize == x,
+                v.t[1] as usize == x,
+                v.t[2] as usize == x,
+            ];
+            if !(e[0] | e[1] | e[2]) {
+                return Err(internal(cc, "broken face fan"));
+            }
+            // adj[(r + 2) % 3]: r = 0 → 2, r = 1 → 0, r = 2 → 1.
+            let next = if e[0] {
+                v.adj[2]
+            } else if e[1] {
+                v.adj[0]
+            } else {
+                v.adj[1]
             };
-            let j = v.adj[(r + 2) % 3] as usize;
+            let j = next as usize;
             if j >= nv {
                 return Err(internal(cc, "dangling vertex adjacency"));
             }
@@ -862,9 +880,9 @@ fn frame_offset(period: &Vec3, from: &GenKey, qa: &Vec3, to: &GenKey, qb: &Vec3)
     std::array::from_fn(|k| (qa[k] - qb[k]) + (from.1[k] - to.1[k]) as f64 * period[k])
 }
 
-/// The start of phase 6, shared by [`measures`] and [`skeleton`]: `cell`'s identity, its
-/// buffers emptied, and every output vertex's key group and frame.
-fn begin_cell(cc: &ClipCell, fs: &FinishScratch, cell: &mut Cell) {
+/// `cell`'s identity, its buffers emptied (the head of [`begin_cell`], and all of it for
+/// [`face_measures`]).
+fn clear_cell(cc: &ClipCell, cell: &mut Cell) {
     cell.id = cc.own;
     cell.seed = cc.p;
     cell.vertices.clear();
@@ -875,6 +893,12 @@ fn begin_cell(cc: &ClipCell, fs: &FinishScratch, cell: &mut Cell) {
     cell.face_start.clear();
     cell.face_verts.clear();
     cell.touches_wall = false;
+}
+
+/// The start of phase 6, shared by [`measures`] and [`skeleton`]: `cell`'s identity, its
+/// buffers emptied, and every output vertex's key group and frame.
+fn begin_cell(cc: &ClipCell, fs: &FinishScratch, cell: &mut Cell) {
+    clear_cell(cc, cell);
     cell.vkeys.reserve(fs.pverts.len());
     for x in &fs.pverts {
         cell.vkeys.push(x.key.unpack());
@@ -906,9 +930,36 @@ fn absolute_positions(cc: &ClipCell, fs: &FinishScratch, cell: &mut Cell) {
 /// # Errors
 /// As [`canonical_of`] (positions of merged vertices on a face).
 pub(crate) fn measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -> Result<()> {
-    begin_cell(cc, fs, cell);
+    measures_of::<true>(cc, fs, cell)
+}
+
+/// Phase 6 for visitors of the faces only (the face rows of `cells --faces`): fills `cell`'s
+/// faces — neighbours, shifts, areas, normals — and their loops, its surface area, edge count
+/// and wall flag as [`measures`] does, bit for bit (the same code), but leaves the vertices,
+/// keys and frames empty and the volume and centroid `NaN` (they are not computed).
+///
+/// # Errors
+/// As [`measures`].
+pub(crate) fn face_measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -> Result<()> {
+    measures_of::<false>(cc, fs, cell)
+}
+
+/// [`measures`] (`FULL`) or [`face_measures`]: the faces' areas and normals by the same
+/// operations either way.
+#[inline(always)]
+fn measures_of<const FULL: bool>(
+    cc: &ClipCell,
+    fs: &mut FinishScratch,
+    cell: &mut Cell,
+) -> Result<()> {
+    if FULL {
+        begin_cell(cc, fs, cell);
+    } else {
+        clear_cell(cc, cell);
+    }
     let own_key: GenKey = (cc.own as i64, [0; 3]);
-    // Cell-relative positions (for the volume and centroid).
+    // Cell-relative positions (for the volume and centroid, and the areas of the faces in the
+    // cell's own frame).
     fs.rel.clear();
     for c in &fs.canon {
         fs.rel.push(add(
@@ -923,14 +974,16 @@ pub(crate) fn measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -
         let x = fs.face_plane[fi] as usize;
         let (a, b) = (fs.face_start[fi] as usize, fs.face_start[fi + 1] as usize);
         let ids = &fs.face_verts[a..b];
-        // Tetrahedra (seed, v0, vk, vk+1).
-        let p0 = fs.rel[ids[0] as usize];
-        for k in 1..ids.len() - 1 {
-            let (pk, pk1) = (fs.rel[ids[k] as usize], fs.rel[ids[k + 1] as usize]);
-            let t6 = dot(&p0, &cross(&pk, &pk1));
-            vol += t6;
-            let s = add(&add(&p0, &pk), &pk1);
-            cen = add(&cen, &scale(&s, t6));
+        if FULL {
+            // Tetrahedra (seed, v0, vk, vk+1).
+            let p0 = fs.rel[ids[0] as usize];
+            for k in 1..ids.len() - 1 {
+                let (pk, pk1) = (fs.rel[ids[k] as usize], fs.rel[ids[k + 1] as usize]);
+                let t6 = dot(&p0, &cross(&pk, &pk1));
+                vol += t6;
+                let s = add(&add(&p0, &pk), &pk1);
+                cen = add(&cen, &scale(&s, t6));
+            }
         }
         let pl = &cc.planes[x];
         let (neighbor, shift) = gen_key(pl.gen);
@@ -949,10 +1002,12 @@ pub(crate) fn measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -
             // cell's seed is the frame, else backwards).
             let n = ids.len();
             let mut s0 = 0usize;
+            let mut best = &fs.pverts[ids[0] as usize].key;
             for j in 1..n {
-                if fs.pverts[ids[j] as usize].key < fs.pverts[ids[s0] as usize].key {
-                    s0 = j;
-                }
+                let k = &fs.pverts[ids[j] as usize].key;
+                let lt = key_lt(k, best);
+                s0 = if lt { j } else { s0 };
+                best = if lt { k } else { best };
             }
             if own_is_frame {
                 // In the cell's own frame the positions are `rel` (the same expression).
@@ -1022,17 +1077,34 @@ pub(crate) fn measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -
             &mut halfedges,
         );
     }
-    cell.volume = vol / 6.0;
-    // Centroid of the tetrahedra: Σ (v0+vk+vk+1)/4 · 6V_t / (6V) (the seed is the origin).
-    cell.centroid = if vol != 0.0 {
-        add(&cc.p, &scale(&cen, 1.0 / (4.0 * vol)))
-    } else {
-        cc.p
-    };
     cell.area = area;
     cell.n_edges = halfedges / 2;
-    absolute_positions(cc, fs, cell);
+    if FULL {
+        cell.volume = vol / 6.0;
+        // Centroid of the tetrahedra: Σ (v0+vk+vk+1)/4 · 6V_t / (6V) (the seed is the origin).
+        cell.centroid = if vol != 0.0 {
+            add(&cc.p, &scale(&cen, 1.0 / (4.0 * vol)))
+        } else {
+            cc.p
+        };
+        absolute_positions(cc, fs, cell);
+    } else {
+        cell.volume = f64::NAN;
+        cell.centroid = [f64::NAN; 3];
+    }
     Ok(())
+}
+
+/// `a < b` (the keys' order) without branches: the lexicographic comparison of the four
+/// packed generators as one boolean expression (in [`measures`]' search of a face's smallest
+/// key, a branch per comparison mispredicts).
+#[inline(always)]
+fn key_lt(a: &PKey, b: &PKey) -> bool {
+    let (a, b) = (&a.0, &b.0);
+    (a[0] < b[0])
+        | ((a[0] == b[0])
+            & ((a[1] < b[1])
+                | ((a[1] == b[1]) & ((a[2] < b[2]) | ((a[2] == b[2]) & (a[3] < b[3]))))))
 }
 
 /// [`polygon_area_vector`] of the `n` points `pt(0), …, pt(n − 1)`, each point evaluated
@@ -1165,6 +1237,23 @@ impl ClipCell {
     ) -> Result<()> {
         self.topology_and_positions(fs, tess)?;
         measures(self, fs, cell)
+    }
+
+    /// [`ClipCell::finish_into`] with the faces only (see [`face_measures`]): the output
+    /// cell's faces (areas, normals, loops), surface area and edge count, identical to the full
+    /// cell's; no vertices or keys, volume and centroid `NaN`. `tess` as in
+    /// [`ClipCell::finish_into`].
+    ///
+    /// # Errors
+    /// As [`ClipCell::finish_into`].
+    pub(crate) fn finish_faces_into(
+        &mut self,
+        fs: &mut FinishScratch,
+        cell: &mut Cell,
+        tess: u64,
+    ) -> Result<()> {
+        self.topology_and_positions(fs, tess)?;
+        face_measures(self, fs, cell)
     }
 
     /// [`ClipCell::finish_into`] with fresh buffers (tests).
@@ -1472,6 +1561,20 @@ mod tests {
             assert_eq!(key.unpack(), VertexKey(std::array::from_fn(|i| e[i].0)));
             assert_eq!(base, b);
             assert_eq!(loc, std::array::from_fn(|i| e[i].1));
+        }
+    }
+
+    /// The branch-free comparison of `measures` is the keys' order, on keys sharing prefixes
+    /// of every length (as the keys of one face do).
+    #[test]
+    fn branch_free_key_order_is_the_key_order() {
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        for _ in 0..20_000 {
+            let mut g = || xorshift(&mut x) % 3;
+            let a = PKey([g(), g(), g(), g()]);
+            let b = PKey([g(), g(), g(), g()]);
+            assert_eq!(key_lt(&a, &b), a < b, "{a:?} {b:?}");
+            assert!(!key_lt(&a, &a));
         }
     }
 

@@ -152,7 +152,7 @@ pub fn run(a: CellsArgs) -> anyhow::Result<()> {
                 // map), written in id order (in the sink).
                 let cproto = cw.as_ref().map(|w| w.encoder());
                 let fproto = fw.as_ref().map(|w| w.encoder());
-                t.visit_with_numbers_sized(
+                t.visit_faces_with_numbers_sized(
                     &Selection::All,
                     Order::Id,
                     |n, c| {
@@ -186,7 +186,7 @@ pub fn run(a: CellsArgs) -> anyhow::Result<()> {
             } else if let Some(w) = fw.as_mut() {
                 // The faces table alone: no numbers needed.
                 let fproto = w.encoder();
-                t.visit_sized(
+                t.visit_faces_sized(
                     &Selection::All,
                     Order::Id,
                     |c| {

@@ -38,7 +38,7 @@
 //! # std::fs::remove_file(&path).unwrap();
 //! ```
 
-use super::table::{push_f64, push_i64, Column, Dtype, Metadata, RowEncoder};
+use super::table::{put_f64, put_i64, Column, Dtype, Metadata, RowEncoder};
 use crate::cells::stats::CellNumbers;
 use crate::cells::Cell;
 use crate::geom::Vec3;
@@ -144,27 +144,34 @@ const FACE_DTYPES: [Dtype; 7] = [
     Dtype::F64,
 ];
 
+/// The longest text face row: two `i64` (20 bytes each), a `u32` (10), four floats (24 each),
+/// six delimiters and the line end.
+const FACE_ROW_MAX: usize = 2 * 20 + 10 + 4 * 24 + 7;
+
 /// Encodes the face rows of `c` (ids as in [`encode_cell`]; walls stay −1 … −6).
 pub fn encode_faces(enc: &mut RowEncoder, c: &Cell, ids: Option<&[i64]>) {
     let me = id_of(ids, c.id);
     let neighbor = |nb: i64| neighbor_id(ids, nb);
     // Text tables: the rows written straight into the encoder's buffer, the same bytes as the
     // per-value path below (which checks each value's column).
+    // Each row is assembled in a fixed array (the cell's id formatted once) and appended whole.
     let text = enc.text_rows(&FACE_DTYPES, c.faces.len() as u64, |d, buf| {
         buf.reserve(c.faces.len() * 128);
+        let mut row = [0u8; FACE_ROW_MAX];
+        let head = put_i64(&mut row, 0, me);
+        row[head] = d;
         for (i, f) in c.faces.iter().enumerate() {
-            push_i64(buf, me);
-            buf.push(d);
-            push_i64(buf, neighbor(f.neighbor));
-            buf.push(d);
-            push_f64(buf, f.area);
-            buf.push(d);
-            push_i64(buf, i64::from(count(c.face_vertices(i).len())));
+            let mut at = put_i64(&mut row, head + 1, neighbor(f.neighbor));
+            row[at] = d;
+            at = put_f64(&mut row, at + 1, f.area);
+            row[at] = d;
+            at = put_i64(&mut row, at + 1, i64::from(count(c.face_vertices(i).len())));
             for x in f.normal {
-                buf.push(d);
-                push_f64(buf, x);
+                row[at] = d;
+                at = put_f64(&mut row, at + 1, x);
             }
-            buf.push(b'\n');
+            row[at] = b'\n';
+            buf.extend_from_slice(&row[..at + 1]);
         }
     });
     if !text {
@@ -238,6 +245,9 @@ mod tests {
             f64::NEG_INFINITY,
             f64::MIN_POSITIVE,
             0.577_350_269_189_625_8,
+            // The longest forms (24 bytes).
+            -f64::MIN_POSITIVE,
+            -f64::MAX,
         ];
         let mut c = Cell {
             id: 7,
@@ -255,7 +265,11 @@ mod tests {
             c.face_verts.extend(std::iter::repeat_n(0, 3 + i));
             c.face_start.push(c.face_verts.len() as u32);
         }
-        let ids: Vec<i64> = (0..10).map(|k| 1000 + k).collect();
+        let mut ids: Vec<i64> = (0..10).map(|k| 1000 + k).collect();
+        // The longest integers (20 bytes), as the cell's id and as neighbours.
+        ids[7] = i64::MIN;
+        ids[3] = i64::MIN + 1;
+        ids[4] = i64::MAX;
         for ids in [None, Some(&ids[..])] {
             for delim in [b',', b' '] {
                 let cols = face_columns(&Metadata::default());

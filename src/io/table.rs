@@ -615,6 +615,29 @@ pub fn float_token(x: f64) -> String {
     }
 }
 
+/// Writes [`push_f64`]'s bytes of `x` into `row` at `at`; returns the end. `row` must have 24
+/// bytes from `at` (the longest shortest round-trip form).
+#[inline(always)]
+pub(crate) fn put_f64(row: &mut [u8], at: usize, x: f64) -> usize {
+    let mut b = zmij::Buffer::new();
+    let s = b.format(x).as_bytes();
+    let s = s.strip_suffix(b".0").unwrap_or(s);
+    let end = at + s.len();
+    row[at..end].copy_from_slice(s);
+    end
+}
+
+/// Writes [`push_i64`]'s bytes of `x` into `row` at `at`; returns the end. `row` must have 20
+/// bytes from `at`.
+#[inline(always)]
+pub(crate) fn put_i64(row: &mut [u8], at: usize, x: i64) -> usize {
+    let mut b = itoa::Buffer::new();
+    let s = b.format(x).as_bytes();
+    let end = at + s.len();
+    row[at..end].copy_from_slice(s);
+    end
+}
+
 pub(crate) fn push_i64(buf: &mut Vec<u8>, x: i64) {
     let mut b = itoa::Buffer::new();
     buf.extend_from_slice(b.format(x).as_bytes());
