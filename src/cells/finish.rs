@@ -272,20 +272,15 @@ pub(crate) fn vertex_key(own: PGen, pkey: &[PGen], t: [u16; 3]) -> (PKey, [i32; 
         pkey[t[2] as usize],
     ];
     let mut l: [u16; 4] = [u16::MAX, t[0], t[1], t[2]];
-    // Sorting network for four (the entries are distinct generators), each exchange by
-    // selects rather than a branch (the branch mispredicts: the order is data).
+    // Sorting network for four (the entries are distinct generators).
     for (i, j) in [(0, 1), (2, 3), (0, 2), (1, 3), (1, 2)] {
-        let (a, b, la, lb) = (k[i], k[j], l[i], l[j]);
-        let swap = b < a;
-        k[i] = if swap { b } else { a };
-        k[j] = if swap { a } else { b };
-        l[i] = if swap { lb } else { la };
-        l[j] = if swap { la } else { lb };
+        if k[j] < k[i] {
+            k.swap(i, j);
+            l.swap(i, j);
+        }
     }
-    // The smallest seed is the first entry with a non-negative id (there is one: the own seed),
-    // i.e. the number of walls, which sort first.
-    let walls = k.iter().filter(|&&e| e < SEED_MIN).count();
-    let m = if walls < 4 { walls } else { 0 };
+    // The smallest seed is the first entry with a non-negative id (there is one: the own seed).
+    let m = k.iter().position(|&e| e >= SEED_MIN).unwrap_or(0);
     let base = gen_shift(k[m]);
     if base != [0; 3] {
         let off = shift_offset(base);
@@ -397,24 +392,11 @@ pub(crate) fn face_loops(cc: &ClipCell, fs: &mut FinishScratch) -> Result<()> {
             fs.loop_verts.push(k);
             len += 1;
             let v = &cc.verts[k as usize];
-            // The first r with t[r] = x, by selects (a branch on it mispredicts).
-            let e = [
-                v.t[0] as usize == x,
-                v.t[1] as usize == x,
-                v.t[2] as usize == x,
-            ];
-            if !(e[0] | e[1] | e[2]) {
-                return Err(internal(cc, "broken face fan"));
-            }
-            // adj[(r + 2) % 3]: r = 0 → 2, r = 1 → 0, r = 2 → 1.
-            let next = if e[0] {
-                v.adj[2]
-            } else if e[1] {
-                v.adj[0]
-            } else {
-                v.adj[1]
+            let r = match v.t.iter().position(|&p| p as usize == x) {
+                Some(r) => r,
+                None => return Err(internal(cc, "broken face fan")),
             };
-            let j = next as usize;
+            let j = v.adj[(r + 2) % 3] as usize;
             if j >= nv {
                 return Err(internal(cc, "dangling vertex adjacency"));
             }
