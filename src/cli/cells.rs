@@ -4,11 +4,14 @@ use super::common::{self, SeedDomainArgs};
 use super::output;
 use super::progress::Progress;
 use anyhow::bail;
+use rayon::prelude::*;
 use std::path::PathBuf;
 use std::time::Instant;
 use vorocosm::cells::stats::CellStats;
 use vorocosm::cells::{Order, Selection, Tessellation};
-use vorocosm::io::cell_table::{cell_columns, encode_cell_numbers, encode_faces, face_columns};
+use vorocosm::io::cell_table::{
+    cell_columns, encode_cell_numbers, encode_face_rows, face_columns, push_face_rows, FaceRow,
+};
 use vorocosm::io::table::{RowEncoder, TableFormat, TableWriter};
 
 const EXAMPLES: &str = "\
@@ -82,6 +85,62 @@ fn encoder_bytes(e: &RowEncoder) -> usize {
     (2 * e.len()).max(rows.saturating_mul(128)).max(512)
 }
 
+/// Cells per batch of face rows encoded in parallel by [`FaceBatch`].
+const FACE_BATCH: usize = 1024;
+/// Cells per encoder (one parallel task) in a batch.
+const FACE_BATCH_TASK: usize = 64;
+
+/// The face rows of cells in the visit order, encoded [`FACE_BATCH`] cells at a time in
+/// parallel and written in order: the encoding runs apart from the clipping and the finish (on
+/// `S` they share the caches badly: the clipping's cache misses rise ~10× next to the finish
+/// and the encoder), and a window holds the binary rows (48 bytes a face) instead of ~92
+/// bytes of text.
+struct FaceBatch<'a> {
+    proto: RowEncoder,
+    ids: Option<&'a [i64]>,
+    cells: Vec<(u32, Vec<FaceRow>)>,
+}
+
+impl<'a> FaceBatch<'a> {
+    fn new(proto: RowEncoder, ids: Option<&'a [i64]>) -> Self {
+        FaceBatch {
+            proto,
+            ids,
+            cells: Vec::with_capacity(FACE_BATCH),
+        }
+    }
+
+    /// Adds the next cell's rows; a full batch is encoded and written.
+    fn push(&mut self, w: &mut TableWriter, rows: (u32, Vec<FaceRow>)) -> vorocosm::Result<()> {
+        self.cells.push(rows);
+        if self.cells.len() >= FACE_BATCH {
+            self.flush(w)?;
+        }
+        Ok(())
+    }
+
+    /// Encodes and writes the pending rows, in order.
+    fn flush(&mut self, w: &mut TableWriter) -> vorocosm::Result<()> {
+        let (proto, ids) = (&self.proto, self.ids);
+        let encoded: Vec<RowEncoder> = self
+            .cells
+            .par_chunks(FACE_BATCH_TASK)
+            .map(|chunk| {
+                let mut e = proto.clone();
+                for (id, rows) in chunk {
+                    encode_face_rows(&mut e, *id, rows, ids);
+                }
+                e
+            })
+            .collect();
+        self.cells.clear();
+        for mut e in encoded {
+            w.write_encoded(&mut e)?;
+        }
+        Ok(())
+    }
+}
+
 /// Runs the sub-command.
 pub fn run(a: CellsArgs) -> anyhow::Result<()> {
     output::check_run_outputs(
@@ -146,60 +205,49 @@ pub fn run(a: CellsArgs) -> anyhow::Result<()> {
                     encode_cell_numbers(w.row()?, id, seed, n, ids);
                     Ok(())
                 })?;
-            } else if cw.is_some() || a.summary {
-                // Faces with the cells table or the summary: the full cell and the same numbers
-                // as without --faces, from one clipping. Rows are encoded in parallel (in the
-                // map), written in id order (in the sink).
+            } else if let Some(fwr) = fw.as_mut() {
+                // Faces, alone or with the cells table or the summary: the finish keeps each
+                // cell's face rows in binary form (48 bytes a face), the sink encodes them in
+                // parallel batches and writes them in id order. With the cells table or the
+                // summary the numbers are the summary's, from the same clipping.
+                let numbers = cw.is_some() || a.summary;
                 let cproto = cw.as_ref().map(|w| w.encoder());
-                let fproto = fw.as_ref().map(|w| w.encoder());
-                t.visit_faces_with_numbers_sized(
-                    &Selection::All,
-                    Order::Id,
-                    |n, c| {
-                        let ce = cproto.as_ref().map(|p| {
-                            let mut e = p.clone();
-                            encode_cell_numbers(&mut e, c.id, &c.seed, n, ids);
-                            e
-                        });
-                        let fe = fproto.as_ref().map(|p| {
-                            let mut e = p.clone();
-                            encode_faces(&mut e, c, ids);
-                            e
-                        });
-                        (*n, ce, fe)
-                    },
-                    |(_, ce, fe)| {
-                        ce.as_ref().map_or(0, encoder_bytes) + fe.as_ref().map_or(0, encoder_bytes)
-                    },
-                    |(n, ce, fe)| {
-                        stats.add(&n);
+                let mut batch = FaceBatch::new(fwr.encoder(), ids);
+                let rows_of = |c: &vorocosm::cells::Cell| {
+                    let mut v = Vec::with_capacity(c.faces.len());
+                    push_face_rows(&mut v, c);
+                    (c.id, v)
+                };
+                let rows_bytes = |r: &(u32, Vec<FaceRow>)| r.1.capacity() * size_of::<FaceRow>();
+                if numbers {
+                    t.visit_faces_with_numbers_sized(
+                        &Selection::All,
+                        Order::Id,
+                        |n, c| {
+                            let ce = cproto.as_ref().map(|p| {
+                                let mut e = p.clone();
+                                encode_cell_numbers(&mut e, c.id, &c.seed, n, ids);
+                                e
+                            });
+                            (*n, ce, rows_of(c))
+                        },
+                        |(_, ce, r)| ce.as_ref().map_or(0, encoder_bytes) + rows_bytes(r),
+                        |(n, ce, r)| {
+                            stats.add(&n);
+                            progress.inc(1);
+                            if let (Some(w), Some(mut e)) = (cw.as_mut(), ce) {
+                                w.write_encoded(&mut e)?;
+                            }
+                            batch.push(fwr, r)
+                        },
+                    )?;
+                } else {
+                    t.visit_faces_sized(&Selection::All, Order::Id, rows_of, rows_bytes, |r| {
                         progress.inc(1);
-                        if let (Some(w), Some(mut e)) = (cw.as_mut(), ce) {
-                            w.write_encoded(&mut e)?;
-                        }
-                        if let (Some(w), Some(mut e)) = (fw.as_mut(), fe) {
-                            w.write_encoded(&mut e)?;
-                        }
-                        Ok(())
-                    },
-                )?;
-            } else if let Some(w) = fw.as_mut() {
-                // The faces table alone: no numbers needed.
-                let fproto = w.encoder();
-                t.visit_faces_sized(
-                    &Selection::All,
-                    Order::Id,
-                    |c| {
-                        let mut e = fproto.clone();
-                        encode_faces(&mut e, c, ids);
-                        e
-                    },
-                    encoder_bytes,
-                    |mut e| {
-                        progress.inc(1);
-                        w.write_encoded(&mut e)
-                    },
-                )?;
+                        batch.push(fwr, r)
+                    })?;
+                }
+                batch.flush(fwr)?;
             }
             progress.phase("writing the tables", None);
             output::finish_tables(cw.into_iter().chain(fw).collect())?;

@@ -148,24 +148,73 @@ const FACE_DTYPES: [Dtype; 7] = [
 /// six delimiters and the line end.
 const FACE_ROW_MAX: usize = 2 * 20 + 10 + 4 * 24 + 7;
 
+/// One row of the faces table before encoding: the values [`encode_faces`] writes for a face,
+/// the neighbour as in the cell (a seed, or a wall −1 … −6; not yet mapped to the input's ids).
+/// Compact (48 bytes), for visitors that encode their rows later than they finish the cell
+/// (`vorocosm cells --faces` encodes windows of cells in parallel batches).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FaceRow {
+    /// Neighbour seed, or wall −1 … −6.
+    pub neighbor: i64,
+    /// Face area.
+    pub area: f64,
+    /// Number of vertices of the face.
+    pub vertices: u32,
+    /// Outward unit normal.
+    pub normal: Vec3,
+}
+
+/// The face rows of `c`, appended to `out`.
+pub fn push_face_rows(out: &mut Vec<FaceRow>, c: &Cell) {
+    out.extend(c.faces.iter().enumerate().map(|(i, f)| FaceRow {
+        neighbor: f.neighbor,
+        area: f.area,
+        vertices: count(c.face_vertices(i).len()),
+        normal: f.normal,
+    }));
+}
+
 /// Encodes the face rows of `c` (ids as in [`encode_cell`]; walls stay −1 … −6).
 pub fn encode_faces(enc: &mut RowEncoder, c: &Cell, ids: Option<&[i64]>) {
-    let me = id_of(ids, c.id);
-    let neighbor = |nb: i64| neighbor_id(ids, nb);
+    encode_rows_by(enc, c.id, c.faces.len(), ids, |i| FaceRow {
+        neighbor: c.faces[i].neighbor,
+        area: c.faces[i].area,
+        vertices: count(c.face_vertices(i).len()),
+        normal: c.faces[i].normal,
+    });
+}
+
+/// Encodes `rows`, the face rows of the cell of seed `id` ([`push_face_rows`]): the bytes of
+/// [`encode_faces`] on that cell.
+pub fn encode_face_rows(enc: &mut RowEncoder, id: u32, rows: &[FaceRow], ids: Option<&[i64]>) {
+    encode_rows_by(enc, id, rows.len(), ids, |i| rows[i]);
+}
+
+/// The `n` face rows `row(0..n)` of the cell of seed `id`, encoded.
+#[inline(always)]
+fn encode_rows_by(
+    enc: &mut RowEncoder,
+    id: u32,
+    n: usize,
+    ids: Option<&[i64]>,
+    row_of: impl Fn(usize) -> FaceRow,
+) {
+    let me = id_of(ids, id);
     // Text tables: the rows written straight into the encoder's buffer, the same bytes as the
-    // per-value path below (which checks each value's column).
-    // Each row is assembled in a fixed array (the cell's id formatted once) and appended whole.
-    let text = enc.text_rows(&FACE_DTYPES, c.faces.len() as u64, |d, buf| {
-        buf.reserve(c.faces.len() * 128);
+    // per-value path below (which checks each value's column). Each row is assembled in a
+    // fixed array (the cell's id formatted once) and appended whole.
+    let text = enc.text_rows(&FACE_DTYPES, n as u64, |d, buf| {
+        buf.reserve(n * 128);
         let mut row = [0u8; FACE_ROW_MAX];
         let head = put_i64(&mut row, 0, me);
         row[head] = d;
-        for (i, f) in c.faces.iter().enumerate() {
-            let mut at = put_i64(&mut row, head + 1, neighbor(f.neighbor));
+        for i in 0..n {
+            let f = row_of(i);
+            let mut at = put_i64(&mut row, head + 1, neighbor_id(ids, f.neighbor));
             row[at] = d;
             at = put_f64(&mut row, at + 1, f.area);
             row[at] = d;
-            at = put_i64(&mut row, at + 1, i64::from(count(c.face_vertices(i).len())));
+            at = put_i64(&mut row, at + 1, i64::from(f.vertices));
             for x in f.normal {
                 row[at] = d;
                 at = put_f64(&mut row, at + 1, x);
@@ -175,7 +224,17 @@ pub fn encode_faces(enc: &mut RowEncoder, c: &Cell, ids: Option<&[i64]>) {
         }
     });
     if !text {
-        encode_faces_by_value(enc, c, ids);
+        for i in 0..n {
+            let f = row_of(i);
+            enc.i64(me)
+                .i64(neighbor_id(ids, f.neighbor))
+                .f64(f.area)
+                .u32(f.vertices)
+                .f64(f.normal[0])
+                .f64(f.normal[1])
+                .f64(f.normal[2])
+                .end_row();
+        }
     }
 }
 
@@ -187,7 +246,9 @@ fn neighbor_id(ids: Option<&[i64]>, nb: i64) -> i64 {
     }
 }
 
-/// [`encode_faces`]'s per-value path (every encoder; each value checked against its column).
+/// [`encode_faces`]'s per-value path (every encoder; each value checked against its column),
+/// written out: the reference of the unit tests.
+#[cfg(test)]
 fn encode_faces_by_value(enc: &mut RowEncoder, c: &Cell, ids: Option<&[i64]>) {
     let me = id_of(ids, c.id);
     for (i, f) in c.faces.iter().enumerate() {
@@ -286,6 +347,13 @@ mod tests {
                     String::from_utf8_lossy(slow.bytes())
                 );
                 assert_eq!(fast.rows(), slow.rows());
+                // The rows kept for later encoding give the same bytes.
+                let mut rows = Vec::new();
+                push_face_rows(&mut rows, &c);
+                let mut later = RowEncoder::standalone_text(&cols, delim);
+                encode_face_rows(&mut later, c.id, &rows, ids);
+                assert_eq!(later.bytes(), fast.bytes());
+                assert_eq!(later.rows(), fast.rows());
             }
         }
     }
