@@ -985,8 +985,8 @@ fn measures_of<const FULL: bool>(
             let n = ids.len();
             let mut s0 = 0usize;
             let mut best = &fs.pverts[ids[0] as usize].key;
-            for j in 1..n {
-                let k = &fs.pverts[ids[j] as usize].key;
+            for (j, &v) in ids.iter().enumerate().skip(1) {
+                let k = &fs.pverts[v as usize].key;
                 let lt = key_lt(k, best);
                 s0 = if lt { j } else { s0 };
                 best = if lt { k } else { best };
