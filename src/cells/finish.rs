@@ -862,9 +862,9 @@ fn frame_offset(period: &Vec3, from: &GenKey, qa: &Vec3, to: &GenKey, qb: &Vec3)
     std::array::from_fn(|k| (qa[k] - qb[k]) + (from.1[k] - to.1[k]) as f64 * period[k])
 }
 
-/// The start of phase 6, shared by [`measures`] and [`skeleton`]: `cell`'s identity, its
-/// buffers emptied, and every output vertex's key group and frame.
-fn begin_cell(cc: &ClipCell, fs: &FinishScratch, cell: &mut Cell) {
+/// `cell`'s identity, its buffers emptied (the head of [`begin_cell`], and all of it for
+/// [`face_measures`]).
+fn clear_cell(cc: &ClipCell, cell: &mut Cell) {
     cell.id = cc.own;
     cell.seed = cc.p;
     cell.vertices.clear();
@@ -875,6 +875,12 @@ fn begin_cell(cc: &ClipCell, fs: &FinishScratch, cell: &mut Cell) {
     cell.face_start.clear();
     cell.face_verts.clear();
     cell.touches_wall = false;
+}
+
+/// The start of phase 6, shared by [`measures`] and [`skeleton`]: `cell`'s identity, its
+/// buffers emptied, and every output vertex's key group and frame.
+fn begin_cell(cc: &ClipCell, fs: &FinishScratch, cell: &mut Cell) {
+    clear_cell(cc, cell);
     cell.vkeys.reserve(fs.pverts.len());
     for x in &fs.pverts {
         cell.vkeys.push(x.key.unpack());
@@ -906,9 +912,36 @@ fn absolute_positions(cc: &ClipCell, fs: &FinishScratch, cell: &mut Cell) {
 /// # Errors
 /// As [`canonical_of`] (positions of merged vertices on a face).
 pub(crate) fn measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -> Result<()> {
-    begin_cell(cc, fs, cell);
+    measures_of::<true>(cc, fs, cell)
+}
+
+/// Phase 6 for visitors of the faces only (the face rows of `cells --faces`): fills `cell`'s
+/// faces — neighbours, shifts, areas, normals — and their loops, its surface area, edge count
+/// and wall flag as [`measures`] does, bit for bit (the same code), but leaves the vertices,
+/// keys and frames empty and the volume and centroid `NaN` (they are not computed).
+///
+/// # Errors
+/// As [`measures`].
+pub(crate) fn face_measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -> Result<()> {
+    measures_of::<false>(cc, fs, cell)
+}
+
+/// [`measures`] (`FULL`) or [`face_measures`]: the faces' areas and normals by the same
+/// operations either way.
+#[inline(always)]
+fn measures_of<const FULL: bool>(
+    cc: &ClipCell,
+    fs: &mut FinishScratch,
+    cell: &mut Cell,
+) -> Result<()> {
+    if FULL {
+        begin_cell(cc, fs, cell);
+    } else {
+        clear_cell(cc, cell);
+    }
     let own_key: GenKey = (cc.own as i64, [0; 3]);
-    // Cell-relative positions (for the volume and centroid).
+    // Cell-relative positions (for the volume and centroid, and the areas of the faces in the
+    // cell's own frame).
     fs.rel.clear();
     for c in &fs.canon {
         fs.rel.push(add(
@@ -923,14 +956,16 @@ pub(crate) fn measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -
         let x = fs.face_plane[fi] as usize;
         let (a, b) = (fs.face_start[fi] as usize, fs.face_start[fi + 1] as usize);
         let ids = &fs.face_verts[a..b];
-        // Tetrahedra (seed, v0, vk, vk+1).
-        let p0 = fs.rel[ids[0] as usize];
-        for k in 1..ids.len() - 1 {
-            let (pk, pk1) = (fs.rel[ids[k] as usize], fs.rel[ids[k + 1] as usize]);
-            let t6 = dot(&p0, &cross(&pk, &pk1));
-            vol += t6;
-            let s = add(&add(&p0, &pk), &pk1);
-            cen = add(&cen, &scale(&s, t6));
+        if FULL {
+            // Tetrahedra (seed, v0, vk, vk+1).
+            let p0 = fs.rel[ids[0] as usize];
+            for k in 1..ids.len() - 1 {
+                let (pk, pk1) = (fs.rel[ids[k] as usize], fs.rel[ids[k + 1] as usize]);
+                let t6 = dot(&p0, &cross(&pk, &pk1));
+                vol += t6;
+                let s = add(&add(&p0, &pk), &pk1);
+                cen = add(&cen, &scale(&s, t6));
+            }
         }
         let pl = &cc.planes[x];
         let (neighbor, shift) = gen_key(pl.gen);
@@ -949,10 +984,12 @@ pub(crate) fn measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -
             // cell's seed is the frame, else backwards).
             let n = ids.len();
             let mut s0 = 0usize;
-            for j in 1..n {
-                if fs.pverts[ids[j] as usize].key < fs.pverts[ids[s0] as usize].key {
-                    s0 = j;
-                }
+            let mut best = &fs.pverts[ids[0] as usize].key;
+            for (j, &v) in ids.iter().enumerate().skip(1) {
+                let k = &fs.pverts[v as usize].key;
+                let lt = key_lt(k, best);
+                s0 = if lt { j } else { s0 };
+                best = if lt { k } else { best };
             }
             if own_is_frame {
                 // In the cell's own frame the positions are `rel` (the same expression).
@@ -1022,17 +1059,34 @@ pub(crate) fn measures(cc: &ClipCell, fs: &mut FinishScratch, cell: &mut Cell) -
             &mut halfedges,
         );
     }
-    cell.volume = vol / 6.0;
-    // Centroid of the tetrahedra: Σ (v0+vk+vk+1)/4 · 6V_t / (6V) (the seed is the origin).
-    cell.centroid = if vol != 0.0 {
-        add(&cc.p, &scale(&cen, 1.0 / (4.0 * vol)))
-    } else {
-        cc.p
-    };
     cell.area = area;
     cell.n_edges = halfedges / 2;
-    absolute_positions(cc, fs, cell);
+    if FULL {
+        cell.volume = vol / 6.0;
+        // Centroid of the tetrahedra: Σ (v0+vk+vk+1)/4 · 6V_t / (6V) (the seed is the origin).
+        cell.centroid = if vol != 0.0 {
+            add(&cc.p, &scale(&cen, 1.0 / (4.0 * vol)))
+        } else {
+            cc.p
+        };
+        absolute_positions(cc, fs, cell);
+    } else {
+        cell.volume = f64::NAN;
+        cell.centroid = [f64::NAN; 3];
+    }
     Ok(())
+}
+
+/// `a < b` (the keys' order) without branches: the lexicographic comparison of the four
+/// packed generators as one boolean expression (in [`measures`]' search of a face's smallest
+/// key, a branch per comparison mispredicts).
+#[inline(always)]
+fn key_lt(a: &PKey, b: &PKey) -> bool {
+    let (a, b) = (&a.0, &b.0);
+    (a[0] < b[0])
+        | ((a[0] == b[0])
+            & ((a[1] < b[1])
+                | ((a[1] == b[1]) & ((a[2] < b[2]) | ((a[2] == b[2]) & (a[3] < b[3]))))))
 }
 
 /// [`polygon_area_vector`] of the `n` points `pt(0), …, pt(n − 1)`, each point evaluated
@@ -1165,6 +1219,23 @@ impl ClipCell {
     ) -> Result<()> {
         self.topology_and_positions(fs, tess)?;
         measures(self, fs, cell)
+    }
+
+    /// [`ClipCell::finish_into`] with the faces only (see [`face_measures`]): the output
+    /// cell's faces (areas, normals, loops), surface area and edge count, identical to the full
+    /// cell's; no vertices or keys, volume and centroid `NaN`. `tess` as in
+    /// [`ClipCell::finish_into`].
+    ///
+    /// # Errors
+    /// As [`ClipCell::finish_into`].
+    pub(crate) fn finish_faces_into(
+        &mut self,
+        fs: &mut FinishScratch,
+        cell: &mut Cell,
+        tess: u64,
+    ) -> Result<()> {
+        self.topology_and_positions(fs, tess)?;
+        face_measures(self, fs, cell)
     }
 
     /// [`ClipCell::finish_into`] with fresh buffers (tests).
@@ -1472,6 +1543,20 @@ mod tests {
             assert_eq!(key.unpack(), VertexKey(std::array::from_fn(|i| e[i].0)));
             assert_eq!(base, b);
             assert_eq!(loc, std::array::from_fn(|i| e[i].1));
+        }
+    }
+
+    /// The branch-free comparison of `measures` is the keys' order, on keys sharing prefixes
+    /// of every length (as the keys of one face do).
+    #[test]
+    fn branch_free_key_order_is_the_key_order() {
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        for _ in 0..20_000 {
+            let mut g = || xorshift(&mut x) % 3;
+            let a = PKey([g(), g(), g(), g()]);
+            let b = PKey([g(), g(), g(), g()]);
+            assert_eq!(key_lt(&a, &b), a < b, "{a:?} {b:?}");
+            assert!(!key_lt(&a, &a));
         }
     }
 

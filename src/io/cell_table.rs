@@ -38,7 +38,7 @@
 //! # std::fs::remove_file(&path).unwrap();
 //! ```
 
-use super::table::{push_f64, push_i64, Column, Dtype, Metadata, RowEncoder};
+use super::table::{put_f64, put_i64, Column, Dtype, Metadata, RowEncoder};
 use crate::cells::stats::CellNumbers;
 use crate::cells::Cell;
 use crate::geom::Vec3;
@@ -144,31 +144,97 @@ const FACE_DTYPES: [Dtype; 7] = [
     Dtype::F64,
 ];
 
+/// The longest text face row: two `i64` (20 bytes each), a `u32` (10), four floats (24 each),
+/// six delimiters and the line end.
+const FACE_ROW_MAX: usize = 2 * 20 + 10 + 4 * 24 + 7;
+
+/// One row of the faces table before encoding: the values [`encode_faces`] writes for a face,
+/// the neighbour as in the cell (a seed, or a wall −1 … −6; not yet mapped to the input's ids).
+/// Compact (48 bytes), for visitors that encode their rows later than they finish the cell
+/// (`vorocosm cells --faces` encodes windows of cells in parallel batches).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FaceRow {
+    /// Neighbour seed, or wall −1 … −6.
+    pub neighbor: i64,
+    /// Face area.
+    pub area: f64,
+    /// Number of vertices of the face.
+    pub vertices: u32,
+    /// Outward unit normal.
+    pub normal: Vec3,
+}
+
+/// The face rows of `c`, appended to `out`.
+pub fn push_face_rows(out: &mut Vec<FaceRow>, c: &Cell) {
+    out.extend(c.faces.iter().enumerate().map(|(i, f)| FaceRow {
+        neighbor: f.neighbor,
+        area: f.area,
+        vertices: count(c.face_vertices(i).len()),
+        normal: f.normal,
+    }));
+}
+
 /// Encodes the face rows of `c` (ids as in [`encode_cell`]; walls stay −1 … −6).
 pub fn encode_faces(enc: &mut RowEncoder, c: &Cell, ids: Option<&[i64]>) {
-    let me = id_of(ids, c.id);
-    let neighbor = |nb: i64| neighbor_id(ids, nb);
+    encode_rows_by(enc, c.id, c.faces.len(), ids, |i| FaceRow {
+        neighbor: c.faces[i].neighbor,
+        area: c.faces[i].area,
+        vertices: count(c.face_vertices(i).len()),
+        normal: c.faces[i].normal,
+    });
+}
+
+/// Encodes `rows`, the face rows of the cell of seed `id` ([`push_face_rows`]): the bytes of
+/// [`encode_faces`] on that cell.
+pub fn encode_face_rows(enc: &mut RowEncoder, id: u32, rows: &[FaceRow], ids: Option<&[i64]>) {
+    encode_rows_by(enc, id, rows.len(), ids, |i| rows[i]);
+}
+
+/// The `n` face rows `row(0..n)` of the cell of seed `id`, encoded.
+#[inline(always)]
+fn encode_rows_by(
+    enc: &mut RowEncoder,
+    id: u32,
+    n: usize,
+    ids: Option<&[i64]>,
+    row_of: impl Fn(usize) -> FaceRow,
+) {
+    let me = id_of(ids, id);
     // Text tables: the rows written straight into the encoder's buffer, the same bytes as the
-    // per-value path below (which checks each value's column).
-    let text = enc.text_rows(&FACE_DTYPES, c.faces.len() as u64, |d, buf| {
-        buf.reserve(c.faces.len() * 128);
-        for (i, f) in c.faces.iter().enumerate() {
-            push_i64(buf, me);
-            buf.push(d);
-            push_i64(buf, neighbor(f.neighbor));
-            buf.push(d);
-            push_f64(buf, f.area);
-            buf.push(d);
-            push_i64(buf, i64::from(count(c.face_vertices(i).len())));
+    // per-value path below (which checks each value's column). Each row is assembled in a
+    // fixed array (the cell's id formatted once) and appended whole.
+    let text = enc.text_rows(&FACE_DTYPES, n as u64, |d, buf| {
+        buf.reserve(n * 128);
+        let mut row = [0u8; FACE_ROW_MAX];
+        let head = put_i64(&mut row, 0, me);
+        row[head] = d;
+        for i in 0..n {
+            let f = row_of(i);
+            let mut at = put_i64(&mut row, head + 1, neighbor_id(ids, f.neighbor));
+            row[at] = d;
+            at = put_f64(&mut row, at + 1, f.area);
+            row[at] = d;
+            at = put_i64(&mut row, at + 1, i64::from(f.vertices));
             for x in f.normal {
-                buf.push(d);
-                push_f64(buf, x);
+                row[at] = d;
+                at = put_f64(&mut row, at + 1, x);
             }
-            buf.push(b'\n');
+            row[at] = b'\n';
+            buf.extend_from_slice(&row[..at + 1]);
         }
     });
     if !text {
-        encode_faces_by_value(enc, c, ids);
+        for i in 0..n {
+            let f = row_of(i);
+            enc.i64(me)
+                .i64(neighbor_id(ids, f.neighbor))
+                .f64(f.area)
+                .u32(f.vertices)
+                .f64(f.normal[0])
+                .f64(f.normal[1])
+                .f64(f.normal[2])
+                .end_row();
+        }
     }
 }
 
@@ -180,7 +246,9 @@ fn neighbor_id(ids: Option<&[i64]>, nb: i64) -> i64 {
     }
 }
 
-/// [`encode_faces`]'s per-value path (every encoder; each value checked against its column).
+/// [`encode_faces`]'s per-value path (every encoder; each value checked against its column),
+/// written out: the reference of the unit tests.
+#[cfg(test)]
 fn encode_faces_by_value(enc: &mut RowEncoder, c: &Cell, ids: Option<&[i64]>) {
     let me = id_of(ids, c.id);
     for (i, f) in c.faces.iter().enumerate() {
@@ -238,6 +306,9 @@ mod tests {
             f64::NEG_INFINITY,
             f64::MIN_POSITIVE,
             0.577_350_269_189_625_8,
+            // The longest forms (24 bytes).
+            -f64::MIN_POSITIVE,
+            -f64::MAX,
         ];
         let mut c = Cell {
             id: 7,
@@ -255,7 +326,11 @@ mod tests {
             c.face_verts.extend(std::iter::repeat_n(0, 3 + i));
             c.face_start.push(c.face_verts.len() as u32);
         }
-        let ids: Vec<i64> = (0..10).map(|k| 1000 + k).collect();
+        let mut ids: Vec<i64> = (0..10).map(|k| 1000 + k).collect();
+        // The longest integers (20 bytes), as the cell's id and as neighbours.
+        ids[7] = i64::MIN;
+        ids[3] = i64::MIN + 1;
+        ids[4] = i64::MAX;
         for ids in [None, Some(&ids[..])] {
             for delim in [b',', b' '] {
                 let cols = face_columns(&Metadata::default());
@@ -272,6 +347,13 @@ mod tests {
                     String::from_utf8_lossy(slow.bytes())
                 );
                 assert_eq!(fast.rows(), slow.rows());
+                // The rows kept for later encoding give the same bytes.
+                let mut rows = Vec::new();
+                push_face_rows(&mut rows, &c);
+                let mut later = RowEncoder::standalone_text(&cols, delim);
+                encode_face_rows(&mut later, c.id, &rows, ids);
+                assert_eq!(later.bytes(), fast.bytes());
+                assert_eq!(later.rows(), fast.rows());
             }
         }
     }
