@@ -13,6 +13,12 @@ pub const GRID_MAX_BLOCKS_PER_AXIS: usize = 1 << 10;
 /// (cells). Bounds the memory of streaming runs.
 pub const STREAM_CHUNK: usize = 8192;
 
+/// Cells clipped one after the other before any of them is sectioned, in a plane-section visit
+/// of dual-form cells (cells): clipping and sectioning alternate per batch, not per cell, so
+/// each phase's code stays in the instruction cache across the batch. The clipped cells'
+/// polytopes are kept meanwhile (a few kB each, per thread). The output does not depend on it.
+pub const SECTION_BATCH_CELLS: usize = 16;
+
 /// Memory of one window of an id-order visit of small per-cell products (the numbers of a cells
 /// table), in bytes: the window's cells are computed in grid order and handed out in id order,
 /// so a larger window touches the grid with more locality (random ids spread a window over the

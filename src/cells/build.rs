@@ -2,11 +2,11 @@
 //! parallel, streaming visit of cells.
 
 use super::cell::Cell;
-use super::clip::ClipCell;
+use super::clip::{ClipCell, ClipPoly};
 use super::domain::Domain;
 use super::finish::FinishScratch;
 use super::stats::CellNumbers;
-use crate::config::{ID_WINDOW_BYTES, PROGRESS_MIN_CELLS, STREAM_CHUNK};
+use crate::config::{ID_WINDOW_BYTES, PROGRESS_MIN_CELLS, SECTION_BATCH_CELLS, STREAM_CHUNK};
 use crate::error::{Error, Result};
 use crate::geom::predicates::{Gen, PlaneSrc, U};
 use crate::geom::{Aabb, Similarity, Vec3};
@@ -80,6 +80,9 @@ pub struct Tessellation {
     id_window_bytes: usize,
     /// The pre-clip radius bounds of `visit_where` (built on its first use).
     reach: std::sync::OnceLock<super::reach::Reach>,
+    /// Cells per batch of a dual-form visit ([`Tessellation::visit_where_dual`]): clipped one
+    /// after the other before any is handed to the visitor (at least 1).
+    dual_batch: usize,
     /// This tessellation's tag for the finish's cache of canonical positions (unique in the
     /// process, never 0: see `finish::CanonCache`).
     tag: u64,
@@ -109,6 +112,10 @@ pub struct Scratch {
     heap: std::collections::BinaryHeap<std::cmp::Reverse<(u64, u32, [i16; 3])>>,
     /// Candidate seeds of a k-d tree search in exact nearest-first order.
     pheap: std::collections::BinaryHeap<std::cmp::Reverse<(u64, u32, [i16; 3])>>,
+    /// The clipped polytopes of the current batch of a dual-form visit (see `KeptDual`).
+    polys: Vec<ClipPoly>,
+    /// Per polytope of `polys`: its cell's place in the batch.
+    held: Vec<u32>,
 }
 
 thread_local! {
@@ -273,6 +280,24 @@ trait Produce: Sync {
     }
     /// Computes the value for the seed at grid position `pos`.
     fn produce(&self, t: &Tessellation, pos: usize, s: &mut Scratch) -> Result<Self::Out>;
+    /// Cells per call of [`Produce::produce_batch`] (1: the cells one at a time).
+    fn batch(&self, _t: &Tessellation) -> usize {
+        1
+    }
+    /// Appends to `out` the values of the seeds at grid positions `pos(0..n)`, in that order:
+    /// those of [`Produce::produce`] (a producer may compute them in phases over the batch).
+    fn produce_batch(
+        &self,
+        t: &Tessellation,
+        n: usize,
+        pos: impl Fn(usize) -> usize,
+        s: &mut Scratch,
+        out: &mut Vec<Result<Self::Out>>,
+    ) {
+        for j in 0..n {
+            out.push(self.produce(t, pos(j), s));
+        }
+    }
 }
 
 /// A producer whose products are measured by `bytes` ([`Produce::SIZED`]).
@@ -375,6 +400,49 @@ struct KeptDual<K, M> {
     map: M,
 }
 
+/// What the clipping phase of [`KeptDual`] leaves for one cell.
+enum DualStep<T> {
+    /// The value (rejected, finished or failed).
+    Done(Result<Option<T>>),
+    /// A dual-form cell, left clipped in the scratch's cell.
+    Clipped,
+}
+
+impl<K, M> KeptDual<K, M> {
+    /// Filters and clips the cell at grid position `pos`; the cells that are not in dual form
+    /// are finished and mapped here.
+    fn clip<T>(&self, t: &Tessellation, pos: usize, s: &mut Scratch) -> DualStep<T>
+    where
+        K: Fn(&Vec3, f64) -> bool,
+        M: Fn(super::dual::CellForm<'_>) -> T,
+    {
+        if let Some(rho) = t.pre_clip_bound(pos) {
+            let (p, r) = t.filter_ball(&t.grid.pts[pos], rho);
+            if !(self.keep)(&p, r) {
+                return DualStep::Done(Ok(None));
+            }
+        }
+        if let Err(e) = t.clip_at(pos, s) {
+            return DualStep::Done(Err(e));
+        }
+        if s.cc.degenerate || !t.frame.is_identity() {
+            // The post-clip filter of `clip_if_kept` before finishing the cell.
+            let (p, r) = t.filter_ball(&s.cc.p, s.cc.radius_bound());
+            if !(self.keep)(&p, r) {
+                return DualStep::Done(Ok(None));
+            }
+            if let Err(e) = s.cc.finish_skeleton_into(&mut s.fin, &mut s.cell, t.tag) {
+                return DualStep::Done(Err(e));
+            }
+            super::frame::cell_to_user(&t.frame, &mut s.cell);
+            return DualStep::Done(Ok(Some((self.map)(super::dual::CellForm::Skeleton(
+                &s.cell,
+            )))));
+        }
+        DualStep::Clipped
+    }
+}
+
 impl<T, K, M> Produce for KeptDual<K, M>
 where
     T: Send,
@@ -383,25 +451,54 @@ where
 {
     type Out = Option<T>;
     fn produce(&self, t: &Tessellation, pos: usize, s: &mut Scratch) -> Result<Option<T>> {
-        if let Some(rho) = t.pre_clip_bound(pos) {
-            let (p, r) = t.filter_ball(&t.grid.pts[pos], rho);
-            if !(self.keep)(&p, r) {
-                return Ok(None);
+        match self.clip(t, pos, s) {
+            DualStep::Done(r) => r,
+            DualStep::Clipped => {
+                if s.polys.is_empty() {
+                    s.polys.push(ClipPoly::default());
+                }
+                s.polys[0].take_from(&mut s.cc);
+                let dc = super::dual::DualCell::new(&s.polys[0], t);
+                Ok(Some((self.map)(super::dual::CellForm::Dual(dc))))
             }
         }
-        t.clip_at(pos, s)?;
-        if s.cc.degenerate || !t.frame.is_identity() {
-            // The post-clip filter of `clip_if_kept` before finishing the cell.
-            let (p, r) = t.filter_ball(&s.cc.p, s.cc.radius_bound());
-            if !(self.keep)(&p, r) {
-                return Ok(None);
+    }
+
+    fn batch(&self, t: &Tessellation) -> usize {
+        t.dual_batch
+    }
+
+    /// The batch in two phases: every cell clipped (its polytope moved aside), then every
+    /// dual-form cell mapped (sectioned), so that neither phase's code and tables are evicted
+    /// once per cell by the other's.
+    fn produce_batch(
+        &self,
+        t: &Tessellation,
+        n: usize,
+        pos: impl Fn(usize) -> usize,
+        s: &mut Scratch,
+        out: &mut Vec<Result<Option<T>>>,
+    ) {
+        let base = out.len();
+        s.held.clear();
+        for j in 0..n {
+            match self.clip(t, pos(j), s) {
+                DualStep::Done(r) => out.push(r),
+                DualStep::Clipped => {
+                    let h = s.held.len();
+                    if s.polys.len() <= h {
+                        s.polys.push(ClipPoly::default());
+                    }
+                    s.polys[h].take_from(&mut s.cc);
+                    s.held.push(j as u32);
+                    out.push(Ok(None));
+                }
             }
-            s.cc.finish_skeleton_into(&mut s.fin, &mut s.cell, t.tag)?;
-            super::frame::cell_to_user(&t.frame, &mut s.cell);
-            return Ok(Some((self.map)(super::dual::CellForm::Skeleton(&s.cell))));
         }
-        let dc = super::dual::DualCell::new(&s.cc, t);
-        Ok(Some((self.map)(super::dual::CellForm::Dual(dc))))
+        for (h, &j) in s.held.iter().enumerate() {
+            let dc = super::dual::DualCell::new(&s.polys[h], t);
+            out[base + j as usize] = Ok(Some((self.map)(super::dual::CellForm::Dual(dc))));
+        }
     }
 }
 
@@ -475,6 +572,7 @@ impl Tessellation {
             progress: false,
             id_window_bytes: ID_WINDOW_BYTES,
             reach: std::sync::OnceLock::new(),
+            dual_batch: SECTION_BATCH_CELLS,
             tag: NEXT_TAG.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         }
     }
@@ -577,6 +675,14 @@ impl Tessellation {
     /// touches the neighbour grid with more locality. The output does not depend on it.
     pub fn with_id_window_bytes(mut self, bytes: usize) -> Self {
         self.id_window_bytes = bytes;
+        self
+    }
+
+    /// Sets the number of cells a dual-form visit (the plane sections) clips before it
+    /// sections them (default [`crate::config::SECTION_BATCH_CELLS`]; 0 is taken as 1: one cell
+    /// at a time). The output does not depend on it.
+    pub fn with_section_batch(mut self, cells: usize) -> Self {
+        self.dual_batch = cells.max(1);
         self
     }
 
@@ -917,12 +1023,27 @@ impl Tessellation {
         let pos = self.selection_positions(sel, order)?;
         let sorted = pos.windows(2).all(|w| w[0] <= w[1]);
         let bar = self.progress_bar(pos.len());
+        // Cells per `produce_batch` call (1: one `produce` per cell).
+        let batch = prod.batch(self).max(1);
         if sorted {
             for chunk in pos.chunks(STREAM_CHUNK) {
-                let out: Vec<Result<P::Out>> = chunk
-                    .par_iter()
-                    .map(|&k| with_scratch(|s| prod.produce(self, k as usize, s)))
-                    .collect();
+                let out: Vec<Result<P::Out>> = if batch > 1 {
+                    chunk
+                        .par_chunks(batch)
+                        .flat_map_iter(|c| {
+                            let mut v = Vec::with_capacity(c.len());
+                            with_scratch(|s| {
+                                prod.produce_batch(self, c.len(), |j| c[j] as usize, s, &mut v)
+                            });
+                            v
+                        })
+                        .collect()
+                } else {
+                    chunk
+                        .par_iter()
+                        .map(|&k| with_scratch(|s| prod.produce(self, k as usize, s)))
+                        .collect()
+                };
                 for r in out {
                     sink(r?)?;
                 }
@@ -955,21 +1076,35 @@ impl Tessellation {
                     rank[i as usize] = r as u32;
                 }
                 let first: FirstError = std::sync::Mutex::new(None);
-                let mut done: Vec<Option<P::Out>> = perm
-                    .par_iter()
-                    .map(
-                        |&(k, i)| match with_scratch(|s| prod.produce(self, k as usize, s)) {
-                            Ok(v) => Some(v),
-                            Err(e) => {
-                                let mut f = first.lock().unwrap_or_else(|p| p.into_inner());
-                                if f.as_ref().is_none_or(|(j, _)| (i as usize) < *j) {
-                                    *f = Some((i as usize, e));
-                                }
-                                None
-                            }
-                        },
-                    )
-                    .collect();
+                // The first failure (smallest place `i` in the window) is kept.
+                let kept = |r: Result<P::Out>, i: u32| match r {
+                    Ok(v) => Some(v),
+                    Err(e) => {
+                        let mut f = first.lock().unwrap_or_else(|p| p.into_inner());
+                        if f.as_ref().is_none_or(|(j, _)| (i as usize) < *j) {
+                            *f = Some((i as usize, e));
+                        }
+                        None
+                    }
+                };
+                let mut done: Vec<Option<P::Out>> = if batch > 1 {
+                    perm.par_chunks(batch)
+                        .flat_map_iter(|c| {
+                            let mut v = Vec::with_capacity(c.len());
+                            with_scratch(|s| {
+                                prod.produce_batch(self, c.len(), |j| c[j].0 as usize, s, &mut v)
+                            });
+                            v.into_iter()
+                                .zip(c)
+                                .map(|(r, &(_, i))| kept(r, i))
+                                .collect::<Vec<_>>()
+                        })
+                        .collect()
+                } else {
+                    perm.par_iter()
+                        .map(|&(k, i)| kept(with_scratch(|s| prod.produce(self, k as usize, s)), i))
+                        .collect()
+                };
                 let mut heap = 0usize;
                 for &r in &rank {
                     match done[r as usize].take() {

@@ -168,6 +168,104 @@ impl Default for ClipCell {
     }
 }
 
+/// What the canonical vertex positions read of a clipped cell (`finish::canonical_of`): its
+/// seed, id and period and its planes in both forms. Implemented by the cell under
+/// construction and by its copy [`ClipPoly`], so both give the same bits.
+pub(crate) trait CellPlanes {
+    /// Seed position (the cell's frame origin).
+    fn p(&self) -> Vec3;
+    /// Seed id.
+    fn own(&self) -> u32;
+    /// Period of the domain (zero where not periodic).
+    fn period(&self) -> Vec3;
+    /// The local planes' generators.
+    fn planes(&self) -> &[LPlane];
+    /// The local planes' `f64` forms (synchronised with [`CellPlanes::planes`]).
+    fn pf(&self) -> &[FPlane];
+}
+
+impl CellPlanes for ClipCell {
+    #[inline(always)]
+    fn p(&self) -> Vec3 {
+        self.p
+    }
+    #[inline(always)]
+    fn own(&self) -> u32 {
+        self.own
+    }
+    #[inline(always)]
+    fn period(&self) -> Vec3 {
+        self.period
+    }
+    #[inline(always)]
+    fn planes(&self) -> &[LPlane] {
+        &self.planes
+    }
+    #[inline(always)]
+    fn pf(&self) -> &[FPlane] {
+        &self.pf
+    }
+}
+
+/// The finished polytope of a clipped cell, moved out of its [`ClipCell`] (which the next cell
+/// reuses): what the cell's dual form ([`super::dual::DualCell`]) reads, so that a
+/// batch of cells can be clipped before any of them is sectioned. Every field is the clipped
+/// cell's (the same bits); `e_pos` and `rmax` are its `max_position_error()` and
+/// `radius_bound()`.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct ClipPoly {
+    pub p: Vec3,
+    pub own: u32,
+    pub period: Vec3,
+    pub planes: Vec<LPlane>,
+    pub pf: Vec<FPlane>,
+    pub verts: Vec<Vert>,
+    /// Certified bound on every vertex's position error ([`ClipCell::max_position_error`]).
+    pub e_pos: f64,
+    /// Certified bound on the distance from the seed to every vertex ([`ClipCell::radius_bound`]).
+    pub rmax: f64,
+}
+
+impl ClipPoly {
+    /// Moves the polytope of `cc` into `self` by swapping the buffers: `cc` gets `self`'s
+    /// previous ones (another cell's), which its next [`ClipCell::reset_box`] clears — no copy,
+    /// and the buffers of a batch rotate among its cells. `cc` must be reset before it is read
+    /// again.
+    pub(crate) fn take_from(&mut self, cc: &mut ClipCell) {
+        self.p = cc.p;
+        self.own = cc.own;
+        self.period = cc.period;
+        self.e_pos = cc.max_position_error();
+        self.rmax = cc.radius_bound();
+        std::mem::swap(&mut self.planes, &mut cc.planes);
+        std::mem::swap(&mut self.pf, &mut cc.pf);
+        std::mem::swap(&mut self.verts, &mut cc.verts);
+    }
+}
+
+impl CellPlanes for ClipPoly {
+    #[inline(always)]
+    fn p(&self) -> Vec3 {
+        self.p
+    }
+    #[inline(always)]
+    fn own(&self) -> u32 {
+        self.own
+    }
+    #[inline(always)]
+    fn period(&self) -> Vec3 {
+        self.period
+    }
+    #[inline(always)]
+    fn planes(&self) -> &[LPlane] {
+        &self.planes
+    }
+    #[inline(always)]
+    fn pf(&self) -> &[FPlane] {
+        &self.pf
+    }
+}
+
 const NONE16: u16 = u16::MAX;
 
 /// Length of the per-plane and per-vertex scratch tables: every `u16` index fits, so indexing

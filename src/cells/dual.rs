@@ -17,7 +17,7 @@
 
 use super::build::Tessellation;
 use super::cell::GenKey;
-use super::clip::ClipCell;
+use super::clip::ClipPoly;
 use super::finish::{canonical_of, gen_key, pack_gen, vertex_key, PGen, PKey, PVert};
 use crate::error::{Error, Result};
 use crate::geom::predicates::{FPlane, FVertex, Gen, PlaneSrc, XPlane};
@@ -27,7 +27,7 @@ use crate::geom::{Expansion, Vec3};
 /// module docs). Vertex `k` here is vertex `k` of the finished cell.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct DualCell<'a> {
-    cc: &'a ClipCell,
+    cc: &'a ClipPoly,
     t: &'a Tessellation,
 }
 
@@ -62,9 +62,10 @@ impl Default for DualKey {
 }
 
 impl<'a> DualCell<'a> {
-    /// The view of `cc` (non-degenerate, clipped in `t`, whose frame is the identity).
-    pub(crate) fn new(cc: &'a ClipCell, t: &'a Tessellation) -> DualCell<'a> {
-        debug_assert!(!cc.degenerate && t.frame().is_identity());
+    /// The view of `cc` (the copy of a non-degenerate cell clipped in `t`, whose frame is the
+    /// identity).
+    pub(crate) fn new(cc: &'a ClipPoly, t: &'a Tessellation) -> DualCell<'a> {
+        debug_assert!(t.frame().is_identity());
         DualCell { cc, t }
     }
 
@@ -105,13 +106,13 @@ impl<'a> DualCell<'a> {
 
     /// Certified bound on every vertex's `|rel_position − (exact vertex − seed)|`.
     pub(crate) fn position_error(&self) -> f64 {
-        self.cc.max_position_error()
+        self.cc.e_pos
     }
 
     /// Certified upper bound on the distance from the seed to every exact vertex.
     #[inline]
     pub(crate) fn radius_bound(&self) -> f64 {
-        self.cc.radius_bound()
+        self.cc.rmax
     }
 
     /// The generator of plane `x` as a face key `(neighbor, shift)` ([`super::Face`]).

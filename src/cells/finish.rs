@@ -17,7 +17,7 @@
 //! so finishing a cell allocates nothing once the buffers have grown.
 
 use super::cell::{Cell, Face, GenKey, VertexKey};
-use super::clip::ClipCell;
+use super::clip::{CellPlanes, ClipCell};
 use crate::error::{Error, Result};
 use crate::geom::predicates::{
     canonical_plane, canonical_vertex_position_with, FPlane, Gen, PlaneSrc,
@@ -345,8 +345,8 @@ fn dsu_union(d: &mut [u32], a: u32, b: u32) {
     }
 }
 
-fn internal(cc: &ClipCell, what: &str) -> Error {
-    Error::Internal(format!("cell {}: {what}", cc.own))
+fn internal<C: CellPlanes>(cc: &C, what: &str) -> Error {
+    Error::Internal(format!("cell {}: {what}", cc.own()))
 }
 
 /// Phase 1: the loop of every face over the perturbed vertices, counter-clockwise seen from
@@ -589,11 +589,11 @@ pub(crate) fn key_groups(cc: &ClipCell, fs: &mut FinishScratch) {
 }
 
 /// Input coordinates of the generator behind local plane `loc` (`u16::MAX`: the cell's seed).
-fn seed_coords(cc: &ClipCell, loc: u16) -> Result<Vec3> {
+fn seed_coords<C: CellPlanes>(cc: &C, loc: u16) -> Result<Vec3> {
     if loc == u16::MAX {
-        return Ok(cc.p);
+        return Ok(cc.p());
     }
-    match cc.planes.get(loc as usize).map(|pl| pl.src) {
+    match cc.planes().get(loc as usize).map(|pl| pl.src) {
         Some(PlaneSrc::Bisector { q, .. }) => Ok(q),
         _ => Err(internal(
             cc,
@@ -606,7 +606,7 @@ fn seed_coords(cc: &ClipCell, loc: u16) -> Result<Vec3> {
 ///
 /// # Errors
 /// [`Error::Internal`] when the key names a generator the cell does not have.
-fn entry_src(cc: &ClipCell, pv: &PVert, i: usize, mi: usize) -> Result<PlaneSrc> {
+fn entry_src<C: CellPlanes>(cc: &C, pv: &PVert, i: usize, mi: usize) -> Result<PlaneSrc> {
     let key = &pv.key.0;
     let g = key[i];
     if g >= SEED_MIN {
@@ -616,7 +616,7 @@ fn entry_src(cc: &ClipCell, pv: &PVert, i: usize, mi: usize) -> Result<PlaneSrc>
             shift: std::array::from_fn(|k| gs[k] - ms[k]),
         })
     } else {
-        match cc.planes.get(pv.loc[i] as usize).map(|pl| pl.src) {
+        match cc.planes().get(pv.loc[i] as usize).map(|pl| pl.src) {
             Some(src @ PlaneSrc::Wall { .. }) => Ok(src),
             _ => Err(internal(
                 cc,
@@ -632,7 +632,13 @@ fn entry_src(cc: &ClipCell, pv: &PVert, i: usize, mi: usize) -> Result<PlaneSrc>
 /// # Errors
 /// As [`entry_src`].
 #[inline(always)]
-fn entry_plane(cc: &ClipCell, pv: &PVert, i: usize, mi: usize, pm: &Vec3) -> Result<FPlane> {
+fn entry_plane<C: CellPlanes>(
+    cc: &C,
+    pv: &PVert,
+    i: usize,
+    mi: usize,
+    pm: &Vec3,
+) -> Result<FPlane> {
     let key = &pv.key.0;
     let g = key[i];
     if pv.loc[mi] == u16::MAX {
@@ -641,9 +647,9 @@ fn entry_plane(cc: &ClipCell, pv: &PVert, i: usize, mi: usize, pm: &Vec3) -> Res
         // gatherer's `fl(fl(q + 0) − p)`, which is `fl(q − p)` unless `q` has a −0 component),
         // except the seed's own periodic images (`FPlane::self_image` there).
         let l = pv.loc[i] as usize;
-        if let (Some(pl), Some(f)) = (cc.planes.get(l), cc.pf.get(l)) {
+        if let (Some(pl), Some(f)) = (cc.planes().get(l), cc.pf().get(l)) {
             let same = match (pl.gen, pl.src) {
-                (Gen::Seed { id, .. }, _) if id == cc.own => false,
+                (Gen::Seed { id, .. }, _) if id == cc.own() => false,
                 (_, PlaneSrc::Bisector { q, .. }) => {
                     g >= SEED_MIN && !q.iter().any(|x| x.to_bits() == (-0.0f64).to_bits())
                 }
@@ -662,7 +668,11 @@ fn entry_plane(cc: &ClipCell, pv: &PVert, i: usize, mi: usize, pm: &Vec3) -> Res
             r[0] * r[0] + r[1] * r[1] + r[2] * r[2],
         ));
     }
-    Ok(canonical_plane(&entry_src(cc, pv, i, mi)?, pm, &cc.period))
+    Ok(canonical_plane(
+        &entry_src(cc, pv, i, mi)?,
+        pm,
+        &cc.period(),
+    ))
 }
 
 /// The canonical position of perturbed vertex `pv`: computed from its key alone, in the frame of
@@ -670,7 +680,7 @@ fn entry_plane(cc: &ClipCell, pv: &PVert, i: usize, mi: usize, pm: &Vec3) -> Res
 ///
 /// # Errors
 /// [`Error::Internal`] for a malformed key (no seed, or generators that are not the cell's).
-pub(crate) fn canonical_of(cc: &ClipCell, pv: &PVert) -> Result<Canon> {
+pub(crate) fn canonical_of<C: CellPlanes>(cc: &C, pv: &PVert) -> Result<Canon> {
     let (mi, others) = key_frame(cc, pv)?;
     let pm = seed_coords(cc, pv.loc[mi])?;
     let f = [
@@ -691,7 +701,7 @@ pub(crate) fn canonical_of(cc: &ClipCell, pv: &PVert) -> Result<Canon> {
 /// # Errors
 /// [`Error::Internal`] for a key without a seed.
 #[inline(always)]
-fn key_frame(cc: &ClipCell, pv: &PVert) -> Result<(usize, [usize; 3])> {
+fn key_frame<C: CellPlanes>(cc: &C, pv: &PVert) -> Result<(usize, [usize; 3])> {
     let mi = match pv.key.0.iter().position(|&g| g >= SEED_MIN) {
         Some(i) => i,
         None => return Err(internal(cc, "vertex key without a seed")),
@@ -712,8 +722,8 @@ fn key_frame(cc: &ClipCell, pv: &PVert) -> Result<(usize, [usize; 3])> {
 /// # Errors
 /// As [`entry_src`].
 #[inline(always)]
-fn position_from_planes(
-    cc: &ClipCell,
+fn position_from_planes<C: CellPlanes>(
+    cc: &C,
     pv: &PVert,
     mi: usize,
     others: [usize; 3],
@@ -727,7 +737,7 @@ fn position_from_planes(
             entry_src(cc, pv, others[2], mi)?,
         ])
     };
-    canonical_vertex_position_with(f, srcs, pm, &cc.period)
+    canonical_vertex_position_with(f, srcs, pm, &cc.period())
 }
 
 /// Phase 5: the canonical position of every final vertex (from its group's first key).
