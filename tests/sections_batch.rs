@@ -1,0 +1,126 @@
+//! The plane sections of a visit clip a batch of cells before sectioning them
+//! (`Tessellation::with_section_batch`, default `config::SECTION_BATCH_CELLS`): whatever the
+//! batch size, the thread count and the visit order, the records are those of one cell at a
+//! time and those of every finished cell, bit for bit (planes, triples, walls, periodic, an
+//! amplify guard, lattices through vertices and faces).
+
+use vorocosm::cells::{Order, Selection};
+use vorocosm::prelude::*;
+use vorocosm::sections::plane::{
+    analysis_box, random_triples, section_cell_into, visit_sections_flat, with_scratch,
+    CellSections,
+};
+use vorocosm::sections::Plane;
+
+/// The test's tessellations, each built with `batch` cells per batch.
+fn tessellations(batch: usize) -> Vec<(&'static str, Tessellation)> {
+    let mut v = Vec::new();
+    let walls = Domain::walls([0.0; 3], [6.0; 3]);
+    let per = Domain::periodic([0.0; 3], [6.0; 3]);
+    for (name, d) in [("walls", walls), ("periodic", per)] {
+        let s = SeedSet::poisson(1000, &d.bounds, 31).unwrap();
+        v.push((name, Tessellation::new(s, d).unwrap()));
+    }
+    let g = Domain::walls([0.0; 3], [5.0; 3])
+        .with_amplify(vorocosm::cells::Amplify::volume(1.2))
+        .unwrap();
+    let s = SeedSet::poisson(800, &g.bounds, 32).unwrap();
+    v.push(("amplify", Tessellation::new(s, g).unwrap()));
+    // Lattice seeds in the identity frame (exact ties: finished cells among dual-form ones),
+    // and exact lattices in their integer frame (every cell finished).
+    let d = Domain::walls([0.0; 3], [4.0; 3]);
+    let s = SeedSet::lattice(Lattice::Bcc, 5, &d.bounds).unwrap();
+    v.push(("bcc seeds", Tessellation::new(s, d).unwrap()));
+    v.push((
+        "fcc periodic",
+        Tessellation::lattice(Lattice::Fcc, 5, Domain::periodic([0.0; 3], [3.0; 3])).unwrap(),
+    ));
+    v.push((
+        "bcc walls",
+        Tessellation::lattice(Lattice::Bcc, 6, Domain::walls([1.0; 3], [4.0; 3])).unwrap(),
+    ));
+    v.into_iter()
+        .map(|(n, t)| (n, t.with_section_batch(batch)))
+        .collect()
+}
+
+/// The plane sets: an axis plane (through lattice faces and vertices), an oblique plane, three
+/// planes, 41 triples (123 planes).
+fn plane_sets(t: &Tessellation) -> Vec<Vec<Plane>> {
+    let b = t.domain().bounds;
+    let at = |k: usize, f: f64| b.lo[k] + f * (b.hi[k] - b.lo[k]);
+    let n = [0.3, -0.5, 0.8];
+    let c: [f64; 3] = std::array::from_fn(|k| at(k, 0.45));
+    let oblique = Plane::new(n, n[0] * c[0] + n[1] * c[1] + n[2] * c[2]).unwrap();
+    let axis = Plane::axis(2, at(2, 0.5)).unwrap();
+    vec![
+        vec![axis],
+        vec![oblique],
+        vec![axis, Plane::axis(0, at(0, 0.25)).unwrap(), oblique],
+        random_triples(41, &analysis_box(t), 7).unwrap(),
+    ]
+}
+
+/// Every bit of a record (Debug formatting shows the numbers' bits and the zeros' signs).
+fn records(t: &Tessellation, planes: &[Plane], order: Order) -> (Vec<String>, usize) {
+    let mut out = Vec::new();
+    let mut polys = 0usize;
+    visit_sections_flat(t, planes, order, |c| {
+        polys += c.meta.len();
+        out.push(format!("{c:?}"));
+        Ok(())
+    })
+    .unwrap();
+    (out, polys)
+}
+
+#[test]
+fn batched_sections_equal_one_cell_at_a_time_and_finished_cells() {
+    let one = tessellations(1);
+    let batched: Vec<Vec<(&str, Tessellation)>> = [16, 3].into_iter().map(tessellations).collect();
+    let two = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    for (i, (name, t1)) in one.iter().enumerate() {
+        for (k, planes) in plane_sets(t1).iter().enumerate() {
+            let (want, polys) = records(t1, planes, Order::Id);
+            assert!(polys > 0, "{name}, plane set {k}: no polygon");
+            // One cell at a time against every finished cell.
+            let mut full = Vec::new();
+            t1.visit(
+                &Selection::All,
+                Order::Id,
+                |c| {
+                    with_scratch(|s| {
+                        let mut out = CellSections::default();
+                        section_cell_into(t1, c, planes, s, &mut out).unwrap();
+                        format!("{out:?}")
+                    })
+                },
+                |r| {
+                    full.push(r);
+                    Ok(())
+                },
+            )
+            .unwrap();
+            assert!(
+                want == full,
+                "{name}, plane set {k}: unbatched ≠ finished cells"
+            );
+            let (want_sp, _) = records(t1, planes, Order::Spatial);
+            for ts in &batched {
+                let t = &ts[i].1;
+                for (order, w) in [(Order::Id, &want), (Order::Spatial, &want_sp)] {
+                    let (got, _) = records(t, planes, order);
+                    assert!(
+                        got == *w,
+                        "{name}, plane set {k}, {order:?}: batched ≠ one cell at a time"
+                    );
+                    let (got2, _) = two.install(|| records(t, planes, order));
+                    assert!(got2 == *w, "{name}, plane set {k}, {order:?}: two threads");
+                }
+            }
+        }
+    }
+}
