@@ -1,4 +1,4 @@
-//! The plane sections of a visit clip a batch of cells before sectioning them
+//! The plane sections of a visit by more than three planes clip a batch of cells before sectioning them
 //! (`Tessellation::with_section_batch`, default `config::SECTION_BATCH_CELLS`): whatever the
 //! batch size, the thread count and the visit order, the records are those of one cell at a
 //! time and those of every finished cell, bit for bit (planes, triples, walls, periodic, an
@@ -44,8 +44,8 @@ fn tessellations(batch: usize) -> Vec<(&'static str, Tessellation)> {
         .collect()
 }
 
-/// The plane sets: an axis plane (through lattice faces and vertices), an oblique plane, three
-/// planes, 41 triples (123 planes).
+/// The plane sets: an axis plane (through lattice faces and vertices), an oblique plane (both
+/// visited one cell at a time), four planes, 41 triples (123 planes; both batched).
 fn plane_sets(t: &Tessellation) -> Vec<Vec<Plane>> {
     let b = t.domain().bounds;
     let at = |k: usize, f: f64| b.lo[k] + f * (b.hi[k] - b.lo[k]);
@@ -56,7 +56,12 @@ fn plane_sets(t: &Tessellation) -> Vec<Vec<Plane>> {
     vec![
         vec![axis],
         vec![oblique],
-        vec![axis, Plane::axis(0, at(0, 0.25)).unwrap(), oblique],
+        vec![
+            axis,
+            Plane::axis(0, at(0, 0.25)).unwrap(),
+            oblique,
+            Plane::new([-0.6, 0.2, 0.7], 0.1 * c[0] + 0.7 * c[2]).unwrap(),
+        ],
         random_triples(41, &analysis_box(t), 7).unwrap(),
     ]
 }

@@ -398,6 +398,8 @@ where
 struct KeptDual<K, M> {
     keep: K,
     map: M,
+    /// Cells per batch (1: one at a time).
+    batch: usize,
 }
 
 /// What the clipping phase of [`KeptDual`] leaves for one cell.
@@ -464,8 +466,8 @@ where
         }
     }
 
-    fn batch(&self, t: &Tessellation) -> usize {
-        t.dual_batch
+    fn batch(&self, _t: &Tessellation) -> usize {
+        self.batch
     }
 
     /// The batch in two phases: every cell clipped (its polytope moved aside), then every
@@ -930,12 +932,17 @@ impl Tessellation {
     /// cells the post-clip `keep` would reject (it must treat them as it treats the cells it
     /// keeps: the plane sections find no image near them and give no polygon).
     ///
+    /// With `batched`, the cells are clipped in batches of [`Tessellation::with_section_batch`]
+    /// cells before the batch's dual-form cells are mapped (worth it when most cells are
+    /// mapped: many planes); otherwise one cell at a time. The products are the same.
+    ///
     /// # Errors
     /// As [`Tessellation::visit_where`].
     pub(crate) fn visit_where_dual<T, K, M, S>(
         &self,
         sel: &Selection,
         order: Order,
+        batched: bool,
         keep: K,
         map: M,
         sink: S,
@@ -946,7 +953,8 @@ impl Tessellation {
         M: Fn(super::dual::CellForm<'_>) -> T + Sync,
         S: FnMut(Option<T>) -> Result<()>,
     {
-        self.run(sel, order, &KeptDual { keep, map }, sink)
+        let batch = if batched { self.dual_batch } else { 1 };
+        self.run(sel, order, &KeptDual { keep, map, batch }, sink)
     }
 
     /// The pre-clip bound on the radius of the cell at grid position `pos` (frame units), or

@@ -1586,9 +1586,13 @@ where
     // only: the kept cells are finished without their measures.
     // Non-degenerate cells are sectioned in their clipping's dual form (`section_dual_cell`:
     // the same polygons, without finishing the cell).
+    // Many planes: clip a batch of cells, then section it (most cells are sectioned; each
+    // phase's code stays in the instruction cache). Few planes: most cells are not clipped,
+    // one cell at a time.
     t.visit_where_dual(
         &Selection::All,
         order,
+        planes.len() > MAX_REACH_PLANES,
         |seed, r| {
             if env.periodic {
                 planes_may_cut_prepared(env, seed, r, planes)
@@ -1892,6 +1896,7 @@ mod tests {
             t.visit_where_dual(
                 &Selection::All,
                 Order::Id,
+                true,
                 |_, _| true,
                 |c| match c {
                     CellForm::Dual(dc) => {
