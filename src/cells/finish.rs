@@ -139,6 +139,16 @@ struct PlaneInfo {
 /// log₂ of the number of slots of a [`CanonCache`].
 const CANON_CACHE_BITS: u32 = 14;
 
+/// Lookups between two checks of a [`CanonCache`]'s hit rate.
+const CANON_CACHE_PROBE: u32 = 1 << 16;
+
+/// A [`CanonCache`] whose hits stay below `1 / CANON_CACHE_MIN_RATE` of its lookups over a
+/// probe period turns itself off for the rest of its binding: a miss costs the hash, the slot's
+/// cache line (the table is larger than the L2) and the store, and below ~8 % hits that is more
+/// than the hits save (session 10: 10⁶ seeds `cells --faces`, ~3 % hits, 4.5 % faster off;
+/// 5·10⁴ seeds ~33 % hits, kept).
+const CANON_CACHE_MIN_RATE: u32 = 12;
+
 /// A per-thread cache of canonical vertex positions, keyed by the packed vertex key.
 ///
 /// A canonical position is a function of the vertex key alone (and of the tessellation whose
@@ -155,6 +165,9 @@ pub(crate) struct CanonCache {
     /// `2^CANON_CACHE_BITS` slots (empty while off); an all-zero key is an empty slot (no
     /// vertex key packs to it: its entries are distinct generators).
     slots: Vec<(PKey, Vec3)>,
+    /// Lookups and hits since the last hit-rate check ([`CANON_CACHE_PROBE`]).
+    lookups: u32,
+    hits: u32,
 }
 
 impl CanonCache {
@@ -163,6 +176,7 @@ impl CanonCache {
         if self.tag != tag {
             self.tag = tag;
             self.slots.clear();
+            (self.lookups, self.hits) = (0, 0);
             if tag != 0 {
                 self.slots
                     .resize(1 << CANON_CACHE_BITS, (PKey([0; 4]), [0.0; 3]));
@@ -194,14 +208,30 @@ impl CanonCache {
         if self.slots.is_empty() {
             return compute();
         }
+        self.lookups += 1;
+        if self.lookups == CANON_CACHE_PROBE {
+            if self.hits.saturating_mul(CANON_CACHE_MIN_RATE) < self.lookups {
+                // Off for the rest of this binding (`bind` with the same tag keeps it off).
+                self.slots = Vec::new();
+                return compute();
+            }
+            (self.lookups, self.hits) = (0, 0);
+        }
         let i = Self::slot(key);
         let e = &mut self.slots[i];
         if e.0 == *key {
+            self.hits += 1;
             return Ok(e.1);
         }
         let v = compute()?;
         *e = (*key, v);
         Ok(v)
+    }
+
+    /// Whether the cache holds entries (bound to a tessellation and not switched off).
+    #[cfg(test)]
+    fn is_on(&self) -> bool {
+        !self.slots.is_empty()
     }
 }
 
@@ -1452,6 +1482,50 @@ mod tests {
             std::array::from_fn(|k| ((r >> (40 + 7 * k)) % span) as i32 - lim)
         };
         (id, sh)
+    }
+
+    /// The cache switches itself off after a probe period with too few hits (and stays off
+    /// for the binding, still computing every position), and stays on with enough hits.
+    #[test]
+    fn canon_cache_switches_off_at_a_low_hit_rate() {
+        let key_of = |i: u64| PKey([1, 2, 3, 4 + i]);
+        let mut calls = 0u64;
+        let mut c = CanonCache::default();
+        c.bind(3);
+        // All distinct keys: no hits.
+        for i in 0..CANON_CACHE_PROBE as u64 {
+            let v = c
+                .get_or_compute(&key_of(i), || -> Result<Vec3> {
+                    calls += 1;
+                    Ok([i as f64; 3])
+                })
+                .unwrap();
+            assert_eq!(v, [i as f64; 3]);
+        }
+        assert!(!c.is_on(), "no hits in a probe period: off");
+        assert_eq!(calls, CANON_CACHE_PROBE as u64);
+        let v = c.get_or_compute(&key_of(0), || -> Result<Vec3> { Ok([-1.0; 3]) });
+        assert_eq!(v.unwrap(), [-1.0; 3], "off: computed, not cached");
+        c.bind(3);
+        assert!(!c.is_on(), "the same binding stays off");
+        c.bind(4);
+        assert!(c.is_on(), "a new binding starts on");
+        // One key in five repeated right away: 20 % hits, kept on over several periods.
+        let mut hits = 0u64;
+        for i in 0..3 * CANON_CACHE_PROBE as u64 {
+            let k = key_of(i - i % 5 * (i % 5 == 1) as u64);
+            let mut computed = false;
+            let v = c
+                .get_or_compute(&k, || -> Result<Vec3> {
+                    computed = true;
+                    Ok([k.0[3] as f64; 3])
+                })
+                .unwrap();
+            assert_eq!(v, [k.0[3] as f64; 3]);
+            hits += !computed as u64;
+        }
+        assert!(c.is_on(), "{hits} hits: on");
+        assert!(hits > (3 * CANON_CACHE_PROBE / 6) as u64, "{hits}");
     }
 
     /// Packed generators round-trip and compare exactly as the `(id, shift)` tuples, over the
