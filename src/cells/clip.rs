@@ -184,28 +184,35 @@ pub(crate) trait CellPlanes {
     fn pf(&self) -> &[FPlane];
 }
 
-impl CellPlanes for ClipCell {
-    #[inline(always)]
-    fn p(&self) -> Vec3 {
-        self.p
-    }
-    #[inline(always)]
-    fn own(&self) -> u32 {
-        self.own
-    }
-    #[inline(always)]
-    fn period(&self) -> Vec3 {
-        self.period
-    }
-    #[inline(always)]
-    fn planes(&self) -> &[LPlane] {
-        &self.planes
-    }
-    #[inline(always)]
-    fn pf(&self) -> &[FPlane] {
-        &self.pf
-    }
+/// [`CellPlanes`] of a type with the fields `p`, `own`, `period`, `planes` and `pf`.
+macro_rules! impl_cell_planes {
+    ($t:ty) => {
+        impl CellPlanes for $t {
+            #[inline(always)]
+            fn p(&self) -> Vec3 {
+                self.p
+            }
+            #[inline(always)]
+            fn own(&self) -> u32 {
+                self.own
+            }
+            #[inline(always)]
+            fn period(&self) -> Vec3 {
+                self.period
+            }
+            #[inline(always)]
+            fn planes(&self) -> &[LPlane] {
+                &self.planes
+            }
+            #[inline(always)]
+            fn pf(&self) -> &[FPlane] {
+                &self.pf
+            }
+        }
+    };
 }
+
+impl_cell_planes!(ClipCell);
 
 /// The finished polytope of a clipped cell, moved out of its [`ClipCell`] (which the next cell
 /// reuses): what the cell's dual form ([`super::dual::DualCell`]) reads, so that a
@@ -243,28 +250,7 @@ impl ClipPoly {
     }
 }
 
-impl CellPlanes for ClipPoly {
-    #[inline(always)]
-    fn p(&self) -> Vec3 {
-        self.p
-    }
-    #[inline(always)]
-    fn own(&self) -> u32 {
-        self.own
-    }
-    #[inline(always)]
-    fn period(&self) -> Vec3 {
-        self.period
-    }
-    #[inline(always)]
-    fn planes(&self) -> &[LPlane] {
-        &self.planes
-    }
-    #[inline(always)]
-    fn pf(&self) -> &[FPlane] {
-        &self.pf
-    }
-}
+impl_cell_planes!(ClipPoly);
 
 const NONE16: u16 = u16::MAX;
 
