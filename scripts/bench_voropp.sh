@@ -10,6 +10,10 @@
 #   modes:   comma-separated vorocosm paths to time, default "summary":
 #            summary (`cells --summary`), out (`cells --out /dev/null`: the per-cell table, full
 #            cells), faces (`cells --faces /dev/null`), outfile (`--out` to a real file)
+#            out/faces/outfile also time voro++ doing the same work (its cells or faces table,
+#            same columns, shortest round-trip numbers, to the same destination; see
+#            scripts/voropp_bench.cc): "<mode>_ratio_over_voropp_same_work" beside the ratio
+#            over bare voro++
 #   VOROPP=0 skips voro++ (vorocosm rows only): for tight, where voro++'s uniform grid is
 #            quadratic (2·10^4 seeds > 5 min) and it fails to compute most cluster cells (2,500
 #            seeds: 157 cells); its JSON then has "voropp_cells" < "cells".
@@ -100,10 +104,20 @@ run_mode() {
   esac
   "$BIN" cells --seeds "$WORK/seeds.csv" --box "0,0,0,$L,$L,$L" $FLAG --threads "$T" --summary "${extra[@]}" | json seconds
 }
+# voro++ doing the work of a vorocosm mode (none for summary: bare voro++ is its peer).
+voropp_mode() {
+  case "$1" in
+    out) echo "cells /dev/null" ;;
+    faces) echo "faces /dev/null" ;;
+    outfile) echo "cells $WORK/voropp_cells_out.csv" ;;
+    *) echo "" ;;
+  esac
+}
 IFS=, read -r -a MODE_LIST <<< "$MODES"
 bv=1e9
 declare -A best
-for m in "${MODE_LIST[@]}"; do best[$m]=1e9; done
+declare -A vbest
+for m in "${MODE_LIST[@]}"; do best[$m]=1e9; vbest[$m]=1e9; done
 VOROPP=${VOROPP:-1}
 for i in $(seq "$R"); do
   if [ "$VOROPP" != 0 ]; then
@@ -111,6 +125,12 @@ for i in $(seq "$R"); do
     bv=$(min "$bv" "$v")
   fi
   for m in "${MODE_LIST[@]}"; do
+    vm=$(voropp_mode "$m")
+    if [ "$VOROPP" != 0 ] && [ -n "$vm" ]; then
+      # shellcheck disable=SC2086
+      v=$("$WORK/voropp_bench" "$WORK/seeds.bin" "$L" "$PER" 5.6 $vm | json seconds)
+      vbest[$m]=$(min "${vbest[$m]}" "$v")
+    fi
     o=$(run_mode "$m")
     best[$m]=$(min "${best[$m]}" "$o")
   done
@@ -121,7 +141,7 @@ NC=$(($(wc -l < "$WORK/seeds.csv") - 1))
 NV=0
 if [ "$VOROPP" != 0 ]; then NV=$("$WORK/voropp_bench" "$WORK/seeds.bin" "$L" "$PER" | json cells); fi
 ARGS=()
-for m in "${MODE_LIST[@]}"; do ARGS+=("$m=${best[$m]}"); done
+for m in "${MODE_LIST[@]}"; do ARGS+=("$m=${best[$m]}=${vbest[$m]}"); done
 $PY - "$NC" "$MODE" "$KIND" "$T" "$bv" "$(uptime | sed 's/.*load average: //')" "$NV" "${ARGS[@]}" <<'PY'
 import json, sys
 n, mode, kind, t, v, load = int(sys.argv[1]), sys.argv[2], sys.argv[3], int(sys.argv[4]), float(sys.argv[5]), sys.argv[6]
@@ -130,12 +150,15 @@ out = {"cells": n, "domain": mode, "seeds": kind, "vorocosm_threads": t, "load_a
 if nv > 0:
     out.update({"voropp_cells": nv, "voropp_seconds": v, "voropp_cells_per_second": round(nv / v)})
 for a in sys.argv[8:]:
-    m, s = a.split("=")
-    s = float(s)
+    m, s, vs = a.split("=")
+    s, vs = float(s), float(vs)
     out[f"{m}_seconds"] = s
     out[f"{m}_cells_per_second"] = round(n / s)
     if nv > 0:
         # Per cell: voro++'s time per cell it computed over vorocosm's.
         out[f"{m}_ratio_over_voropp"] = round((v / nv) / (s / n), 3)
+        if vs < 1e9:
+            out[f"voropp_{m}_seconds"] = vs
+            out[f"{m}_ratio_over_voropp_same_work"] = round((vs / nv) / (s / n), 3)
 print(json.dumps(out))
 PY
