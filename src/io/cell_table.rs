@@ -121,7 +121,32 @@ pub fn encode_cell_numbers(
     n: &CellNumbers,
     ids: Option<&[i64]>,
 ) {
-    enc.i64(id_of(ids, id))
+    let me = id_of(ids, id);
+    // Text tables: the row assembled in a fixed array and appended whole, the same bytes as the
+    // per-value path below (which checks each value's column).
+    let text = enc.text_rows(&CELL_DTYPES, 1, |d, buf| {
+        let mut row = [0u8; CELL_ROW_MAX];
+        let mut at = put_i64(&mut row, 0, me);
+        for x in [seed[0], seed[1], seed[2], n.volume, n.area] {
+            row[at] = d;
+            at = put_f64(&mut row, at + 1, x);
+        }
+        for k in [n.faces, n.vertices, n.edges] {
+            row[at] = d;
+            at = put_i64(&mut row, at + 1, i64::from(k));
+        }
+        row[at] = b'\n';
+        buf.extend_from_slice(&row[..at + 1]);
+    });
+    if !text {
+        encode_cell_numbers_by_value(enc, me, seed, n);
+    }
+}
+
+/// [`encode_cell_numbers`]'s per-value path (every encoder; each value checked against its
+/// column).
+fn encode_cell_numbers_by_value(enc: &mut RowEncoder, me: i64, seed: &Vec3, n: &CellNumbers) {
+    enc.i64(me)
         .f64(seed[0])
         .f64(seed[1])
         .f64(seed[2])
@@ -132,6 +157,23 @@ pub fn encode_cell_numbers(
         .u32(n.edges)
         .end_row();
 }
+
+/// The dtypes of [`cell_columns`].
+const CELL_DTYPES: [Dtype; 9] = [
+    Dtype::I64,
+    Dtype::F64,
+    Dtype::F64,
+    Dtype::F64,
+    Dtype::F64,
+    Dtype::F64,
+    Dtype::U32,
+    Dtype::U32,
+    Dtype::U32,
+];
+
+/// The longest text cell row: an `i64` (20 bytes), five floats (24 each), three `u32` (10
+/// each), eight delimiters and the line end.
+const CELL_ROW_MAX: usize = 20 + 5 * 24 + 3 * 10 + 9;
 
 /// The dtypes of [`face_columns`].
 const FACE_DTYPES: [Dtype; 7] = [
@@ -285,6 +327,72 @@ mod tests {
             .map(|c| c.dtype)
             .collect();
         assert_eq!(d, FACE_DTYPES);
+    }
+
+    #[test]
+    fn cell_dtypes_are_the_cell_columns() {
+        let d: Vec<Dtype> = cell_columns(&Metadata::default())
+            .iter()
+            .map(|c| c.dtype)
+            .collect();
+        assert_eq!(d, CELL_DTYPES);
+    }
+
+    /// The text fast path of `encode_cell_numbers` writes the bytes of the per-value encoder,
+    /// on the longest values (24-byte floats, 20-byte ids, 10-byte counts) and special ones,
+    /// CSV and space-delimited; a binary encoder takes the per-value path.
+    #[test]
+    fn cell_rows_are_the_per_value_rows() {
+        let vals = [
+            0.0,
+            -0.0,
+            1.0,
+            -2.5,
+            1e-300,
+            5e-324,
+            1e22,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            -f64::MIN_POSITIVE,
+            -f64::MAX,
+            0.577_350_269_189_625_8,
+        ];
+        let counts = [0, 1, 9, 10, 4_000_000_000, u32::MAX];
+        let mut ids: Vec<i64> = (0..10).map(|k| 1000 + k).collect();
+        ids[3] = i64::MIN;
+        ids[4] = i64::MAX;
+        let cols = cell_columns(&Metadata::default());
+        for ids in [None, Some(&ids[..])] {
+            for delim in [b',', b' '] {
+                let mut fast = RowEncoder::standalone_text(&cols, delim);
+                let mut slow = RowEncoder::standalone_text(&cols, delim);
+                for r in 0..vals.len() {
+                    let seed = [
+                        vals[r],
+                        vals[(r + 1) % vals.len()],
+                        vals[(r + 2) % vals.len()],
+                    ];
+                    let n = CellNumbers {
+                        volume: vals[(r + 3) % vals.len()],
+                        area: vals[(r + 4) % vals.len()],
+                        faces: counts[r % counts.len()],
+                        vertices: counts[(r + 1) % counts.len()],
+                        edges: counts[(r + 2) % counts.len()],
+                        touches_wall: r % 2 == 0,
+                    };
+                    let id = [0, 3, 4, 7, 11, u32::MAX][r % 6];
+                    encode_cell_numbers(&mut fast, id, &seed, &n, ids);
+                    encode_cell_numbers_by_value(&mut slow, id_of(ids, id), &seed, &n);
+                }
+                assert_eq!(
+                    String::from_utf8_lossy(fast.bytes()),
+                    String::from_utf8_lossy(slow.bytes())
+                );
+                assert_eq!(fast.rows(), slow.rows());
+                assert_eq!(fast.rows(), vals.len() as u64);
+            }
+        }
     }
 
     /// The text fast path of `encode_faces` writes the bytes of the per-value encoder.
