@@ -257,8 +257,8 @@ const BUCKETS: usize = 32;
 const RUN_BOX_MIN: usize = 16;
 
 /// Cells per window of an id-order visit of small products of `slot` bytes each: the slot, and
-/// the window's permutation and ranks (12 bytes), within `bytes`; never fewer than
-/// [`STREAM_CHUNK`].
+/// the window's order and ranks (8 bytes; 16 when sorted, see `WindowOrder`), within `bytes`;
+/// never fewer than [`STREAM_CHUNK`].
 fn id_window(bytes: usize, slot: usize) -> usize {
     (bytes / (slot + 12)).max(STREAM_CHUNK)
 }
@@ -569,8 +569,75 @@ impl Produce for SeedNumbers {
     }
 }
 
-/// The first failure of a window (smallest position in the visit order) and its error.
-type FirstError = std::sync::Mutex<Option<(usize, Error)>>;
+/// The computing order of a window of an unsorted visit ([`Tessellation::run`]): its grid
+/// positions in increasing order (`sorted`, each once) and, for each cell of the window in the
+/// visit order, the place of its position in `sorted` (`rank`). Dense windows are ordered by a
+/// bitmap of the grid (with a count of the set bits before each word), others (and windows that
+/// name a cell twice) by sorting.
+#[derive(Default)]
+struct WindowOrder {
+    sorted: Vec<u32>,
+    rank: Vec<u32>,
+    /// One bit per grid position, and the set bits before each word.
+    bits: Vec<u64>,
+    before: Vec<u32>,
+    /// (position, place) pairs of the sorting path.
+    pairs: Vec<(u32, u32)>,
+}
+
+impl WindowOrder {
+    /// Orders `chunk`, grid positions below `n`.
+    fn set(&mut self, chunk: &[u32], n: usize) {
+        let words = n.div_ceil(64);
+        self.sorted.clear();
+        self.rank.clear();
+        // The bitmap is scanned whole: worth it when the window has a cell per ~16 words.
+        if chunk.len().saturating_mul(16) >= words && self.set_by_bitmap(chunk, words) {
+            return;
+        }
+        self.pairs.clear();
+        self.pairs
+            .extend(chunk.iter().enumerate().map(|(i, &k)| (k, i as u32)));
+        self.pairs.sort_unstable();
+        self.rank.resize(chunk.len(), 0);
+        // A position named twice is computed twice (each place takes its own product).
+        for (r, &(k, i)) in self.pairs.iter().enumerate() {
+            self.sorted.push(k);
+            self.rank[i as usize] = r as u32;
+        }
+    }
+
+    /// The bitmap path of [`WindowOrder::set`]; `false` (nothing set) when a position repeats.
+    fn set_by_bitmap(&mut self, chunk: &[u32], words: usize) -> bool {
+        self.bits.clear();
+        self.bits.resize(words, 0);
+        let mut twice = false;
+        for &k in chunk {
+            let (w, b) = ((k >> 6) as usize, 1u64 << (k & 63));
+            twice |= self.bits[w] & b != 0;
+            self.bits[w] |= b;
+        }
+        if twice {
+            return false;
+        }
+        self.before.clear();
+        let mut c = 0u32;
+        for (w, &word) in self.bits.iter().enumerate() {
+            self.before.push(c);
+            c += word.count_ones();
+            let mut m = word;
+            while m != 0 {
+                self.sorted.push((w * 64) as u32 + m.trailing_zeros());
+                m &= m - 1;
+            }
+        }
+        self.rank.extend(chunk.iter().map(|&k| {
+            let (w, b) = ((k >> 6) as usize, k & 63);
+            self.before[w] + (self.bits[w] & ((1u64 << b) - 1)).count_ones()
+        }));
+        true
+    }
+}
 
 impl Tessellation {
     /// Validates `seeds` in `domain` and builds the neighbour grid.
@@ -1137,53 +1204,50 @@ impl Tessellation {
             } else {
                 STREAM_CHUNK
             };
-            // (grid position, place in the window), sorted; the rank of each place.
-            let mut perm: Vec<(u32, u32)> = Vec::new();
-            let mut rank: Vec<u32> = Vec::new();
+            // The window's grid positions in increasing order, and the rank (place in that
+            // order) of each of its cells.
+            let mut order = WindowOrder::default();
             let mut at = 0;
             while at < pos.len() {
                 let chunk = &pos[at..pos.len().min(at + window)];
                 at += chunk.len();
-                perm.clear();
-                perm.extend(chunk.iter().enumerate().map(|(i, &k)| (k, i as u32)));
-                perm.sort_unstable();
-                rank.clear();
-                rank.resize(chunk.len(), 0);
-                for (r, &(_, i)) in perm.iter().enumerate() {
-                    rank[i as usize] = r as u32;
-                }
-                let first: FirstError = std::sync::Mutex::new(None);
-                // The first failure (smallest place `i` in the window) is kept.
-                let kept = |r: Result<P::Out>, i: u32| match r {
+                order.set(chunk, self.n);
+                let sorted = &order.sorted;
+                // The failures of the window, by grid position (the sink reports the one of the
+                // first failed cell in the visit order).
+                let failed: std::sync::Mutex<Vec<(u32, Error)>> = std::sync::Mutex::new(Vec::new());
+                let kept = |r: Result<P::Out>, k: u32| match r {
                     Ok(v) => Some(v),
                     Err(e) => {
-                        let mut f = first.lock().unwrap_or_else(|p| p.into_inner());
-                        if f.as_ref().is_none_or(|(j, _)| (i as usize) < *j) {
-                            *f = Some((i as usize, e));
-                        }
+                        failed
+                            .lock()
+                            .unwrap_or_else(|p| p.into_inner())
+                            .push((k, e));
                         None
                     }
                 };
                 let mut done: Vec<Option<P::Out>> = if batch > 1 {
-                    perm.par_chunks(batch)
+                    sorted
+                        .par_chunks(batch)
                         .flat_map_iter(|c| {
                             let mut v = Vec::with_capacity(c.len());
                             with_scratch(|s| {
-                                prod.produce_batch(self, c.len(), |j| c[j].0 as usize, s, &mut v)
+                                prod.produce_batch(self, c.len(), |j| c[j] as usize, s, &mut v)
                             });
                             v.into_iter()
                                 .zip(c)
-                                .map(|(r, &(_, i))| kept(r, i))
+                                .map(|(r, &k)| kept(r, k))
                                 .collect::<Vec<_>>()
                         })
                         .collect()
                 } else {
-                    perm.par_iter()
-                        .map(|&(k, i)| kept(with_scratch(|s| prod.produce(self, k as usize, s)), i))
+                    sorted
+                        .par_iter()
+                        .map(|&k| kept(with_scratch(|s| prod.produce(self, k as usize, s)), k))
                         .collect()
                 };
                 let mut heap = 0usize;
-                for &r in &rank {
+                for (&r, &k) in order.rank.iter().zip(chunk) {
                     match done[r as usize].take() {
                         Some(v) => {
                             if P::SIZED {
@@ -1192,10 +1256,11 @@ impl Tessellation {
                             sink(v)?
                         }
                         None => {
-                            let f = first.into_inner().unwrap_or_else(|p| p.into_inner());
-                            return Err(f
-                                .map(|(_, e)| e)
-                                .unwrap_or_else(|| Error::Internal("visit lost a cell".into())));
+                            let mut f = failed.into_inner().unwrap_or_else(|p| p.into_inner());
+                            return Err(match f.iter().position(|&(j, _)| j == k) {
+                                Some(j) => f.swap_remove(j).1,
+                                None => Error::Internal("visit lost a cell".into()),
+                            });
                         }
                     }
                 }
@@ -2137,5 +2202,58 @@ impl Tessellation {
             shell += 1;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::WindowOrder;
+
+    /// `WindowOrder` gives every window's positions in increasing order and each cell's place
+    /// in it, by its bitmap (dense windows) and its sorting path (sparse windows, and windows
+    /// naming a position twice, where each place gets its own entry).
+    #[test]
+    fn window_order_sorts_and_ranks_every_window() {
+        let mut rng = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = |m: u64| {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            rng % m
+        };
+        let mut o = WindowOrder::default();
+        for &(n, len, dup) in &[
+            (1usize, 1usize, false),
+            (64, 64, false),
+            (65, 3, false),
+            (1000, 700, false),
+            (1000, 10, false),
+            (100_000, 20, false),
+            (100_000, 50_000, false),
+            (1000, 500, true),
+            (100_000, 30, true),
+        ] {
+            // Distinct positions by a partial shuffle of 0..n, then a repeat if asked.
+            let mut all: Vec<u32> = (0..n as u32).collect();
+            for i in 0..len {
+                let j = i + next((n - i) as u64) as usize;
+                all.swap(i, j);
+            }
+            let mut chunk = all[..len].to_vec();
+            if dup && len > 2 {
+                chunk[len - 1] = chunk[len / 3];
+            }
+            o.set(&chunk, n);
+            assert_eq!(o.sorted.len(), chunk.len());
+            assert_eq!(o.rank.len(), chunk.len());
+            assert!(o.sorted.windows(2).all(|w| w[0] <= w[1]), "n {n} len {len}");
+            let mut ranks = o.rank.clone();
+            ranks.sort_unstable();
+            ranks.dedup();
+            assert_eq!(ranks.len(), chunk.len(), "each place its own rank");
+            for (i, &k) in chunk.iter().enumerate() {
+                assert_eq!(o.sorted[o.rank[i] as usize], k);
+            }
+        }
     }
 }
