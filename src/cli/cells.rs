@@ -7,8 +7,9 @@ use anyhow::bail;
 use rayon::prelude::*;
 use std::path::PathBuf;
 use std::time::Instant;
-use vorocosm::cells::stats::CellStats;
+use vorocosm::cells::stats::{CellNumbers, CellStats};
 use vorocosm::cells::{Order, Selection, Tessellation};
+use vorocosm::geom::Vec3;
 use vorocosm::io::cell_table::{
     cell_columns, encode_cell_numbers, encode_face_rows, face_columns, push_face_rows, FaceRow,
 };
@@ -85,35 +86,43 @@ fn encoder_bytes(e: &RowEncoder) -> usize {
     (2 * e.len()).max(rows.saturating_mul(128)).max(512)
 }
 
-/// Cells per batch of face rows encoded in parallel by [`FaceBatch`].
-const FACE_BATCH: usize = 1024;
-/// Cells per encoder (one parallel task) in a batch.
+/// Cells per batch of rows encoded in parallel by [`RowBatch`].
+const ROW_BATCH: usize = 1024;
+/// Cells per encoder (one parallel task) in a batch of face rows; a cells-table row is ~15 times
+/// smaller, so its tasks take 15 times as many cells.
 const FACE_BATCH_TASK: usize = 64;
+const CELL_BATCH_TASK: usize = 1024;
 
-/// The face rows of cells in the visit order, encoded [`FACE_BATCH`] cells at a time in
-/// parallel and written in order: the encoding runs apart from the clipping and the finish (on
-/// `S` they share the caches badly: the clipping's cache misses rise ~10× next to the finish
-/// and the encoder), and a window holds the binary rows (48 bytes a face) instead of ~92
-/// bytes of text.
-struct FaceBatch<'a> {
+/// The rows of cells in the visit order, kept in binary form (`T`), encoded [`ROW_BATCH`] cells
+/// at a time in parallel on the run's pool and written in order. For the faces table the
+/// encoding then runs apart from the clipping and the finish (on `S` they share the caches
+/// badly: the clipping's cache misses rise ~10× next to the finish and the encoder), and a
+/// window holds the binary rows (48 bytes a face) instead of ~92 bytes of text; for the cells
+/// table the encoding no longer runs on one thread while the others wait.
+struct RowBatch<'a, T, E> {
     proto: RowEncoder,
     ids: Option<&'a [i64]>,
-    cells: Vec<(u32, Vec<FaceRow>)>,
+    cells: Vec<T>,
+    /// Cells per parallel task.
+    task: usize,
+    encode: E,
 }
 
-impl<'a> FaceBatch<'a> {
-    fn new(proto: RowEncoder, ids: Option<&'a [i64]>) -> Self {
-        FaceBatch {
+impl<'a, T: Sync, E: Fn(&mut RowEncoder, &T, Option<&[i64]>) + Sync> RowBatch<'a, T, E> {
+    fn new(proto: RowEncoder, ids: Option<&'a [i64]>, task: usize, encode: E) -> Self {
+        RowBatch {
             proto,
             ids,
-            cells: Vec::with_capacity(FACE_BATCH),
+            cells: Vec::with_capacity(ROW_BATCH),
+            task,
+            encode,
         }
     }
 
     /// Adds the next cell's rows; a full batch is encoded and written.
-    fn push(&mut self, w: &mut TableWriter, rows: (u32, Vec<FaceRow>)) -> vorocosm::Result<()> {
+    fn push(&mut self, w: &mut TableWriter, rows: T) -> vorocosm::Result<()> {
         self.cells.push(rows);
-        if self.cells.len() >= FACE_BATCH {
+        if self.cells.len() >= ROW_BATCH {
             self.flush(w)?;
         }
         Ok(())
@@ -121,14 +130,14 @@ impl<'a> FaceBatch<'a> {
 
     /// Encodes and writes the pending rows, in order.
     fn flush(&mut self, w: &mut TableWriter) -> vorocosm::Result<()> {
-        let (proto, ids) = (&self.proto, self.ids);
+        let (proto, ids, encode) = (&self.proto, self.ids, &self.encode);
         let encoded: Vec<RowEncoder> = self
             .cells
-            .par_chunks(FACE_BATCH_TASK)
+            .par_chunks(self.task)
             .map(|chunk| {
                 let mut e = proto.clone();
-                for (id, rows) in chunk {
-                    encode_face_rows(&mut e, *id, rows, ids);
+                for c in chunk {
+                    encode(&mut e, c, ids);
                 }
                 e
             })
@@ -199,12 +208,20 @@ pub fn run(a: CellsArgs) -> anyhow::Result<()> {
             if let (Some(w), None) = (cw.as_mut(), fw.as_ref()) {
                 // The cells table alone: the summary's numbers, no full cell, encoded and
                 // written in id order.
+                let mut batch = RowBatch::new(
+                    w.encoder(),
+                    ids,
+                    CELL_BATCH_TASK,
+                    |e: &mut RowEncoder, (id, seed, n): &(u32, Vec3, CellNumbers), ids| {
+                        encode_cell_numbers(e, *id, seed, n, ids)
+                    },
+                );
                 t.visit_seed_numbers(&Selection::All, Order::Id, |id, seed, n| {
                     stats.add(n);
                     progress.inc(1);
-                    encode_cell_numbers(w.row()?, id, seed, n, ids);
-                    Ok(())
+                    batch.push(w, (id, *seed, *n))
                 })?;
+                batch.flush(w)?;
             } else if let Some(fwr) = fw.as_mut() {
                 // Faces, alone or with the cells table or the summary: the finish keeps each
                 // cell's face rows in binary form (48 bytes a face), the sink encodes them in
@@ -212,7 +229,14 @@ pub fn run(a: CellsArgs) -> anyhow::Result<()> {
                 // summary the numbers are the summary's, from the same clipping.
                 let numbers = cw.is_some() || a.summary;
                 let cproto = cw.as_ref().map(|w| w.encoder());
-                let mut batch = FaceBatch::new(fwr.encoder(), ids);
+                let mut batch = RowBatch::new(
+                    fwr.encoder(),
+                    ids,
+                    FACE_BATCH_TASK,
+                    |e: &mut RowEncoder, (id, rows): &(u32, Vec<FaceRow>), ids| {
+                        encode_face_rows(e, *id, rows, ids)
+                    },
+                );
                 let rows_of = |c: &vorocosm::cells::Cell| {
                     let mut v = Vec::with_capacity(c.faces.len());
                     push_face_rows(&mut v, c);
