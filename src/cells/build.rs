@@ -440,6 +440,9 @@ struct KeptDual<K, M> {
     map: M,
     /// Cells per batch (1: one at a time).
     batch: usize,
+    /// Test `keep` with the pre-clip bound before clipping (`false`: the visit's cells were
+    /// chosen by the caller, see [`Tessellation::visit_dual_candidates`]).
+    pre_clip: bool,
 }
 
 /// What the clipping phase of [`KeptDual`] leaves for one cell.
@@ -458,10 +461,12 @@ impl<K, M> KeptDual<K, M> {
         K: Fn(&Vec3, f64) -> bool,
         M: Fn(super::dual::CellForm<'_>) -> T,
     {
-        if let Some(rho) = t.pre_clip_bound(pos) {
-            let (p, r) = t.filter_ball(&t.grid.pts[pos], rho);
-            if !(self.keep)(&p, r) {
-                return DualStep::Done(Ok(None));
+        if self.pre_clip {
+            if let Some(rho) = t.pre_clip_bound(pos) {
+                let (p, r) = t.filter_ball(&t.grid.pts[pos], rho);
+                if !(self.keep)(&p, r) {
+                    return DualStep::Done(Ok(None));
+                }
             }
         }
         if let Err(e) = t.clip_at(pos, s) {
@@ -1023,7 +1028,104 @@ impl Tessellation {
         S: FnMut(Option<T>) -> Result<()>,
     {
         let batch = if batched { self.dual_batch } else { 1 };
-        self.run(sel, order, &KeptDual { keep, map, batch }, sink)
+        let prod = KeptDual {
+            keep,
+            map,
+            batch,
+            pre_clip: true,
+        };
+        self.run(sel, order, &prod, sink)
+    }
+
+    /// As [`Tessellation::visit_where_dual`] of every reported cell, one cell at a time, with
+    /// the cells to clip chosen by the caller: the cells at the grid positions `cands` (those
+    /// that are reported; any order, no repeats) are clipped without a pre-clip test, `keep`
+    /// being tested after the clipping for the cells to finish, and mapped; every other
+    /// reported cell gives `None`, with no work of its own beyond the call of `sink`. For
+    /// visitors that know from the seeds alone which cells may give them something (plane
+    /// sections: the seeds near few planes), so that the others, most of them, are not
+    /// touched.
+    ///
+    /// # Errors
+    /// As [`Tessellation::visit_where`].
+    pub(crate) fn visit_dual_candidates<T, K, M, S>(
+        &self,
+        order: Order,
+        mut cands: Vec<u32>,
+        keep: K,
+        map: M,
+        mut sink: S,
+    ) -> Result<()>
+    where
+        T: Send,
+        K: Fn(&Vec3, f64) -> bool + Sync,
+        M: Fn(super::dual::CellForm<'_>) -> T + Sync,
+        S: FnMut(Option<T>) -> Result<()>,
+    {
+        cands.retain(|&k| self.reported_at(k as usize));
+        // The candidates in the visit order, each with its place in that order's sequence of
+        // every seed (grid position or id; the unreported ones are skipped).
+        let key = |k: u32| match order {
+            Order::Spatial => k,
+            Order::Id => self.grid.ids[k as usize],
+        };
+        cands.sort_unstable_by_key(|&k| key(k));
+        let keys: Vec<u32> = cands.iter().map(|&k| key(k)).collect();
+        let ids: Vec<u32> = cands.iter().map(|&k| self.grid.ids[k as usize]).collect();
+        let reported = |j: u32| match order {
+            Order::Spatial => self.reported_at(j as usize),
+            Order::Id => self.is_reported(j),
+        };
+        let prod = KeptDual {
+            keep,
+            map,
+            batch: 1,
+            pre_clip: false,
+        };
+        // `None` for the reported seeds of `*next..upto`.
+        let skip = |next: &mut u32, upto: u32, sink: &mut S| -> Result<()> {
+            for j in *next..upto {
+                if reported(j) {
+                    sink(None)?;
+                }
+            }
+            *next = upto;
+            Ok(())
+        };
+        let mut next = 0u32;
+        let mut at = 0usize;
+        self.run(&Selection::Ids(ids), Order::Id, &prod, |r| {
+            let c = keys[at];
+            at += 1;
+            skip(&mut next, c, &mut sink)?;
+            next = c + 1;
+            sink(r)
+        })?;
+        skip(&mut next, self.n as u32, &mut sink)
+    }
+
+    /// An upper bound on the distance from `z` (frame coordinates) to its nearest seed: see
+    /// [`Grid::seed_distance_bound`].
+    pub(crate) fn seed_distance_bound(&self, z: &Vec3) -> f64 {
+        self.grid.seed_distance_bound(z)
+    }
+
+    /// Calls `f` with the grid position and frame coordinates of every seed within `half` of
+    /// the plane `u·x = off` (`u` a unit normal, frame coordinates), and of some others near
+    /// it: see [`Grid::for_each_block_near_plane`].
+    pub(crate) fn for_each_seed_near_plane(
+        &self,
+        u: &Vec3,
+        off: f64,
+        half: f64,
+        mut f: impl FnMut(usize, &Vec3),
+    ) {
+        let g = &self.grid;
+        g.for_each_block_near_plane(u, off, half, |r| {
+            for k in r {
+                f(k, &g.pts[k]);
+            }
+        });
     }
 
     /// The pre-clip bound on the radius of the cell at grid position `pos` (frame units), or
@@ -1053,6 +1155,12 @@ impl Tessellation {
             let pm = p[0].abs().max(p[1].abs()).max(p[2].abs());
             (p, self.frame.length_to_user(r) * (1.0 + 1e-9) + 1e-9 * pm)
         }
+    }
+
+    /// Test support: the grid position of seed `id`.
+    #[cfg(test)]
+    pub(crate) fn grid_position(&self, id: u32) -> u32 {
+        self.grid.pos_of[id as usize]
     }
 
     /// Test support: the pre-clip bound of seed `id`'s cell and the largest distance from its

@@ -1589,39 +1589,84 @@ where
     // Many planes: clip a batch of cells, then section it (most cells are sectioned; each
     // phase's code stays in the instruction cache). Few planes: most cells are not clipped,
     // one cell at a time.
-    t.visit_where_dual(
-        &Selection::All,
-        order,
-        planes.len() > MAX_REACH_PLANES,
-        |seed, r| {
-            if env.periodic {
-                planes_may_cut_prepared(env, seed, r, planes)
-            } else {
-                near.may_cut_unshifted(env, reaches, seed, r)
+    let keep = |seed: &Vec3, r: f64| {
+        if env.periodic {
+            planes_may_cut_prepared(env, seed, r, planes)
+        } else {
+            near.may_cut_unshifted(env, reaches, seed, r)
+        }
+    };
+    let map = |c: CellForm<'_>| {
+        with_scratch(|s| {
+            // Built in this thread's buffers, handed over in exact-size copies (none for a
+            // cell without polygons).
+            let mut out = std::mem::take(&mut s.out);
+            out.meta.clear();
+            out.vertices.clear();
+            out.tags.clear();
+            let res = match c {
+                CellForm::Dual(dc) => section_dual_cell(t, env, near, &dc, planes, s, &mut out),
+                CellForm::Skeleton(c) => section_cell_prepared(t, env, c, planes, s, &mut out),
+            };
+            let rec = res.map(|_| out.clone());
+            s.out = out;
+            rec
+        })
+    };
+    let sink = |r: Option<Result<CellSections>>| match r {
+        Some(r) => sink(r?),
+        None => sink(CellSections::default()),
+    };
+    // Few planes whose slabs are known: only the seeds near them, chosen without any
+    // per-cell work elsewhere (see `slab_candidates`).
+    match slab_candidates(t, reaches) {
+        Some(cands) => t.visit_dual_candidates(order, cands, keep, map, sink),
+        None => t.visit_where_dual(
+            &Selection::All,
+            order,
+            planes.len() > MAX_REACH_PLANES,
+            keep,
+            map,
+            sink,
+        ),
+    }
+}
+
+/// The grid positions of the seeds whose cells may meet one of the planes of `reaches` (one
+/// [`PlaneReach`] per plane), from the seeds in each plane's slab ([`PlaneReach::slab`]) and
+/// its lattice test ([`PlaneReach::may_meet`] with the slab's half-width as the reach): every
+/// cell with a polygon is among them. `None` when a plane has no test or no slab (then every
+/// cell goes through the pre-clip filters), or without planes.
+pub(crate) fn slab_candidates(
+    t: &Tessellation,
+    reaches: &[Option<PlaneReach>],
+) -> Option<Vec<u32>> {
+    use rayon::prelude::*;
+    if reaches.is_empty() {
+        return None;
+    }
+    let mut cands: Vec<u32> = Vec::new();
+    let mut near: Vec<(u32, Vec3)> = Vec::new();
+    for pr in reaches {
+        let pr = pr.as_ref()?;
+        let w = pr.slab()?;
+        let (u, off) = pr.normal_offset();
+        near.clear();
+        t.for_each_seed_near_plane(&u, off, w, |k, p| {
+            if pr.height(p).abs() <= w {
+                near.push((k as u32, *p));
             }
-        },
-        |c| {
-            with_scratch(|s| {
-                // Built in this thread's buffers, handed over in exact-size copies (none for a
-                // cell without polygons).
-                let mut out = std::mem::take(&mut s.out);
-                out.meta.clear();
-                out.vertices.clear();
-                out.tags.clear();
-                let res = match c {
-                    CellForm::Dual(dc) => section_dual_cell(t, env, near, &dc, planes, s, &mut out),
-                    CellForm::Skeleton(c) => section_cell_prepared(t, env, c, planes, s, &mut out),
-                };
-                let rec = res.map(|_| out.clone());
-                s.out = out;
-                rec
-            })
-        },
-        |r| match r {
-            Some(r) => sink(r?),
-            None => sink(CellSections::default()),
-        },
-    )
+        });
+        cands.par_extend(
+            near.par_iter()
+                .with_min_len(256)
+                .filter(|(_, p)| pr.may_meet(p, w))
+                .map(|&(k, _)| k),
+        );
+    }
+    cands.sort_unstable();
+    cands.dedup();
+    Some(cands)
 }
 
 /// Whether a cell with seed `seed`, all of whose points lie within `r` of it, may be cut by one

@@ -4,9 +4,10 @@
 //! A point `x` of the cell of seed `p` is at least as close to `p` as to any other seed:
 //! `|x − p| = D(x)`, the distance from `x` to the nearest seed. [`PlaneReach`] holds, on a
 //! square lattice of points `z` of spacing `δ` on the plane (covering the plane's part in the
-//! box), an upper bound `D̂(z) ≥ D(z)`: the distance to the nearest seed within `R` of `z` (∞
-//! when there is none). Every point `x` of the plane in the box is within `ρ = δ/√2` of a
-//! lattice point `z`, so if `x` lies in the cell of `p`,
+//! box), an upper bound `D̂(z) ≥ D(z)`: the distance to the nearest seed within `R` of `z`
+//! (when there is none: for the points near the box, the distance to a seed found on the grid,
+//! [`crate::seeds::grid::Grid::seed_distance_bound`]; ∞ elsewhere). Every point `x` of the plane
+//! in the box is within `ρ = δ/√2` of a lattice point `z`, so if `x` lies in the cell of `p`,
 //!
 //! `|z − p| ≤ |x − p| + ρ = D(x) + ρ ≤ D(z) + 2ρ ≤ D̂(z) + 2ρ`,
 //!
@@ -15,6 +16,12 @@
 //! polygon). The pre-clip radius bound (`cells/reach.rs`) is a maximum over grid blocks; this
 //! test follows the nearest-seed distance along the plane itself, so it rejects about half of
 //! the cells that bound keeps near a plane (those whose cells end short of it).
+//!
+//! The same numbers bound the plane's slab ([`PlaneReach::slab`]): the largest `D̂ + 2ρ + ε`
+//! over the lattice points near the box bounds `D(x)` on the plane in the box, so only the seeds
+//! within it of the plane may have a cell meeting the plane. Few-plane sections clip only the
+//! seeds of the slabs that pass the test (`sections::plane::slab_candidates`), found from the
+//! grid's blocks near the planes: no work at all for the cells elsewhere, and no pre-clip bound.
 //!
 //! Rounding: the lattice frame (unit normal, in-plane basis, origin) is computed in `f64`, so
 //! the lattice lies on a plane within ~10⁻¹⁶ rad and ~10⁻¹³ of the exact one over the box, and
@@ -53,6 +60,10 @@ pub(crate) struct PlaneReach {
     thr: Vec<f32>,
     /// `ρ + ε`: the reach added to a cell's radius.
     slack: f64,
+    /// The slab's half-width ([`PlaneReach::slab`]).
+    far: Option<f64>,
+    /// The plane's offset along `u` (`o = u·off`).
+    off: f64,
 }
 
 /// `x` as an `f32` not below it.
@@ -121,13 +132,14 @@ impl PlaneReach {
         // Squared distance to the nearest seed within R (∞: none).
         let mut d2 = vec![f64::INFINITY; ni * nj];
         let rr0 = big_r * big_r;
-        for id in 0..n as u32 {
-            let q = t.seed_in_frame(id);
-            let w = crate::geom::sub(&q, &o);
+        // The seeds within R of the plane, from the grid's blocks near it (the minimum does not
+        // depend on the order); the slab's half-width is enlarged far above the rounding of `h`.
+        t.for_each_seed_near_plane(&u, off, big_r + eps, |_, q| {
+            let w = crate::geom::sub(q, &o);
             let h = dot(&w, &u);
             let hh = h * h;
             if hh.is_nan() || hh >= rr0 {
-                continue;
+                return;
             }
             let (a, bb) = (dot(&w, &e1), dot(&w, &e2));
             let rr = rr0 - hh;
@@ -154,9 +166,29 @@ impl PlaneReach {
                     }
                 }
             }
+        });
+        // The lattice points within δ of the box (per coordinate): the nearest lattice point to
+        // a point `x` of the plane in the box is within `ρ < δ` of `x`, so it is one of them (the
+        // margin `δ − ρ` is far above the rounding of `z`). Those without a seed within `R`
+        // (near the box's edges, or in sparse regions) take the distance to a seed found on the
+        // grid instead (any seed's distance bounds `D`).
+        let mut near_box = vec![false; ni * nj];
+        for i in 0..ni {
+            let zi: Vec3 = std::array::from_fn(|k| o[k] + (i0 + i as i64) as f64 * delta * e1[k]);
+            for j in 0..nj {
+                let jd = (j0 + j as i64) as f64 * delta;
+                let z: Vec3 = std::array::from_fn(|k| zi[k] + jd * e2[k]);
+                if (0..3).all(|k| z[k] >= b.lo[k] - delta && z[k] <= b.hi[k] + delta) {
+                    near_box[i * nj + j] = true;
+                    if !d2[i * nj + j].is_finite() {
+                        let d = t.seed_distance_bound(&z);
+                        d2[i * nj + j] = d * d * (1.0 + 1e-12);
+                    }
+                }
+            }
         }
         let two_rho = delta * std::f64::consts::SQRT_2;
-        let thr = d2
+        let thr: Vec<f32> = d2
             .iter()
             .map(|&v| {
                 if v.is_finite() {
@@ -167,11 +199,20 @@ impl PlaneReach {
                 }
             })
             .collect();
+        // The slab: the largest threshold over the lattice points near the box.
+        let far = thr
+            .iter()
+            .zip(&near_box)
+            .filter(|(_, &n)| n)
+            .fold(0.0f64, |m, (&v, _)| m.max(v as f64))
+            .sqrt()
+            * (1.0 + 1e-12);
         Some(PlaneReach {
             o,
             e1,
             e2,
             u,
+            off,
             delta,
             i0,
             j0,
@@ -179,7 +220,31 @@ impl PlaneReach {
             nj,
             thr,
             slack: 0.5 * two_rho + eps,
+            far: (far.is_finite() && far > 0.0).then_some(far),
         })
+    }
+
+    /// The slab of the cells that may meet the plane: a bound `W` with `D(x) + ρ + ε ≤ W` for
+    /// every point `x` of the plane in the box (`W` is the largest `√thr` over the lattice
+    /// points near the box, `√thr ≥ D̂(z) + 2ρ + ε ≥ D(x) + ρ + ε` for the lattice point `z`
+    /// nearest `x`), so that the seed `p` of a cell meeting the plane at `x` has
+    /// `|x − p| = D(x) ≤ W` and lies within `W` of the plane; `None` when the plane misses the
+    /// box or a bound is not finite. The seeds farther from the plane need no
+    /// clipping, and for the others [`PlaneReach::may_meet`] holds with `r = W` (the test needs
+    /// `r` to bound `|x − p|` at the points `x` where the cell meets the plane only).
+    pub(crate) fn slab(&self) -> Option<f64> {
+        self.far
+    }
+
+    /// The signed distance of `p` from the plane in the lattice's frame (`(p − o)·u`: within
+    /// rounding of the plane's, far below `ε`).
+    pub(crate) fn height(&self, p: &Vec3) -> f64 {
+        dot(&crate::geom::sub(p, &self.o), &self.u)
+    }
+
+    /// The plane's unit normal and offset in the lattice's frame (`o = u·off`).
+    pub(crate) fn normal_offset(&self) -> (Vec3, f64) {
+        (self.u, self.off)
     }
 
     /// Whether the cell of the seed at `p`, all of whose points lie within `r` of `p`, may meet
@@ -206,6 +271,16 @@ impl PlaneReach {
         let ib = ((a + rad) / delta).ceil() as i64;
         if !(a.is_finite() && b.is_finite() && rad.is_finite()) {
             return true;
+        }
+        // First the lattice point nearest the seed's projection, which passes for most cells
+        // that meet the plane (any lattice point that passes proves the answer `true`).
+        let (ic, jc) = ((a / delta + 0.5) as i64, (b / delta + 0.5) as i64);
+        if (self.i0..=i1).contains(&ic) && (self.j0..=j1).contains(&jc) {
+            let (dx, dy) = (ic as f64 * delta - a, jc as f64 * delta - b);
+            let t = self.thr[(ic - self.i0) as usize * self.nj + (jc - self.j0) as usize];
+            if hh + dx * dx + dy * dy <= t as f64 {
+                return true;
+            }
         }
         for i in ia.max(self.i0)..=ib.min(i1) {
             let dx = i as f64 * delta - a;
@@ -279,6 +354,13 @@ mod tests {
                         let cut = polys.iter().any(|p| p.plane == ip);
                         let meet = pr.may_meet(&cell.seed, r * (1.0 + 1e-9));
                         assert!(meet || !cut, "case {case}: cell {id} cut by plane {ip}");
+                        // The slab: a cut cell's seed is within it and passes the lattice
+                        // test with its half-width as the reach.
+                        let w = pr.slab().unwrap();
+                        if cut {
+                            assert!(pr.height(&cell.seed).abs() <= w, "case {case}: {id}");
+                            assert!(pr.may_meet(&cell.seed, w), "case {case}: {id}");
+                        }
                         let ball = crate::geom::dot(&pl.unit_normal(), &cell.seed)
                             - pl.d / crate::geom::norm(&pl.n);
                         if !meet && ball.abs() <= r {
@@ -291,6 +373,60 @@ mod tests {
                 assert_eq!(format!("{got:?}"), format!("{want:?}"), "case {case}");
             }
             assert!(rejected > 50, "case {case}: {rejected} rejected");
+        }
+    }
+
+    /// The slab's candidates hold every seed whose cell a plane cuts, and far fewer than all
+    /// (walls, an off-origin box, a sparse region, planes through the box's faces).
+    #[test]
+    fn slab_candidates_hold_every_cut_cell() {
+        for case in 0..3 {
+            let d = if case == 1 {
+                Domain::walls([-3.0, 1.0, 2.0], [5.0, 9.0, 7.0])
+            } else {
+                Domain::cube(10.0)
+            };
+            let mut seeds = SeedSet::poisson(1500, &d.bounds, 40 + case).unwrap();
+            if case == 2 {
+                seeds
+                    .xyz
+                    .retain(|p| !(p[2] > 4.0 && p[2] < 6.0) || p[1] > 7.0);
+            }
+            let t = Tessellation::new(seeds, d).unwrap();
+            let b = t.domain().bounds;
+            let c: Vec3 = std::array::from_fn(|k| 0.5 * (b.lo[k] + b.hi[k]));
+            let cells: Vec<_> = (0..t.len() as u32).map(|i| t.cell(i).unwrap()).collect();
+            for pl in [
+                Plane::axis(2, c[2]).unwrap(),
+                Plane::through([0.4, 0.7, -0.2], &c).unwrap(),
+                Plane::axis(0, b.lo[0] + 0.01).unwrap(),
+                Plane::axis(1, b.hi[1] - 1e-3).unwrap(),
+            ] {
+                let pr = PlaneReach::new(&t, &pl).unwrap();
+                let Some(cands) =
+                    crate::sections::plane::slab_candidates(&t, std::slice::from_ref(&Some(pr)))
+                else {
+                    assert_eq!(case, 2, "no slab");
+                    continue;
+                };
+                let mut s = PlaneScratch::default();
+                let planes = [pl];
+                let mut cut = 0;
+                for (id, cell) in cells.iter().enumerate() {
+                    let id = id as u32;
+                    if section_cell_all(&t, cell, &planes, &mut s)
+                        .unwrap()
+                        .is_empty()
+                    {
+                        continue;
+                    }
+                    cut += 1;
+                    let pos = t.grid_position(id);
+                    assert!(cands.binary_search(&pos).is_ok(), "case {case}: cell {id}");
+                }
+                assert!(cut > 0, "case {case}: {pl:?}");
+                assert!(cands.len() < t.len() / 3, "case {case}: {}", cands.len());
+            }
         }
     }
 }

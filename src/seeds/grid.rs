@@ -330,6 +330,99 @@ impl Grid {
         self.bounds.lo[k] + b as f64 * self.bw[k]
     }
 
+    /// Calls `f` with the `pts` range of every block that may hold a point `p` with
+    /// `|u·p − off| ≤ half` (a slab around a plane: `u` a unit normal, `off` the offset): every
+    /// such seed of the grid is in one of the ranges (some ranges hold seeds outside the slab).
+    /// The blocks are taken by columns along the axis closest to `u`, each column's range
+    /// widened by one block on either side (far above the rounding of the blocks' bounds and of
+    /// the slab's range); a column whose range is not finite is taken whole. Work: the columns
+    /// and the blocks near the slab, not the seeds elsewhere.
+    pub fn for_each_block_near_plane(
+        &self,
+        u: &Vec3,
+        off: f64,
+        half: f64,
+        mut f: impl FnMut(std::ops::Range<usize>),
+    ) {
+        let a = (0..3)
+            .max_by(|&i, &j| u[i].abs().total_cmp(&u[j].abs()))
+            .unwrap_or(0);
+        let (b, c) = ((a + 1) % 3, (a + 2) % 3);
+        let ua = u[a];
+        for jb in 0..self.nb[b] {
+            let (lb, hb) = (self.block_lo(b, jb as i64), self.block_lo(b, jb as i64 + 1));
+            for jc in 0..self.nb[c] {
+                let (lc, hc) = (self.block_lo(c, jc as i64), self.block_lo(c, jc as i64 + 1));
+                // The range of u_b x_b + u_c x_c over the column's cross-section.
+                let (rb0, rb1) = (u[b] * lb, u[b] * hb);
+                let (rc0, rc1) = (u[c] * lc, u[c] * hc);
+                let rmin = rb0.min(rb1) + rc0.min(rc1);
+                let rmax = rb0.max(rb1) + rc0.max(rc1);
+                // u_a x_a ∈ [off − half − rmax, off + half − rmin].
+                let (e0, e1) = ((off - half - rmax) / ua, (off + half - rmin) / ua);
+                let (xlo, xhi) = (e0.min(e1), e0.max(e1));
+                let n = self.nb[a] as i64;
+                let (ja, jz) = if xlo.is_finite() && xhi.is_finite() {
+                    let t0 = ((xlo - self.bounds.lo[a]) * self.inv_bw[a]).floor() - 1.0;
+                    let t1 = ((xhi - self.bounds.lo[a]) * self.inv_bw[a]).floor() + 1.0;
+                    if t1 < 0.0 || t0 >= n as f64 {
+                        continue;
+                    }
+                    ((t0.max(0.0)) as i64, (t1 as i64).min(n - 1))
+                } else {
+                    (0, n - 1)
+                };
+                for ja in ja..=jz {
+                    let mut blk = [0usize; 3];
+                    blk[a] = ja as usize;
+                    blk[b] = jb;
+                    blk[c] = jc;
+                    let r = self.block_range(self.block_index(&blk));
+                    if !r.is_empty() {
+                        f(r);
+                    }
+                }
+            }
+        }
+    }
+
+    /// An upper bound on the distance from `z` (anywhere) to its nearest seed of the grid: the
+    /// distance to the nearest seed of the first non-empty Chebyshev ring of blocks around the
+    /// block of `z` (clamped into the grid) and of the ring after it (the distance to some
+    /// seed, so never below the nearest's). Infinite without seeds.
+    pub fn seed_distance_bound(&self, z: &Vec3) -> f64 {
+        let c = self.block_of(z);
+        let n = self.nb.iter().copied().max().unwrap_or(1) as i64;
+        let mut best = f64::INFINITY;
+        let mut last = n;
+        let mut ring = 0i64;
+        while ring <= last {
+            let lo: [i64; 3] = std::array::from_fn(|k| (c[k] as i64 - ring).max(0));
+            let hi: [i64; 3] =
+                std::array::from_fn(|k| (c[k] as i64 + ring).min(self.nb[k] as i64 - 1));
+            for i in lo[0]..=hi[0] {
+                for j in lo[1]..=hi[1] {
+                    for k in lo[2]..=hi[2] {
+                        let d = [i - c[0] as i64, j - c[1] as i64, k - c[2] as i64];
+                        if d.iter().map(|v| v.abs()).max() != Some(ring) {
+                            continue;
+                        }
+                        let lin = self.block_index(&[i as usize, j as usize, k as usize]);
+                        for q in &self.pts[self.block_range(lin)] {
+                            let e = [q[0] - z[0], q[1] - z[1], q[2] - z[2]];
+                            best = best.min(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+                        }
+                    }
+                }
+            }
+            if best.is_finite() && last == n {
+                last = ring + 1;
+            }
+            ring += 1;
+        }
+        best.sqrt()
+    }
+
     /// Bytes of heap memory held by the grid.
     pub fn heap_bytes(&self) -> usize {
         self.start.capacity() * 4
@@ -345,6 +438,47 @@ impl Grid {
 mod tests {
     use super::*;
     use crate::seeds::SeedSet;
+
+    /// The blocks near a plane hold every seed of its slab (planes along and across the axes,
+    /// on block boundaries and outside the box), and few of the others.
+    #[test]
+    fn blocks_near_plane_hold_the_slab() {
+        let b = Aabb::new([-1.0, 2.0, 0.5], [4.0, 5.0, 3.5]);
+        let s = SeedSet::poisson(4000, &b, 8).unwrap();
+        let g = Grid::new(&s.xyz, b);
+        let unit = |n: [f64; 3]| {
+            let l = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+            [n[0] / l, n[1] / l, n[2] / l]
+        };
+        for (n, off, half) in [
+            ([0.0, 0.0, 1.0], 2.0, 0.3),
+            ([0.0, 0.0, 1.0], g.block_lo(2, 3), 0.0),
+            ([1.0, 0.0, 0.0], g.block_lo(0, 2), g.bw[0]),
+            ([0.3, -0.5, 0.8], 1.0, 0.7),
+            ([-1.0, 1.0, 1.0], 2.0, 0.05),
+            ([0.0, 1.0, 0.0], 9.0, 1.0),
+            ([0.0, -1.0, 1e-3], -2.0, 0.5),
+        ] {
+            let u = unit(n);
+            let mut seen = vec![false; g.pts.len()];
+            g.for_each_block_near_plane(&u, off, half, |r| {
+                for k in r {
+                    assert!(!seen[k], "a block twice");
+                    seen[k] = true;
+                }
+            });
+            let mut inside = 0;
+            for (k, p) in g.pts.iter().enumerate() {
+                let h = u[0] * p[0] + u[1] * p[1] + u[2] * p[2] - off;
+                if h.abs() <= half {
+                    inside += 1;
+                    assert!(seen[k], "{n:?} {off}: seed {k} at {h}");
+                }
+            }
+            let taken = seen.iter().filter(|&&x| x).count();
+            assert!(taken <= inside + 1500, "{n:?}: {taken} for {inside}");
+        }
+    }
 
     #[test]
     fn grid_is_a_permutation_sorted_by_block() {
