@@ -86,15 +86,18 @@ fn encoder_bytes(e: &RowEncoder) -> usize {
     (2 * e.len()).max(rows.saturating_mul(128)).max(512)
 }
 
-/// Cells per batch of rows encoded in parallel by [`RowBatch`].
-const ROW_BATCH: usize = 1024;
-/// Cells per encoder (one parallel task) in a batch of face rows; a cells-table row is ~15 times
-/// smaller, so its tasks take 15 times as many cells.
+/// Cells per batch of face rows encoded in parallel by [`RowBatch`], and per encoder (one
+/// parallel task) in such a batch.
+const FACE_BATCH: usize = 1024;
 const FACE_BATCH_TASK: usize = 64;
-const CELL_BATCH_TASK: usize = 1024;
+/// The same for the cells table: a row is ~15 times smaller than a cell's face rows, so its
+/// tasks take 8 times as many cells, 8 tasks a batch (a batch's 48-byte rows, 192 kB, stay in
+/// the L2 cache until they are encoded).
+const CELL_BATCH: usize = 4 * 1024;
+const CELL_BATCH_TASK: usize = 512;
 
-/// The rows of cells in the visit order, kept in binary form (`T`), encoded [`ROW_BATCH`] cells
-/// at a time in parallel on the run's pool and written in order. For the faces table the
+/// The rows of cells in the visit order, kept in binary form (`T`), encoded a batch of cells
+/// ([`FACE_BATCH`], [`CELL_BATCH`]) at a time in parallel on the run's pool and written in order. For the faces table the
 /// encoding then runs apart from the clipping and the finish (on `S` they share the caches
 /// badly: the clipping's cache misses rise ~10× next to the finish and the encoder), and a
 /// window holds the binary rows (48 bytes a face) instead of ~92 bytes of text; for the cells
@@ -103,17 +106,24 @@ struct RowBatch<'a, T, E> {
     proto: RowEncoder,
     ids: Option<&'a [i64]>,
     cells: Vec<T>,
-    /// Cells per parallel task.
+    /// Cells per batch and per parallel task.
+    cap: usize,
     task: usize,
     encode: E,
 }
 
 impl<'a, T: Sync, E: Fn(&mut RowEncoder, &T, Option<&[i64]>) + Sync> RowBatch<'a, T, E> {
-    fn new(proto: RowEncoder, ids: Option<&'a [i64]>, task: usize, encode: E) -> Self {
+    fn new(
+        proto: RowEncoder,
+        ids: Option<&'a [i64]>,
+        (cap, task): (usize, usize),
+        encode: E,
+    ) -> Self {
         RowBatch {
             proto,
             ids,
-            cells: Vec::with_capacity(ROW_BATCH),
+            cells: Vec::with_capacity(cap),
+            cap,
             task,
             encode,
         }
@@ -122,7 +132,7 @@ impl<'a, T: Sync, E: Fn(&mut RowEncoder, &T, Option<&[i64]>) + Sync> RowBatch<'a
     /// Adds the next cell's rows; a full batch is encoded and written.
     fn push(&mut self, w: &mut TableWriter, rows: T) -> vorocosm::Result<()> {
         self.cells.push(rows);
-        if self.cells.len() >= ROW_BATCH {
+        if self.cells.len() >= self.cap {
             self.flush(w)?;
         }
         Ok(())
@@ -211,7 +221,7 @@ pub fn run(a: CellsArgs) -> anyhow::Result<()> {
                 let mut batch = RowBatch::new(
                     w.encoder(),
                     ids,
-                    CELL_BATCH_TASK,
+                    (CELL_BATCH, CELL_BATCH_TASK),
                     |e: &mut RowEncoder, (id, seed, n): &(u32, Vec3, CellNumbers), ids| {
                         encode_cell_numbers(e, *id, seed, n, ids)
                     },
@@ -232,7 +242,7 @@ pub fn run(a: CellsArgs) -> anyhow::Result<()> {
                 let mut batch = RowBatch::new(
                     fwr.encoder(),
                     ids,
-                    FACE_BATCH_TASK,
+                    (FACE_BATCH, FACE_BATCH_TASK),
                     |e: &mut RowEncoder, (id, rows): &(u32, Vec<FaceRow>), ids| {
                         encode_face_rows(e, *id, rows, ids)
                     },
