@@ -196,6 +196,31 @@ fn unevenly_filled_boxes_adapt_the_grid_and_keep_the_cells() {
 }
 
 #[test]
+fn seeds_filling_a_slab_of_their_box_keep_the_resized_grid() {
+    // Uniform seeds in a sixteenth of a cube (a survey padded to a cube): unbalanced blocks at
+    // the mean density (`Σ c_b² / n` ≈ 33), balanced ones at the occupied density — the resized
+    // grid with its far tree, not the single-block tree; the same cells as both.
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(12);
+    let xyz: Vec<[f64; 3]> = (0..4000)
+        .map(|_| {
+            let p: [f64; 3] = std::array::from_fn(|_| rng.random::<f64>());
+            [p[0], p[1], p[2] / 16.0]
+        })
+        .collect();
+    let s = SeedSet::new(xyz);
+    for d in [
+        Domain::walls([0.0; 3], [1.0; 3]),
+        Domain::periodic([0.0; 3], [1.0; 3]),
+    ] {
+        let a = Tessellation::new(s.clone(), d).unwrap();
+        assert!(!a.uses_kd_tree() && a.uses_far_tree());
+        same_cells(&a, &Tessellation::new_grid(s.clone(), d).unwrap());
+        same_cells(&a, &Tessellation::new_kd(s.clone(), d).unwrap());
+    }
+}
+
+#[test]
 fn clustered_seeds_same_cells_on_every_search() {
     // Thomas-clustered seeds (σ = 0.05 mean spacings: tight clumps) and a tight cluster with a
     // sparse background, walls and periodic: automatic, uniform grid and k-d tree agree.

@@ -7,7 +7,7 @@
 //!
 //! Strongly clustered seeds overfill the blocks (which are sized by the *mean* density), and a
 //! cell's candidates become every seed of its crowded block: quadratic. When the blocks are
-//! unbalanced ([`CLUSTER_THRESHOLD`]), the grid is one block and the seeds are ordered by a k-d
+//! unbalanced ([`CLUSTER_THRESHOLD`], also after resizing the blocks to where the seeds are), the grid is one block and the seeds are ordered by a k-d
 //! tree instead ([`KdTree`], leaves of at most [`KD_LEAF`] seeds, tight bounding boxes), which the
 //! builder searches nearest-first: time per cell then follows the local density.
 //!
@@ -24,7 +24,13 @@ pub const KD_LEAF: usize = 8;
 
 /// The blocks are "unbalanced" (and a k-d tree is used) when the mean number of seeds sharing a
 /// seed's block, `Σ c_b² / n`, exceeds this many times the target per block (uniform seeds give
-/// about `1 + 1/target` times).
+/// about `1 + 1/target` times) both on the grid sized for the mean density and on the grid
+/// resized to the occupied density (see [`UNEVEN_FILL`]): seeds that are balanced where they are
+/// but fill only part of the box keep the resized grid (a survey padded to a cube). Measured
+/// (one thread, `--summary`, tree / resized grid): the SDSS DR7 sample in its cube 2.47 / 1.90 s
+/// (`Σ c_b² / n` 31 → 12.7), uniform seeds in a tenth of a cube 1.53 / 0.98 s (16.0 → 9.4),
+/// Thomas σ = 0.1 spacings 2.20 / 2.13 s (17.2 → 15.1), σ = 0.03 2.28 / 2.39 s (20.8 → 19.1), a
+/// tight cluster 0.46 / 4.76 s.
 pub const CLUSTER_THRESHOLD: f64 = 8.0;
 
 /// Below [`CLUSTER_THRESHOLD`], blocks are "unevenly filled" (seeds occupy part of the box, as a
@@ -44,6 +50,11 @@ pub const FAR_SHELL: i64 = 3;
 
 /// Most blocks per seed of an adapted grid (memory: 4 bytes per block).
 pub const MAX_BLOCKS_PER_SEED: f64 = 4.0;
+
+/// `Σ c_b² / n` of the block counts `count`: the mean number of seeds sharing a seed's block.
+fn crowd_of(count: &[u32], n: f64) -> f64 {
+    count.iter().map(|&c| c as f64 * c as f64).sum::<f64>() / n
+}
 
 /// A node of the k-d tree: the tight bounding box of its seeds `start..end` (positions in the
 /// grid's arrays) and its children (`left == u32::MAX` for a leaf). Aligned to a cache line
@@ -199,39 +210,14 @@ impl Grid {
     /// The grid with blocks sized for `size_for` seeds per block, judged against the target
     /// `per_block` (they differ when an unevenly filled grid is resized).
     fn build_sized(xyz: &[Vec3], bounds: Aabb, per_block: f64, size_for: f64, adapt: bool) -> Grid {
-        let size = bounds.size();
         let n = xyz.len().max(1) as f64;
-        let b = (bounds.volume() * size_for / n).cbrt();
-        let nb: [usize; 3] = std::array::from_fn(|k| {
-            ((size[k] / b).round() as usize).clamp(1, GRID_MAX_BLOCKS_PER_AXIS)
-        });
-        let bw: Vec3 = std::array::from_fn(|k| size[k] / nb[k] as f64);
-        let inv_bw: Vec3 = std::array::from_fn(|k| nb[k] as f64 / size[k]);
-        let mut g = Grid {
-            bounds,
-            nb,
-            bw,
-            inv_bw,
-            start: Vec::new(),
-            pts: Vec::new(),
-            ids: Vec::new(),
-            pos_of: Vec::new(),
-            tree: None,
-            far: None,
-        };
-        let nblocks = nb[0] * nb[1] * nb[2];
+        let mut g = Self::blocks(bounds, n, size_for);
         // (No per-seed array of block indices: each is computed twice, in the count and in the
         // scatter, so that the peak memory of the build is the grid's own arrays and the
         // caller's points — it sets the peak RSS of large summaries.)
-        let mut count = vec![0u32; nblocks + 1];
-        for p in xyz {
-            count[g.block_index(&g.block_of(p)) + 1] += 1;
-        }
-        let crowd: f64 = count.iter().map(|&c| c as f64 * c as f64).sum::<f64>() / n;
+        let mut count = g.counts(xyz);
+        let crowd = crowd_of(&count, n);
         let adapt = adapt && xyz.len() > 4 * KD_LEAF;
-        if adapt && crowd > CLUSTER_THRESHOLD * per_block.max(1.0) {
-            return Self::clustered(xyz, bounds);
-        }
         let uneven = adapt && crowd > UNEVEN_THRESHOLD * (1.0 + per_block);
         if uneven && size_for == per_block {
             // Seeds fill part of the box: `crowd − 1` estimates the seeds per block where they
@@ -240,6 +226,14 @@ impl Grid {
             // that reach into the empty part.
             let size_for = (UNEVEN_FILL * per_block * per_block / (crowd - 1.0))
                 .clamp(1.0 / MAX_BLOCKS_PER_SEED, per_block);
+            let unbalanced = CLUSTER_THRESHOLD * per_block.max(1.0);
+            // Unbalanced at the mean density: the k-d tree, unless the seeds only fill part of
+            // the box and are balanced at the density where they are (a survey padded to a
+            // cube: the SDSS sample in its cube has `Σ c_b² / n` = 31 at the mean density,
+            // 12.7 on the resized blocks; a tight cluster stays unbalanced on any grid).
+            if crowd > unbalanced && Self::blocks(bounds, n, size_for).crowd(xyz) > unbalanced {
+                return Self::clustered(xyz, bounds);
+            }
             return Self::build_sized(xyz, bounds, per_block, size_for, false).with_far_tree();
         }
         // Exclusive prefix sums in `count[1..]`, shifted: `count[b + 1]` is the fill position
@@ -266,6 +260,41 @@ impl Grid {
         g.ids = ids;
         g.pos_of = pos_of;
         g
+    }
+
+    /// The empty grid of `bounds` with blocks sized for `size_for` of `n` seeds per block.
+    fn blocks(bounds: Aabb, n: f64, size_for: f64) -> Grid {
+        let size = bounds.size();
+        let b = (bounds.volume() * size_for / n).cbrt();
+        let nb: [usize; 3] = std::array::from_fn(|k| {
+            ((size[k] / b).round() as usize).clamp(1, GRID_MAX_BLOCKS_PER_AXIS)
+        });
+        Grid {
+            bounds,
+            nb,
+            bw: std::array::from_fn(|k| size[k] / nb[k] as f64),
+            inv_bw: std::array::from_fn(|k| nb[k] as f64 / size[k]),
+            start: Vec::new(),
+            pts: Vec::new(),
+            ids: Vec::new(),
+            pos_of: Vec::new(),
+            tree: None,
+            far: None,
+        }
+    }
+
+    /// Seeds per block, shifted by one (`count[b + 1]` for block `b`; `count[0] = 0`).
+    fn counts(&self, xyz: &[Vec3]) -> Vec<u32> {
+        let mut count = vec![0u32; self.nb[0] * self.nb[1] * self.nb[2] + 1];
+        for p in xyz {
+            count[self.block_index(&self.block_of(p)) + 1] += 1;
+        }
+        count
+    }
+
+    /// `Σ c_b² / n` of `xyz` on these blocks: the mean number of seeds sharing a seed's block.
+    fn crowd(&self, xyz: &[Vec3]) -> f64 {
+        crowd_of(&self.counts(xyz), xyz.len().max(1) as f64)
     }
 
     /// The single-block grid of clustered seeds, ordered by a k-d tree (chosen by
