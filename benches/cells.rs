@@ -344,7 +344,8 @@ fn bench_predicates(c: &mut Criterion) {
 /// neighbour search that adapts to local density. Rows `clustered_search/<path>/<label>` with
 /// path `summary` (fast path) or `full` (the full `Cell`); labels `tight_<n>` (99 % of the seeds
 /// in a box 10⁻⁶ of the side, walls), `thomas_<n>_<domain>` (Thomas process: n/20 parents,
-/// σ = 0.3 parent spacings), `sdss_<domain>` (the SDSS DR7 sample) and their baselines
+/// σ = 0.3 parent spacings), `sdss_<domain>` (the SDSS DR7 sample in its bounding box),
+/// `sdss_cube_<domain>` (the same padded to a cube) and their baselines
 /// `uniform_<n>_<domain>` (Poisson seeds in a box of side n^(1/3)). The tessellation is built
 /// outside the timing. `VOROCOSM_BENCH_LARGE=1` adds the tight cluster at 10^5.
 fn bench_clustered(c: &mut Criterion) {
@@ -391,6 +392,9 @@ fn bench_clustered(c: &mut Criterion) {
         if let Some((s, d)) = common::sdss(periodic) {
             let m = s.len();
             rows.push((format!("sdss_{dom}"), s, d));
+            if let Some((s, d)) = common::sdss_cube(periodic) {
+                rows.push((format!("sdss_cube_{dom}"), s, d));
+            }
             let (s, d) = uniform(m, periodic);
             rows.push((format!("uniform_{m}_{dom}"), s, d));
         }

@@ -19,6 +19,16 @@ pub fn tight_cluster(n: usize, seed: u64) -> (SeedSet, Domain) {
 /// H0 = 100 h km/s/Mpc), ra/dec in degrees; the box is the bounding box grown by 1 Mpc/h on
 /// each side. `None` (with a message on stderr) when the file is absent.
 pub fn sdss(periodic: bool) -> Option<(SeedSet, Domain)> {
+    sdss_in(periodic, false)
+}
+
+/// The SDSS sample in its bounding box + 1 padded to a cube (as `scripts/bench_voropp.sh`
+/// gives it to voro++): the survey fills ~31 % of the box.
+pub fn sdss_cube(periodic: bool) -> Option<(SeedSet, Domain)> {
+    sdss_in(periodic, true)
+}
+
+fn sdss_in(periodic: bool, cube: bool) -> Option<(SeedSet, Domain)> {
     let path = std::env::var("VOROCOSM_SDSS")
         .unwrap_or_else(|_| "../shared/data/sdss-dr7-vollim.fits".into());
     if !std::path::Path::new(&path).exists() {
@@ -46,7 +56,11 @@ pub fn sdss(periodic: bool) -> Option<(SeedSet, Domain)> {
             hi[k] = hi[k].max(p[k]);
         }
     }
-    let (lo, hi) = (lo.map(|x| x - 1.0), hi.map(|x| x + 1.0));
+    let (lo, mut hi) = (lo.map(|x| x - 1.0), hi.map(|x| x + 1.0));
+    if cube {
+        let side = (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
+        hi = std::array::from_fn(|k| lo[k] + side);
+    }
     let d = if periodic {
         Domain::periodic(lo, hi)
     } else {
