@@ -191,10 +191,6 @@ struct Seg {
 /// takes the full cell (exact positions for ill-conditioned vertices).
 const SUMMARY_EXACT_THRESHOLD: f64 = (1u64 << 20) as f64;
 
-/// Fewest seeds of a k-d tree node that the tree search first tests as a whole against the
-/// cell (`ClipCell::box_may_clip`) before descending into it.
-const NODE_BOX_MIN: usize = 2 * KD_LEAF;
-
 /// Fewest candidates within the reach of a k-d tree leaf for which the tree search first tests
 /// the leaf's box against the cell (one pass over the vertices instead of one per candidate).
 const LEAF_BOX_MIN: usize = 6;
@@ -1786,7 +1782,7 @@ impl Tessellation {
     /// The neighbour search of clustered seeds: nearest-first over the k-d tree (a binary heap
     /// of nodes and periodic images keyed by their squared distance lower bound), each leaf's
     /// candidates clipped in increasing distance, until the next node is beyond the reach
-    /// (large nodes are first asked whether any vertex ball meets their box). In a
+    /// (inner nodes are first asked whether any vertex ball meets their box). In a
     /// periodic domain the images of the tree are added ring by ring (ring `s + 1` is at least
     /// `s` periods away).
     ///
@@ -1945,14 +1941,15 @@ impl Tessellation {
                 }
             }
             if n.left != u32::MAX {
-                // A large group: first ask whether any of it can clip the cell at all (the reach
-                // 2R is weak beside a dense cluster, whose seeds are nearly all within it).
-                if (n.end - n.start) as usize >= NODE_BOX_MIN {
-                    let lo: Vec3 = std::array::from_fn(|k| (n.lo[k] + sl[k]) - p[k]);
-                    let hi: Vec3 = std::array::from_fn(|k| (n.hi[k] + sl[k]) - p[k]);
-                    if !s.cc.box_may_clip(&lo, &hi, slack) {
-                        continue;
-                    }
+                // A group (more than a leaf's seeds): first ask whether any of it can clip the
+                // cell at all (the reach 2R is weak beside a dense cluster, whose seeds are
+                // nearly all within it). Every inner node is tested: against only those of
+                // ≥ 16 seeds, this saves 1–4 % of the instructions (tight cluster, Thomas σ =
+                // 0.03, SDSS in a cube).
+                let lo: Vec3 = std::array::from_fn(|k| (n.lo[k] + sl[k]) - p[k]);
+                let hi: Vec3 = std::array::from_fn(|k| (n.hi[k] + sl[k]) - p[k]);
+                if !s.cc.box_may_clip(&lo, &hi, slack) {
+                    continue;
                 }
                 for c in [n.left, n.right] {
                     let d = lb2(&tree.nodes[c as usize], &sl);

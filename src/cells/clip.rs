@@ -122,6 +122,9 @@ pub(crate) struct ClipCell {
     pacc: Vec<[f64; 5]>,
     box_adj: Option<[[u16; 3]; 8]>,
     pbox: Option<Box<PeriodicBox>>,
+    /// The vertex whose ball met the last box of [`ClipCell::box_may_clip`] (where the next
+    /// test starts; any value is valid).
+    box_hint: usize,
 }
 
 impl Default for ClipCell {
@@ -164,6 +167,7 @@ impl Default for ClipCell {
             pacc: Vec::new(),
             box_adj: None,
             pbox: None,
+            box_hint: 0,
         }
     }
 }
@@ -287,6 +291,46 @@ fn rejection_pass(
         hit += (v >= lo) as usize;
     }
     hit
+}
+
+/// The columns of the vertices that [`ClipCell::box_may_clip`] reads.
+struct BoxCols<'a> {
+    px: &'a [f64],
+    py: &'a [f64],
+    pz: &'a [f64],
+    vr2: &'a [f64],
+    errs: &'a [f64],
+}
+
+impl BoxCols<'_> {
+    /// Whether the ball of vertex `k` may meet the box `[lo, hi]`: dist(v_exact, box) ≥
+    /// |gap| − ferr − √3·slack (`ts` = 1.75·slack; the rounding of the norm covered), against
+    /// the vertex's radius, without square roots.
+    #[inline(always)]
+    fn meets(&self, k: usize, lo: &Vec3, hi: &Vec3, ts: f64, rmax: f64) -> bool {
+        #[inline(always)]
+        fn gap(x: f64, l: f64, h: f64) -> f64 {
+            if x < l {
+                l - x
+            } else if x > h {
+                x - h
+            } else {
+                0.0
+            }
+        }
+        let (gx, gy, gz) = (
+            gap(self.px[k], lo[0], hi[0]),
+            gap(self.py[k], lo[1], hi[1]),
+            gap(self.pz[k], lo[2], hi[2]),
+        );
+        let g2 = gx * gx + gy * gy + gz * gz;
+        crate::geom::predicates::vertex_ball_may_meet_box_sq(
+            g2,
+            self.errs[k] + ts,
+            rmax,
+            self.vr2[k],
+        )
+    }
 }
 
 /// The eight box corners as plane triples `(x-plane, y-plane, z-plane)` with x-lo/x-hi = 0/1,
@@ -781,46 +825,43 @@ impl ClipCell {
     /// exactly when it contains one of its vertices), so `false` — certified from the vertices'
     /// error bound and squared-distance bounds — means no seed in the box can ever clip it (the
     /// cell only shrinks). Costs one pass over the vertices: for whole groups of far candidates.
-    pub fn box_may_clip(&self, lo: &Vec3, hi: &Vec3, slack: f64) -> bool {
+    pub fn box_may_clip(&mut self, lo: &Vec3, hi: &Vec3, slack: f64) -> bool {
         let n = self.px.len();
-        let gap = |x: f64, l: f64, h: f64| {
-            if x < l {
-                l - x
-            } else if x > h {
-                x - h
-            } else {
-                0.0
-            }
-        };
-        // dist(v_exact, box) ≥ |gap| − ferr − √3·slack (rounding of the norm covered), against
-        // the vertex's radius, without square roots.
-        let (px, py, pz) = (&self.px[..n], &self.py[..n], &self.pz[..n]);
-        let (vr2, errs) = (
-            &self.vr2[..n],
-            if self.has_ferr {
+        let cols = BoxCols {
+            px: &self.px[..n],
+            py: &self.py[..n],
+            pz: &self.pz[..n],
+            vr2: &self.vr2[..n],
+            errs: if self.has_ferr {
                 &self.ferr[..n]
             } else {
                 &self.verr[..n]
             },
-        );
-        let ts = 1.75 * slack;
-        for k in 0..n {
-            let (gx, gy, gz) = (
-                gap(px[k], lo[0], hi[0]),
-                gap(py[k], lo[1], hi[1]),
-                gap(pz[k], lo[2], hi[2]),
-            );
-            let g2 = gx * gx + gy * gy + gz * gz;
-            if crate::geom::predicates::vertex_ball_may_meet_box_sq(
-                g2,
-                errs[k] + ts,
-                self.rmax,
-                vr2[k],
-            ) {
+        };
+        let (ts, rmax) = (1.75 * slack, self.rmax);
+        // The answer does not depend on the order of the vertices: start at the one that met
+        // the last box (the boxes a search tests one after the other are near each other, and
+        // so is the vertex whose ball meets them).
+        let h = if self.box_hint < n { self.box_hint } else { 0 };
+        for k in h..n {
+            if cols.meets(k, lo, hi, ts, rmax) {
+                self.box_hint = k;
+                return true;
+            }
+        }
+        for k in 0..h {
+            if cols.meets(k, lo, hi, ts, rmax) {
+                self.box_hint = k;
                 return true;
             }
         }
         false
+    }
+
+    /// Sets the vertex where the next [`ClipCell::box_may_clip`] starts (tests).
+    #[cfg(test)]
+    pub(crate) fn set_box_hint(&mut self, k: usize) {
+        self.box_hint = k;
     }
 
     /// Certified upper bound on the distance from the seed to the farthest vertex.

@@ -1656,4 +1656,53 @@ mod tests {
         // A box far away: no seed in it can clip.
         assert!(!cc.box_may_clip(&[5.0; 3], &[6.0; 3], slack));
     }
+
+    /// `box_may_clip` does not depend on the vertex where its scan starts (the one that met
+    /// the last box), and never rejects a box holding a point inside some vertex ball (brute
+    /// force on random cells and boxes: points sampled in each rejected box).
+    #[test]
+    fn box_test_does_not_depend_on_its_start() {
+        let mut x = 0x1234_5678_9abc_def1u64;
+        let u = |x: &mut u64| (xorshift(x) >> 11) as f64 / (1u64 << 53) as f64;
+        let slack = 64.0 * U;
+        let (mut rejected, mut total) = (0, 0);
+        for _ in 0..40 {
+            let mut cc = unit_box([0.5; 3]);
+            for id in 1..30 {
+                let q = [u(&mut x), u(&mut x), u(&mut x)];
+                clip(&mut cc, id, q);
+            }
+            let n = cc.verts.len();
+            for _ in 0..50 {
+                let c: Vec3 = std::array::from_fn(|_| (2.0 * u(&mut x) - 1.0) * 0.6);
+                let e: Vec3 = std::array::from_fn(|_| u(&mut x) * 0.1);
+                let lo: Vec3 = std::array::from_fn(|k| c[k] - e[k]);
+                let hi: Vec3 = std::array::from_fn(|k| c[k] + e[k]);
+                cc.set_box_hint(0);
+                let may = cc.box_may_clip(&lo, &hi, slack);
+                for h in 0..n + 2 {
+                    cc.set_box_hint(h);
+                    assert_eq!(cc.box_may_clip(&lo, &hi, slack), may, "start {h}");
+                }
+                total += 1;
+                if may {
+                    continue;
+                }
+                rejected += 1;
+                for _ in 0..200 {
+                    let y: Vec3 = std::array::from_fn(|k| lo[k] + u(&mut x) * (hi[k] - lo[k]));
+                    for v in &cc.verts {
+                        let d: Vec3 = std::array::from_fn(|k| y[k] - v.pos[k]);
+                        let sq = |a: &Vec3| a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
+                        let (d2, r2) = (sq(&d), sq(&v.pos));
+                        assert!(d2 > r2, "rejected box [{lo:?}, {hi:?}] meets a vertex ball");
+                    }
+                }
+            }
+        }
+        assert!(
+            rejected > total / 10 && rejected < total,
+            "{rejected} of {total}"
+        );
+    }
 }
