@@ -19,6 +19,21 @@ pub const STREAM_CHUNK: usize = 8192;
 /// polytopes are kept meanwhile (a few kB each, per thread). The output does not depend on it.
 pub const SECTION_BATCH_CELLS: usize = 16;
 
+/// Seeds sampled (evenly over the grid) to decide whether a filtered dual-form visit (plane
+/// sections) tests its filter before clipping each cell (seeds).
+pub const PRE_CLIP_PROBES: usize = 1024;
+
+/// The radius a probed seed's cell is given by that decision, in mean seed spacings
+/// `(V/n)^{1/3}` (dimensionless): below most cells' pre-clip bounds (about twice the cells'
+/// radius), so the probes over-estimate the cells the test rejects.
+pub const PRE_CLIP_PROBE_SPACINGS: f64 = 2.0;
+
+/// The pre-clip test is run only when at least this fraction of the probed cells fail the
+/// filter (dimensionless): it costs a few thousand instructions a cell (more with many planes,
+/// and the grid's bounds on the first visit) against ~75,000 for the clipping it saves, and
+/// cells it would reject are rejected after the clipping anyway (same output).
+pub const PRE_CLIP_MIN_REJECTED: f64 = 1.0 / 16.0;
+
 /// Memory of one window of an id-order visit of small per-cell products (the numbers of a cells
 /// table), in bytes: the window's cells are computed in grid order and handed out in id order,
 /// so a larger window touches the grid with more locality (random ids spread a window over the

@@ -6,7 +6,10 @@ use super::clip::{ClipCell, ClipPoly};
 use super::domain::Domain;
 use super::finish::FinishScratch;
 use super::stats::CellNumbers;
-use crate::config::{ID_WINDOW_BYTES, PROGRESS_MIN_CELLS, SECTION_BATCH_CELLS, STREAM_CHUNK};
+use crate::config::{
+    ID_WINDOW_BYTES, PRE_CLIP_MIN_REJECTED, PRE_CLIP_PROBES, PRE_CLIP_PROBE_SPACINGS,
+    PROGRESS_MIN_CELLS, SECTION_BATCH_CELLS, STREAM_CHUNK,
+};
 use crate::error::{Error, Result};
 use crate::geom::predicates::{Gen, PlaneSrc, U};
 use crate::geom::{Aabb, Similarity, Vec3};
@@ -1095,13 +1098,48 @@ impl Tessellation {
         S: FnMut(Option<T>) -> Result<()>,
     {
         let batch = if batched { self.dual_batch } else { 1 };
+        let pre_clip = self.pre_clip_pays(&keep);
         let prod = KeptDual {
             keep,
             map,
             batch,
-            pre_clip: true,
+            pre_clip,
         };
         self.run(sel, order, &prod, sink)
+    }
+
+    /// Whether a visit filtered by `keep` gains from testing each cell's pre-clip bound before
+    /// clipping it: whether at least [`PRE_CLIP_MIN_REJECTED`] of [`PRE_CLIP_PROBES`] seeds
+    /// spread over the grid fail `keep` with a radius of [`PRE_CLIP_PROBE_SPACINGS`] mean
+    /// spacings (less than most pre-clip bounds, so more fail here than would there). Without
+    /// the test every cell is clipped and `keep` tested after the clipping, as for the cells
+    /// the test keeps: the same cells are kept (the test only ever rejects cells that the
+    /// post-clip test rejects too), so the output does not depend on this. With many planes
+    /// (the paper's 123) nearly every cell is cut and the test was pure cost.
+    fn pre_clip_pays<K>(&self, keep: &K) -> bool
+    where
+        K: Fn(&Vec3, f64) -> bool,
+    {
+        if self.grid.tree.is_some() || self.n == 0 {
+            // No pre-clip bound (k-d tree searches): nothing to decide.
+            return false;
+        }
+        let spacing = (self.domain.volume() / self.n as f64).cbrt();
+        let r0 = PRE_CLIP_PROBE_SPACINGS * spacing;
+        let step = (self.n / PRE_CLIP_PROBES).max(1);
+        let (mut probed, mut rejected) = (0usize, 0usize);
+        for pos in (0..self.n).step_by(step) {
+            if !self.reported_at(pos) {
+                continue;
+            }
+            probed += 1;
+            let (p, r) = self.filter_ball(&self.grid.pts[pos], r0);
+            if !keep(&p, r) {
+                rejected += 1;
+            }
+        }
+        // No finite spacing (or no reported probe): keep the test.
+        !r0.is_finite() || rejected as f64 >= PRE_CLIP_MIN_REJECTED * probed as f64
     }
 
     /// As [`Tessellation::visit_where_dual`] of every reported cell, one cell at a time, with
