@@ -13,7 +13,9 @@ use vorocosm::io::section_table::{
     polygon_columns, sphere_section_columns,
 };
 use vorocosm::io::table::{TableFormat, TableWriter};
-use vorocosm::sections::plane::{random_triples, visit_sections_flat, Plane, SummaryAcc};
+use vorocosm::sections::plane::{
+    random_triples, visit_section_numbers, visit_sections_flat, Plane, SummaryAcc,
+};
 use vorocosm::sections::sphere::{visit_sphere_sections, Sphere};
 
 const EXAMPLES: &str = "\
@@ -227,19 +229,31 @@ pub fn run(a: SectionArgs) -> anyhow::Result<()> {
         };
         progress.phase(&format!("sections by {} planes", planes.len()), Some(n_cells));
         let mut tick = Ticker::new(&progress);
-        visit_sections_flat(&t, &planes, order, |cs| {
-            tick.tick();
-            for (p, verts, _) in cs.iter() {
-                acc.add_meta(p);
-                if let Some(w) = w.as_mut() {
-                    encode_plane_section(w.row()?, p, ids);
+        if let Some(pw) = pw.as_mut() {
+            visit_sections_flat(&t, &planes, order, |cs| {
+                tick.tick();
+                for (p, verts, _) in cs.iter() {
+                    acc.add_meta(p);
+                    if let Some(w) = w.as_mut() {
+                        encode_plane_section(w.row()?, p, ids);
+                    }
+                    encode_polygon(pw.row()?, p, verts, ids);
                 }
-                if let Some(w) = pw.as_mut() {
-                    encode_polygon(w.row()?, p, verts, ids);
+                Ok(())
+            })?;
+        } else {
+            // No vertex table: the records carry the polygons' numbers only.
+            visit_section_numbers(&t, &planes, order, |metas| {
+                tick.tick();
+                for p in metas {
+                    acc.add_meta(p);
+                    if let Some(w) = w.as_mut() {
+                        encode_plane_section(w.row()?, p, ids);
+                    }
                 }
-            }
-            Ok(())
-        })?;
+                Ok(())
+            })?;
+        }
         tick.flush();
         progress.phase("writing the tables", None);
         output::finish_tables(w.into_iter().chain(pw).collect())?;

@@ -10,7 +10,7 @@ use std::path::PathBuf;
 use vorocosm::cells::Order;
 use vorocosm::io::table::TableFormat;
 use vorocosm::reproduce::stereology::write_stereology_files_as;
-use vorocosm::sections::plane::{random_triples, visit_sections_flat};
+use vorocosm::sections::plane::{random_triples, visit_section_numbers};
 use vorocosm::stats::stereology::{analyze_section_areas, StereologyParams};
 
 /// Seeds of the paper's run when no seed option is given.
@@ -107,9 +107,9 @@ pub fn run(mut a: StereologyArgs) -> anyhow::Result<()> {
         let mut areas = Vec::new();
         let (mut sides_int, mut n_int, mut sides_all, mut n_all) = (0usize, 0usize, 0usize, 0usize);
         progress.phase(&format!("sections by {} planes", planes.len()), Some(n_cells));
-        visit_sections_flat(&t, &planes, Order::Id, |cs| {
+        visit_section_numbers(&t, &planes, Order::Id, |metas| {
             progress.inc(1);
-            for m in &cs.meta {
+            for m in metas {
                 sides_all += m.n_sides;
                 n_all += 1;
                 if !m.boundary {

@@ -18,7 +18,7 @@ use super::label::Labeller;
 use crate::analytic::{Distribution1D, SectionArea};
 use crate::cells::{Order, Selection, Tessellation};
 use crate::error::{Error, Result};
-use crate::sections::plane::{visit_sections_flat, Plane};
+use crate::sections::plane::{visit_section_numbers, Plane};
 use crate::sections::sphere::{section_spheres, Sphere};
 use crate::stats::gof::ks_test;
 use serde::Serialize;
@@ -34,15 +34,15 @@ pub struct ExactSections {
     pub seconds: f64,
 }
 
-/// Computes the exact sections (the engine's [`visit_sections_flat`]).
+/// Computes the exact sections (the engine's [`visit_section_numbers`]).
 ///
 /// # Errors
 /// Planes that miss the analysis box, or an error of the engine.
 pub fn exact_sections(t: &Tessellation, planes: &[Plane]) -> Result<ExactSections> {
     let t0 = Instant::now();
     let mut polygons = Vec::new();
-    visit_sections_flat(t, planes, Order::Spatial, |cs| {
-        for m in &cs.meta {
+    visit_section_numbers(t, planes, Order::Spatial, |metas| {
+        for m in metas {
             polygons.push((m.plane, m.cell, m.area, m.boundary));
         }
         Ok(())

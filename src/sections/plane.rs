@@ -232,6 +232,9 @@ pub(crate) struct SectionEnv {
     bounds: Aabb,
     /// [`coordinate_reach`].
     lmax: f64,
+    /// Whether the records keep the polygons' vertices and tags ([`CellSections::push`]) or
+    /// only their numbers ([`CellSections::push_meta`]).
+    vertices: bool,
 }
 
 impl SectionEnv {
@@ -243,6 +246,7 @@ impl SectionEnv {
             per_max: per[0].max(per[1]).max(per[2]),
             bounds: t.domain().bounds,
             lmax: coordinate_reach(t),
+            vertices: true,
         }
     }
 
@@ -953,7 +957,11 @@ fn emit_polygon(
             }
         }
     }
-    out.push(&p);
+    if env.vertices {
+        out.push(&p);
+    } else {
+        out.push_meta(&p);
+    }
     s.pv = p.vertices;
     s.pt = p.tags;
 }
@@ -1507,6 +1515,14 @@ impl CellSections {
 
     /// Appends a polygon.
     pub fn push(&mut self, p: &SectionPolygon) {
+        self.push_meta(p);
+        self.vertices.extend_from_slice(&p.vertices);
+        self.tags.extend_from_slice(&p.tags);
+    }
+
+    /// Appends a polygon's numbers only (a record of numbers: its vertices and tags are not
+    /// kept, so [`CellSections::iter`] and [`CellSections::into_polys`] do not apply).
+    fn push_meta(&mut self, p: &SectionPolygon) {
         self.meta.push(PolygonMeta {
             plane: p.plane,
             cell: p.cell,
@@ -1516,8 +1532,6 @@ impl CellSections {
             boundary: p.boundary,
             n_sides: p.vertices.len(),
         });
-        self.vertices.extend_from_slice(&p.vertices);
-        self.tags.extend_from_slice(&p.tags);
     }
 
     /// The polygons as (numbers, vertices, tags).
@@ -1557,6 +1571,40 @@ pub fn visit_sections_flat<S>(
     t: &Tessellation,
     planes: &[Plane],
     order: Order,
+    sink: S,
+) -> Result<()>
+where
+    S: FnMut(CellSections) -> Result<()>,
+{
+    visit_section_records(t, planes, order, true, sink)
+}
+
+/// As [`visit_sections_flat`], handing each cell's polygons' numbers only (the same numbers,
+/// bit for bit; none of the vertices): `sink` receives each cell's [`PolygonMeta`]s (possibly
+/// none). For summaries and tables of numbers: the records crossing from the worker threads to
+/// the sink's hold ~60 bytes a polygon instead of ~550.
+///
+/// # Errors
+/// As [`visit_sections`].
+pub fn visit_section_numbers<S>(
+    t: &Tessellation,
+    planes: &[Plane],
+    order: Order,
+    mut sink: S,
+) -> Result<()>
+where
+    S: FnMut(&[PolygonMeta]) -> Result<()>,
+{
+    visit_section_records(t, planes, order, false, |r| sink(&r.meta))
+}
+
+/// The records of [`visit_sections_flat`] (`vertices`) or of [`visit_section_numbers`] (only
+/// the `meta` of each record is filled).
+fn visit_section_records<S>(
+    t: &Tessellation,
+    planes: &[Plane],
+    order: Order,
+    vertices: bool,
     mut sink: S,
 ) -> Result<()>
 where
@@ -1568,7 +1616,10 @@ where
         .iter()
         .map(|p| Plane::new(p.n, p.d).map(|p| PreparedPlane::new(&p)))
         .collect::<Result<Vec<PreparedPlane>>>()?;
-    let env = &SectionEnv::new(t);
+    let env = &SectionEnv {
+        vertices,
+        ..SectionEnv::new(t)
+    };
     let near = &NearPlanes::new(planes);
     // Few planes in walls: the cells that may meet them, from the seeds near each plane (see
     // `PlaneReach`); the rest need no clipping. (Many planes reach most cells anyway.)
