@@ -1111,6 +1111,11 @@ fn section_dual_one_image(
     Ok(())
 }
 
+/// No crossed edge ([`DualCache::edge_at`]). A section polygon has one crossed edge per crossed
+/// face, so fewer than the cell's planes (< 2¹⁶ − 1: `u16` indices with `u16::MAX` reserved);
+/// more crossed edges than that are reported as a polygon that is not one cycle.
+const NO_EDGE: u16 = u16::MAX;
+
 /// Per vertex of the dual-form cell being sectioned: its position in structure-of-arrays form
 /// (the side tests), and its key and finished position, computed on first use.
 #[derive(Debug, Default)]
@@ -1122,8 +1127,9 @@ struct DualCache {
     flag: Vec<u8>,
     key: Vec<DualKey>,
     pos: Vec<Vec3>,
-    /// `n·x − d` of the current image's vertices.
-    val: Vec<f64>,
+    /// Per local plane: the first crossed edge of the current image whose polygon side ends on
+    /// it ([`NO_EDGE`] outside [`section_dual_image`]'s walk).
+    edge_at: Vec<u16>,
     /// Per 64 vertices: those above the current plane, and those exactly on it.
     above: Vec<u64>,
     on: Vec<u64>,
@@ -1154,7 +1160,8 @@ impl DualCache {
         self.px.extend(dc.rel_positions().map(|q| q[0]));
         self.py.extend(dc.rel_positions().map(|q| q[1]));
         self.pz.extend(dc.rel_positions().map(|q| q[2]));
-        self.val.resize(nv, 0.0);
+        self.edge_at.clear();
+        self.edge_at.resize(dc.n_planes(), NO_EDGE);
         Ok(())
     }
 
@@ -1249,30 +1256,26 @@ fn section_dual_image(
     let bound = 2.0 * predicates::stored_plane_filter_bound(pp.l1, pos_err, xmb, pl.d);
     let n = pl.n;
     let dcache = &mut s.dc;
-    {
-        let (px, py, pz) = (&dcache.px[..nv], &dcache.py[..nv], &dcache.pz[..nv]);
-        let val = &mut dcache.val[..nv];
-        for k in 0..nv {
-            val[k] = n[0] * (c[0] + px[k]) + n[1] * (c[1] + py[k]) + n[2] * (c[2] + pz[k]) - pl.d;
-        }
-    }
-    // Bit masks of the vertices certainly above and certainly below.
+    // Bit masks of the vertices certainly above and certainly below, from `n·x − d` of each
+    // vertex (computed and compared in one pass, 64 vertices a word).
     let words = nv.div_ceil(64);
     dcache.above.clear();
     dcache.on.clear();
     dcache.on.resize(words, 0);
     let mut n_above = 0usize;
     let mut undecided = false;
-    for chunk in dcache.val[..nv].chunks(64) {
+    let (px, py, pz) = (&dcache.px[..nv], &dcache.py[..nv], &dcache.pz[..nv]);
+    for ((cx, cy), cz) in px.chunks(64).zip(py.chunks(64)).zip(pz.chunks(64)) {
         let (mut a, mut b) = (0u64, 0u64);
-        for (i, &v) in chunk.iter().enumerate() {
+        for (i, ((&x, &y), &z)) in cx.iter().zip(cy).zip(cz).enumerate() {
+            let v = n[0] * (c[0] + x) + n[1] * (c[1] + y) + n[2] * (c[2] + z) - pl.d;
             a |= ((v > bound) as u64) << i;
             b |= ((v < -bound) as u64) << i;
         }
-        let full = if chunk.len() == 64 {
+        let full = if cx.len() == 64 {
             u64::MAX
         } else {
-            (1u64 << chunk.len()) - 1
+            (1u64 << cx.len()) - 1
         };
         // Undecided: neither (|val| ≤ bound, or a NaN).
         undecided |= (a | b) != full;
@@ -1315,10 +1318,14 @@ fn section_dual_image(
     // loop order and the other way along face t[r]: from a vertex k above, the polygon side on
     // face t[r+1] starts on it and the side on face t[r] ends on it; from a vertex k below, the
     // side on face t[r+1] ends on it and the side on face t[r] starts on it.
-    s.dedges.clear();
+    // Written at `m` and kept when crossed (no branch per neighbour): at most 3 per vertex.
+    if s.dedges.len() < 3 * nv {
+        s.dedges.resize(3 * nv, (0, 0, 0, 0));
+    }
+    let mut m = 0usize;
     let from_below = 2 * n_above > nv;
     for w in 0..words {
-        let mut m = if from_below {
+        let mut bits = if from_below {
             let valid = if w + 1 < words || nv.is_multiple_of(64) {
                 u64::MAX
             } else {
@@ -1328,51 +1335,70 @@ fn section_dual_image(
         } else {
             dcache.above[w]
         };
-        while m != 0 {
-            let k = w * 64 + m.trailing_zeros() as usize;
-            m &= m - 1;
+        while bits != 0 {
+            let k = w * 64 + bits.trailing_zeros() as usize;
+            bits &= bits - 1;
             let (tk, adj) = dc.vertex(k);
             for rr in 0..3 {
                 let j = adj[rr];
                 let rn = if rr == 2 { 0 } else { rr + 1 };
-                if dcache.is_above(j as usize) == from_below {
-                    s.dedges.push(if from_below {
-                        (tk[rn], tk[rr], j, k as u16)
-                    } else {
-                        (tk[rr], tk[rn], k as u16, j)
-                    });
-                }
+                s.dedges[m] = if from_below {
+                    (tk[rn], tk[rr], j, k as u16)
+                } else {
+                    (tk[rr], tk[rn], k as u16, j)
+                };
+                m += (dcache.is_above(j as usize) == from_below) as usize;
             }
         }
     }
-    let m = s.dedges.len();
+    if m >= NO_EDGE as usize {
+        return Err(Error::Internal(format!(
+            "cell {}: section polygon is not one cycle",
+            dc.id()
+        )));
+    }
+    let dedges = &s.dedges[..m];
     // The polygon from the crossed face of smallest plane (the finished cell's first crossed
-    // face), each side's end edge in turn: the order of `section_image`.
+    // face), each side's end edge in turn: the order of `section_image`. The next edge is the
+    // first one whose side ends on the face the current one's starts on (`edge_at`: per face,
+    // the first such edge, filled backwards, emptied again below).
     let mut order = std::mem::take(&mut s.order);
     order.clear();
     let mut first = 0usize;
     for i in 1..m {
-        if s.dedges[i].0 < s.dedges[first].0 {
-            first = i;
-        }
+        first = if dedges[i].0 < dedges[first].0 {
+            i
+        } else {
+            first
+        };
+    }
+    let edge_at = &mut dcache.edge_at;
+    for (i, e) in dedges.iter().enumerate().rev() {
+        edge_at[e.0 as usize] = i as u16;
     }
     let mut cur = first;
+    let mut open = false;
     for _ in 0..m {
         order.push(cur);
-        let next_face = s.dedges[cur].1;
-        match s.dedges.iter().position(|e| e.0 == next_face) {
-            Some(nx) => cur = nx,
-            None => {
-                s.order = order;
-                return Err(Error::Internal(format!(
-                    "cell {}: open section polygon",
-                    dc.id()
-                )));
-            }
+        let nx = edge_at[dedges[cur].1 as usize];
+        if nx == NO_EDGE {
+            open = true;
+            break;
         }
+        cur = nx as usize;
         if cur == first {
             break;
         }
+    }
+    for e in dedges {
+        edge_at[e.0 as usize] = NO_EDGE;
+    }
+    if open {
+        s.order = order;
+        return Err(Error::Internal(format!(
+            "cell {}: open section polygon",
+            dc.id()
+        )));
     }
     if order.len() != m || cur != first {
         s.order = order;
@@ -1396,7 +1422,7 @@ fn section_dual_image(
     let mut last_on: Option<u16> = None;
     let mut res = Ok(());
     for &i in &order {
-        let (fend, fstart, a, below) = s.dedges[i];
+        let (fend, fstart, a, below) = dedges[i];
         if undecided && dcache.is_on(below as usize) {
             if last_on == Some(below) {
                 continue;
