@@ -86,6 +86,9 @@ pub struct Tessellation {
     /// Cells per batch of a dual-form visit ([`Tessellation::visit_where_dual`]): clipped one
     /// after the other before any is handed to the visitor (at least 1).
     dual_batch: usize,
+    /// Whether a filtered dual-form visit tests its filter before clipping each cell: `None`
+    /// decided per visit ([`Tessellation::pre_clip_pays`]), else forced (tests, measurements).
+    pre_clip: Option<bool>,
     /// This tessellation's tag for the finish's cache of canonical positions (unique in the
     /// process, never 0: see `finish::CanonCache`).
     tag: u64,
@@ -690,6 +693,7 @@ impl Tessellation {
             id_window_bytes: ID_WINDOW_BYTES,
             reach: std::sync::OnceLock::new(),
             dual_batch: SECTION_BATCH_CELLS,
+            pre_clip: None,
             tag: NEXT_TAG.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         }
     }
@@ -800,6 +804,15 @@ impl Tessellation {
     /// at a time). The output does not depend on it.
     pub fn with_section_batch(mut self, cells: usize) -> Self {
         self.dual_batch = cells.max(1);
+        self
+    }
+
+    /// Forces (`Some`) or leaves to the visit (`None`, the default) whether a plane-section
+    /// visit tests each cell's pre-clip bound against its planes before clipping it (see
+    /// [`crate::config::PRE_CLIP_MIN_REJECTED`]), for tests and measurements. The output does
+    /// not depend on it.
+    pub fn with_pre_clip_test(mut self, on: Option<bool>) -> Self {
+        self.pre_clip = on;
         self
     }
 
@@ -1098,7 +1111,7 @@ impl Tessellation {
         S: FnMut(Option<T>) -> Result<()>,
     {
         let batch = if batched { self.dual_batch } else { 1 };
-        let pre_clip = self.pre_clip_pays(&keep);
+        let pre_clip = self.pre_clip.unwrap_or_else(|| self.pre_clip_pays(&keep));
         let prod = KeptDual {
             keep,
             map,
@@ -1116,7 +1129,7 @@ impl Tessellation {
     /// the test keeps: the same cells are kept (the test only ever rejects cells that the
     /// post-clip test rejects too), so the output does not depend on this. With many planes
     /// (the paper's 123) nearly every cell is cut and the test was pure cost.
-    fn pre_clip_pays<K>(&self, keep: &K) -> bool
+    pub(crate) fn pre_clip_pays<K>(&self, keep: &K) -> bool
     where
         K: Fn(&Vec3, f64) -> bool,
     {
@@ -2354,6 +2367,28 @@ impl Tessellation {
 #[cfg(test)]
 mod tests {
     use super::WindowOrder;
+    use crate::geom::Vec3;
+    use crate::prelude::*;
+
+    /// The pre-clip decision follows the probes' failure rate: on when at least 1/16 of them
+    /// fail the filter, off below, off without a grid (k-d tree searches).
+    #[test]
+    fn pre_clip_pays_when_the_probes_fail_the_filter() {
+        let d = Domain::walls([0.0; 3], [10.0; 3]);
+        let s = SeedSet::poisson(20_000, &d.bounds, 5).unwrap();
+        let t = Tessellation::new(s.clone(), d).unwrap();
+        assert!(!t.pre_clip_pays(&|_: &Vec3, _: f64| true));
+        assert!(t.pre_clip_pays(&|_: &Vec3, _: f64| false));
+        // Slabs of seeds rejected: 1/5 of the box (pays), 1/100 (does not).
+        assert!(t.pre_clip_pays(&|p: &Vec3, _: f64| p[0] > 2.0));
+        assert!(!t.pre_clip_pays(&|p: &Vec3, _: f64| p[0] > 0.1));
+        // The radius handed to the filter is 2 mean spacings (here (1000/20000)^(1/3)), enlarged
+        // only by the filter ball's rounding slack.
+        let sp = (1000.0f64 / 20_000.0).cbrt();
+        assert!(!t.pre_clip_pays(&|_: &Vec3, r: f64| r >= 2.0 * sp && r < 2.0 * sp * 1.001));
+        let k = Tessellation::new_kd(s, d).unwrap();
+        assert!(!k.pre_clip_pays(&|_: &Vec3, _: f64| false));
+    }
 
     /// `WindowOrder` gives every window's positions in increasing order and each cell's place
     /// in it, by its bitmap (dense windows) and its sorting path (sparse windows, and windows
