@@ -302,15 +302,12 @@ pub(crate) fn vertex_key(own: PGen, pkey: &[PGen], t: [u16; 3]) -> (PKey, [i32; 
         pkey[t[2] as usize],
     ];
     let mut l: [u16; 4] = [u16::MAX, t[0], t[1], t[2]];
-    // Sorting network for four (the entries are distinct generators), as selects rather than
-    // branches: the comparisons are data-dependent (~3 mispredicted branches a key otherwise).
+    // Sorting network for four (the entries are distinct generators).
     for (i, j) in [(0, 1), (2, 3), (0, 2), (1, 3), (1, 2)] {
-        let (a, b, la, lb) = (k[i], k[j], l[i], l[j]);
-        let sw = b < a;
-        k[i] = if sw { b } else { a };
-        k[j] = if sw { a } else { b };
-        l[i] = if sw { lb } else { la };
-        l[j] = if sw { la } else { lb };
+        if k[j] < k[i] {
+            k.swap(i, j);
+            l.swap(i, j);
+        }
     }
     // The smallest seed is the first entry with a non-negative id (there is one: the own seed).
     let m = k.iter().position(|&e| e >= SEED_MIN).unwrap_or(0);
