@@ -842,7 +842,9 @@ impl ClipCell {
     ///
     /// # Errors
     /// As [`ClipCell::clip_plane`].
-    #[inline]
+    // Not `#[inline]`: an instance in a caller's codegen unit (the cell loop's, `build.rs`)
+    // calls `clip_plane` across units, not inlined, when the units split differently (+1 % of
+    // the cell loop's instructions, session 12); compiled here, it inlines `clip_plane` always.
     pub fn clip_bisector(
         &mut self,
         id: u32,
