@@ -6,7 +6,10 @@ use super::clip::{ClipCell, ClipPoly};
 use super::domain::Domain;
 use super::finish::FinishScratch;
 use super::stats::CellNumbers;
-use crate::config::{ID_WINDOW_BYTES, PROGRESS_MIN_CELLS, SECTION_BATCH_CELLS, STREAM_CHUNK};
+use crate::config::{
+    ID_WINDOW_BYTES, PRE_CLIP_MIN_REJECTED, PRE_CLIP_PROBES, PRE_CLIP_PROBE_SPACINGS,
+    PROGRESS_MIN_CELLS, SECTION_BATCH_CELLS, STREAM_CHUNK,
+};
 use crate::error::{Error, Result};
 use crate::geom::predicates::{Gen, PlaneSrc, U};
 use crate::geom::{Aabb, Similarity, Vec3};
@@ -83,6 +86,9 @@ pub struct Tessellation {
     /// Cells per batch of a dual-form visit ([`Tessellation::visit_where_dual`]): clipped one
     /// after the other before any is handed to the visitor (at least 1).
     dual_batch: usize,
+    /// Whether a filtered dual-form visit tests its filter before clipping each cell: `None`
+    /// decided per visit ([`Tessellation::pre_clip_pays`]), else forced (tests, measurements).
+    pre_clip: Option<bool>,
     /// This tessellation's tag for the finish's cache of canonical positions (unique in the
     /// process, never 0: see `finish::CanonCache`).
     tag: u64,
@@ -683,6 +689,7 @@ impl Tessellation {
             id_window_bytes: ID_WINDOW_BYTES,
             reach: std::sync::OnceLock::new(),
             dual_batch: SECTION_BATCH_CELLS,
+            pre_clip: None,
             tag: NEXT_TAG.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         }
     }
@@ -793,6 +800,15 @@ impl Tessellation {
     /// at a time). The output does not depend on it.
     pub fn with_section_batch(mut self, cells: usize) -> Self {
         self.dual_batch = cells.max(1);
+        self
+    }
+
+    /// Forces (`Some`) or leaves to the visit (`None`, the default) whether a plane-section
+    /// visit tests each cell's pre-clip bound against its planes before clipping it (see
+    /// [`crate::config::PRE_CLIP_MIN_REJECTED`]), for tests and measurements. The output does
+    /// not depend on it.
+    pub fn with_pre_clip_test(mut self, on: Option<bool>) -> Self {
+        self.pre_clip = on;
         self
     }
 
@@ -1091,13 +1107,48 @@ impl Tessellation {
         S: FnMut(Option<T>) -> Result<()>,
     {
         let batch = if batched { self.dual_batch } else { 1 };
+        let pre_clip = self.pre_clip.unwrap_or_else(|| self.pre_clip_pays(&keep));
         let prod = KeptDual {
             keep,
             map,
             batch,
-            pre_clip: true,
+            pre_clip,
         };
         self.run(sel, order, &prod, sink)
+    }
+
+    /// Whether a visit filtered by `keep` gains from testing each cell's pre-clip bound before
+    /// clipping it: whether at least [`PRE_CLIP_MIN_REJECTED`] of [`PRE_CLIP_PROBES`] seeds
+    /// spread over the grid fail `keep` with a radius of [`PRE_CLIP_PROBE_SPACINGS`] mean
+    /// spacings (less than most pre-clip bounds, so more fail here than would there). Without
+    /// the test every cell is clipped and `keep` tested after the clipping, as for the cells
+    /// the test keeps: the same cells are kept (the test only ever rejects cells that the
+    /// post-clip test rejects too), so the output does not depend on this. With many planes
+    /// (the paper's 123) nearly every cell is cut and the test was pure cost.
+    pub(crate) fn pre_clip_pays<K>(&self, keep: &K) -> bool
+    where
+        K: Fn(&Vec3, f64) -> bool,
+    {
+        if self.grid.tree.is_some() || self.n == 0 {
+            // No pre-clip bound (k-d tree searches): nothing to decide.
+            return false;
+        }
+        let spacing = (self.domain.volume() / self.n as f64).cbrt();
+        let r0 = PRE_CLIP_PROBE_SPACINGS * spacing;
+        let step = (self.n / PRE_CLIP_PROBES).max(1);
+        let (mut probed, mut rejected) = (0usize, 0usize);
+        for pos in (0..self.n).step_by(step) {
+            if !self.reported_at(pos) {
+                continue;
+            }
+            probed += 1;
+            let (p, r) = self.filter_ball(&self.grid.pts[pos], r0);
+            if !keep(&p, r) {
+                rejected += 1;
+            }
+        }
+        // No finite spacing (or no reported probe): keep the test.
+        !r0.is_finite() || rejected as f64 >= PRE_CLIP_MIN_REJECTED * probed as f64
     }
 
     /// As [`Tessellation::visit_where_dual`] of every reported cell, one cell at a time, with
@@ -2313,6 +2364,28 @@ impl Tessellation {
 #[cfg(test)]
 mod tests {
     use super::WindowOrder;
+    use crate::geom::Vec3;
+    use crate::prelude::*;
+
+    /// The pre-clip decision follows the probes' failure rate: on when at least 1/16 of them
+    /// fail the filter, off below, off without a grid (k-d tree searches).
+    #[test]
+    fn pre_clip_pays_when_the_probes_fail_the_filter() {
+        let d = Domain::walls([0.0; 3], [10.0; 3]);
+        let s = SeedSet::poisson(20_000, &d.bounds, 5).unwrap();
+        let t = Tessellation::new(s.clone(), d).unwrap();
+        assert!(!t.pre_clip_pays(&|_: &Vec3, _: f64| true));
+        assert!(t.pre_clip_pays(&|_: &Vec3, _: f64| false));
+        // Slabs of seeds rejected: 1/5 of the box (pays), 1/100 (does not).
+        assert!(t.pre_clip_pays(&|p: &Vec3, _: f64| p[0] > 2.0));
+        assert!(!t.pre_clip_pays(&|p: &Vec3, _: f64| p[0] > 0.1));
+        // The radius handed to the filter is 2 mean spacings (here (1000/20000)^(1/3)), enlarged
+        // only by the filter ball's rounding slack.
+        let sp = (1000.0f64 / 20_000.0).cbrt();
+        assert!(!t.pre_clip_pays(&|_: &Vec3, r: f64| r >= 2.0 * sp && r < 2.0 * sp * 1.001));
+        let k = Tessellation::new_kd(s, d).unwrap();
+        assert!(!k.pre_clip_pays(&|_: &Vec3, _: f64| false));
+    }
 
     /// `WindowOrder` gives every window's positions in increasing order and each cell's place
     /// in it, by its bitmap (dense windows) and its sorting path (sparse windows, and windows
