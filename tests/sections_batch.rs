@@ -7,34 +7,16 @@
 use vorocosm::cells::{Order, Selection};
 use vorocosm::prelude::*;
 use vorocosm::sections::plane::{
-    analysis_box, random_triples, section_cell_into, visit_sections_flat, with_scratch,
-    CellSections,
+    section_cell_into, visit_sections_flat, with_scratch, CellSections,
 };
 use vorocosm::sections::Plane;
 
+mod section_cases;
+use section_cases::plane_sets;
+
 /// The test's tessellations, each built with `batch` cells per batch.
 fn tessellations(batch: usize) -> Vec<(&'static str, Tessellation)> {
-    let mut v = Vec::new();
-    let walls = Domain::walls([0.0; 3], [6.0; 3]);
-    let per = Domain::periodic([0.0; 3], [6.0; 3]);
-    for (name, d) in [("walls", walls), ("periodic", per)] {
-        let s = SeedSet::poisson(1000, &d.bounds, 31).unwrap();
-        v.push((name, Tessellation::new(s, d).unwrap()));
-    }
-    let g = Domain::walls([0.0; 3], [5.0; 3])
-        .with_amplify(vorocosm::cells::Amplify::volume(1.2))
-        .unwrap();
-    let s = SeedSet::poisson(800, &g.bounds, 32).unwrap();
-    v.push(("amplify", Tessellation::new(s, g).unwrap()));
-    // Lattice seeds in the identity frame (exact ties: finished cells among dual-form ones),
-    // and exact lattices in their integer frame (every cell finished).
-    let d = Domain::walls([0.0; 3], [4.0; 3]);
-    let s = SeedSet::lattice(Lattice::Bcc, 5, &d.bounds).unwrap();
-    v.push(("bcc seeds", Tessellation::new(s, d).unwrap()));
-    v.push((
-        "fcc periodic",
-        Tessellation::lattice(Lattice::Fcc, 5, Domain::periodic([0.0; 3], [3.0; 3])).unwrap(),
-    ));
+    let mut v = section_cases::tessellations(31);
     v.push((
         "bcc walls",
         Tessellation::lattice(Lattice::Bcc, 6, Domain::walls([1.0; 3], [4.0; 3])).unwrap(),
@@ -42,28 +24,6 @@ fn tessellations(batch: usize) -> Vec<(&'static str, Tessellation)> {
     v.into_iter()
         .map(|(n, t)| (n, t.with_section_batch(batch)))
         .collect()
-}
-
-/// The plane sets: an axis plane (through lattice faces and vertices), an oblique plane (both
-/// visited one cell at a time), four planes, 41 triples (123 planes; both batched).
-fn plane_sets(t: &Tessellation) -> Vec<Vec<Plane>> {
-    let b = t.domain().bounds;
-    let at = |k: usize, f: f64| b.lo[k] + f * (b.hi[k] - b.lo[k]);
-    let n = [0.3, -0.5, 0.8];
-    let c: [f64; 3] = std::array::from_fn(|k| at(k, 0.45));
-    let oblique = Plane::new(n, n[0] * c[0] + n[1] * c[1] + n[2] * c[2]).unwrap();
-    let axis = Plane::axis(2, at(2, 0.5)).unwrap();
-    vec![
-        vec![axis],
-        vec![oblique],
-        vec![
-            axis,
-            Plane::axis(0, at(0, 0.25)).unwrap(),
-            oblique,
-            Plane::new([-0.6, 0.2, 0.7], 0.1 * c[0] + 0.7 * c[2]).unwrap(),
-        ],
-        random_triples(41, &analysis_box(t), 7).unwrap(),
-    ]
 }
 
 /// Every bit of a record (Debug formatting shows the numbers' bits and the zeros' signs).
@@ -88,7 +48,7 @@ fn batched_sections_equal_one_cell_at_a_time_and_finished_cells() {
         .build()
         .unwrap();
     for (i, (name, t1)) in one.iter().enumerate() {
-        for (k, planes) in plane_sets(t1).iter().enumerate() {
+        for (k, planes) in plane_sets(t1, true, 7).iter().enumerate() {
             let (want, polys) = records(t1, planes, Order::Id);
             assert!(polys > 0, "{name}, plane set {k}: no polygon");
             // One cell at a time against every finished cell.

@@ -7,51 +7,15 @@
 
 use vorocosm::cells::Order;
 use vorocosm::prelude::*;
-use vorocosm::sections::plane::{
-    analysis_box, random_triples, visit_section_numbers, visit_sections_flat,
-};
+use vorocosm::sections::plane::{visit_section_numbers, visit_sections_flat};
 use vorocosm::sections::Plane;
 
-fn tessellations() -> Vec<(&'static str, Tessellation)> {
-    let mut v = Vec::new();
-    let walls = Domain::walls([0.0; 3], [6.0; 3]);
-    let per = Domain::periodic([0.0; 3], [6.0; 3]);
-    for (name, d) in [("walls", walls), ("periodic", per)] {
-        let s = SeedSet::poisson(1000, &d.bounds, 41).unwrap();
-        v.push((name, Tessellation::new(s, d).unwrap()));
-    }
-    let g = Domain::walls([0.0; 3], [5.0; 3])
-        .with_amplify(vorocosm::cells::Amplify::volume(1.2))
-        .unwrap();
-    let s = SeedSet::poisson(800, &g.bounds, 42).unwrap();
-    v.push(("amplify", Tessellation::new(s, g).unwrap()));
-    let d = Domain::walls([0.0; 3], [4.0; 3]);
-    let s = SeedSet::lattice(Lattice::Bcc, 5, &d.bounds).unwrap();
-    v.push(("bcc seeds", Tessellation::new(s, d).unwrap()));
-    v.push((
-        "fcc periodic",
-        Tessellation::lattice(Lattice::Fcc, 5, Domain::periodic([0.0; 3], [3.0; 3])).unwrap(),
-    ));
-    v
-}
+mod section_cases;
+use section_cases::plane_sets;
 
-fn plane_sets(t: &Tessellation) -> Vec<Vec<Plane>> {
-    let b = t.domain().bounds;
-    let at = |k: usize, f: f64| b.lo[k] + f * (b.hi[k] - b.lo[k]);
-    let n = [0.3, -0.5, 0.8];
-    let c: [f64; 3] = std::array::from_fn(|k| at(k, 0.45));
-    let oblique = Plane::new(n, n[0] * c[0] + n[1] * c[1] + n[2] * c[2]).unwrap();
-    let axis = Plane::axis(2, at(2, 0.5)).unwrap();
-    vec![
-        vec![oblique],
-        vec![
-            axis,
-            Plane::axis(0, at(0, 0.25)).unwrap(),
-            oblique,
-            Plane::new([-0.6, 0.2, 0.7], 0.1 * c[0] + 0.7 * c[2]).unwrap(),
-        ],
-        random_triples(41, &analysis_box(t), 9).unwrap(),
-    ]
+/// The shared section cases.
+fn tessellations() -> Vec<(&'static str, Tessellation)> {
+    section_cases::tessellations(41)
 }
 
 /// The numbers of every cell's polygons, by the full records and by the numbers-only ones
@@ -93,7 +57,7 @@ fn section_numbers_equal_the_full_records_with_or_without_the_pre_clip_test() {
                 t2.with_pre_clip_test(on)
             })
             .collect();
-        for (k, planes) in plane_sets(&t).iter().enumerate() {
+        for (k, planes) in plane_sets(&t, false, 9).iter().enumerate() {
             for order in [Order::Id, Order::Spatial] {
                 let (full, only) = numbers(&t, planes, order);
                 assert!(
