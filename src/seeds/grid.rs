@@ -7,9 +7,9 @@
 //!
 //! Strongly clustered seeds overfill the blocks (which are sized by the *mean* density), and a
 //! cell's candidates become every seed of its crowded block: quadratic. When the blocks are
-//! unbalanced ([`CLUSTER_THRESHOLD`], also after resizing the blocks to where the seeds are), the grid is one block and the seeds are ordered by a k-d
-//! tree instead ([`KdTree`], leaves of at most [`KD_LEAF`] seeds, tight bounding boxes), which the
-//! builder searches nearest-first: time per cell then follows the local density.
+//! unbalanced ([`CLUSTER_THRESHOLD`], also after resizing the blocks to where the seeds are),
+//! the grid is one block and the seeds are ordered by a k-d tree instead ([`KdTree`], leaves of
+//! at most [`KD_LEAF`] seeds, tight bounding boxes), which the builder searches nearest-first: time per cell then follows the local density.
 //!
 //! Between the two, seeds that fill only part of their box (a survey's footprint in its bounding
 //! box, [`UNEVEN_THRESHOLD`]) keep the grid, with blocks resized to the occupied density
@@ -27,8 +27,8 @@ pub const KD_LEAF: usize = 8;
 /// about `1 + 1/target` times) both on the grid sized for the mean density and on the grid
 /// resized to the occupied density (see [`UNEVEN_FILL`]): seeds that are balanced where they are
 /// but fill only part of the box keep the resized grid (a survey padded to a cube). Measured
-/// (one thread, `--summary`, tree / resized grid): the SDSS DR7 sample in its cube 2.47 / 1.90 s
-/// (`Σ c_b² / n` 31 → 12.7), uniform seeds in a tenth of a cube 1.53 / 0.98 s (16.0 → 9.4),
+/// (one thread, `--summary`, tree / resized grid, a shared machine): the SDSS DR7 sample in its cube 2.47 / 1.90 s
+/// (`Σ c_b² / n` 31 → 12.7), uniform seeds in an eighth of a cube 1.53 / 0.98 s (16.0 → 9.4),
 /// Thomas σ = 0.1 spacings 2.20 / 2.13 s (17.2 → 15.1), σ = 0.03 2.28 / 2.39 s (20.8 → 19.1), a
 /// tight cluster 0.46 / 4.76 s.
 pub const CLUSTER_THRESHOLD: f64 = 8.0;
