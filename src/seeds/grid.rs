@@ -9,7 +9,8 @@
 //! cell's candidates become every seed of its crowded block: quadratic. When the blocks are
 //! unbalanced ([`CLUSTER_THRESHOLD`], also after resizing the blocks to where the seeds are),
 //! the grid is one block and the seeds are ordered by a k-d tree instead ([`KdTree`], leaves of
-//! at most [`KD_LEAF`] seeds, tight bounding boxes), which the builder searches nearest-first: time per cell then follows the local density.
+//! at most [`KD_LEAF`] seeds, tight bounding boxes), which the builder searches nearest-first:
+//! time per cell then follows the local density.
 //!
 //! Between the two, seeds that fill only part of their box (a survey's footprint in its bounding
 //! box, [`UNEVEN_THRESHOLD`]) keep the grid, with blocks resized to the occupied density
